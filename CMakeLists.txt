@@ -1,0 +1,39 @@
+cmake_minimum_required(VERSION 3.25)
+project(improv VERSION 0.1 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(IMPROV_FUZZ "Build only the libFuzzer targets (needs clang)" OFF)
+option(IMPROV_TESTS "Build the tests" ON)
+option(IMPROV_BENCH "Build the benchmarks" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+find_package(fmt REQUIRED)
+
+add_subdirectory(src)
+
+if(IMPROV_FUZZ)
+  add_subdirectory(fuzz)
+  return()
+endif()
+
+find_package(CLI11 REQUIRED)
+add_subdirectory(apps)
+
+if(IMPROV_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+if(IMPROV_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,24 @@
+# One library per layer of ../shared/DESIGN.md. A layer links only the layers below it, so a
+# higher include in a lower layer fails to build.
+add_library(improv_base
+  base/diagnostics.cpp
+  base/names.cpp
+  base/source.cpp
+)
+target_include_directories(improv_base PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(improv_base PUBLIC fmt::fmt)
+
+add_library(improv_lang
+  lang/lexer.cpp
+  lang/parser.cpp
+  lang/printer.cpp
+  lang/prelude.cpp
+  lang/resolver.cpp
+  lang/loader.cpp
+)
+target_link_libraries(improv_lang PUBLIC improv_base)
+
+add_library(improv_signal
+  signal/noise.cpp
+)
+target_link_libraries(improv_signal PUBLIC improv_base)

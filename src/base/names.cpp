@@ -1,0 +1,19 @@
+#include "base/names.h"
+
+namespace improv {
+
+Symbol Names::intern(std::string_view text) {
+  auto found = ids_.find(text);
+  if (found != ids_.end()) return Symbol{found->second};
+  auto id = static_cast<std::uint32_t>(texts_.size());
+  texts_.emplace_back(text);
+  ids_.emplace(std::string(text), id);
+  return Symbol{id};
+}
+
+Symbol Names::find(std::string_view text) const {
+  auto found = ids_.find(text);
+  return found == ids_.end() ? Symbol{} : Symbol{found->second};
+}
+
+}  // namespace improv

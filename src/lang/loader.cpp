@@ -1,0 +1,124 @@
+#include "lang/loader.h"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "lang/lexer.h"
+#include "lang/parser.h"
+#include "lang/prelude.h"
+#include "lang/resolver.h"
+
+namespace improv::lang {
+namespace {
+
+namespace fs = std::filesystem;
+
+ast::File parse_one(std::string path, std::string text, SourceSet& sources, Diagnostics& diagnostics) {
+  std::uint32_t id = sources.add(std::move(path), std::move(text));
+  std::vector<Token> tokens = lex(sources.file(id), id, diagnostics);
+  return parse_file(tokens, id, diagnostics);
+}
+
+void add_prelude(LoadedFiles& loaded, SourceSet& sources, Diagnostics& diagnostics) {
+  if (sources.size() != kPreludeFileId) {
+    diagnostics.error({}, "internal: the prelude must be the first file of a SourceSet");
+  }
+  loaded.files.push_back(parse_one(std::string(kPreludePath), std::string(prelude_text()), sources, diagnostics));
+}
+
+class FileLoader {
+ public:
+  FileLoader(SourceSet& sources, Diagnostics& diagnostics, LoadedFiles& loaded)
+      : sources_(sources), diagnostics_(diagnostics), loaded_(loaded) {}
+
+  void load(const fs::path& path, SourcePos included_at) {
+    std::error_code error;
+    fs::path canonical = fs::weakly_canonical(path, error);
+    if (error) canonical = path.lexically_normal();
+    for (std::size_t i = 0; i < stack_.size(); ++i) {
+      if (stack_[i] != canonical) continue;
+      std::string cycle;
+      for (std::size_t j = i; j < stack_.size(); ++j) cycle += stack_[j].filename().string() + " -> ";
+      cycle += canonical.filename().string();
+      diagnostics_.error(included_at, fmt::format("cycle of includes: {}", cycle));
+      return;
+    }
+    for (const fs::path& done : done_) {
+      if (done == canonical) return;
+    }
+    std::string text;
+    if (!read(path, text)) {
+      diagnostics_.error(included_at, fmt::format("cannot read {}: {}", path.string(),
+                                                  fs::is_directory(path, error) ? "it is a folder"
+                                                                                : "no such file"));
+      return;
+    }
+    ast::File file = parse_one(path.string(), std::move(text), sources_, diagnostics_);
+    stack_.push_back(canonical);
+    for (const ast::IncludeDecl& include : file.includes) {
+      fs::path target = path.parent_path() / include.path.text;
+      load(target, include.pos);
+    }
+    stack_.pop_back();
+    done_.push_back(canonical);
+    loaded_.files.push_back(std::move(file));
+  }
+
+ private:
+  static bool read(const fs::path& path, std::string& text) {
+    std::error_code error;
+    if (!fs::is_regular_file(path, error)) return false;
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return false;
+    std::ostringstream buffer;
+    buffer << in.rdbuf();
+    text = std::move(buffer).str();
+    return true;
+  }
+
+  SourceSet& sources_;
+  Diagnostics& diagnostics_;
+  LoadedFiles& loaded_;
+  std::vector<fs::path> stack_;
+  std::vector<fs::path> done_;
+};
+
+}  // namespace
+
+LoadedFiles parse_files(const std::vector<std::string>& paths, SourceSet& sources,
+                        Diagnostics& diagnostics) {
+  LoadedFiles loaded;
+  add_prelude(loaded, sources, diagnostics);
+  FileLoader loader(sources, diagnostics, loaded);
+  for (const std::string& path : paths) loader.load(path, SourcePos{});
+  return loaded;
+}
+
+LoadedFiles parse_texts(const std::vector<std::pair<std::string, std::string>>& texts,
+                        SourceSet& sources, Diagnostics& diagnostics) {
+  LoadedFiles loaded;
+  add_prelude(loaded, sources, diagnostics);
+  for (const auto& [name, text] : texts) loaded.files.push_back(parse_one(name, text, sources, diagnostics));
+  return loaded;
+}
+
+std::optional<Scene> load_scene(const std::vector<std::string>& paths, SourceSet& sources,
+                                Diagnostics& diagnostics) {
+  LoadedFiles loaded = parse_files(paths, sources, diagnostics);
+  Scene scene = resolve(loaded.files, diagnostics);
+  if (diagnostics.has_errors()) return std::nullopt;
+  return scene;
+}
+
+std::optional<Scene> load_scene_text(const std::vector<std::pair<std::string, std::string>>& texts,
+                                     SourceSet& sources, Diagnostics& diagnostics) {
+  LoadedFiles loaded = parse_texts(texts, sources, diagnostics);
+  Scene scene = resolve(loaded.files, diagnostics);
+  if (diagnostics.has_errors()) return std::nullopt;
+  return scene;
+}
+
+}  // namespace improv::lang

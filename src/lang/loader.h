@@ -1,0 +1,37 @@
+#pragma once
+// The loader: files on disk (with their includes) to a compiled Scene, reporting every error of
+// every file in one pass.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "base/diagnostics.h"
+#include "base/source.h"
+#include "lang/ast.h"
+#include "lang/scene.h"
+
+namespace improv::lang {
+
+struct LoadedFiles {
+  std::vector<ast::File> files;  // the prelude first, then each file after the files it includes
+};
+
+// Reads, lexes and parses `paths` and everything they include. An `include "x.improv"` is
+// relative to the including file's folder; a file included twice is read once; a cycle of
+// includes is an error at the include that closes it.
+LoadedFiles parse_files(const std::vector<std::string>& paths, SourceSet& sources,
+                        Diagnostics& diagnostics);
+
+// Like parse_files, for scenes given as text (tests, the web page, fuzzing): `texts` are
+// (name, text) pairs; includes are not followed.
+LoadedFiles parse_texts(const std::vector<std::pair<std::string, std::string>>& texts,
+                        SourceSet& sources, Diagnostics& diagnostics);
+
+// parse_files + resolve: the scene, or nothing when an error was reported.
+std::optional<Scene> load_scene(const std::vector<std::string>& paths, SourceSet& sources,
+                                Diagnostics& diagnostics);
+std::optional<Scene> load_scene_text(const std::vector<std::pair<std::string, std::string>>& texts,
+                                     SourceSet& sources, Diagnostics& diagnostics);
+
+}  // namespace improv::lang

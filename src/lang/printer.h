@@ -1,0 +1,16 @@
+#pragma once
+// The printer: an ast::File back to canonical Improv text. Parsing what it prints gives the
+// same tree again (the round trip the tests check), so tools can rewrite scenes safely.
+
+#include <string>
+
+#include "lang/ast.h"
+
+namespace improv::lang {
+
+std::string print(const ast::File& file);
+std::string print(const ast::Command& command);
+std::string print(const ast::Condition& condition);
+std::string print(const ast::Expr& expr);
+
+}  // namespace improv::lang

@@ -1,0 +1,1118 @@
+#include "lang/resolver.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "lang/prelude.h"
+
+namespace improv::lang {
+namespace {
+
+std::string quoted(std::string_view text) { return fmt::format("\"{}\"", text); }
+
+// Where an expression is compiled decides what it may hold.
+enum class Context {
+  interpolant,  // inside an action: numbers, N0..N9, t, properties of the actor
+  value,        // conditions, set, durations: numbers, texts, objects, properties, locations
+};
+
+class Resolver {
+ public:
+  Resolver(Scene& scene, Diagnostics& diagnostics) : scene_(scene), d_(diagnostics) {}
+
+  void run(const std::vector<ast::File>& files) {
+    for (const ast::File& file : files) declare(file);
+    for (const ast::File& file : files) {
+      for (const auto& decl : file.models) define_model(decl);
+    }
+    for (const ast::File& file : files) {
+      for (const auto& decl : file.groups) define_group(decl);
+    }
+    make_implicit_groups();
+    for (const ast::File& file : files) {
+      for (const auto& decl : file.actions) define_action(decl);
+      for (const auto& decl : file.buffers) define_buffer(decl);
+      for (const auto& decl : file.subsets) define_subset(decl);
+      for (const auto& decl : file.rules) define_rule(decl);
+      for (const auto& decl : file.scripts) define_script(decl);
+    }
+    for (const ast::File& file : files) {
+      for (const auto& decl : file.actors) define_actor(decl);
+    }
+    check_parts();
+  }
+
+  std::optional<Clause> commands(const std::vector<ast::CommandPtr>& list) {
+    rebuild_tables();
+    int errors = d_.error_count();
+    Clause clause = compile_clause(list, SourcePos{});
+    if (d_.error_count() != errors) return std::nullopt;
+    return clause;
+  }
+
+ private:
+  using Table = std::unordered_map<Symbol, Id>;
+
+  Symbol intern(const ast::Name& name) { return scene_.names.intern(name.text); }
+  std::string_view text(Symbol s) const { return scene_.names.text(s); }
+
+  // --- pass 1: every name ------------------------------------------------------------------
+
+  template <typename List>
+  bool add(Table& table, List& list, const ast::Name& name, SourcePos pos, std::string_view what) {
+    Symbol symbol = intern(name);
+    auto [it, fresh] = table.emplace(symbol, static_cast<Id>(list.size()));
+    if (!fresh) {
+      d_.error(name.pos, fmt::format("{} {} is defined twice", what, quoted(name.text)));
+      d_.note(list[it->second].pos, "the first definition is here");
+      return false;
+    }
+    list.emplace_back();
+    list.back().name = symbol;
+    list.back().pos = pos;
+    return true;
+  }
+
+  void declare(const ast::File& file) {
+    bool builtin = file.file_id == kPreludeFileId;
+    for (const auto& decl : file.actions) {
+      if (scripts_.count(scene_.names.find(decl.name.text))) {
+        d_.error(decl.name.pos, fmt::format("{} names both a script and an action", quoted(decl.name.text)));
+      }
+      add(actions_, scene_.actions, decl.name, decl.pos, "action");
+      action_decls_.push_back(&decl);
+    }
+    for (const auto& decl : file.scripts) {
+      if (actions_.count(scene_.names.find(decl.name.text))) {
+        d_.error(decl.name.pos, fmt::format("{} names both an action and a script", quoted(decl.name.text)));
+      }
+      add(scripts_, scene_.scripts, decl.name, decl.pos, "script");
+    }
+    for (const auto& decl : file.rules) add(rules_, scene_.rules, decl.name, decl.pos, "decision rule");
+    for (const auto& decl : file.subsets) add(subsets_, scene_.subsets, decl.name, decl.pos, "subset");
+    for (const auto& decl : file.actors) {
+      add(actors_, scene_.actors, decl.name, decl.pos, decl.prop ? "prop" : "actor");
+    }
+    for (const auto& decl : file.places) {
+      Symbol symbol = intern(decl.name);
+      auto found = places_.find(symbol);
+      if (found != places_.end() && scene_.places[found->second].builtin) {
+        // An author's place replaces a built-in one of the same name ("Camera").
+        scene_.places[found->second] = Place{symbol, decl.pos, false, to_vec(decl.at)};
+        continue;
+      }
+      if (add(places_, scene_.places, decl.name, decl.pos, "place")) {
+        scene_.places.back().at = to_vec(decl.at);
+        scene_.places.back().builtin = builtin;
+      }
+    }
+    for (const auto& decl : file.models) {
+      if (add(models_, scene_.models, decl.name, decl.pos, "model")) scene_.models.back().builtin = builtin;
+    }
+    for (const auto& decl : file.groups) {
+      if (add(groups_, scene_.groups, decl.name, decl.pos, "group")) {
+        scene_.groups.back().kind =
+            decl.kind == ast::GroupKind::actions ? GroupKind::actions : GroupKind::scripts;
+      }
+    }
+  }
+
+  static Vec3 to_vec(const ast::Vec3& v) { return Vec3{v.x, v.y, v.z}; }
+
+  // For directives resolved after load: the tables from the scene's own vectors.
+  void rebuild_tables() {
+    auto fill = [&](Table& table, const auto& list) {
+      for (Id i = 0; i < list.size(); ++i) table.emplace(list[i].name, i);
+    };
+    fill(actions_, scene_.actions);
+    fill(scripts_, scene_.scripts);
+    fill(groups_, scene_.groups);
+    fill(rules_, scene_.rules);
+    fill(subsets_, scene_.subsets);
+    fill(actors_, scene_.actors);
+    fill(places_, scene_.places);
+    fill(models_, scene_.models);
+  }
+
+  // --- lookups with suggestions ------------------------------------------------------------
+
+  std::vector<std::string_view> names_of(const Table& table) const {
+    std::vector<std::string_view> out;
+    out.reserve(table.size());
+    for (const auto& [symbol, id] : table) out.push_back(text(symbol));
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+
+  void unknown(const ast::Name& name, std::string_view what, std::initializer_list<const Table*> tables) {
+    std::vector<std::string_view> candidates;
+    for (const Table* table : tables) {
+      auto more = names_of(*table);
+      candidates.insert(candidates.end(), more.begin(), more.end());
+    }
+    std::string suggestion = closest_name(name.text, candidates);
+    if (suggestion.empty()) {
+      d_.error(name.pos, fmt::format("unknown {} {}", what, quoted(name.text)));
+    } else {
+      d_.error(name.pos, fmt::format("unknown {} {}; did you mean {}?", what, quoted(name.text),
+                                     quoted(suggestion)));
+    }
+  }
+
+  Id find(const Table& table, const ast::Name& name) const {
+    Symbol symbol = scene_.names.find(name.text);
+    if (!symbol.valid()) return kNoId;
+    auto found = table.find(symbol);
+    return found == table.end() ? kNoId : found->second;
+  }
+
+  // An action or a script, the things a quoted command runs.
+  ObjectRef find_runnable(const ast::Name& name) {
+    if (Id id = find(actions_, name); id != kNoId) return {ObjectKind::action, id};
+    if (Id id = find(scripts_, name); id != kNoId) return {ObjectKind::script, id};
+    std::vector<std::string_view> all = names_of(actions_);
+    auto scripts = names_of(scripts_);
+    all.insert(all.end(), scripts.begin(), scripts.end());
+    std::string suggestion = closest_name(name.text, all);
+    if (suggestion.empty()) {
+      d_.error(name.pos, fmt::format("unknown action or script {}", quoted(name.text)));
+    } else {
+      bool is_action = scene_.names.find(suggestion).valid() &&
+                       actions_.count(scene_.names.find(suggestion));
+      d_.error(name.pos, fmt::format("unknown {} {}; did you mean {}?",
+                                     is_action ? "action" : "script", quoted(name.text),
+                                     quoted(suggestion)));
+    }
+    return {};
+  }
+
+  // Anything a name may stand for as a value: an actor, a place, an action or a script.
+  ObjectRef find_object(const ast::Name& name) const {
+    if (Id id = find(actors_, name); id != kNoId) return {ObjectKind::actor, id};
+    if (Id id = find(places_, name); id != kNoId) return {ObjectKind::place, id};
+    if (Id id = find(actions_, name); id != kNoId) return {ObjectKind::action, id};
+    if (Id id = find(scripts_, name); id != kNoId) return {ObjectKind::script, id};
+    return {};
+  }
+
+  // --- models ------------------------------------------------------------------------------
+
+  void define_model(const ast::ModelDecl& decl) {
+    Id id = find(models_, decl.name);
+    Model& model = scene_.models[id];
+    if (model.pos.line != decl.pos.line || model.pos.file != decl.pos.file) return;  // a duplicate
+    std::unordered_map<Symbol, Id> parts;
+    for (const auto& part_decl : decl.parts) {
+      Part part;
+      part.name = intern(part_decl.name);
+      if (parts.count(part.name)) {
+        d_.error(part_decl.name.pos, fmt::format("part {} is defined twice in model {}",
+                                                 quoted(part_decl.name.text), quoted(decl.name.text)));
+        continue;
+      }
+      if (part_decl.parent) {
+        auto parent = parts.find(intern(*part_decl.parent));
+        if (parent == parts.end()) {
+          std::vector<std::string_view> known;
+          for (const Part& p : model.parts) known.push_back(text(p.name));
+          std::string suggestion = closest_name(part_decl.parent->text, known);
+          d_.error(part_decl.parent->pos,
+                   fmt::format("part {} is on {}, which is not a part defined before it in model {}{}",
+                               quoted(part_decl.name.text), quoted(part_decl.parent->text),
+                               quoted(decl.name.text),
+                               suggestion.empty() ? "" : fmt::format("; did you mean {}?", quoted(suggestion))));
+        } else {
+          part.parent = parent->second;
+        }
+      } else if (!model.parts.empty()) {
+        d_.error(part_decl.pos, fmt::format("part {} needs 'on' and its parent part: only the first "
+                                            "part of a model is its root",
+                                            quoted(part_decl.name.text)));
+      }
+      part.at = to_vec(part_decl.at);
+      if (part_decl.center) part.center = to_vec(*part_decl.center);
+      if (part_decl.size) {
+        part.size = to_vec(*part_decl.size);
+        if (part.size.x < 0 || part.size.y < 0 || part.size.z < 0) {
+          d_.error(part_decl.pos, "a part's size cannot be negative");
+        }
+      }
+      if (part_decl.shape) {
+        static constexpr std::string_view kShapes[] = {"box", "sphere", "cylinder", "face"};
+        if (std::find(std::begin(kShapes), std::end(kShapes), part_decl.shape->text) == std::end(kShapes)) {
+          d_.error(part_decl.shape->pos, fmt::format("unknown shape {}: use box, sphere, cylinder or face",
+                                                     quoted(part_decl.shape->text)));
+        }
+        part.shape = intern(*part_decl.shape);
+      }
+      if (part_decl.color) part.color = intern(*part_decl.color);
+      parts.emplace(part.name, static_cast<Id>(model.parts.size()));
+      model.parts.push_back(part);
+    }
+    for (const auto& deform_decl : decl.deforms) {
+      Deform deform;
+      deform.name = intern(deform_decl.name);
+      if (deform_decl.part) {
+        auto part = parts.find(intern(*deform_decl.part));
+        if (part == parts.end()) {
+          d_.error(deform_decl.part->pos, fmt::format("model {} has no part {}", quoted(decl.name.text),
+                                                      quoted(deform_decl.part->text)));
+        } else {
+          deform.part = part->second;
+        }
+      }
+      model.deforms.push_back(deform);
+    }
+  }
+
+  // --- groups ------------------------------------------------------------------------------
+
+  void define_group(const ast::GroupDecl& decl) {
+    Id id = find(groups_, decl.name);
+    Group& group = scene_.groups[id];
+    if (group.pos.line != decl.pos.line || group.pos.file != decl.pos.file) return;
+    if (decl.transition) {
+      group.transition = constant_seconds(*decl.transition, "a transition");
+    }
+    for (const ast::Name& member : decl.members) {
+      bool actions = group.kind == GroupKind::actions;
+      Id member_id = find(actions ? actions_ : scripts_, member);
+      if (member_id == kNoId) {
+        if (find(actions ? scripts_ : actions_, member) != kNoId) {
+          d_.error(member.pos, fmt::format("{} is {}, but group {} holds {}", quoted(member.text),
+                                           actions ? "a script" : "an action", quoted(decl.name.text),
+                                           actions ? "actions" : "scripts"));
+        } else {
+          unknown(member, actions ? "action" : "script", {actions ? &actions_ : &scripts_});
+        }
+        continue;
+      }
+      Id& owner = actions ? scene_.actions[member_id].group : scene_.scripts[member_id].group;
+      if (owner != kNoId) {
+        d_.error(member.pos, fmt::format("{} {} is in two groups, {} and {}",
+                                         actions ? "action" : "script", quoted(member.text),
+                                         quoted(text(scene_.groups[owner].name)), quoted(decl.name.text)));
+        continue;
+      }
+      owner = id;
+      group.members.push_back(member_id);
+    }
+  }
+
+  // An action or script the author put in no group gets a group of its own, so it can still
+  // be selected; such a group has no rest member.
+  void make_implicit_groups() {
+    auto make = [&](auto& list, GroupKind kind) {
+      for (Id i = 0; i < list.size(); ++i) {
+        if (list[i].group != kNoId) continue;
+        Group group;
+        group.name = list[i].name;
+        group.pos = list[i].pos;
+        group.kind = kind;
+        group.implicit = true;
+        group.members.push_back(i);
+        list[i].group = static_cast<Id>(scene_.groups.size());
+        scene_.groups.push_back(group);
+      }
+    };
+    make(scene_.actions, GroupKind::actions);
+    make(scene_.scripts, GroupKind::scripts);
+  }
+
+  // --- actions -----------------------------------------------------------------------------
+
+  static std::optional<DofKind> dof_suffix(std::string_view suffix) {
+    if (suffix == "pitch") return DofKind::pitch;
+    if (suffix == "roll") return DofKind::roll;
+    if (suffix == "yaw") return DofKind::yaw;
+    if (suffix == "x") return DofKind::x;
+    if (suffix == "y") return DofKind::y;
+    if (suffix == "z") return DofKind::z;
+    return std::nullopt;
+  }
+
+  void define_action(const ast::ActionDecl& decl) {
+    Id id = find(actions_, decl.name);
+    Action& action = scene_.actions[id];
+    if (action.pos.line != decl.pos.line || action.pos.file != decl.pos.file) return;
+    for (const ast::ActionLine& line : decl.lines) {
+      std::string_view target = line.target.text;
+      std::size_t dot = target.find('.');
+      if (line.ranges.size() != line.interpolants.size()) {
+        d_.error(line.pos, fmt::format("{} has {} interval{} but {} interpolant{}: each interval "
+                                       "needs one interpolant in the braces",
+                                       target, line.ranges.size(), line.ranges.size() == 1 ? "" : "s",
+                                       line.interpolants.size(), line.interpolants.size() == 1 ? "" : "s"));
+        continue;
+      }
+      if (dot == std::string_view::npos && line.ranges.size() == 3) {
+        static constexpr DofKind kRotations[] = {DofKind::pitch, DofKind::roll, DofKind::yaw};
+        for (int axis = 0; axis < 3; ++axis) {
+          add_channel(action, line, scene_.names.intern(target), kRotations[axis], axis);
+        }
+      } else if (dot == std::string_view::npos && line.ranges.size() == 1) {
+        add_channel(action, line, scene_.names.intern(target), DofKind::deform, 0);
+      } else if (dot != std::string_view::npos && line.ranges.size() == 1) {
+        auto dof = dof_suffix(target.substr(dot + 1));
+        if (!dof) {
+          d_.error(line.pos, fmt::format("unknown DOF '{}' of part {}: use pitch, roll, yaw, x, y or z",
+                                         target.substr(dot + 1), target.substr(0, dot)));
+          continue;
+        }
+        add_channel(action, line, scene_.names.intern(target.substr(0, dot)), *dof, 0);
+      } else {
+        d_.error(line.pos, fmt::format("{} has {} intervals: a part takes three (pitch, roll, yaw), "
+                                       "and a single DOF such as {}.x or SMILE takes one",
+                                       target, line.ranges.size(),
+                                       dot == std::string_view::npos ? target : target.substr(0, dot)));
+      }
+    }
+    action.properties = property_inits(decl.properties, decl.tags);
+    if (decl.tempo) {
+      if (*decl.tempo <= 0) d_.error(decl.pos, "an action's tempo must be greater than 0");
+      action.tempo = *decl.tempo;
+    }
+    if (decl.transition) action.transition = constant_seconds(*decl.transition, "a transition");
+    if (decl.lasts) {
+      action.lasts = constant_seconds(*decl.lasts, "an action's length");
+    }
+    if (decl.moves_to) action.moves_to = compile_target(*decl.moves_to);
+    if (decl.speed) {
+      if (*decl.speed <= 0) d_.error(decl.pos, "a speed must be greater than 0");
+      action.speed = *decl.speed;
+    }
+    if (decl.turns_toward) action.turns_toward = compile_target(*decl.turns_toward);
+  }
+
+  void add_channel(Action& action, const ast::ActionLine& line, Symbol part, DofKind dof, int index) {
+    Channel channel;
+    channel.part = part;
+    channel.dof = dof;
+    channel.low = line.ranges[index].low;
+    channel.high = line.ranges[index].high;
+    channel.pos = line.pos;
+    compile_expr(*line.interpolants[index], channel.interpolant, Context::interpolant);
+    action.channels.push_back(std::move(channel));
+  }
+
+  double constant_seconds(const ast::Duration& duration, std::string_view what) {
+    double unit = duration.minutes ? 60 : 1;
+    const ast::Expr& e = *duration.seconds;
+    if (duration.seconds_high || e.kind != ast::ExprKind::number) {
+      d_.error(e.pos, fmt::format("{} must be a plain number of seconds", what));
+      return 0;
+    }
+    if (e.number < 0) {
+      d_.error(e.pos, fmt::format("{} cannot be negative", what));
+      return 0;
+    }
+    return e.number * unit;
+  }
+
+  void define_buffer(const ast::BufferDecl& decl) {
+    Id buffer = find(actions_, decl.buffer);
+    Id buffered = find(actions_, decl.buffered);
+    if (buffer == kNoId) unknown(decl.buffer, "action", {&actions_});
+    if (buffered == kNoId) unknown(decl.buffered, "action", {&actions_});
+    if (buffer == kNoId || buffered == kNoId) return;
+    if (buffer == buffered) {
+      d_.error(decl.buffer.pos, "an action cannot buffer itself");
+      return;
+    }
+    Action& target = scene_.actions[buffered];
+    if (scene_.actions[buffer].group != target.group) {
+      d_.error(decl.pos, fmt::format("a buffering action must be in the same group as the action it "
+                                     "buffers: {} is in {}, {} in {}",
+                                     quoted(decl.buffer.text),
+                                     quoted(text(scene_.groups[scene_.actions[buffer].group].name)),
+                                     quoted(decl.buffered.text),
+                                     quoted(text(scene_.groups[target.group].name))));
+      return;
+    }
+    if (target.buffer != kNoId) {
+      d_.error(decl.pos, fmt::format("action {} already has a buffering action, {}", quoted(decl.buffered.text),
+                                     quoted(text(scene_.actions[target.buffer].name))));
+      return;
+    }
+    target.buffer = buffer;
+  }
+
+  // --- properties --------------------------------------------------------------------------
+
+  std::vector<PropertyInit> property_inits(const std::vector<ast::PropertyDecl>& decls,
+                                           const std::vector<ast::TagsDecl>& tags) {
+    std::vector<PropertyInit> out;
+    for (const auto& decl : decls) {
+      PropertyInit init;
+      init.name = intern(decl.name);
+      init.pos = decl.pos;
+      if (decl.argument) {
+        ObjectRef argument = find_object(*decl.argument);
+        if (argument.kind == ObjectKind::none && decl.argument->text == "player" && !decl.argument->quoted) {
+          // `"sympathy toward" player is .2` is about whoever the user controls.
+          argument = ObjectRef{ObjectKind::none, kNoId};
+          d_.error(decl.argument->pos, "name the actor here rather than 'player', which is only "
+                                       "known while the scene runs");
+        } else if (argument.kind == ObjectKind::none) {
+          unknown(*decl.argument, "actor or place", {&actors_, &places_});
+        }
+        init.argument = argument;
+      }
+      const ast::Expr& e = *decl.value;
+      switch (e.kind) {
+        case ast::ExprKind::number: init.value.number = e.number; break;
+        case ast::ExprKind::truth:
+          init.value.kind = Value::Kind::truth;
+          init.value.number = e.number;
+          break;
+        case ast::ExprKind::text:
+          init.value.kind = Value::Kind::text;
+          init.value.text = intern(e.name);
+          break;
+        case ast::ExprKind::subject:
+          if (e.subject == ast::Subject::named) {
+            ObjectRef object = find_object(e.owner);
+            if (object.kind != ObjectKind::none) {
+              init.value.kind = Value::Kind::object;
+              init.value.object = object;
+              break;
+            }
+          }
+          [[fallthrough]];
+        default:
+          d_.error(e.pos, "a property's value here must be a number, a quoted text, or true/false");
+      }
+      out.push_back(init);
+    }
+    for (const auto& decl : tags) {
+      for (const ast::Name& tag : decl.tags) {
+        PropertyInit init;
+        init.name = intern(tag);
+        init.pos = tag.pos;
+        init.value.kind = Value::Kind::truth;
+        init.value.number = 1;
+        out.push_back(init);
+      }
+    }
+    return out;
+  }
+
+  // --- expressions -------------------------------------------------------------------------
+
+  std::optional<Subject> subject_of(ast::Subject kind, const ast::Name& owner, SourcePos pos) {
+    switch (kind) {
+      case ast::Subject::me: return Subject{SubjectKind::me, {}};
+      case ast::Subject::it:
+      case ast::Subject::his_her: return Subject{SubjectKind::it, {}};
+      case ast::Subject::player: return Subject{SubjectKind::player, {}};
+      case ast::Subject::current: {
+        Id group = find(groups_, owner);
+        if (group == kNoId) {
+          unknown(owner, "group", {&groups_});
+          return std::nullopt;
+        }
+        if (scene_.groups[group].kind != GroupKind::scripts) {
+          d_.error(owner.pos, fmt::format("'current' names a group of scripts, and {} holds actions",
+                                          quoted(owner.text)));
+          return std::nullopt;
+        }
+        return Subject{SubjectKind::current, {ObjectKind::group, group}};
+      }
+      case ast::Subject::named: {
+        ObjectRef object = find_object(owner);
+        if (object.kind == ObjectKind::none) {
+          unknown(owner, "actor or place", {&actors_, &places_});
+          return std::nullopt;
+        }
+        return Subject{SubjectKind::object, object};
+      }
+    }
+    (void)pos;
+    return std::nullopt;
+  }
+
+  // A subject written as an expression (me, player, "Otto", center, current "Joke").
+  std::optional<Subject> subject_expr(const ast::Expr& e) {
+    if (e.kind == ast::ExprKind::subject) return subject_of(e.subject, e.owner, e.pos);
+    if (e.kind == ast::ExprKind::text) return subject_of(ast::Subject::named, e.name, e.pos);
+    d_.error(e.pos, "expected an actor, a place, me, it or player here");
+    return std::nullopt;
+  }
+
+  template <typename T>
+  static std::uint32_t push(std::vector<T>& list, T value) {
+    list.push_back(std::move(value));
+    return static_cast<std::uint32_t>(list.size() - 1);
+  }
+
+  void compile_expr(const ast::Expr& e, Program& program, Context context) {
+    using ast::ExprKind;
+    bool interpolant = context == Context::interpolant;
+    auto emit = [&](Op op, std::uint32_t index = 0) { program.code.push_back({op, index}); };
+    switch (e.kind) {
+      case ExprKind::number:
+      case ExprKind::truth:
+        emit(Op::number, push(program.constants, e.number));
+        return;
+      case ExprKind::text: {
+        if (interpolant) {
+          d_.error(e.pos, "an interpolant is a number; a quoted name cannot stand in one");
+          return;
+        }
+        ObjectRef object = find_object(e.name);
+        if (object.kind != ObjectKind::none) {
+          emit(Op::subject, push(program.subjects, Subject{SubjectKind::object, object}));
+        } else {
+          emit(Op::text, push(program.texts, intern(e.name)));
+        }
+        return;
+      }
+      case ExprKind::subject: {
+        if (interpolant) {
+          d_.error(e.pos, "an interpolant is a number, not an actor or place");
+          return;
+        }
+        if (auto subject = subject_expr(e)) emit(Op::subject, push(program.subjects, *subject));
+        return;
+      }
+      case ExprKind::property: {
+        auto owner = subject_of(e.subject, e.owner, e.pos);
+        if (!owner) return;
+        PropertyRef ref{*owner, intern(e.name), std::nullopt};
+        if (!e.operands.empty()) {
+          auto argument = subject_expr(*e.operands[0]);
+          if (!argument) return;
+          ref.argument = *argument;
+        }
+        emit(Op::property, push(program.properties, ref));
+        return;
+      }
+      case ExprKind::location: {
+        if (interpolant) {
+          d_.error(e.pos, "an interpolant is a number; a location cannot stand in one");
+          return;
+        }
+        if (auto owner = subject_of(e.subject, e.owner, e.pos)) emit(Op::location, push(program.subjects, *owner));
+        return;
+      }
+      case ExprKind::noise:
+      case ExprKind::time:
+        if (!interpolant) {
+          d_.error(e.pos, fmt::format("{} is a signal of an action; use it in an action's interpolants",
+                                      e.kind == ExprKind::time ? "t" : fmt::format("N{}", static_cast<int>(e.number))));
+          return;
+        }
+        emit(e.kind == ExprKind::time ? Op::time : Op::noise, static_cast<std::uint32_t>(e.number));
+        return;
+      case ExprKind::negate:
+        compile_expr(*e.operands[0], program, context);
+        emit(Op::negate);
+        return;
+      case ExprKind::add:
+      case ExprKind::subtract:
+      case ExprKind::multiply:
+      case ExprKind::divide: {
+        compile_expr(*e.operands[0], program, context);
+        compile_expr(*e.operands[1], program, context);
+        static constexpr Op kOps[] = {Op::add, Op::subtract, Op::multiply, Op::divide};
+        emit(kOps[static_cast<int>(e.kind) - static_cast<int>(ExprKind::add)]);
+        return;
+      }
+      case ExprKind::call: {
+        struct Function {
+          std::string_view name;
+          Op op;
+          std::size_t arity;
+        };
+        static constexpr Function kFunctions[] = {{"sin", Op::sin, 1}, {"cos", Op::cos, 1},
+                                                  {"abs", Op::abs, 1}, {"min", Op::min, 2},
+                                                  {"max", Op::max, 2}, {"clamp", Op::clamp, 3}};
+        for (const Function& f : kFunctions) {
+          if (f.name != e.name.text) continue;
+          if (e.operands.size() != f.arity) {
+            d_.error(e.pos, fmt::format("{} takes {} argument{}, not {}", f.name, f.arity,
+                                        f.arity == 1 ? "" : "s", e.operands.size()));
+            return;
+          }
+          for (const auto& operand : e.operands) compile_expr(*operand, program, context);
+          emit(f.op);
+          return;
+        }
+        d_.error(e.pos, fmt::format("unknown function {}", e.name.text));
+        return;
+      }
+      case ExprKind::choose:
+        if (interpolant) {
+          d_.error(e.pos, "an interpolant is a number; 'choose from' cannot stand in one");
+          return;
+        }
+        emit(Op::choose, push(program.choices, compile_choice(*e.choice)));
+        return;
+    }
+  }
+
+  Program compile_value(const ast::Expr& e) {
+    Program program;
+    compile_expr(e, program, Context::value);
+    return program;
+  }
+
+  Program compile_target(const ast::Expr& e) {
+    Program program;
+    if (e.kind == ast::ExprKind::choose) {
+      compile_expr(e, program, Context::value);
+    } else if (auto subject = subject_expr(e)) {
+      program.code.push_back({Op::subject, push(program.subjects, *subject)});
+    }
+    return program;
+  }
+
+  // --- choices -----------------------------------------------------------------------------
+
+  std::vector<Candidate> compile_items(const ast::ItemList& list, bool* weighted) {
+    std::vector<Candidate> out;
+    std::size_t with_weight = 0;
+    for (const ast::Item& item : list.items) {
+      Candidate candidate;
+      switch (item.kind) {
+        case ast::ItemKind::name: {
+          ObjectRef object = find_object(item.name);
+          if (object.kind == ObjectKind::none) {
+            unknown(item.name, "action, script or actor", {&actions_, &scripts_, &actors_});
+            continue;
+          }
+          candidate.object = object;
+          if (item.weight) {
+            ++with_weight;
+            if (*item.weight < 0) d_.error(item.pos, "a weight cannot be negative");
+            candidate.weight = *item.weight;
+          }
+          break;
+        }
+        case ast::ItemKind::entire_set: {
+          Id group = find(groups_, item.name);
+          if (group == kNoId) {
+            unknown(item.name, "group", {&groups_});
+            continue;
+          }
+          candidate.kind = CandidateKind::entire_set;
+          candidate.object = {ObjectKind::group, group};
+          break;
+        }
+        case ast::ItemKind::others:
+        case ast::ItemKind::everyone:
+          candidate.kind = item.kind == ast::ItemKind::others ? CandidateKind::others : CandidateKind::everyone;
+          for (const auto& except : item.except) {
+            if (auto subject = subject_expr(*except)) candidate.except.push_back(*subject);
+          }
+          break;
+        case ast::ItemKind::subject: {
+          candidate.kind = CandidateKind::subject;
+          ast::Name none;
+          candidate.subject = *subject_of(item.subject, none, item.pos);
+          break;
+        }
+      }
+      out.push_back(std::move(candidate));
+    }
+    if (with_weight > 0 && with_weight != list.items.size()) {
+      d_.error(list.items.empty() ? SourcePos{} : list.items.front().pos,
+               "give every candidate a weight, or none");
+    }
+    if (weighted) *weighted = with_weight > 0;
+    return out;
+  }
+
+  Id compile_choice(const ast::Choice& choice) {
+    Choice compiled;
+    compiled.pos = choice.pos;
+    compiled.candidates = compile_items(choice.from, &compiled.weighted);
+    if (choice.from.items.empty()) d_.error(choice.pos, "'choose from' needs at least one candidate");
+    if (choice.rule) {
+      compiled.rule = find(rules_, *choice.rule);
+      if (compiled.rule == kNoId) unknown(*choice.rule, "decision rule", {&rules_});
+      if (compiled.weighted) {
+        d_.error(choice.rule->pos, "a choice takes weights or a decision rule, not both");
+      }
+    }
+    return push(scene_.choices, std::move(compiled));
+  }
+
+  // --- conditions --------------------------------------------------------------------------
+
+  Id compile_condition(const ast::Condition& c) {
+    Condition out;
+    out.negated = c.negated;
+    switch (c.kind) {
+      case ast::ConditionKind::both:
+      case ast::ConditionKind::either:
+        out.kind = c.kind == ast::ConditionKind::both ? ConditionKind::both : ConditionKind::either;
+        out.a = compile_condition(*c.operands[0]);
+        out.b = compile_condition(*c.operands[1]);
+        break;
+      case ast::ConditionKind::negation:
+        out.kind = ConditionKind::negation;
+        out.a = compile_condition(*c.operands[0]);
+        break;
+      case ast::ConditionKind::value:
+        out.kind = ConditionKind::value;
+        out.left = compile_value(*c.left);
+        break;
+      case ast::ConditionKind::is_tag:
+        out.kind = ConditionKind::is_tag;
+        out.left = compile_value(*c.left);
+        out.tag = intern(c.tag);
+        break;
+      case ast::ConditionKind::is_done: {
+        out.kind = ConditionKind::is_done;
+        out.done = find_runnable(c.tag);
+        break;
+      }
+      case ast::ConditionKind::compare:
+        switch (c.comparison) {
+          case ast::Comparison::equals: out.kind = ConditionKind::equals; break;
+          case ast::Comparison::greater_than: out.kind = ConditionKind::greater_than; break;
+          case ast::Comparison::less_than: out.kind = ConditionKind::less_than; break;
+          case ast::Comparison::between: out.kind = ConditionKind::between; break;
+        }
+        out.left = compile_value(*c.left);
+        out.right = compile_value(*c.right);
+        if (c.right_high) out.right_high = compile_value(*c.right_high);
+        // `to within s` is the spread on the side that the comparison leaves finite.
+        if (c.spread.both) {
+          if (out.kind != ConditionKind::less_than) out.spread_below = compile_value(*c.spread.both);
+          if (out.kind != ConditionKind::greater_than) out.spread_above = compile_value(*c.spread.both);
+        }
+        if (c.spread.below) out.spread_below = compile_value(*c.spread.below);
+        if (c.spread.above) out.spread_above = compile_value(*c.spread.above);
+        break;
+    }
+    return push(scene_.conditions, std::move(out));
+  }
+
+  // --- rules and subsets -------------------------------------------------------------------
+
+  void define_subset(const ast::SubsetDecl& decl) {
+    Id id = find(subsets_, decl.name);
+    if (scene_.subsets[id].pos.line != decl.pos.line || scene_.subsets[id].pos.file != decl.pos.file) return;
+    Id condition = compile_condition(*decl.condition);
+    scene_.subsets[id].condition = condition;
+  }
+
+  void define_rule(const ast::RuleDecl& decl) {
+    Id id = find(rules_, decl.name);
+    if (scene_.rules[id].pos.line != decl.pos.line || scene_.rules[id].pos.file != decl.pos.file) return;
+    std::vector<RuleSection> sections;
+    bool has_subsets = false;
+    for (const ast::RuleSection& section_decl : decl.sections) {
+      RuleSection section;
+      if (section_decl.subset) {
+        has_subsets = true;
+        section.subset = find(subsets_, *section_decl.subset);
+        if (section.subset == kNoId) unknown(*section_decl.subset, "subset", {&subsets_});
+      }
+      if (section_decl.scale) section.scale = *section_decl.scale;
+      for (const ast::Factor& factor : section_decl.factors) {
+        Id condition = compile_condition(*factor.condition);
+        section.factors.emplace_back(condition, factor.influence.value_or(1.0));
+      }
+      sections.push_back(std::move(section));
+    }
+    scene_.rules[id].sections = std::move(sections);
+    scene_.rules[id].has_subsets = has_subsets;
+  }
+
+  // --- scripts -----------------------------------------------------------------------------
+
+  DurationSpec compile_duration(const ast::Duration& d) {
+    DurationSpec out;
+    out.unit = d.minutes ? 60 : 1;
+    out.seconds = compile_value(*d.seconds);
+    if (d.seconds->kind == ast::ExprKind::number && d.seconds->number < 0) {
+      d_.error(d.seconds->pos, "a duration cannot be negative");
+    }
+    if (d.seconds_high) {
+      out.seconds_high = compile_value(*d.seconds_high);
+      if (d.seconds->kind == ast::ExprKind::number && d.seconds_high->kind == ast::ExprKind::number &&
+          d.seconds_high->number < d.seconds->number) {
+        d_.error(d.seconds_high->pos, "in 'between A and B seconds', B cannot be less than A");
+      }
+    }
+    return out;
+  }
+
+  std::optional<PropertyRef> property_ref(const ast::Expr& e) {
+    Program program;
+    compile_expr(e, program, Context::value);
+    if (program.properties.size() != 1) return std::nullopt;
+    return program.properties[0];
+  }
+
+  // Compiles commands into a contiguous run of Scene::commands.
+  std::pair<std::uint32_t, std::uint32_t> compile_commands(const std::vector<ast::CommandPtr>& list) {
+    std::vector<Command> compiled;
+    compiled.reserve(list.size());
+    for (const auto& command : list) compiled.push_back(compile_command(*command));
+    auto first = static_cast<std::uint32_t>(scene_.commands.size());
+    for (Command& c : compiled) scene_.commands.push_back(std::move(c));
+    return {first, static_cast<std::uint32_t>(compiled.size())};
+  }
+
+  Clause compile_clause(const std::vector<ast::CommandPtr>& list, SourcePos pos) {
+    auto [first, count] = compile_commands(list);
+    return Clause{first, count, pos};
+  }
+
+  Command compile_command(const ast::Command& c) {
+    Command out;
+    out.pos = c.pos;
+    switch (c.kind) {
+      case ast::CommandKind::run:
+        out.kind = CommandKind::run;
+        out.what = find_runnable(c.name);
+        break;
+      case ast::CommandKind::choose:
+        out.kind = CommandKind::choose;
+        out.choice = compile_choice(*c.choice);
+        break;
+      case ast::CommandKind::hold:
+        out.kind = CommandKind::hold;
+        if (c.until) out.until = compile_condition(*c.until);
+        break;
+      case ast::CommandKind::repeat: out.kind = CommandKind::repeat; break;
+      case ast::CommandKind::set:
+        out.kind = CommandKind::set;
+        out.property = property_ref(*c.property);
+        out.value = compile_value(*c.value);
+        break;
+      case ast::CommandKind::cue:
+        out.kind = CommandKind::cue;
+        out.recipients = compile_items(c.recipients, nullptr);
+        out.what = find_runnable(c.name);
+        break;
+      case ast::CommandKind::say:
+        out.kind = CommandKind::say;
+        out.text = intern(c.name);
+        break;
+      case ast::CommandKind::show: {
+        out.kind = CommandKind::show;
+        out.text = intern(c.name);
+        switch (c.widget) {
+          case ast::WidgetKind::button: {
+            out.widget = WidgetKind::button;
+            auto [first, count] = compile_commands(c.body);
+            out.body_first = first;
+            out.body_count = count;
+            break;
+          }
+          case ast::WidgetKind::slider:
+            out.widget = WidgetKind::slider;
+            out.property = property_ref(*c.property);
+            if (c.low) {
+              out.low = compile_value(*c.low);
+              out.high = compile_value(*c.high);
+            }
+            break;
+          case ast::WidgetKind::choice:
+            out.widget = WidgetKind::choice;
+            for (const ast::Name& option : c.options) out.options.push_back(find_runnable(option));
+            break;
+        }
+        break;
+      }
+      case ast::CommandKind::hide:
+        out.kind = CommandKind::hide;
+        out.text = intern(c.name);
+        break;
+    }
+    if (c.target) out.target = compile_target(*c.target);
+    if (c.duration) out.duration = compile_duration(*c.duration);
+    return out;
+  }
+
+  void define_script(const ast::ScriptDecl& decl) {
+    Id id = find(scripts_, decl.name);
+    if (scene_.scripts[id].pos.line != decl.pos.line || scene_.scripts[id].pos.file != decl.pos.file) return;
+    std::vector<Clause> clauses;
+    for (const ast::Clause& clause : decl.clauses) clauses.push_back(compile_clause(clause.commands, clause.pos));
+    Script& script = scene_.scripts[id];
+    script.clauses = std::move(clauses);
+    script.properties = property_inits(decl.properties, decl.tags);
+  }
+
+  // --- actors ------------------------------------------------------------------------------
+
+  void define_actor(const ast::ActorDecl& decl) {
+    Id id = find(actors_, decl.name);
+    if (scene_.actors[id].pos.line != decl.pos.line || scene_.actors[id].pos.file != decl.pos.file) return;
+    Actor actor = scene_.actors[id];
+    actor.prop = decl.prop;
+    if (decl.model) {
+      actor.model = find(models_, *decl.model);
+      if (actor.model == kNoId) unknown(*decl.model, "model", {&models_});
+    } else if (!decl.prop) {
+      actor.model = find(models_, ast::Name{std::string(kDefaultModel), {}, true});
+    }
+    actor.controlled_by_user = decl.controlled_by_user;
+    if (decl.controlled_by_user) {
+      if (scene_.player != kNoId) {
+        d_.error(decl.pos, fmt::format("only one actor can be controlled by the user, and {} already is",
+                                       quoted(text(scene_.actors[scene_.player].name))));
+      } else {
+        scene_.player = id;
+      }
+    }
+    if (decl.place) {
+      Id place = find(places_, *decl.place);
+      if (place == kNoId) unknown(*decl.place, "place", {&places_});
+      else actor.position = scene_.places[place].at;
+    }
+    if (decl.position) actor.position = to_vec(*decl.position);
+    if (decl.uses) {
+      std::vector<bool> used(scene_.groups.size(), false);
+      for (const ast::Name& name : *decl.uses) {
+        Id group = find(groups_, name);
+        if (group == kNoId) {
+          // An action or script in no group is used by its own name.
+          ObjectRef runnable = find_object(name);
+          if (runnable.kind == ObjectKind::action) group = scene_.actions[runnable.id].group;
+          else if (runnable.kind == ObjectKind::script) group = scene_.scripts[runnable.id].group;
+        }
+        if (group == kNoId) {
+          unknown(name, "group", {&groups_});
+          continue;
+        }
+        used[group] = true;
+      }
+      for (Id g = 0; g < used.size(); ++g) {
+        if (used[g]) actor.groups.push_back(g);
+      }
+    } else {
+      for (Id g = 0; g < scene_.groups.size(); ++g) actor.groups.push_back(g);
+    }
+    actor.properties = property_inits(decl.properties, decl.tags);
+    auto [first, count] = compile_commands(decl.starts_with);
+    actor.starts_first = first;
+    actor.starts_count = count;
+    scene_.actors[id] = std::move(actor);
+  }
+
+  // Every part an actor's actions move must be in the actor's model.
+  void check_parts() {
+    std::unordered_set<std::uint64_t> checked;  // (action, model) pairs already checked
+    for (const Actor& actor : scene_.actors) {
+      if (actor.model == kNoId) continue;
+      const Model& model = scene_.models[actor.model];
+      for (Id g : actor.groups) {
+        const Group& group = scene_.groups[g];
+        if (group.kind != GroupKind::actions) continue;
+        for (Id a : group.members) {
+          if (!checked.insert((std::uint64_t{a} << 32) | actor.model).second) continue;
+          check_action_parts(scene_.actions[a], model, actor);
+        }
+      }
+    }
+  }
+
+  void check_action_parts(const Action& action, const Model& model, const Actor& actor) {
+    Symbol last;
+    for (const Channel& channel : action.channels) {
+      if (channel.part == last) continue;  // the three rotations of one part line
+      last = channel.part;
+      bool deform = channel.dof == DofKind::deform;
+      bool found = false;
+      std::vector<std::string_view> known;
+      if (deform) {
+        for (const Deform& d : model.deforms) {
+          found = found || d.name == channel.part;
+          known.push_back(text(d.name));
+        }
+      } else {
+        for (const Part& p : model.parts) {
+          found = found || p.name == channel.part;
+          known.push_back(text(p.name));
+        }
+      }
+      if (found) continue;
+      std::string suggestion = closest_name(text(channel.part), known);
+      d_.error(channel.pos,
+               fmt::format("model {} (of actor {}) has no {} {}{}", quoted(text(model.name)),
+                           quoted(text(actor.name)), deform ? "deformation" : "part", text(channel.part),
+                           suggestion.empty() ? "" : fmt::format("; did you mean {}?", suggestion)));
+    }
+  }
+
+  Scene& scene_;
+  Diagnostics& d_;
+  Table actions_, scripts_, groups_, rules_, subsets_, actors_, places_, models_;
+  std::vector<const ast::ActionDecl*> action_decls_;
+};
+
+}  // namespace
+
+std::string closest_name(std::string_view name, const std::vector<std::string_view>& candidates) {
+  auto lower = [](char c) { return (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c; };
+  auto distance = [&](std::string_view a, std::string_view b) {
+    if (a.size() > 64 || b.size() > 64) return std::size_t{1000};
+    std::size_t row[65];
+    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+      std::size_t diagonal = row[0];
+      row[0] = i;
+      for (std::size_t j = 1; j <= b.size(); ++j) {
+        std::size_t above = row[j];
+        std::size_t cost = lower(a[i - 1]) == lower(b[j - 1]) ? 0 : 1;
+        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + cost});
+        diagonal = above;
+      }
+    }
+    return row[b.size()];
+  };
+  std::string_view best;
+  std::size_t best_distance = std::max<std::size_t>(2, name.size() / 3) + 1;
+  for (std::string_view candidate : candidates) {
+    std::size_t d = distance(name, candidate);
+    if (d < best_distance) {
+      best_distance = d;
+      best = candidate;
+    }
+  }
+  return std::string(best);
+}
+
+Scene resolve(const std::vector<ast::File>& files, Diagnostics& diagnostics) {
+  Scene scene;
+  Resolver(scene, diagnostics).run(files);
+  return scene;
+}
+
+std::optional<Clause> resolve_commands(Scene& scene, const std::vector<ast::CommandPtr>& commands,
+                                       Diagnostics& diagnostics) {
+  return Resolver(scene, diagnostics).commands(commands);
+}
+
+std::string Scene::summary() const {
+  auto count = [](std::size_t n, std::string_view one, std::string_view many) {
+    return fmt::format("{} {}", n, n == 1 ? one : many);
+  };
+  std::size_t action_groups = 0, script_groups = 0;
+  for (const Group& g : groups) {
+    if (g.implicit) continue;
+    (g.kind == GroupKind::actions ? action_groups : script_groups)++;
+  }
+  std::size_t actor_count = 0, prop_count = 0;
+  for (const Actor& a : actors) (a.prop ? prop_count : actor_count)++;
+  std::size_t place_count = std::count_if(places.begin(), places.end(), [](const Place& p) { return !p.builtin; });
+  std::size_t model_count = std::count_if(models.begin(), models.end(), [](const Model& m) { return !m.builtin; });
+  return fmt::format("{}, {}, {} in {}, {} in {}, {}, {}, {}, {}", count(actor_count, "actor", "actors"),
+                     count(prop_count, "prop", "props"), count(actions.size(), "action", "actions"),
+                     count(action_groups, "group", "groups"), count(scripts.size(), "script", "scripts"),
+                     count(script_groups, "group", "groups"), count(rules.size(), "decision rule", "decision rules"),
+                     count(subsets.size(), "subset", "subsets"), count(place_count, "place", "places"),
+                     count(model_count, "model", "models"));
+}
+
+}  // namespace improv::lang

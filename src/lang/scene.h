@@ -1,0 +1,297 @@
+#pragma once
+// The compiled scene: every declaration of every file, names resolved to indices, expressions
+// compiled to programs. This is what the animation and behavior engines run; nothing in it is
+// looked up by string after load.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "base/names.h"
+#include "base/source.h"
+
+namespace improv::lang {
+
+using Id = std::uint32_t;
+inline constexpr Id kNoId = 0xffffffffu;
+
+struct Vec3 {
+  double x = 0, y = 0, z = 0;
+};
+
+enum class ObjectKind : std::uint8_t { none, action, script, group, rule, subset, actor, place, model };
+
+struct ObjectRef {
+  ObjectKind kind = ObjectKind::none;
+  Id id = kNoId;
+  friend bool operator==(ObjectRef, ObjectRef) = default;
+};
+
+// Who an expression is about, resolved.
+enum class SubjectKind : std::uint8_t {
+  me,       // the actor running the script or making the decision
+  it,       // the target (`do X to T`), or the candidate in a decision rule
+  player,   // the actor controlled by the user
+  object,   // a named actor, place, action or script
+  current,  // the script running now in a group (Subject::group) of the actor
+};
+
+struct Subject {
+  SubjectKind kind = SubjectKind::me;
+  ObjectRef object;  // for object; for current, the group
+};
+
+// --- programs ----------------------------------------------------------------------------------
+
+// One instruction of an expression program: a stack machine over values. Programs are compiled
+// once at load; evaluating one reads no names.
+enum class Op : std::uint8_t {
+  number,    // push constants[index]
+  text,      // push the string `symbol`
+  subject,   // push subjects[index] (an object reference)
+  property,  // push the property `properties[index]`
+  location,  // push the location of subjects[index]
+  noise,     // push N<index> of this action instance
+  time,      // push t, seconds since the action instance started
+  negate, add, subtract, multiply, divide,
+  sin, cos, abs, min, max, clamp,
+  choose,    // push what choices[index] picks (an object reference)
+};
+
+struct Instruction {
+  Op op = Op::number;
+  std::uint32_t index = 0;
+};
+
+struct PropertyRef {
+  Subject owner;
+  Symbol name;
+  std::optional<Subject> argument;  // my "sympathy toward" player
+};
+
+struct Program {
+  std::vector<Instruction> code;
+  std::vector<double> constants;
+  std::vector<Symbol> texts;
+  std::vector<Subject> subjects;
+  std::vector<PropertyRef> properties;
+  std::vector<Id> choices;  // into Scene::choices
+  bool empty() const { return code.empty(); }
+};
+
+// --- values --------------------------------------------------------------------------------------
+
+// A property's value as declared: a number, a string, or a truth (stored as 0 or 1).
+struct Value {
+  enum class Kind : std::uint8_t { number, text, truth, object } kind = Kind::number;
+  double number = 0;
+  Symbol text;
+  ObjectRef object;
+};
+
+struct PropertyInit {
+  Symbol name;
+  std::optional<ObjectRef> argument;
+  Value value;
+  SourcePos pos;
+};
+
+// --- conditions (Appendix B) ---------------------------------------------------------------
+
+enum class ConditionKind : std::uint8_t { equals, greater_than, less_than, between, is_tag, is_done, value, both, either, negation };
+
+struct Condition {
+  ConditionKind kind = ConditionKind::value;
+  bool negated = false;          // not equals, is not greater than, ...
+  Program left;                  // compare: input; is_tag: subject; value: the value
+  Program right;                 // target value (between: range low)
+  Program right_high;            // between: range high
+  Program spread_below;          // empty: the default of Appendix B for this comparison
+  Program spread_above;
+  Symbol tag;                    // is_tag
+  ObjectRef done;                // is_done: an action or script
+  Id a = kNoId, b = kNoId;       // both, either, negation: operands in Scene::conditions
+};
+
+// --- choices -------------------------------------------------------------------------------
+
+enum class CandidateKind : std::uint8_t { object, entire_set, others, everyone, subject };
+
+struct Candidate {
+  CandidateKind kind = CandidateKind::object;
+  ObjectRef object;                // object; entire_set: the group
+  Subject subject;                 // subject
+  std::vector<Subject> except;     // others / everyone except ...
+  double weight = 1;
+};
+
+struct Choice {
+  std::vector<Candidate> candidates;
+  bool weighted = false;  // the author gave weights
+  Id rule = kNoId;        // based on
+  SourcePos pos;
+};
+
+// --- scripts -------------------------------------------------------------------------------
+
+enum class CommandKind : std::uint8_t { run, choose, hold, repeat, set, cue, say, show, hide };
+enum class WidgetKind : std::uint8_t { button, slider, choice };
+
+struct DurationSpec {
+  Program seconds;       // empty: no duration
+  Program seconds_high;  // between A and B
+  double unit = 1;       // 60 for minutes
+};
+
+struct Command {
+  CommandKind kind = CommandKind::run;
+  SourcePos pos;
+  ObjectRef what;             // run, cue: the action or script
+  Id choice = kNoId;          // choose
+  Program target;             // run/choose/cue: to T (empty: none)
+  DurationSpec duration;      // run/choose: for; hold: for
+  Id until = kNoId;           // hold: until (a condition)
+  std::optional<PropertyRef> property;  // set, slider
+  Program value;              // set
+  std::vector<Candidate> recipients;    // cue
+  Symbol text;                // say: the text; show/hide: the label
+  WidgetKind widget = WidgetKind::button;
+  std::uint32_t body_first = 0, body_count = 0;  // show button: commands in Scene::commands
+  Program low, high;          // slider range
+  std::vector<ObjectRef> options;  // show choice
+};
+
+struct Clause {
+  std::uint32_t first = 0, count = 0;  // commands in Scene::commands
+  SourcePos pos;
+};
+
+// --- declarations --------------------------------------------------------------------------
+
+enum class DofKind : std::uint8_t { pitch, roll, yaw, x, y, z, deform };
+
+// One DOF of one action: value = low + (high - low) * interpolant.
+struct Channel {
+  Symbol part;         // the part, or the deformation (SMILE) for DofKind::deform
+  DofKind dof = DofKind::pitch;
+  double low = 0, high = 0;
+  Program interpolant;
+  SourcePos pos;
+};
+
+struct Action {
+  Symbol name;
+  SourcePos pos;
+  Id group = kNoId;
+  std::vector<Channel> channels;
+  std::vector<PropertyInit> properties;
+  double tempo = 0;            // cycles per second of its master clock; 0: none declared
+  double transition = -1;      // seconds; < 0: the group's
+  double lasts = -1;           // seconds until it is done; < 0: it loops until replaced
+  std::optional<Program> moves_to;  // locomotion target
+  double speed = 1.2;          // metres per second
+  std::optional<Program> turns_toward;
+  Id buffer = kNoId;           // the action every transition into or out of this one passes
+};
+
+struct Script {
+  Symbol name;
+  SourcePos pos;
+  Id group = kNoId;
+  std::vector<Clause> clauses;
+  std::vector<PropertyInit> properties;
+};
+
+enum class GroupKind : std::uint8_t { actions, scripts };
+
+struct Group {
+  Symbol name;
+  SourcePos pos;
+  GroupKind kind = GroupKind::actions;
+  std::vector<Id> members;  // actions or scripts, in order; the first is the rest member
+  bool implicit = false;    // made for an action or script that the author put in no group
+  double transition = 0.5;  // seconds, for action groups
+};
+
+struct RuleSection {
+  Id subset = kNoId;  // kNoId: the factors before any subset, shared by every candidate
+  double scale = 1;
+  std::vector<std::pair<Id, double>> factors;  // (condition, influence)
+};
+
+struct Rule {
+  Symbol name;
+  SourcePos pos;
+  std::vector<RuleSection> sections;
+  bool has_subsets = false;
+};
+
+struct SubsetDef {
+  Symbol name;
+  SourcePos pos;
+  Id condition = kNoId;
+};
+
+struct Part {
+  Symbol name;
+  Id parent = kNoId;  // index into Model::parts; kNoId for the root
+  Vec3 at;            // joint position in the parent's frame, metres
+  Vec3 size{0.1, 0.1, 0.1};  // extents of its shape, metres
+  Vec3 center;               // the shape's centre relative to the joint, metres
+  Symbol shape;
+  Symbol color;
+};
+
+struct Deform {
+  Symbol name;
+  Id part = kNoId;
+};
+
+struct Model {
+  Symbol name;
+  SourcePos pos;
+  bool builtin = false;  // from the prelude, such as "humanoid"
+  std::vector<Part> parts;
+  std::vector<Deform> deforms;
+};
+
+struct Actor {
+  Symbol name;
+  SourcePos pos;
+  bool prop = false;
+  Id model = kNoId;  // kNoId: no body
+  bool controlled_by_user = false;
+  Vec3 position;
+  std::vector<Id> groups;  // action and script groups, in scene order
+  std::vector<PropertyInit> properties;
+  std::uint32_t starts_first = 0, starts_count = 0;  // commands in Scene::commands
+};
+
+struct Place {
+  Symbol name;
+  SourcePos pos;
+  bool builtin = false;  // from the prelude, such as "Camera"
+  Vec3 at;
+};
+
+struct Scene {
+  Names names;
+  std::vector<Action> actions;
+  std::vector<Script> scripts;
+  std::vector<Group> groups;  // back to front: the order of definition
+  std::vector<Rule> rules;
+  std::vector<SubsetDef> subsets;
+  std::vector<Actor> actors;
+  std::vector<Place> places;
+  std::vector<Model> models;
+  std::vector<Command> commands;
+  std::vector<Condition> conditions;
+  std::vector<Choice> choices;
+  Id player = kNoId;  // the actor controlled by the user, if any
+
+  // One line saying what the scene holds, as `improv check` prints it.
+  std::string summary() const;
+};
+
+}  // namespace improv::lang

@@ -1,0 +1,502 @@
+#include "signal/noise.h"
+
+#include <algorithm>
+#include <array>
+#include <cassert>
+#include <cmath>
+#include <cstring>
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define IMPROV_NOISE_X86 1
+#include <immintrin.h>
+#else
+#define IMPROV_NOISE_X86 0
+#endif
+
+// Java rounds a * b + c twice. A fused multiply-add, which GCC forms by default wherever the
+// target has one (the AVX-512 variant, or a -march=native build), would change the last bits:
+// the double path would no longer match the reference, nor the float variants one another.
+#if defined(__clang__)
+#pragma STDC FP_CONTRACT OFF
+#elif defined(__GNUC__)
+#pragma GCC optimize("fp-contract=off")
+// The lane helpers below pass vector registers between functions of this file only, all inlined
+// into one target-specific loop; the ABI note GCC gives for that is about nothing that is seen.
+#pragma GCC diagnostic ignored "-Wpsabi"
+#endif
+
+namespace improv::signal {
+namespace {
+
+// Ken Perlin's permutation of 0…255, from ImprovedNoise.java (2002).
+alignas(64) constexpr std::array<std::uint8_t, 256> kPermutation = {
+    151, 160, 137, 91,  90,  15,  131, 13,  201, 95,  96,  53,  194, 233, 7,   225, 140, 36,
+    103, 30,  69,  142, 8,   99,  37,  240, 21,  10,  23,  190, 6,   148, 247, 120, 234, 75,
+    0,   26,  197, 62,  94,  252, 219, 203, 117, 35,  11,  32,  57,  177, 33,  88,  237, 149,
+    56,  87,  174, 20,  125, 136, 171, 168, 68,  175, 74,  165, 71,  134, 139, 48,  27,  166,
+    77,  146, 158, 231, 83,  111, 229, 122, 60,  211, 133, 230, 220, 105, 92,  41,  55,  46,
+    245, 40,  244, 102, 143, 54,  65,  25,  63,  161, 1,   216, 80,  73,  209, 76,  132, 187,
+    208, 89,  18,  169, 200, 196, 135, 130, 116, 188, 159, 86,  164, 100, 109, 198, 173, 186,
+    3,   64,  52,  217, 226, 250, 124, 123, 5,   202, 38,  147, 118, 126, 255, 82,  85,  212,
+    207, 206, 59,  227, 47,  16,  58,  17,  182, 189, 28,  42,  223, 183, 170, 213, 119, 248,
+    152, 2,   44,  154, 163, 70,  221, 153, 101, 155, 167, 43,  172, 9,   129, 22,  39,  253,
+    19,  98,  108, 110, 79,  113, 224, 232, 178, 185, 112, 104, 218, 246, 97,  228, 251, 34,
+    242, 193, 238, 210, 144, 12,  191, 179, 162, 241, 81,  51,  145, 235, 249, 14,  239, 107,
+    49,  192, 214, 31,  181, 199, 106, 157, 184, 84,  204, 176, 115, 121, 50,  45,  127, 4,
+    150, 254, 138, 236, 205, 93,  222, 114, 67,  29,  24,  72,  243, 141, 128, 195, 78,  66,
+    215, 61,  156, 180};
+
+// The reference's p[]: the permutation twice, so that p[i + 1] needs no mask (i + 1 ≤ 511).
+alignas(64) constexpr std::array<std::int32_t, 512> kDoubled = [] {
+  std::array<std::int32_t, 512> doubled{};
+  for (std::size_t i = 0; i < 256; ++i) doubled[i] = doubled[i + 256] = kPermutation[i];
+  return doubled;
+}();
+
+// ---------------------------------------------------------------------------------------------
+// The double reference: ImprovedNoise.java line for line.
+// ---------------------------------------------------------------------------------------------
+
+double fade(double t) { return t * t * t * (t * (t * 6 - 15) + 10); }
+
+double lerp(double t, double a, double b) { return a + t * (b - a); }
+
+double grad(int hash, double x, double y, double z) {
+  const int h = hash & 15;
+  const double u = h < 8 ? x : y, v = h < 4 ? y : h == 12 || h == 14 ? x : z;
+  return ((h & 1) == 0 ? u : -u) + ((h & 2) == 0 ? v : -v);
+}
+
+// Java's `(int)Math.floor(x) & 255`. Beyond 2^62 (and for NaN or infinity) a double is a
+// multiple of 256 (or no number), so the cell is 0; the int64 cast is then never out of range.
+int lattice_cell(double floored) {
+  return std::fabs(floored) < 0x1p62 ? static_cast<int>(static_cast<std::int64_t>(floored) & 255)
+                                     : 0;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The float path: one transcription of the reference, written over "lanes" (a scalar float, or
+// 4, 8 or 16 floats), so that every variant performs the same IEEE operations in the same order.
+// ---------------------------------------------------------------------------------------------
+
+// One float, the scalar model every vector variant must reproduce bit for bit.
+struct ScalarLanes {
+  using F = float;
+  using I = std::int32_t;
+
+  F splat(float c) const { return c; }
+  I splat_int(std::int32_t c) const { return c; }
+  F add(F a, F b) const { return a + b; }
+  F sub(F a, F b) const { return a - b; }
+  F mul(F a, F b) const { return a * b; }
+  I add(I a, I b) const { return a + b; }
+
+  // Sets cell to floor(c) mod 256 and returns c - floor(c) (exact in float). A float beyond
+  // 2^31 is a multiple of 256, so its cell is 0, as the vector conversions make it.
+  F split(F c, I& cell) const {
+    const F floored = std::floor(c);
+    cell = std::fabs(floored) < 0x1p31f ? static_cast<I>(floored) & 255 : 0;
+    return c - floored;
+  }
+
+  // p[index] for index in [0, 511].
+  I permute(I index) const { return kDoubled[static_cast<std::size_t>(index)]; }
+
+  F grad(I hash, F x, F y, F z) const {
+    const I h = hash & 15;
+    const F u = h < 8 ? x : y, v = h < 4 ? y : h == 12 || h == 14 ? x : z;
+    return ((h & 1) == 0 ? u : -u) + ((h & 2) == 0 ? v : -v);
+  }
+};
+
+// t * t * t * (t * (t * 6 - 15) + 10), in the reference's order.
+// The generic kernel takes vectors by reference: it is compiled once for the default target
+// before flatten inlines it, and a 64-byte vector by value there draws an ABI note from GCC.
+template <class Lanes>
+typename Lanes::F fade_lanes(const Lanes& l, const typename Lanes::F& t) {
+  const auto cube = l.mul(l.mul(t, t), t);
+  return l.mul(cube, l.add(l.mul(t, l.sub(l.mul(t, l.splat(6)), l.splat(15))), l.splat(10)));
+}
+
+// a + t * (b - a).
+template <class Lanes>
+typename Lanes::F lerp_lanes(const Lanes& l, const typename Lanes::F& t,
+                             const typename Lanes::F& a, const typename Lanes::F& b) {
+  return l.add(a, l.mul(t, l.sub(b, a)));
+}
+
+template <class Lanes>
+typename Lanes::F noise_lanes(const Lanes& l, const typename Lanes::F& cx,
+                              const typename Lanes::F& cy, const typename Lanes::F& cz) {
+  typename Lanes::I X, Y, Z;
+  const auto x = l.split(cx, X), y = l.split(cy, Y), z = l.split(cz, Z);
+  const auto u = fade_lanes(l, x), v = fade_lanes(l, y), w = fade_lanes(l, z);
+  const auto one = l.splat_int(1);
+  const auto A = l.add(l.permute(X), Y), AA = l.add(l.permute(A), Z),
+             AB = l.add(l.permute(l.add(A, one)), Z);
+  const auto B = l.add(l.permute(l.add(X, one)), Y), BA = l.add(l.permute(B), Z),
+             BB = l.add(l.permute(l.add(B, one)), Z);
+  const auto x1 = l.sub(x, l.splat(1)), y1 = l.sub(y, l.splat(1)), z1 = l.sub(z, l.splat(1));
+  return lerp_lanes(
+      l, w,
+      lerp_lanes(l, v,
+                 lerp_lanes(l, u, l.grad(l.permute(AA), x, y, z), l.grad(l.permute(BA), x1, y, z)),
+                 lerp_lanes(l, u, l.grad(l.permute(AB), x, y1, z),
+                            l.grad(l.permute(BB), x1, y1, z))),
+      lerp_lanes(l, v,
+                 lerp_lanes(l, u, l.grad(l.permute(l.add(AA, one)), x, y, z1),
+                            l.grad(l.permute(l.add(BA, one)), x1, y, z1)),
+                 lerp_lanes(l, u, l.grad(l.permute(l.add(AB, one)), x, y1, z1),
+                            l.grad(l.permute(l.add(BB, one)), x1, y1, z1))));
+}
+
+void batch_scalar(const float* x, const float* y, const float* z, float* out, std::size_t n) {
+  const ScalarLanes lanes;
+  for (std::size_t i = 0; i < n; ++i) out[i] = noise_lanes(lanes, x[i], y[i], z[i]);
+}
+
+#if IMPROV_NOISE_X86
+
+// Whole vectors, then the tail through a zero-padded copy, so a short batch runs the same code.
+// Inputs are read before the output is written, which makes evaluation in place safe.
+template <class Lanes>
+void run_batch(const Lanes& l, const float* x, const float* y, const float* z, float* out,
+               std::size_t n) {
+  constexpr std::size_t kWidth = Lanes::kWidth;
+  std::size_t i = 0;
+  for (; i + kWidth <= n; i += kWidth) {
+    l.store(out + i, noise_lanes(l, l.load(x + i), l.load(y + i), l.load(z + i)));
+  }
+  if (i < n) {
+    const std::size_t rest = n - i;
+    float px[kWidth] = {}, py[kWidth] = {}, pz[kWidth] = {}, po[kWidth];
+    std::memcpy(px, x + i, rest * sizeof(float));
+    std::memcpy(py, y + i, rest * sizeof(float));
+    std::memcpy(pz, z + i, rest * sizeof(float));
+    l.store(po, noise_lanes(l, l.load(px), l.load(py), l.load(pz)));
+    std::memcpy(out + i, po, rest * sizeof(float));
+  }
+}
+
+// SSE2, the x86-64 baseline: no floor instruction and no gather.
+struct Sse2Lanes {
+  using F = __m128;
+  using I = __m128i;
+  static constexpr std::size_t kWidth = 4;
+
+  F load(const float* p) const { return _mm_loadu_ps(p); }
+  void store(float* p, F a) const { _mm_storeu_ps(p, a); }
+  F splat(float c) const { return _mm_set1_ps(c); }
+  I splat_int(std::int32_t c) const { return _mm_set1_epi32(c); }
+  F add(F a, F b) const { return _mm_add_ps(a, b); }
+  F sub(F a, F b) const { return _mm_sub_ps(a, b); }
+  F mul(F a, F b) const { return _mm_mul_ps(a, b); }
+  I add(I a, I b) const { return _mm_add_epi32(a, b); }
+
+  F split(F c, I& cell) const {
+    // Truncate, then step down where truncation rounded a negative value up.
+    I truncated = _mm_cvttps_epi32(c);
+    F floored = _mm_cvtepi32_ps(truncated);
+    const F rounded_up = _mm_cmpgt_ps(floored, c);
+    truncated = _mm_add_epi32(truncated, _mm_castps_si128(rounded_up));
+    floored = _mm_sub_ps(floored, _mm_and_ps(rounded_up, _mm_set1_ps(1.0f)));
+    // |c| ≥ 2^31, infinity and NaN: c is its own floor and the cell is 0 (see ScalarLanes).
+    const F in_range = _mm_cmplt_ps(_mm_andnot_ps(_mm_set1_ps(-0.0f), c), _mm_set1_ps(0x1p31f));
+    floored = _mm_or_ps(_mm_and_ps(in_range, floored), _mm_andnot_ps(in_range, c));
+    cell = _mm_and_si128(_mm_and_si128(_mm_castps_si128(in_range), truncated),
+                         _mm_set1_epi32(255));
+    // + 0 turns the -0 of c = -0 (whose floor here is +0) into the +0 that std::floor gives.
+    return _mm_add_ps(_mm_sub_ps(c, floored), _mm_setzero_ps());
+  }
+
+  I permute(I index) const {
+    alignas(16) std::int32_t i[4];
+    _mm_store_si128(reinterpret_cast<__m128i*>(i), index);
+    return _mm_setr_epi32(kDoubled[i[0]], kDoubled[i[1]], kDoubled[i[2]], kDoubled[i[3]]);
+  }
+
+  F grad(I hash, F x, F y, F z) const {
+    const I h = _mm_and_si128(hash, _mm_set1_epi32(15));
+    const F below8 =
+        _mm_castsi128_ps(_mm_cmpeq_epi32(_mm_and_si128(h, _mm_set1_epi32(8)), _mm_setzero_si128()));
+    const F u = _mm_or_ps(_mm_and_ps(below8, x), _mm_andnot_ps(below8, y));
+    const F below4 = _mm_castsi128_ps(_mm_cmplt_epi32(h, _mm_set1_epi32(4)));
+    const F twelve_or_fourteen = _mm_castsi128_ps(
+        _mm_cmpeq_epi32(_mm_or_si128(h, _mm_set1_epi32(2)), _mm_set1_epi32(14)));
+    const F x_or_z =
+        _mm_or_ps(_mm_and_ps(twelve_or_fourteen, x), _mm_andnot_ps(twelve_or_fourteen, z));
+    const F v = _mm_or_ps(_mm_and_ps(below4, y), _mm_andnot_ps(below4, x_or_z));
+    // Bit 0 of h negates u, bit 1 negates v: move each to the sign bit.
+    const F u_sign = _mm_castsi128_ps(_mm_slli_epi32(h, 31));
+    const F v_sign = _mm_castsi128_ps(_mm_slli_epi32(_mm_and_si128(h, _mm_set1_epi32(2)), 30));
+    return _mm_add_ps(_mm_xor_ps(u, u_sign), _mm_xor_ps(v, v_sign));
+  }
+};
+
+#define IMPROV_AVX2 __attribute__((target("avx2")))
+
+// AVX2: floor instruction, lookups by gather from the 512-entry table.
+struct Avx2Lanes {
+  using F = __m256;
+  using I = __m256i;
+  static constexpr std::size_t kWidth = 8;
+
+  IMPROV_AVX2 F load(const float* p) const { return _mm256_loadu_ps(p); }
+  IMPROV_AVX2 void store(float* p, F a) const { _mm256_storeu_ps(p, a); }
+  IMPROV_AVX2 F splat(float c) const { return _mm256_set1_ps(c); }
+  IMPROV_AVX2 I splat_int(std::int32_t c) const { return _mm256_set1_epi32(c); }
+  IMPROV_AVX2 F add(F a, F b) const { return _mm256_add_ps(a, b); }
+  IMPROV_AVX2 F sub(F a, F b) const { return _mm256_sub_ps(a, b); }
+  IMPROV_AVX2 F mul(F a, F b) const { return _mm256_mul_ps(a, b); }
+  IMPROV_AVX2 I add(I a, I b) const { return _mm256_add_epi32(a, b); }
+
+  IMPROV_AVX2 F split(F c, I& cell) const {
+    const F floored = _mm256_floor_ps(c);
+    // Beyond int32 the conversion gives 0x80000000, whose low byte is the right cell, 0.
+    cell = _mm256_and_si256(_mm256_cvttps_epi32(floored), _mm256_set1_epi32(255));
+    return _mm256_sub_ps(c, floored);
+  }
+
+  IMPROV_AVX2 I permute(I index) const { return _mm256_i32gather_epi32(kDoubled.data(), index, 4); }
+
+  IMPROV_AVX2 F grad(I hash, F x, F y, F z) const {
+    const I h = _mm256_and_si256(hash, _mm256_set1_epi32(15));
+    // blendv picks its second operand where the mask's sign bit is set: bit 3 of h is h >= 8.
+    const F u = _mm256_blendv_ps(x, y, _mm256_castsi256_ps(_mm256_slli_epi32(h, 28)));
+    const F below4 = _mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_set1_epi32(4), h));
+    const F twelve_or_fourteen = _mm256_castsi256_ps(
+        _mm256_cmpeq_epi32(_mm256_or_si256(h, _mm256_set1_epi32(2)), _mm256_set1_epi32(14)));
+    const F v = _mm256_blendv_ps(_mm256_blendv_ps(z, x, twelve_or_fourteen), y, below4);
+    const F u_sign = _mm256_castsi256_ps(_mm256_slli_epi32(h, 31));
+    const F v_sign =
+        _mm256_castsi256_ps(_mm256_slli_epi32(_mm256_and_si256(h, _mm256_set1_epi32(2)), 30));
+    return _mm256_add_ps(_mm256_xor_ps(u, u_sign), _mm256_xor_ps(v, v_sign));
+  }
+};
+
+#define IMPROV_AVX512 __attribute__((target("avx512f,avx512bw,avx512vl,avx512vbmi")))
+
+// AVX-512 with VBMI: the 256-byte permutation lives in four registers and one lookup of 16
+// indices is two byte permutes and a blend, instead of a gather through memory. Every index
+// lookup below is p[i] = permutation[i mod 256], so only the low byte of each lane matters.
+struct Avx512VbmiLanes {
+  using F = __m512;
+  using I = __m512i;
+  static constexpr std::size_t kWidth = 16;
+  // The zero-masking forms with every lane selected are the plain instructions; GCC 12's plain
+  // intrinsics start from an "undefined" register that -Wmaybe-uninitialized reports.
+  static constexpr __mmask16 kAll = 0xffff;
+
+  IMPROV_AVX512 Avx512VbmiLanes()
+      : table0(_mm512_load_si512(kPermutation.data())),
+        table1(_mm512_load_si512(kPermutation.data() + 64)),
+        table2(_mm512_load_si512(kPermutation.data() + 128)),
+        table3(_mm512_load_si512(kPermutation.data() + 192)) {}
+
+  IMPROV_AVX512 F load(const float* p) const { return _mm512_loadu_ps(p); }
+  IMPROV_AVX512 void store(float* p, F a) const { _mm512_storeu_ps(p, a); }
+  IMPROV_AVX512 F splat(float c) const { return _mm512_set1_ps(c); }
+  IMPROV_AVX512 I splat_int(std::int32_t c) const { return _mm512_set1_epi32(c); }
+  IMPROV_AVX512 F add(F a, F b) const { return _mm512_add_ps(a, b); }
+  IMPROV_AVX512 F sub(F a, F b) const { return _mm512_sub_ps(a, b); }
+  IMPROV_AVX512 F mul(F a, F b) const { return _mm512_mul_ps(a, b); }
+  IMPROV_AVX512 I add(I a, I b) const { return _mm512_add_epi32(a, b); }
+
+  IMPROV_AVX512 F split(F c, I& cell) const {
+    const F floored =
+        _mm512_maskz_roundscale_ps(kAll, c, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
+    cell = _mm512_and_si512(_mm512_maskz_cvttps_epi32(kAll, floored), _mm512_set1_epi32(255));
+    return _mm512_sub_ps(c, floored);
+  }
+
+  IMPROV_AVX512 I permute(I index) const {
+    // Bits 0-6 of each byte index 128 bytes (two registers); bit 7 picks the upper half.
+    const I low = _mm512_permutex2var_epi8(table0, index, table1);
+    const I high = _mm512_permutex2var_epi8(table2, index, table3);
+    const I looked_up = _mm512_mask_blend_epi8(_mm512_movepi8_mask(index), low, high);
+    return _mm512_and_si512(looked_up, _mm512_set1_epi32(255));
+  }
+
+  IMPROV_AVX512 F grad(I hash, F x, F y, F z) const {
+    const I h = _mm512_and_si512(hash, _mm512_set1_epi32(15));
+    const F u = _mm512_mask_blend_ps(_mm512_test_epi32_mask(h, _mm512_set1_epi32(8)), x, y);
+    const __mmask16 below4 = _mm512_cmplt_epi32_mask(h, _mm512_set1_epi32(4));
+    const __mmask16 twelve_or_fourteen =
+        _mm512_cmpeq_epi32_mask(_mm512_or_si512(h, _mm512_set1_epi32(2)), _mm512_set1_epi32(14));
+    const F v = _mm512_mask_blend_ps(below4, _mm512_mask_blend_ps(twelve_or_fourteen, z, x), y);
+    const I u_sign = _mm512_maskz_slli_epi32(kAll, h, 31);
+    const I v_sign = _mm512_maskz_slli_epi32(kAll, _mm512_and_si512(h, _mm512_set1_epi32(2)), 30);
+    return _mm512_add_ps(_mm512_castsi512_ps(_mm512_xor_si512(_mm512_castps_si512(u), u_sign)),
+                         _mm512_castsi512_ps(_mm512_xor_si512(_mm512_castps_si512(v), v_sign)));
+  }
+
+  I table0, table1, table2, table3;
+};
+
+// flatten inlines the whole kernel into each entry point, so every helper is compiled for that
+// entry's instruction set.
+__attribute__((flatten)) void batch_sse2(const float* x, const float* y, const float* z,
+                                         float* out, std::size_t n) {
+  run_batch(Sse2Lanes{}, x, y, z, out, n);
+}
+
+IMPROV_AVX2 __attribute__((flatten)) void batch_avx2(const float* x, const float* y,
+                                                     const float* z, float* out, std::size_t n) {
+  run_batch(Avx2Lanes{}, x, y, z, out, n);
+}
+
+IMPROV_AVX512 __attribute__((flatten)) void batch_avx512_vbmi(const float* x, const float* y,
+                                                              const float* z, float* out,
+                                                              std::size_t n) {
+  run_batch(Avx512VbmiLanes{}, x, y, z, out, n);
+}
+
+#endif  // IMPROV_NOISE_X86
+
+NoiseIsa detect_best_isa() {
+#if IMPROV_NOISE_X86
+  // __builtin_cpu_supports also checks that the operating system saves the vector registers.
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+      __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512vbmi")) {
+    return NoiseIsa::kAvx512Vbmi;
+  }
+  if (__builtin_cpu_supports("avx2")) return NoiseIsa::kAvx2;
+  return NoiseIsa::kSse2;
+#else
+  return NoiseIsa::kScalar;
+#endif
+}
+
+// ---------------------------------------------------------------------------------------------
+// Interpolants (see the header for the formula and why).
+// ---------------------------------------------------------------------------------------------
+
+constexpr double kN0LatticeRate = 2.0;                  // lattice units per second along x, N0
+constexpr double kSlopeY = 0.3819660112501051;          // 2 - golden ratio
+constexpr double kSlopeZ = 0.2320508075688772;          // sqrt(3) - 1.5
+constexpr double kOctaveShiftY = 158.2167011199731;     // 256 (golden ratio - 1)
+constexpr double kOctaveShiftZ = 106.03867196751236;    // 256 (sqrt(2) - 1)
+constexpr double kGain = 0.75;
+
+struct LatticePoint {
+  double x, y, z;
+};
+
+LatticePoint interpolant_point(int octave, double t_seconds, NoiseSeed seed) {
+  const double s = kN0LatticeRate * static_cast<double>(1 << octave) * t_seconds;  // exact
+  return {seed.x + s, seed.y + octave * kOctaveShiftY + kSlopeY * s,
+          seed.z + octave * kOctaveShiftZ + kSlopeZ * s};
+}
+
+int clamp_octave(int octave) { return std::clamp(octave, 0, kOctaveCount - 1); }
+
+// noise -> [0, 1]. A NaN (from a non-finite time or seed) gives the centre, 0.5.
+double to_unit(double n) { return std::isnan(n) ? 0.5 : std::clamp(0.5 + kGain * n, 0.0, 1.0); }
+float to_unit(float n) {
+  return std::isnan(n) ? 0.5f : std::clamp(0.5f + static_cast<float>(kGain) * n, 0.0f, 1.0f);
+}
+
+// c modulo the noise period 256, exactly (both steps are exact in double), then to float.
+float reduce_to_period(double c) {
+  return static_cast<float>(c - 256.0 * std::floor(c * (1.0 / 256.0)));
+}
+
+std::uint64_t splitmix64(std::uint64_t z) {
+  z += 0x9e3779b97f4a7c15u;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9u;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebu;
+  return z ^ (z >> 31);
+}
+
+// The top 24 bits of a hash as a lattice offset in [0, 256), in steps of 1/65536.
+double lattice_offset(std::uint64_t hash) { return static_cast<double>(hash >> 40) * 0x1p-16; }
+
+}  // namespace
+
+double noise(double x, double y, double z) {
+  const auto& p = kDoubled;
+  const double fx = std::floor(x), fy = std::floor(y), fz = std::floor(z);
+  const int X = lattice_cell(fx), Y = lattice_cell(fy), Z = lattice_cell(fz);
+  x -= fx;
+  y -= fy;
+  z -= fz;
+  const double u = fade(x), v = fade(y), w = fade(z);
+  const int A = p[X] + Y, AA = p[A] + Z, AB = p[A + 1] + Z,  //
+      B = p[X + 1] + Y, BA = p[B] + Z, BB = p[B + 1] + Z;
+  return lerp(w,
+              lerp(v, lerp(u, grad(p[AA], x, y, z), grad(p[BA], x - 1, y, z)),
+                   lerp(u, grad(p[AB], x, y - 1, z), grad(p[BB], x - 1, y - 1, z))),
+              lerp(v, lerp(u, grad(p[AA + 1], x, y, z - 1), grad(p[BA + 1], x - 1, y, z - 1)),
+                   lerp(u, grad(p[AB + 1], x, y - 1, z - 1), grad(p[BB + 1], x - 1, y - 1, z - 1))));
+}
+
+float noisef(float x, float y, float z) { return noise_lanes(ScalarLanes{}, x, y, z); }
+
+NoiseIsa noise_best_isa() {
+  static const NoiseIsa best = detect_best_isa();
+  return best;
+}
+
+bool noise_isa_supported(NoiseIsa isa) {
+  return static_cast<int>(isa) <= static_cast<int>(noise_best_isa());
+}
+
+void noise_batch(std::span<const float> x, std::span<const float> y, std::span<const float> z,
+                 std::span<float> out) {
+  noise_batch(noise_best_isa(), x, y, z, out);
+}
+
+void noise_batch(NoiseIsa isa, std::span<const float> x, std::span<const float> y,
+                 std::span<const float> z, std::span<float> out) {
+  const std::size_t n = out.size();
+  assert(x.size() >= n && y.size() >= n && z.size() >= n);
+  if (n == 0) return;
+  if (!noise_isa_supported(isa)) isa = noise_best_isa();
+  switch (isa) {
+#if IMPROV_NOISE_X86
+    case NoiseIsa::kAvx512Vbmi:
+      return batch_avx512_vbmi(x.data(), y.data(), z.data(), out.data(), n);
+    case NoiseIsa::kAvx2:
+      return batch_avx2(x.data(), y.data(), z.data(), out.data(), n);
+    case NoiseIsa::kSse2:
+      return batch_sse2(x.data(), y.data(), z.data(), out.data(), n);
+#endif
+    default:
+      return batch_scalar(x.data(), y.data(), z.data(), out.data(), n);
+  }
+}
+
+NoiseSeed seed_for(std::uint64_t actor_key, std::uint64_t instance_key) {
+  const std::uint64_t h = splitmix64(splitmix64(actor_key) ^ instance_key);
+  return {lattice_offset(splitmix64(h + 1)), lattice_offset(splitmix64(h + 2)),
+          lattice_offset(splitmix64(h + 3))};
+}
+
+float interpolant(int octave, double t_seconds, NoiseSeed seed) {
+  const LatticePoint p = interpolant_point(clamp_octave(octave), t_seconds, seed);
+  return static_cast<float>(to_unit(noise(p.x, p.y, p.z)));
+}
+
+void interpolant_batch(int octave, double t_seconds, std::span<const NoiseSeed> seeds,
+                       std::span<float> out) {
+  octave = clamp_octave(octave);
+  const std::size_t n = std::min(seeds.size(), out.size());
+  constexpr std::size_t kChunk = 64;
+  float x[kChunk], y[kChunk], z[kChunk];
+  for (std::size_t begin = 0; begin < n; begin += kChunk) {
+    const std::size_t count = std::min(kChunk, n - begin);
+    for (std::size_t i = 0; i < count; ++i) {
+      const LatticePoint p = interpolant_point(octave, t_seconds, seeds[begin + i]);
+      x[i] = reduce_to_period(p.x);
+      y[i] = reduce_to_period(p.y);
+      z[i] = reduce_to_period(p.z);
+    }
+    const std::span<float> chunk = out.subspan(begin, count);
+    noise_batch(std::span<const float>(x, count), std::span<const float>(y, count),
+                std::span<const float>(z, count), chunk);
+    for (float& value : chunk) value = to_unit(value);
+  }
+}
+
+}  // namespace improv::signal
