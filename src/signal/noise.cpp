@@ -53,18 +53,40 @@ alignas(64) constexpr std::array<std::int32_t, 512> kDoubled = [] {
   return doubled;
 }();
 
+// p[i] and p[i + 1] in one entry (low and high 16 bits), so the vector variants fetch both of
+// the hashes the reference reads at i and i + 1 with one lookup: 7 lookups a point, not 14.
+alignas(64) constexpr std::array<std::int32_t, 512> kPairs = [] {
+  std::array<std::int32_t, 512> pairs{};
+  for (std::size_t i = 0; i < 512; ++i) pairs[i] = kDoubled[i] | kDoubled[(i + 1) % 512] << 16;
+  return pairs;
+}();
+
 // ---------------------------------------------------------------------------------------------
-// The double reference: ImprovedNoise.java line for line.
+// The double reference: ImprovedNoise.java line for line, but for a branchless grad().
 // ---------------------------------------------------------------------------------------------
 
-double fade(double t) { return t * t * t * (t * (t * 6 - 15) + 10); }
+// For a double, or a vector of doubles (GCC vector arithmetic; the float path uses it too).
+template <class Double>
+Double fade(const Double& t) {
+  return t * t * t * (t * (t * 6.0 - 15.0) + 10.0);
+}
 
 double lerp(double t, double a, double b) { return a + t * (b - a); }
 
-double grad(int hash, double x, double y, double z) {
+// The reference's
+//   int h = hash & 15; double u = h<8 ? x : y, v = h<4 ? y : h==12||h==14 ? x : z;
+//   return ((h&1)==0 ? u : -u) + ((h&2)==0 ? v : -v);
+// with its choices read from tables: the hashes are random, so branches on them mispredict about
+// half the time (a 4x slower scalar noise). Multiplying by ±1 is exact, so the sum is the same.
+constexpr std::uint8_t kU[16] = {0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1};  // 0 x, 1 y, 2 z
+constexpr std::uint8_t kV[16] = {1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 2, 2, 0, 2, 0, 2};
+
+template <class Real>
+Real grad(int hash, Real x, Real y, Real z) {
+  constexpr Real kSign[2] = {1, -1};
   const int h = hash & 15;
-  const double u = h < 8 ? x : y, v = h < 4 ? y : h == 12 || h == 14 ? x : z;
-  return ((h & 1) == 0 ? u : -u) + ((h & 2) == 0 ? v : -v);
+  const Real coordinate[3] = {x, y, z};
+  return coordinate[kU[h]] * kSign[h & 1] + coordinate[kV[h]] * kSign[(h >> 1) & 1];
 }
 
 // Java's `(int)Math.floor(x) & 255`. Beyond 2^62 (and for NaN or infinity) a double is a
@@ -78,6 +100,10 @@ int lattice_cell(double floored) {
 // The float path: one transcription of the reference, written over "lanes" (a scalar float, or
 // 4, 8 or 16 floats), so that every variant performs the same IEEE operations in the same order.
 // ---------------------------------------------------------------------------------------------
+
+// The float path computes the fade curve in double and rounds it once: a float fade is off by up
+// to 3 ulp, which the lerps multiply by gradient differences of up to 4, 1.7e-6 in all; this way
+// the whole float path stays within 3e-7 of the reference.
 
 // One float, the scalar model every vector variant must reproduce bit for bit.
 struct ScalarLanes {
@@ -99,24 +125,20 @@ struct ScalarLanes {
     return c - floored;
   }
 
-  // p[index] for index in [0, 511].
-  I permute(I index) const { return kDoubled[static_cast<std::size_t>(index)]; }
+  F fade(F t) const { return static_cast<float>(signal::fade(static_cast<double>(t))); }
 
-  F grad(I hash, F x, F y, F z) const {
-    const I h = hash & 15;
-    const F u = h < 8 ? x : y, v = h < 4 ? y : h == 12 || h == 14 ? x : z;
-    return ((h & 1) == 0 ? u : -u) + ((h & 2) == 0 ? v : -v);
+  // first = p[index], second = p[index + 1], for index in [0, 510].
+  void permute_pair(I index, I& first, I& second) const {
+    first = kDoubled[static_cast<std::size_t>(index)];
+    second = kDoubled[static_cast<std::size_t>(index) + 1];
   }
+
+  F grad(I hash, F x, F y, F z) const { return signal::grad(hash, x, y, z); }
 };
 
 // t * t * t * (t * (t * 6 - 15) + 10), in the reference's order.
 // The generic kernel takes vectors by reference: it is compiled once for the default target
 // before flatten inlines it, and a 64-byte vector by value there draws an ABI note from GCC.
-template <class Lanes>
-typename Lanes::F fade_lanes(const Lanes& l, const typename Lanes::F& t) {
-  const auto cube = l.mul(l.mul(t, t), t);
-  return l.mul(cube, l.add(l.mul(t, l.sub(l.mul(t, l.splat(6)), l.splat(15))), l.splat(10)));
-}
 
 // a + t * (b - a).
 template <class Lanes>
@@ -130,24 +152,27 @@ typename Lanes::F noise_lanes(const Lanes& l, const typename Lanes::F& cx,
                               const typename Lanes::F& cy, const typename Lanes::F& cz) {
   typename Lanes::I X, Y, Z;
   const auto x = l.split(cx, X), y = l.split(cy, Y), z = l.split(cz, Z);
-  const auto u = fade_lanes(l, x), v = fade_lanes(l, y), w = fade_lanes(l, z);
-  const auto one = l.splat_int(1);
-  const auto A = l.add(l.permute(X), Y), AA = l.add(l.permute(A), Z),
-             AB = l.add(l.permute(l.add(A, one)), Z);
-  const auto B = l.add(l.permute(l.add(X, one)), Y), BA = l.add(l.permute(B), Z),
-             BB = l.add(l.permute(l.add(B, one)), Z);
+  const auto u = l.fade(x), v = l.fade(y), w = l.fade(z);
+  // The reference's A = p[X] + Y, AA = p[A] + Z, AB = p[A + 1] + Z, B = p[X + 1] + Y, ...
+  typename Lanes::I pX, pX1, pA, pA1, pB, pB1;
+  l.permute_pair(X, pX, pX1);
+  const auto A = l.add(pX, Y), B = l.add(pX1, Y);
+  l.permute_pair(A, pA, pA1);
+  l.permute_pair(B, pB, pB1);
+  const auto AA = l.add(pA, Z), AB = l.add(pA1, Z), BA = l.add(pB, Z), BB = l.add(pB1, Z);
+  // The corners' hashes: hAA = p[AA], hAA1 = p[AA + 1], ...
+  typename Lanes::I hAA, hAA1, hAB, hAB1, hBA, hBA1, hBB, hBB1;
+  l.permute_pair(AA, hAA, hAA1);
+  l.permute_pair(AB, hAB, hAB1);
+  l.permute_pair(BA, hBA, hBA1);
+  l.permute_pair(BB, hBB, hBB1);
   const auto x1 = l.sub(x, l.splat(1)), y1 = l.sub(y, l.splat(1)), z1 = l.sub(z, l.splat(1));
   return lerp_lanes(
       l, w,
-      lerp_lanes(l, v,
-                 lerp_lanes(l, u, l.grad(l.permute(AA), x, y, z), l.grad(l.permute(BA), x1, y, z)),
-                 lerp_lanes(l, u, l.grad(l.permute(AB), x, y1, z),
-                            l.grad(l.permute(BB), x1, y1, z))),
-      lerp_lanes(l, v,
-                 lerp_lanes(l, u, l.grad(l.permute(l.add(AA, one)), x, y, z1),
-                            l.grad(l.permute(l.add(BA, one)), x1, y, z1)),
-                 lerp_lanes(l, u, l.grad(l.permute(l.add(AB, one)), x, y1, z1),
-                            l.grad(l.permute(l.add(BB, one)), x1, y1, z1))));
+      lerp_lanes(l, v, lerp_lanes(l, u, l.grad(hAA, x, y, z), l.grad(hBA, x1, y, z)),
+                 lerp_lanes(l, u, l.grad(hAB, x, y1, z), l.grad(hBB, x1, y1, z))),
+      lerp_lanes(l, v, lerp_lanes(l, u, l.grad(hAA1, x, y, z1), l.grad(hBA1, x1, y, z1)),
+                 lerp_lanes(l, u, l.grad(hAB1, x, y1, z1), l.grad(hBB1, x1, y1, z1))));
 }
 
 void batch_scalar(const float* x, const float* y, const float* z, float* out, std::size_t n) {
@@ -209,10 +234,18 @@ struct Sse2Lanes {
     return _mm_add_ps(_mm_sub_ps(c, floored), _mm_setzero_ps());
   }
 
-  I permute(I index) const {
+  F fade(F t) const {
+    const __m128d low = signal::fade(_mm_cvtps_pd(t));
+    const __m128d high = signal::fade(_mm_cvtps_pd(_mm_movehl_ps(t, t)));
+    return _mm_movelh_ps(_mm_cvtpd_ps(low), _mm_cvtpd_ps(high));
+  }
+
+  void permute_pair(I index, I& first, I& second) const {
     alignas(16) std::int32_t i[4];
     _mm_store_si128(reinterpret_cast<__m128i*>(i), index);
-    return _mm_setr_epi32(kDoubled[i[0]], kDoubled[i[1]], kDoubled[i[2]], kDoubled[i[3]]);
+    const I pairs = _mm_setr_epi32(kPairs[i[0]], kPairs[i[1]], kPairs[i[2]], kPairs[i[3]]);
+    first = _mm_and_si128(pairs, _mm_set1_epi32(0xffff));
+    second = _mm_srli_epi32(pairs, 16);
   }
 
   F grad(I hash, F x, F y, F z) const {
@@ -257,7 +290,17 @@ struct Avx2Lanes {
     return _mm256_sub_ps(c, floored);
   }
 
-  IMPROV_AVX2 I permute(I index) const { return _mm256_i32gather_epi32(kDoubled.data(), index, 4); }
+  IMPROV_AVX2 F fade(F t) const {
+    const __m256d low = signal::fade(_mm256_cvtps_pd(_mm256_castps256_ps128(t)));
+    const __m256d high = signal::fade(_mm256_cvtps_pd(_mm256_extractf128_ps(t, 1)));
+    return _mm256_set_m128(_mm256_cvtpd_ps(high), _mm256_cvtpd_ps(low));
+  }
+
+  IMPROV_AVX2 void permute_pair(I index, I& first, I& second) const {
+    const I pairs = _mm256_i32gather_epi32(kPairs.data(), index, 4);
+    first = _mm256_and_si256(pairs, _mm256_set1_epi32(0xffff));
+    second = _mm256_srli_epi32(pairs, 16);
+  }
 
   IMPROV_AVX2 F grad(I hash, F x, F y, F z) const {
     const I h = _mm256_and_si256(hash, _mm256_set1_epi32(15));
@@ -274,7 +317,8 @@ struct Avx2Lanes {
   }
 };
 
-#define IMPROV_AVX512 __attribute__((target("avx512f,avx512bw,avx512vl,avx512vbmi")))
+#define IMPROV_AVX512 \
+  __attribute__((target("avx512f,avx512bw,avx512dq,avx512vl,avx512vbmi")))
 
 // AVX-512 with VBMI: the 256-byte permutation lives in four registers and one lookup of 16
 // indices is two byte permutes and a blend, instead of a gather through memory. Every index
@@ -286,6 +330,7 @@ struct Avx512VbmiLanes {
   // The zero-masking forms with every lane selected are the plain instructions; GCC 12's plain
   // intrinsics start from an "undefined" register that -Wmaybe-uninitialized reports.
   static constexpr __mmask16 kAll = 0xffff;
+  static constexpr __mmask8 kHalf = 0xff;
 
   IMPROV_AVX512 Avx512VbmiLanes()
       : table0(_mm512_load_si512(kPermutation.data())),
@@ -307,6 +352,18 @@ struct Avx512VbmiLanes {
         _mm512_maskz_roundscale_ps(kAll, c, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
     cell = _mm512_and_si512(_mm512_maskz_cvttps_epi32(kAll, floored), _mm512_set1_epi32(255));
     return _mm512_sub_ps(c, floored);
+  }
+
+  IMPROV_AVX512 F fade(F t) const {
+    const __m512d low = signal::fade(_mm512_maskz_cvtps_pd(kHalf, _mm512_extractf32x8_ps(t, 0)));
+    const __m512d high = signal::fade(_mm512_maskz_cvtps_pd(kHalf, _mm512_extractf32x8_ps(t, 1)));
+    return _mm512_insertf32x8(_mm512_castps256_ps512(_mm512_maskz_cvtpd_ps(kHalf, low)),
+                              _mm512_maskz_cvtpd_ps(kHalf, high), 1);
+  }
+
+  IMPROV_AVX512 void permute_pair(I index, I& first, I& second) const {
+    first = permute(index);
+    second = permute(_mm512_add_epi32(index, _mm512_set1_epi32(1)));
   }
 
   IMPROV_AVX512 I permute(I index) const {
@@ -358,7 +415,8 @@ NoiseIsa detect_best_isa() {
   // __builtin_cpu_supports also checks that the operating system saves the vector registers.
   __builtin_cpu_init();
   if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
-      __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512vbmi")) {
+      __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl") &&
+      __builtin_cpu_supports("avx512vbmi")) {
     return NoiseIsa::kAvx512Vbmi;
   }
   if (__builtin_cpu_supports("avx2")) return NoiseIsa::kAvx2;

@@ -23,7 +23,7 @@ namespace improv::signal {
 // Perlin's improved noise at (x, y, z), in lattice units. The result is 0 on every lattice point
 // (all three coordinates integers), smooth (C2) everywhere, periodic with period 256 along each
 // axis, and in practice within [-1, 1] (along a random line: standard deviation about 0.27,
-// 99.9 % of values within ±0.73).
+// 99 % of values within ±0.63).
 // Range: bit-identical to the Java reference for |x|, |y|, |z| < 2^31. Any larger finite
 // coordinate is still exact noise (the lattice cell is taken modulo 256, where Java's int cast
 // would saturate). A NaN or infinite coordinate returns NaN.
@@ -90,15 +90,15 @@ NoiseSeed seed_for(std::uint64_t actor_key, std::uint64_t instance_key);
 
 // N<octave> at stage time t_seconds for `seed`: a coherent noise signal in [0, 1].
 //
-// N0 swings back and forth about once a second (it crosses 0.5 about 1.7 times a second on
+// N0 swings back and forth about once a second (it crosses 0.5 about 1.8 times a second on
 // average), and every octave doubles the frequency. The value is a pure function of
 // (octave, t_seconds, seed): one N0 used on two axes of an elliptical motion is the same value.
 //
 // How: N_k(t) = clamp(0.5 + 0.75 * noise(p), 0, 1), with the lattice point
 //   p = seed + (0, 158.2 k, 106.0 k) + 2^(k+1) * t * (1, 0.382, 0.232).
 // - The gain 0.75 makes the signal use most of [0, 1]: along such a line raw noise has a standard
-//   deviation near 0.27 and 99 % of it within ±0.6, so N spends about 98 % of its time within
-//   [0.05, 0.95] and is clamped (held at 0 or 1) about 0.3 % of the time.
+//   deviation near 0.27 and 99 % of it within ±0.63, so N spends about 98 % of its time within
+//   [0.05, 0.95] and is clamped (held at 0 or 1) about 0.5 % of the time.
 // - The time axis is slanted through the lattice (irrational direction), so the signal never
 //   repeats with the lattice period of 256 and does not pass through lattice points (where noise
 //   is 0, i.e. N = 0.5) at whole seconds.

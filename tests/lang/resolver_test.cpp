@@ -1,1 +1,317 @@
+#include "lang/resolver.h"
+
 #include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "lang/lexer.h"
+#include "lang/loader.h"
+#include "lang/parser.h"
+
+namespace improv::lang {
+namespace {
+
+struct Loaded {
+  SourceSet sources;
+  Diagnostics diagnostics;
+  std::optional<Scene> scene;
+  std::string errors() const { return diagnostics.render(sources); }
+  std::vector<std::string> messages() const {
+    std::vector<std::string> out;
+    for (const auto& d : diagnostics.all()) {
+      if (d.severity == Severity::error) out.push_back(d.message);
+    }
+    return out;
+  }
+};
+
+std::unique_ptr<Loaded> load(std::vector<std::pair<std::string, std::string>> texts) {
+  auto out = std::make_unique<Loaded>();
+  out->scene = load_scene_text(texts, out->sources, out->diagnostics);
+  return out;
+}
+
+std::unique_ptr<Loaded> load(std::string text) { return load({{"t.improv", std::move(text)}}); }
+
+const Scene& ok(const Loaded& l) {
+  EXPECT_TRUE(l.scene.has_value()) << l.errors();
+  return *l.scene;
+}
+
+Id find(const Scene& scene, const auto& list, std::string_view name) {
+  Symbol s = scene.names.find(name);
+  for (Id i = 0; i < list.size(); ++i) {
+    if (list[i].name == s) return i;
+  }
+  return kNoId;
+}
+
+TEST(Resolver, SuggestsTheNameTheAuthorProbablyMeant) {
+  auto l = load("define ACTION \"Talk Gesture1\" { }\ndefine SCRIPT \"s\" { { \"Talk Gesture 1\" } }");
+  ASSERT_FALSE(l->scene);
+  EXPECT_EQ(l->messages(), std::vector<std::string>{"unknown action \"Talk Gesture 1\"; did you mean \"Talk Gesture1\"?"});
+  EXPECT_EQ(l->diagnostics.all()[0].pos.line, 2u);
+  EXPECT_EQ(l->diagnostics.all()[0].pos.column, 23u);
+}
+
+TEST(Resolver, SuggestsNothingWhenNothingIsClose) {
+  auto l = load("define ACTION \"Walk\" { }\ndefine SCRIPT \"s\" { { \"Dance the tango\" } }");
+  EXPECT_EQ(l->messages(), std::vector<std::string>{"unknown action or script \"Dance the tango\""});
+}
+
+TEST(Resolver, APartTheActorsModelLacksIsAnError) {
+  auto l = load("define MODEL \"bat\" { part \"BODY\" size .2 .1 .3 part \"L_WING\" on \"BODY\" at -.1 0 0 size .4 .02 .2 }\n"
+                "define ACTION \"Flap\" { L_WINGS 0:40 0 0 { N0 0 0 } }\n"
+                "define ACTOR \"Batty\" { model \"bat\" }");
+  EXPECT_EQ(l->messages(), std::vector<std::string>{
+                               "model \"bat\" (of actor \"Batty\") has no part L_WINGS; did you mean L_WING?"});
+  EXPECT_EQ(l->diagnostics.all()[0].pos.line, 2u);
+}
+
+TEST(Resolver, TheHumanoidHasThePapersParts) {
+  const char* parts[] = {"PELVIS", "CHEST", "NECK", "HEAD", "R_UP_ARM", "R_LO_ARM", "R_HAND", "R_UP_LEG",
+                         "R_LO_LEG", "R_FOOT", "L_UP_ARM", "L_LO_ARM", "L_HAND", "L_UP_LEG", "L_LO_LEG", "L_FOOT"};
+  std::string action = "define ACTION \"everything\" {";
+  for (const char* p : parts) action += std::string(" ") + p + " 0 0 0 { 0 0 0 }";
+  action += " SMILE -1:1 { N0 } BLINK 0:1 { N1 } R_HAND.x 0 { 0 } }\ndefine ACTOR \"Otto\" { }";
+  auto l = load(action);
+  const Scene& scene = ok(*l);
+  const Model& humanoid = scene.models.at(scene.actors.at(0).model);
+  EXPECT_EQ(scene.names.text(humanoid.name), "humanoid");
+  EXPECT_EQ(humanoid.parts.size(), 16u);
+  EXPECT_EQ(scene.names.text(humanoid.parts[0].name), "PELVIS");
+  EXPECT_EQ(humanoid.parts[0].parent, kNoId);
+}
+
+TEST(Resolver, ARuleThatIsNeverDefinedIsAnError) {
+  auto l = load("define ACTION \"Fight\" { } define ACTION \"Flee\" { }\n"
+                "define SCRIPT \"s\" { { choose from (\"Fight\" \"Flee\") based on \"how courageus\" } }\n"
+                "define DECISION_RULE \"how courageous\" { factor { my \"Courage\" } }");
+  EXPECT_EQ(l->messages(), std::vector<std::string>{
+                               "unknown decision rule \"how courageus\"; did you mean \"how courageous\"?"});
+}
+
+TEST(Resolver, AScriptNamedInTwoGroupsIsAnError) {
+  auto l = load("define SCRIPT \"Eating\" { }\n"
+                "define GROUP \"A\" of scripts { \"Eating\" }\n"
+                "define GROUP \"B\" of scripts { \"Eating\" }");
+  EXPECT_EQ(l->messages(), std::vector<std::string>{"script \"Eating\" is in two groups, \"A\" and \"B\""});
+  EXPECT_EQ(l->diagnostics.all()[0].pos.line, 3u);
+}
+
+TEST(Resolver, AGroupHoldsOnlyItsKind) {
+  auto l = load("define SCRIPT \"Eating\" { }\ndefine GROUP \"A\" of actions { \"Eating\" }");
+  EXPECT_EQ(l->messages(), std::vector<std::string>{"\"Eating\" is a script, but group \"A\" holds actions"});
+}
+
+TEST(Resolver, DefiningANameTwiceIsAnErrorWithANoteAtTheFirst) {
+  auto l = load("define ACTION \"Walk\" { }\ndefine ACTION \"Walk\" { }");
+  EXPECT_EQ(l->messages(), std::vector<std::string>{"action \"Walk\" is defined twice"});
+  ASSERT_EQ(l->diagnostics.all().size(), 2u);
+  EXPECT_EQ(l->diagnostics.all()[1].severity, Severity::note);
+  EXPECT_EQ(l->diagnostics.all()[1].pos.line, 1u);
+}
+
+TEST(Resolver, ReportsEveryErrorOfEveryFileInOnePass) {
+  auto l = load({{"a.improv", "define SCRIPT \"s\" { { \"nope\" } }"},
+                 {"b.improv", "define SCRIPT \"t\" { { wait until { my \"x\" equals } } }\ndefine ACTOR \"A\" { model \"robot\" }"}});
+  ASSERT_FALSE(l->scene);
+  std::string errors = l->errors();
+  EXPECT_NE(errors.find("a.improv:1:23: error: unknown action or script \"nope\""), std::string::npos) << errors;
+  EXPECT_NE(errors.find("b.improv:1:50: error: expected a value"), std::string::npos) << errors;
+  EXPECT_NE(errors.find("b.improv:2:26: error: unknown model \"robot\""), std::string::npos) << errors;
+}
+
+TEST(Resolver, GroupsStayInTheOrderOfDefinitionWithTheRestMemberFirst) {
+  auto l = load("GROUP Stances ACTION Stand ACTION Walk GROUP Gestures ACTION No_waving ACTION Wave_left\n"
+                "define ACTION Stand { } define ACTION Walk { } define ACTION No_waving { }\n"
+                "define ACTION Wave_left { L_UP_ARM -150:-120 0 0 { N0 0 0 } }");
+  const Scene& scene = ok(*l);
+  ASSERT_GE(scene.groups.size(), 2u);
+  EXPECT_EQ(scene.names.text(scene.groups[0].name), "Stances");
+  EXPECT_EQ(scene.names.text(scene.groups[1].name), "Gestures");
+  EXPECT_EQ(scene.groups[1].members.at(0), find(scene, scene.actions, "No_waving"));
+  EXPECT_EQ(scene.actions[find(scene, scene.actions, "Wave_left")].group, 1u);
+}
+
+TEST(Resolver, AnActionInNoGroupGetsAGroupOfItsOwn) {
+  auto l = load("define ACTION \"bow\" { CHEST 0:40 0 0 { N0 0 0 } lasts 2 seconds }");
+  const Scene& scene = ok(*l);
+  const Action& bow = scene.actions.at(0);
+  ASSERT_NE(bow.group, kNoId);
+  EXPECT_TRUE(scene.groups[bow.group].implicit);
+  EXPECT_EQ(bow.lasts, 2);
+}
+
+TEST(Resolver, CompilesAPartLineIntoThreeChannels) {
+  auto l = load("define ACTION \"Talk Gesture1\" { R_UP_ARM 25:55 0 -35:65 { N0 0 N0 } SMILE -1:1 { N1 } R_HAND.x -.1:.1 { N2 } }");
+  const Scene& scene = ok(*l);
+  const auto& channels = scene.actions.at(0).channels;
+  ASSERT_EQ(channels.size(), 5u);
+  EXPECT_EQ(channels[0].dof, DofKind::pitch);
+  EXPECT_EQ(channels[0].low, 25);
+  EXPECT_EQ(channels[0].high, 55);
+  EXPECT_EQ(channels[1].dof, DofKind::roll);
+  EXPECT_EQ(channels[1].low, 0);
+  EXPECT_EQ(channels[1].high, 0);
+  EXPECT_EQ(channels[2].dof, DofKind::yaw);
+  EXPECT_EQ(channels[0].interpolant.code.at(0).op, Op::noise);
+  EXPECT_EQ(channels[0].interpolant.code.at(0).index, 0u);
+  EXPECT_EQ(channels[3].dof, DofKind::deform);
+  EXPECT_EQ(scene.names.text(channels[3].part), "SMILE");
+  EXPECT_EQ(channels[4].dof, DofKind::x);
+  EXPECT_EQ(scene.names.text(channels[4].part), "R_HAND");
+}
+
+TEST(Resolver, ChecksTheShapeOfAnActionLine) {
+  auto l = load("define ACTION \"a\" { R_UP_ARM 1 2 { N0 N0 } R_HAND 1 2 3 { N0 } R_HAND.w 1 { N0 } }");
+  EXPECT_EQ(l->messages().size(), 3u) << l->errors();
+}
+
+TEST(Resolver, NoiseBelongsInActionsOnly) {
+  auto l = load("define SCRIPT \"s\" { { wait until { N0 is greater than .5 } } }");
+  EXPECT_EQ(l->messages(), std::vector<std::string>{"N0 is a signal of an action; use it in an action's interpolants"});
+}
+
+TEST(Resolver, ResolvesActorsPlacesAndThePlayer) {
+  auto l = load("define PLACE \"center\" at 1 0 2\n"
+                "define ACTOR \"Elli\" { at center }\n"
+                "define ACTOR \"Otto\" { controlled by user \"Courage\" is .7 \"Gender\" is \"Male\" "
+                "\"sympathy toward\" \"Elli\" is .2 \"brave\" is true }");
+  const Scene& scene = ok(*l);
+  EXPECT_EQ(scene.player, find(scene, scene.actors, "Otto"));
+  const Actor& elli = scene.actors[find(scene, scene.actors, "Elli")];
+  EXPECT_EQ(elli.position.x, 1);
+  EXPECT_EQ(elli.position.z, 2);
+  const Actor& otto = scene.actors[scene.player];
+  ASSERT_EQ(otto.properties.size(), 4u);
+  EXPECT_EQ(otto.properties[0].value.number, 0.7);
+  EXPECT_EQ(otto.properties[1].value.kind, Value::Kind::text);
+  EXPECT_EQ(scene.names.text(otto.properties[1].value.text), "Male");
+  EXPECT_EQ(otto.properties[2].argument->kind, ObjectKind::actor);
+  EXPECT_EQ(otto.properties[3].value.kind, Value::Kind::truth);
+}
+
+TEST(Resolver, OnlyOneActorIsControlledByTheUser) {
+  auto l = load("define ACTOR \"A\" { controlled by user } define ACTOR \"B\" { controlled by user }");
+  EXPECT_EQ(l->messages(), std::vector<std::string>{"only one actor can be controlled by the user, and \"A\" already is"});
+}
+
+TEST(Resolver, WeightsAreAllOrNothingAndNeverNegative) {
+  auto l = load("define ACTION \"R\" { } define ACTION \"P\" { }\n"
+                "define SCRIPT \"s\" { { choose from { \"R\" .5 \"P\" } } { choose from { \"R\" -1 \"P\" 1 } } }");
+  EXPECT_EQ(l->messages(), (std::vector<std::string>{"give every candidate a weight, or none", "a weight cannot be negative"}));
+}
+
+TEST(Resolver, WeightsOfAChoiceAreKept) {
+  auto l = load("define ACTION \"Rock\" { } define ACTION \"Paper\" { } define ACTION \"Scissors\" { }\n"
+                "define SCRIPT \"s\" { { choose from { \"Rock\" .5 \"Paper\" .3 \"Scissors\" .1 } } }");
+  const Scene& scene = ok(*l);
+  const Choice& choice = scene.choices.at(0);
+  EXPECT_TRUE(choice.weighted);
+  ASSERT_EQ(choice.candidates.size(), 3u);
+  EXPECT_EQ(choice.candidates[0].weight, 0.5);
+  EXPECT_EQ(choice.candidates[2].weight, 0.1);
+}
+
+TEST(Resolver, RulesKeepTheirSubsetsScalesAndInfluences) {
+  auto l = load("define DECISION-RULE: \"r\" { subset \"A\" scale 1 factor { his/her \"x\" } subset \"B\" scale .8 factor { his/her \"y\" } influence .2 }\n"
+                "define SUBSET \"A\" { it is \"a\" } define SUBSET \"B\" { it is \"b\" }");
+  const Scene& scene = ok(*l);
+  const Rule& rule = scene.rules.at(0);
+  EXPECT_TRUE(rule.has_subsets);
+  ASSERT_EQ(rule.sections.size(), 2u);
+  EXPECT_EQ(rule.sections[1].scale, 0.8);
+  EXPECT_EQ(rule.sections[0].factors.at(0).second, 1.0);  // influence defaults to 1
+  EXPECT_EQ(rule.sections[1].factors.at(0).second, 0.2);
+}
+
+TEST(Resolver, ToWithinSetsTheFiniteSideOfGreaterAndLessThan) {
+  auto l = load("define SCRIPT \"s\" { { wait until { my \"a\" is greater than 1 to within .3 } } { wait until { my \"a\" is less than 1 to within .3 } } { wait until { my \"a\" equals 1 to within .3 } } }");
+  const Scene& scene = ok(*l);
+  ASSERT_EQ(scene.conditions.size(), 3u);
+  EXPECT_FALSE(scene.conditions[0].spread_below.empty());
+  EXPECT_TRUE(scene.conditions[0].spread_above.empty());
+  EXPECT_TRUE(scene.conditions[1].spread_below.empty());
+  EXPECT_FALSE(scene.conditions[1].spread_above.empty());
+  EXPECT_FALSE(scene.conditions[2].spread_below.empty());
+  EXPECT_FALSE(scene.conditions[2].spread_above.empty());
+}
+
+TEST(Resolver, ABufferMustShareTheGroupOfTheActionItBuffers) {
+  auto l = load("define GROUP \"Hands\" of actions { \"Hands_at_sides\" \"Hands_behind_back\" \"Clap\" }\n"
+                "define ACTION \"Hands_at_sides\" { } define ACTION \"Hands_behind_back\" { } define ACTION \"Clap\" { } define ACTION \"Elsewhere\" { }\n"
+                "define BUFFER \"Hands_at_sides\" for \"Hands_behind_back\"\n"
+                "define BUFFER \"Elsewhere\" for \"Clap\"");
+  ASSERT_EQ(l->messages().size(), 1u) << l->errors();
+  EXPECT_NE(l->messages()[0].find("same group"), std::string::npos);
+}
+
+TEST(Resolver, AnAuthorsCameraReplacesTheBuiltInOne) {
+  auto l = load("define PLACE \"Camera\" at 0 2 9 define SCRIPT \"s\" { { \"bow\" toward \"Camera\" } } define ACTION \"bow\" { }");
+  const Scene& scene = ok(*l);
+  const Place& camera = scene.places.at(find(scene, scene.places, "Camera"));
+  EXPECT_EQ(camera.at.z, 9);
+  EXPECT_EQ(scene.summary().find("0 places"), std::string::npos) << scene.summary();
+}
+
+TEST(Resolver, ResolvesDirectiveCommandsAgainstTheScene) {
+  auto l = load("define ACTION \"Wave_left\" { }");
+  Scene scene = ok(*l);
+  SourceSet sources;
+  Diagnostics diagnostics;
+  std::uint32_t id = sources.add("<directive>", "\"Wave_left\" set my \"mood\" to .3");
+  auto tokens = lex(sources.file(id), id, diagnostics);
+  auto commands = parse_commands(tokens, diagnostics);
+  auto clause = resolve_commands(scene, commands, diagnostics);
+  ASSERT_TRUE(clause) << diagnostics.render(sources);
+  EXPECT_EQ(clause->count, 2u);
+  EXPECT_EQ(scene.commands[clause->first].what.kind, ObjectKind::action);
+
+  std::uint32_t bad = sources.add("<directive>", "\"Wave_lft\"");
+  auto bad_tokens = lex(sources.file(bad), bad, diagnostics);
+  auto bad_commands = parse_commands(bad_tokens, diagnostics);
+  EXPECT_FALSE(resolve_commands(scene, bad_commands, diagnostics));
+}
+
+TEST(Loader, FollowsIncludesRelativeToTheIncludingFile) {
+  namespace fs = std::filesystem;
+  fs::path dir = fs::temp_directory_path() / "improv-loader-include";
+  fs::create_directories(dir / "lib");
+  std::ofstream(dir / "scene.improv") << "include \"lib/gestures.improv\"\ndefine SCRIPT \"s\" { { \"Wave\" } }\n";
+  std::ofstream(dir / "lib/gestures.improv") << "define ACTION \"Wave\" { }\ninclude \"more.improv\"\n";
+  std::ofstream(dir / "lib/more.improv") << "define ACTION \"Nod\" { }\n";
+  SourceSet sources;
+  Diagnostics diagnostics;
+  auto scene = load_scene({(dir / "scene.improv").string()}, sources, diagnostics);
+  ASSERT_TRUE(scene) << diagnostics.render(sources);
+  EXPECT_EQ(scene->actions.size(), 2u);
+}
+
+TEST(Loader, ACycleOfIncludesIsAnErrorAtTheIncludeThatClosesIt) {
+  namespace fs = std::filesystem;
+  fs::path dir = fs::temp_directory_path() / "improv-loader-cycle";
+  fs::create_directories(dir);
+  std::ofstream(dir / "a.improv") << "include \"b.improv\"\n";
+  std::ofstream(dir / "b.improv") << "define ACTION \"x\" { }\ninclude \"a.improv\"\n";
+  SourceSet sources;
+  Diagnostics diagnostics;
+  auto scene = load_scene({(dir / "a.improv").string()}, sources, diagnostics);
+  ASSERT_FALSE(scene);
+  ASSERT_EQ(diagnostics.error_count(), 1);
+  EXPECT_EQ(diagnostics.all()[0].message, "cycle of includes: a.improv -> b.improv -> a.improv");
+  EXPECT_EQ(sources.file(diagnostics.all()[0].pos.file).path(), (dir / "b.improv").string());
+  EXPECT_EQ(diagnostics.all()[0].pos.line, 2u);
+}
+
+TEST(Loader, AMissingFileIsAnErrorThatNamesIt) {
+  SourceSet sources;
+  Diagnostics diagnostics;
+  auto scene = load_scene({"/nonexistent/scene.improv"}, sources, diagnostics);
+  ASSERT_FALSE(scene);
+  EXPECT_EQ(diagnostics.all().at(0).message, "cannot read /nonexistent/scene.improv: no such file");
+}
+
+}  // namespace
+}  // namespace improv::lang
