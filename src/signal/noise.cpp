@@ -6,11 +6,20 @@
 #include <cmath>
 #include <cstring>
 
+// SSE2 on every x86-64 compiler; AVX2 and AVX-512 with GCC only. They are one kernel template
+// inlined into per-target entry points, and Clang rejects the AVX-512 vector arguments of that
+// template's default-target instantiation, so Clang builds (the fuzz targets, clang-tidy) keep
+// the SSE2 variant, which gives the same results.
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define IMPROV_NOISE_X86 1
 #include <immintrin.h>
 #else
 #define IMPROV_NOISE_X86 0
+#endif
+#if IMPROV_NOISE_X86 && !defined(__clang__)
+#define IMPROV_NOISE_WIDE 1
+#else
+#define IMPROV_NOISE_WIDE 0
 #endif
 
 // Java rounds a * b + c twice. A fused multiply-add, which GCC forms by default wherever the
@@ -266,9 +275,11 @@ struct Sse2Lanes {
   }
 };
 
+#if IMPROV_NOISE_WIDE
+
 #define IMPROV_AVX2 __attribute__((target("avx2")))
 
-// AVX2: floor instruction, lookups by gather from the 512-entry table.
+// AVX2: floor instruction, lookups by gather from the pair table.
 struct Avx2Lanes {
   using F = __m256;
   using I = __m256i;
@@ -390,12 +401,16 @@ struct Avx512VbmiLanes {
   I table0, table1, table2, table3;
 };
 
+#endif  // IMPROV_NOISE_WIDE
+
 // flatten inlines the whole kernel into each entry point, so every helper is compiled for that
 // entry's instruction set.
 __attribute__((flatten)) void batch_sse2(const float* x, const float* y, const float* z,
                                          float* out, std::size_t n) {
   run_batch(Sse2Lanes{}, x, y, z, out, n);
 }
+
+#if IMPROV_NOISE_WIDE
 
 IMPROV_AVX2 __attribute__((flatten)) void batch_avx2(const float* x, const float* y,
                                                      const float* z, float* out, std::size_t n) {
@@ -408,10 +423,11 @@ IMPROV_AVX512 __attribute__((flatten)) void batch_avx512_vbmi(const float* x, co
   run_batch(Avx512VbmiLanes{}, x, y, z, out, n);
 }
 
+#endif  // IMPROV_NOISE_WIDE
 #endif  // IMPROV_NOISE_X86
 
 NoiseIsa detect_best_isa() {
-#if IMPROV_NOISE_X86
+#if IMPROV_NOISE_WIDE
   // __builtin_cpu_supports also checks that the operating system saves the vector registers.
   __builtin_cpu_init();
   if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
@@ -420,6 +436,8 @@ NoiseIsa detect_best_isa() {
     return NoiseIsa::kAvx512Vbmi;
   }
   if (__builtin_cpu_supports("avx2")) return NoiseIsa::kAvx2;
+  return NoiseIsa::kSse2;
+#elif IMPROV_NOISE_X86
   return NoiseIsa::kSse2;
 #else
   return NoiseIsa::kScalar;
@@ -512,11 +530,13 @@ void noise_batch(NoiseIsa isa, std::span<const float> x, std::span<const float> 
   if (n == 0) return;
   if (!noise_isa_supported(isa)) isa = noise_best_isa();
   switch (isa) {
-#if IMPROV_NOISE_X86
+#if IMPROV_NOISE_WIDE
     case NoiseIsa::kAvx512Vbmi:
       return batch_avx512_vbmi(x.data(), y.data(), z.data(), out.data(), n);
     case NoiseIsa::kAvx2:
       return batch_avx2(x.data(), y.data(), z.data(), out.data(), n);
+#endif
+#if IMPROV_NOISE_X86
     case NoiseIsa::kSse2:
       return batch_sse2(x.data(), y.data(), z.data(), out.data(), n);
 #endif
