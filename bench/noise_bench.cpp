@@ -103,7 +103,8 @@ void BM_StbPerlinNoise3(benchmark::State& state) {
   const Points& p = points();
   for (auto _ : state) {
     float sum = 0;
-    for (std::size_t i = 0; i < kPoints; ++i) sum += stb_perlin_noise3(p.x[i], p.y[i], p.z[i], 0, 0, 0);
+    for (std::size_t i = 0; i < kPoints; ++i)
+      sum += stb_perlin_noise3(p.x[i], p.y[i], p.z[i], 0, 0, 0);
     benchmark::DoNotOptimize(sum);
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * kPoints));

@@ -29,31 +29,36 @@
 #pragma STDC FP_CONTRACT OFF
 #elif defined(__GNUC__)
 #pragma GCC optimize("fp-contract=off")
-// The lane helpers below pass vector registers between functions of this file only, all inlined
-// into one target-specific loop; the ABI note GCC gives for that is about nothing that is seen.
+// GCC warns that the generic kernel templates below pass AVX vectors without AVX enabled. They
+// are always inlined into a function of the right target (IMPROV_NOISE_INLINE), so no such call
+// is ever compiled.
 #pragma GCC diagnostic ignored "-Wpsabi"
 #endif
+
+// The generic parts of the float kernel pass vectors by value. A vector passed by value between a
+// default-target function and an AVX one goes in different registers on each side, so these must
+// never be called, only inlined into a target function, also at -O0: hence always_inline.
+#define IMPROV_NOISE_INLINE inline __attribute__((always_inline))
 
 namespace improv::signal {
 namespace {
 
 // Ken Perlin's permutation of 0…255, from ImprovedNoise.java (2002).
 alignas(64) constexpr std::array<std::uint8_t, 256> kPermutation = {
-    151, 160, 137, 91,  90,  15,  131, 13,  201, 95,  96,  53,  194, 233, 7,   225, 140, 36,
-    103, 30,  69,  142, 8,   99,  37,  240, 21,  10,  23,  190, 6,   148, 247, 120, 234, 75,
-    0,   26,  197, 62,  94,  252, 219, 203, 117, 35,  11,  32,  57,  177, 33,  88,  237, 149,
-    56,  87,  174, 20,  125, 136, 171, 168, 68,  175, 74,  165, 71,  134, 139, 48,  27,  166,
-    77,  146, 158, 231, 83,  111, 229, 122, 60,  211, 133, 230, 220, 105, 92,  41,  55,  46,
-    245, 40,  244, 102, 143, 54,  65,  25,  63,  161, 1,   216, 80,  73,  209, 76,  132, 187,
-    208, 89,  18,  169, 200, 196, 135, 130, 116, 188, 159, 86,  164, 100, 109, 198, 173, 186,
-    3,   64,  52,  217, 226, 250, 124, 123, 5,   202, 38,  147, 118, 126, 255, 82,  85,  212,
-    207, 206, 59,  227, 47,  16,  58,  17,  182, 189, 28,  42,  223, 183, 170, 213, 119, 248,
-    152, 2,   44,  154, 163, 70,  221, 153, 101, 155, 167, 43,  172, 9,   129, 22,  39,  253,
-    19,  98,  108, 110, 79,  113, 224, 232, 178, 185, 112, 104, 218, 246, 97,  228, 251, 34,
-    242, 193, 238, 210, 144, 12,  191, 179, 162, 241, 81,  51,  145, 235, 249, 14,  239, 107,
-    49,  192, 214, 31,  181, 199, 106, 157, 184, 84,  204, 176, 115, 121, 50,  45,  127, 4,
-    150, 254, 138, 236, 205, 93,  222, 114, 67,  29,  24,  72,  243, 141, 128, 195, 78,  66,
-    215, 61,  156, 180};
+    151, 160, 137, 91,  90,  15,  131, 13,  201, 95,  96,  53,  194, 233, 7,   225, 140, 36,  103,
+    30,  69,  142, 8,   99,  37,  240, 21,  10,  23,  190, 6,   148, 247, 120, 234, 75,  0,   26,
+    197, 62,  94,  252, 219, 203, 117, 35,  11,  32,  57,  177, 33,  88,  237, 149, 56,  87,  174,
+    20,  125, 136, 171, 168, 68,  175, 74,  165, 71,  134, 139, 48,  27,  166, 77,  146, 158, 231,
+    83,  111, 229, 122, 60,  211, 133, 230, 220, 105, 92,  41,  55,  46,  245, 40,  244, 102, 143,
+    54,  65,  25,  63,  161, 1,   216, 80,  73,  209, 76,  132, 187, 208, 89,  18,  169, 200, 196,
+    135, 130, 116, 188, 159, 86,  164, 100, 109, 198, 173, 186, 3,   64,  52,  217, 226, 250, 124,
+    123, 5,   202, 38,  147, 118, 126, 255, 82,  85,  212, 207, 206, 59,  227, 47,  16,  58,  17,
+    182, 189, 28,  42,  223, 183, 170, 213, 119, 248, 152, 2,   44,  154, 163, 70,  221, 153, 101,
+    155, 167, 43,  172, 9,   129, 22,  39,  253, 19,  98,  108, 110, 79,  113, 224, 232, 178, 185,
+    112, 104, 218, 246, 97,  228, 251, 34,  242, 193, 238, 210, 144, 12,  191, 179, 162, 241, 81,
+    51,  145, 235, 249, 14,  239, 107, 49,  192, 214, 31,  181, 199, 106, 157, 184, 84,  204, 176,
+    115, 121, 50,  45,  127, 4,   150, 254, 138, 236, 205, 93,  222, 114, 67,  29,  24,  72,  243,
+    141, 128, 195, 78,  66,  215, 61,  156, 180};
 
 // The reference's p[]: the permutation twice, so that p[i + 1] needs no mask (i + 1 ≤ 511).
 alignas(64) constexpr std::array<std::int32_t, 512> kDoubled = [] {
@@ -76,7 +81,7 @@ alignas(64) constexpr std::array<std::int32_t, 512> kPairs = [] {
 
 // For a double, or a vector of doubles (GCC vector arithmetic; the float path uses it too).
 template <class Double>
-Double fade(const Double& t) {
+IMPROV_NOISE_INLINE Double fade(const Double& t) {
   return t * t * t * (t * (t * 6.0 - 15.0) + 10.0);
 }
 
@@ -91,7 +96,7 @@ constexpr std::uint8_t kU[16] = {0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1}
 constexpr std::uint8_t kV[16] = {1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 2, 2, 0, 2, 0, 2};
 
 template <class Real>
-Real grad(int hash, Real x, Real y, Real z) {
+IMPROV_NOISE_INLINE Real grad(int hash, Real x, Real y, Real z) {
   constexpr Real kSign[2] = {1, -1};
   const int h = hash & 15;
   const Real coordinate[3] = {x, y, z};
@@ -145,20 +150,21 @@ struct ScalarLanes {
   F grad(I hash, F x, F y, F z) const { return signal::grad(hash, x, y, z); }
 };
 
-// t * t * t * (t * (t * 6 - 15) + 10), in the reference's order.
-// The generic kernel takes vectors by reference: it is compiled once for the default target
-// before flatten inlines it, and a 64-byte vector by value there draws an ABI note from GCC.
+// The generic kernel takes vectors by reference: GCC notes an ABI change for 64-byte vectors
+// passed by value, even to functions that are always inlined.
 
 // a + t * (b - a).
 template <class Lanes>
-typename Lanes::F lerp_lanes(const Lanes& l, const typename Lanes::F& t,
-                             const typename Lanes::F& a, const typename Lanes::F& b) {
+IMPROV_NOISE_INLINE typename Lanes::F lerp_lanes(const Lanes& l, const typename Lanes::F& t,
+                                                 const typename Lanes::F& a,
+                                                 const typename Lanes::F& b) {
   return l.add(a, l.mul(t, l.sub(b, a)));
 }
 
 template <class Lanes>
-typename Lanes::F noise_lanes(const Lanes& l, const typename Lanes::F& cx,
-                              const typename Lanes::F& cy, const typename Lanes::F& cz) {
+IMPROV_NOISE_INLINE typename Lanes::F noise_lanes(const Lanes& l, const typename Lanes::F& cx,
+                                                  const typename Lanes::F& cy,
+                                                  const typename Lanes::F& cz) {
   typename Lanes::I X, Y, Z;
   const auto x = l.split(cx, X), y = l.split(cy, Y), z = l.split(cz, Z);
   const auto u = l.fade(x), v = l.fade(y), w = l.fade(z);
@@ -194,8 +200,8 @@ void batch_scalar(const float* x, const float* y, const float* z, float* out, st
 // Whole vectors, then the tail through a zero-padded copy, so a short batch runs the same code.
 // Inputs are read before the output is written, which makes evaluation in place safe.
 template <class Lanes>
-void run_batch(const Lanes& l, const float* x, const float* y, const float* z, float* out,
-               std::size_t n) {
+IMPROV_NOISE_INLINE void run_batch(const Lanes& l, const float* x, const float* y, const float* z,
+                                   float* out, std::size_t n) {
   constexpr std::size_t kWidth = Lanes::kWidth;
   std::size_t i = 0;
   for (; i + kWidth <= n; i += kWidth) {
@@ -237,8 +243,7 @@ struct Sse2Lanes {
     // |c| ≥ 2^31, infinity and NaN: c is its own floor and the cell is 0 (see ScalarLanes).
     const F in_range = _mm_cmplt_ps(_mm_andnot_ps(_mm_set1_ps(-0.0f), c), _mm_set1_ps(0x1p31f));
     floored = _mm_or_ps(_mm_and_ps(in_range, floored), _mm_andnot_ps(in_range, c));
-    cell = _mm_and_si128(_mm_and_si128(_mm_castps_si128(in_range), truncated),
-                         _mm_set1_epi32(255));
+    cell = _mm_and_si128(_mm_and_si128(_mm_castps_si128(in_range), truncated), _mm_set1_epi32(255));
     // + 0 turns the -0 of c = -0 (whose floor here is +0) into the +0 that std::floor gives.
     return _mm_add_ps(_mm_sub_ps(c, floored), _mm_setzero_ps());
   }
@@ -263,8 +268,8 @@ struct Sse2Lanes {
         _mm_castsi128_ps(_mm_cmpeq_epi32(_mm_and_si128(h, _mm_set1_epi32(8)), _mm_setzero_si128()));
     const F u = _mm_or_ps(_mm_and_ps(below8, x), _mm_andnot_ps(below8, y));
     const F below4 = _mm_castsi128_ps(_mm_cmplt_epi32(h, _mm_set1_epi32(4)));
-    const F twelve_or_fourteen = _mm_castsi128_ps(
-        _mm_cmpeq_epi32(_mm_or_si128(h, _mm_set1_epi32(2)), _mm_set1_epi32(14)));
+    const F twelve_or_fourteen =
+        _mm_castsi128_ps(_mm_cmpeq_epi32(_mm_or_si128(h, _mm_set1_epi32(2)), _mm_set1_epi32(14)));
     const F x_or_z =
         _mm_or_ps(_mm_and_ps(twelve_or_fourteen, x), _mm_andnot_ps(twelve_or_fourteen, z));
     const F v = _mm_or_ps(_mm_and_ps(below4, y), _mm_andnot_ps(below4, x_or_z));
@@ -328,8 +333,7 @@ struct Avx2Lanes {
   }
 };
 
-#define IMPROV_AVX512 \
-  __attribute__((target("avx512f,avx512bw,avx512dq,avx512vl,avx512vbmi")))
+#define IMPROV_AVX512 __attribute__((target("avx512f,avx512bw,avx512dq,avx512vl,avx512vbmi")))
 
 // AVX-512 with VBMI: the 256-byte permutation lives in four registers and one lookup of 16
 // indices is two byte permutes and a blend, instead of a gather through memory. Every index
@@ -403,17 +407,16 @@ struct Avx512VbmiLanes {
 
 #endif  // IMPROV_NOISE_WIDE
 
-// flatten inlines the whole kernel into each entry point, so every helper is compiled for that
-// entry's instruction set.
-__attribute__((flatten)) void batch_sse2(const float* x, const float* y, const float* z,
-                                         float* out, std::size_t n) {
+// One entry point per instruction set; flatten also inlines the lane helpers into it.
+__attribute__((flatten)) void batch_sse2(const float* x, const float* y, const float* z, float* out,
+                                         std::size_t n) {
   run_batch(Sse2Lanes{}, x, y, z, out, n);
 }
 
 #if IMPROV_NOISE_WIDE
 
-IMPROV_AVX2 __attribute__((flatten)) void batch_avx2(const float* x, const float* y,
-                                                     const float* z, float* out, std::size_t n) {
+IMPROV_AVX2 __attribute__((flatten)) void batch_avx2(const float* x, const float* y, const float* z,
+                                                     float* out, std::size_t n) {
   run_batch(Avx2Lanes{}, x, y, z, out, n);
 }
 
@@ -448,21 +451,21 @@ NoiseIsa detect_best_isa() {
 // Interpolants (see the header for the formula and why).
 // ---------------------------------------------------------------------------------------------
 
-constexpr double kN0LatticeRate = 2.0;                  // lattice units per second along x, N0
-constexpr double kSlopeY = 0.3819660112501051;          // 2 - golden ratio
-constexpr double kSlopeZ = 0.2320508075688772;          // sqrt(3) - 1.5
-constexpr double kOctaveShiftY = 158.2167011199731;     // 256 (golden ratio - 1)
-constexpr double kOctaveShiftZ = 106.03867196751236;    // 256 (sqrt(2) - 1)
+constexpr double kN0LatticeRate = 2.0;                // lattice units per second along x, N0
+constexpr double kSlopeY = 0.3819660112501051;        // 2 - golden ratio
+constexpr double kSlopeZ = 0.2320508075688772;        // sqrt(3) - 1.5
+constexpr double kOctaveShiftY = 158.2167011199731;   // 256 (golden ratio - 1)
+constexpr double kOctaveShiftZ = 106.03867196751236;  // 256 (sqrt(2) - 1)
 constexpr double kGain = 0.75;
 
 struct LatticePoint {
   double x, y, z;
 };
 
-LatticePoint interpolant_point(int octave, double t_seconds, NoiseSeed seed) {
+// The part of an interpolant's lattice point that does not depend on the seed.
+LatticePoint interpolant_path(int octave, double t_seconds) {
   const double s = kN0LatticeRate * static_cast<double>(1 << octave) * t_seconds;  // exact
-  return {seed.x + s, seed.y + octave * kOctaveShiftY + kSlopeY * s,
-          seed.z + octave * kOctaveShiftZ + kSlopeZ * s};
+  return {s, octave * kOctaveShiftY + kSlopeY * s, octave * kOctaveShiftZ + kSlopeZ * s};
 }
 
 int clamp_octave(int octave) { return std::clamp(octave, 0, kOctaveCount - 1); }
@@ -473,9 +476,19 @@ float to_unit(float n) {
   return std::isnan(n) ? 0.5f : std::clamp(0.5f + static_cast<float>(kGain) * n, 0.0f, 1.0f);
 }
 
-// c modulo the noise period 256, exactly (both steps are exact in double), then to float.
-float reduce_to_period(double c) {
-  return static_cast<float>(c - 256.0 * std::floor(c * (1.0 / 256.0)));
+// c modulo the noise period 256, exactly (every step is exact in double).
+double reduce_to_period(double c) { return c - 256.0 * std::floor(c * (1.0 / 256.0)); }
+
+// seed_offset + path_part (already reduced) modulo 256, as a float. The sum of a seed in
+// [0, 256) and a reduced part needs at most one subtraction; other seeds take the general way.
+float wrap_to_period(double seed_offset, double reduced_path) {
+  double c = seed_offset + reduced_path;
+  if (c >= 256.0 && c < 512.0) {
+    c -= 256.0;
+  } else if (!(c >= 0.0 && c < 256.0)) {
+    c = reduce_to_period(c);
+  }
+  return static_cast<float>(c);
 }
 
 std::uint64_t splitmix64(std::uint64_t z) {
@@ -500,11 +513,12 @@ double noise(double x, double y, double z) {
   const double u = fade(x), v = fade(y), w = fade(z);
   const int A = p[X] + Y, AA = p[A] + Z, AB = p[A + 1] + Z,  //
       B = p[X + 1] + Y, BA = p[B] + Z, BB = p[B + 1] + Z;
-  return lerp(w,
-              lerp(v, lerp(u, grad(p[AA], x, y, z), grad(p[BA], x - 1, y, z)),
-                   lerp(u, grad(p[AB], x, y - 1, z), grad(p[BB], x - 1, y - 1, z))),
-              lerp(v, lerp(u, grad(p[AA + 1], x, y, z - 1), grad(p[BA + 1], x - 1, y, z - 1)),
-                   lerp(u, grad(p[AB + 1], x, y - 1, z - 1), grad(p[BB + 1], x - 1, y - 1, z - 1))));
+  return lerp(
+      w,
+      lerp(v, lerp(u, grad(p[AA], x, y, z), grad(p[BA], x - 1, y, z)),
+           lerp(u, grad(p[AB], x, y - 1, z), grad(p[BB], x - 1, y - 1, z))),
+      lerp(v, lerp(u, grad(p[AA + 1], x, y, z - 1), grad(p[BA + 1], x - 1, y, z - 1)),
+           lerp(u, grad(p[AB + 1], x, y - 1, z - 1), grad(p[BB + 1], x - 1, y - 1, z - 1))));
 }
 
 float noisef(float x, float y, float z) { return noise_lanes(ScalarLanes{}, x, y, z); }
@@ -552,23 +566,27 @@ NoiseSeed seed_for(std::uint64_t actor_key, std::uint64_t instance_key) {
 }
 
 float interpolant(int octave, double t_seconds, NoiseSeed seed) {
-  const LatticePoint p = interpolant_point(clamp_octave(octave), t_seconds, seed);
-  return static_cast<float>(to_unit(noise(p.x, p.y, p.z)));
+  const LatticePoint p = interpolant_path(clamp_octave(octave), t_seconds);
+  return static_cast<float>(to_unit(noise(seed.x + p.x, seed.y + p.y, seed.z + p.z)));
 }
 
 void interpolant_batch(int octave, double t_seconds, std::span<const NoiseSeed> seeds,
                        std::span<float> out) {
-  octave = clamp_octave(octave);
   const std::size_t n = std::min(seeds.size(), out.size());
+  // Floats cannot hold a lattice coordinate like 2^10 * t exactly, so the path is reduced
+  // modulo the period in double first: the floats are then below 256, resolved to 2^-16.
+  const LatticePoint path = interpolant_path(clamp_octave(octave), t_seconds);
+  const LatticePoint reduced = {reduce_to_period(path.x), reduce_to_period(path.y),
+                                reduce_to_period(path.z)};
   constexpr std::size_t kChunk = 64;
   float x[kChunk], y[kChunk], z[kChunk];
   for (std::size_t begin = 0; begin < n; begin += kChunk) {
     const std::size_t count = std::min(kChunk, n - begin);
     for (std::size_t i = 0; i < count; ++i) {
-      const LatticePoint p = interpolant_point(octave, t_seconds, seeds[begin + i]);
-      x[i] = reduce_to_period(p.x);
-      y[i] = reduce_to_period(p.y);
-      z[i] = reduce_to_period(p.z);
+      const NoiseSeed& seed = seeds[begin + i];
+      x[i] = wrap_to_period(seed.x, reduced.x);
+      y[i] = wrap_to_period(seed.y, reduced.y);
+      z[i] = wrap_to_period(seed.z, reduced.z);
     }
     const std::span<float> chunk = out.subspan(begin, count);
     noise_batch(std::span<const float>(x, count), std::span<const float>(y, count),

@@ -11,6 +11,14 @@
 #include <random>
 #include <vector>
 
+// Java rounds a * b + c twice; keep the compiler from fusing them in the transcription below
+// (GCC does by default where the target has FMA, e.g. -march=native).
+#if defined(__clang__)
+#pragma STDC FP_CONTRACT OFF
+#elif defined(__GNUC__)
+#pragma GCC optimize("fp-contract=off")
+#endif
+
 namespace improv::signal {
 namespace {
 
@@ -20,21 +28,20 @@ namespace {
 namespace java {
 
 constexpr int kPermutation[256] = {
-    151, 160, 137, 91,  90,  15,  131, 13,  201, 95,  96,  53,  194, 233, 7,   225, 140, 36,
-    103, 30,  69,  142, 8,   99,  37,  240, 21,  10,  23,  190, 6,   148, 247, 120, 234, 75,
-    0,   26,  197, 62,  94,  252, 219, 203, 117, 35,  11,  32,  57,  177, 33,  88,  237, 149,
-    56,  87,  174, 20,  125, 136, 171, 168, 68,  175, 74,  165, 71,  134, 139, 48,  27,  166,
-    77,  146, 158, 231, 83,  111, 229, 122, 60,  211, 133, 230, 220, 105, 92,  41,  55,  46,
-    245, 40,  244, 102, 143, 54,  65,  25,  63,  161, 1,   216, 80,  73,  209, 76,  132, 187,
-    208, 89,  18,  169, 200, 196, 135, 130, 116, 188, 159, 86,  164, 100, 109, 198, 173, 186,
-    3,   64,  52,  217, 226, 250, 124, 123, 5,   202, 38,  147, 118, 126, 255, 82,  85,  212,
-    207, 206, 59,  227, 47,  16,  58,  17,  182, 189, 28,  42,  223, 183, 170, 213, 119, 248,
-    152, 2,   44,  154, 163, 70,  221, 153, 101, 155, 167, 43,  172, 9,   129, 22,  39,  253,
-    19,  98,  108, 110, 79,  113, 224, 232, 178, 185, 112, 104, 218, 246, 97,  228, 251, 34,
-    242, 193, 238, 210, 144, 12,  191, 179, 162, 241, 81,  51,  145, 235, 249, 14,  239, 107,
-    49,  192, 214, 31,  181, 199, 106, 157, 184, 84,  204, 176, 115, 121, 50,  45,  127, 4,
-    150, 254, 138, 236, 205, 93,  222, 114, 67,  29,  24,  72,  243, 141, 128, 195, 78,  66,
-    215, 61,  156, 180};
+    151, 160, 137, 91,  90,  15,  131, 13,  201, 95,  96,  53,  194, 233, 7,   225, 140, 36,  103,
+    30,  69,  142, 8,   99,  37,  240, 21,  10,  23,  190, 6,   148, 247, 120, 234, 75,  0,   26,
+    197, 62,  94,  252, 219, 203, 117, 35,  11,  32,  57,  177, 33,  88,  237, 149, 56,  87,  174,
+    20,  125, 136, 171, 168, 68,  175, 74,  165, 71,  134, 139, 48,  27,  166, 77,  146, 158, 231,
+    83,  111, 229, 122, 60,  211, 133, 230, 220, 105, 92,  41,  55,  46,  245, 40,  244, 102, 143,
+    54,  65,  25,  63,  161, 1,   216, 80,  73,  209, 76,  132, 187, 208, 89,  18,  169, 200, 196,
+    135, 130, 116, 188, 159, 86,  164, 100, 109, 198, 173, 186, 3,   64,  52,  217, 226, 250, 124,
+    123, 5,   202, 38,  147, 118, 126, 255, 82,  85,  212, 207, 206, 59,  227, 47,  16,  58,  17,
+    182, 189, 28,  42,  223, 183, 170, 213, 119, 248, 152, 2,   44,  154, 163, 70,  221, 153, 101,
+    155, 167, 43,  172, 9,   129, 22,  39,  253, 19,  98,  108, 110, 79,  113, 224, 232, 178, 185,
+    112, 104, 218, 246, 97,  228, 251, 34,  242, 193, 238, 210, 144, 12,  191, 179, 162, 241, 81,
+    51,  145, 235, 249, 14,  239, 107, 49,  192, 214, 31,  181, 199, 106, 157, 184, 84,  204, 176,
+    115, 121, 50,  45,  127, 4,   150, 254, 138, 236, 205, 93,  222, 114, 67,  29,  24,  72,  243,
+    141, 128, 195, 78,  66,  215, 61,  156, 180};
 
 struct Table {
   int p[512];
@@ -61,11 +68,12 @@ double noise(double x, double y, double z) {
   double u = fade(x), v = fade(y), w = fade(z);
   int A = p[X] + Y, AA = p[A] + Z, AB = p[A + 1] + Z, B = p[X + 1] + Y, BA = p[B] + Z,
       BB = p[B + 1] + Z;
-  return lerp(w,
-              lerp(v, lerp(u, grad(p[AA], x, y, z), grad(p[BA], x - 1, y, z)),
-                   lerp(u, grad(p[AB], x, y - 1, z), grad(p[BB], x - 1, y - 1, z))),
-              lerp(v, lerp(u, grad(p[AA + 1], x, y, z - 1), grad(p[BA + 1], x - 1, y, z - 1)),
-                   lerp(u, grad(p[AB + 1], x, y - 1, z - 1), grad(p[BB + 1], x - 1, y - 1, z - 1))));
+  return lerp(
+      w,
+      lerp(v, lerp(u, grad(p[AA], x, y, z), grad(p[BA], x - 1, y, z)),
+           lerp(u, grad(p[AB], x, y - 1, z), grad(p[BB], x - 1, y - 1, z))),
+      lerp(v, lerp(u, grad(p[AA + 1], x, y, z - 1), grad(p[BA + 1], x - 1, y, z - 1)),
+           lerp(u, grad(p[AB + 1], x, y - 1, z - 1), grad(p[BB + 1], x - 1, y - 1, z - 1))));
 }
 
 }  // namespace java
@@ -153,14 +161,15 @@ double half_crossings_per_second(int octave, NoiseSeed seed, double seconds) {
 TEST(Noise, MatchesJavaReferenceValue) { EXPECT_EQ(noise(3.14, 42, 7), 0.13691995878400012); }
 
 TEST(Noise, IsZeroOnEveryLatticePoint) {
-  const double others[] = {-2147483647.0, -65536, -257, -256, -1, 0, 1, 7, 255, 256, 1e6,
-                           2147483647.0};
+  const double others[] = {-2147483647.0, -65536, -257, -256,        -1, 0, 1, 7,
+                           255,           256,    1e6,  2147483647.0};
   for (int x = -300; x <= 300; ++x) {
     for (double y : others) {
       for (double z : others) {
         ASSERT_EQ(noise(x, y, z), 0.0) << x << " " << y << " " << z;
         ASSERT_EQ(noise(y, x, z), 0.0) << y << " " << x << " " << z;
-        ASSERT_EQ(noisef(static_cast<float>(z), static_cast<float>(y), static_cast<float>(x)), 0.0f);
+        ASSERT_EQ(noisef(static_cast<float>(z), static_cast<float>(y), static_cast<float>(x)),
+                  0.0f);
       }
     }
   }
@@ -249,10 +258,10 @@ TEST(Noise, BatchAgreesWithDoubleWithin1e6OnEveryIsa) {
 // Replicated bodies on different machines must compute the same floats.
 TEST(Noise, BatchIsBitIdenticalToNoisefOnEveryIsa) {
   Points p = random_points(4099, 3000, 5);
-  const float specials[] = {0.0f,     -0.0f,    1.0f,      -1.0f,    0.5f,   -0.5f,
-                            1e-30f,   -1e-30f,  255.999f,  256.0f,   -256.0f, 0x1p23f,
-                            -0x1p23f, 0x1p24f,  0x1p31f,   -0x1p31f, 3e9f,   -3e9f,
-                            1e38f,    -1e38f,   -0x1p31f + 128, 0x1p31f - 128};
+  const float specials[] = {0.0f,     -0.0f,   1.0f,           -1.0f,        0.5f,    -0.5f,
+                            1e-30f,   -1e-30f, 255.999f,       256.0f,       -256.0f, 0x1p23f,
+                            -0x1p23f, 0x1p24f, 0x1p31f,        -0x1p31f,     3e9f,    -3e9f,
+                            1e38f,    -1e38f,  -0x1p31f + 128, 0x1p31f - 128};
   for (float a : specials) {
     for (float b : specials) {
       p.x.push_back(a), p.y.push_back(b), p.z.push_back(0.375f);
@@ -264,8 +273,8 @@ TEST(Noise, BatchIsBitIdenticalToNoisefOnEveryIsa) {
     noise_batch(isa, p.x, p.y, p.z, out);
     for (std::size_t i = 0; i < out.size(); ++i) {
       ASSERT_TRUE(same_bits(out[i], noisef(p.x[i], p.y[i], p.z[i])))
-          << "isa " << static_cast<int>(isa) << " at " << p.x[i] << " " << p.y[i] << " "
-          << p.z[i] << ": " << out[i] << " vs " << noisef(p.x[i], p.y[i], p.z[i]);
+          << "isa " << static_cast<int>(isa) << " at " << p.x[i] << " " << p.y[i] << " " << p.z[i]
+          << ": " << out[i] << " vs " << noisef(p.x[i], p.y[i], p.z[i]);
     }
   }
 }
@@ -388,8 +397,8 @@ TEST(Noise, OctavesOfOneSeedAreDecorrelated) {
   double sum = 0;
   for (int octave = 0; octave + 1 < kOctaveCount; ++octave) {
     const double step = 1 / (60.0 * std::ldexp(1.0, octave));
-    const double r = correlation(sample(octave, seed, 0, step, 3600),
-                                 sample(octave + 1, seed, 0, step, 3600));
+    const double r =
+        correlation(sample(octave, seed, 0, step, 3600), sample(octave + 1, seed, 0, step, 3600));
     EXPECT_LT(std::fabs(r), 0.35) << "N" << octave << " vs N" << octave + 1;
     sum += std::fabs(r);
   }
@@ -440,6 +449,9 @@ TEST(Noise, InterpolantDoesNotRepeatWithTheLatticePeriod) {
 TEST(Noise, InterpolantBatchMatchesInterpolantWithin1e4) {
   std::vector<NoiseSeed> seeds;
   for (std::uint64_t i = 0; i < 1000; ++i) seeds.push_back(seed_for(i, i * 7));
+  // Offsets outside [0, 256) are valid too (equivalent modulo 256).
+  seeds.push_back({-3.5, 1000.25, 300.0});
+  seeds.push_back({-1e6 - 0.125, 255.999, 256.0});
   std::vector<float> out(seeds.size());
   for (double t : {0.0, -3.7, 0.016666, 59.99, 3600.5, 1e5}) {
     for (int octave = 0; octave < kOctaveCount; ++octave) {
@@ -466,9 +478,9 @@ TEST(Noise, OutOfRangeOctavesAreClamped) {
 
 TEST(Noise, NonFiniteTimeGivesTheCentre) {
   const NoiseSeed seed = seed_for(11, 0);
-  for (double t : {std::numeric_limits<double>::quiet_NaN(),
-                   std::numeric_limits<double>::infinity(),
-                   -std::numeric_limits<double>::infinity()}) {
+  for (double t :
+       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+        -std::numeric_limits<double>::infinity()}) {
     EXPECT_EQ(interpolant(0, t, seed), 0.5f);
     EXPECT_EQ(interpolant(9, t, seed), 0.5f);
     float out = 0;

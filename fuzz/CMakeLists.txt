@@ -1,0 +1,5 @@
+# libFuzzer targets, built with clang, AddressSanitizer and UndefinedBehaviorSanitizer
+# (configure with CXX=clang++ -DIMPROV_FUZZ=ON; `make fuzz` does).
+add_executable(front_end_fuzzer front_end_fuzzer.cpp)
+target_link_libraries(front_end_fuzzer PRIVATE improv_lang)
+target_link_options(front_end_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
