@@ -13,8 +13,9 @@ build: setup
 	@cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo > $(BUILD).configure.log 2>&1 || { cat $(BUILD).configure.log; exit 1; }
 	@cmake --build $(BUILD) -j $(JOBS)
 
+# Until the engines run scenes, the demo checks each bundled example and says what it holds.
 run: build
-	@$(BUILD)/improv check examples/*.improv
+	@for scene in examples/*.improv; do printf '%s: ' "$$scene"; $(BUILD)/improv check "$$scene" || exit 1; done
 
 test: build fuzz
 	@ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
