@@ -265,10 +265,23 @@ class Lexer {
       while (at_ < text_.size() && is_word_char(text_[at_])) ++at_;
     };
     run();
-    // "doesn't": one apostrophe inside a word.
+    // "doesn't": one apostrophe inside a word; the typographic one (U+2019) as well.
     if (at_ + 1 < text_.size() && text_[at_] == '\'' && is_alpha(text_[at_ + 1])) {
       ++at_;
       run();
+    } else if (at_ + 3 < text_.size() && static_cast<unsigned char>(text_[at_]) == 0xE2 &&
+               static_cast<unsigned char>(text_[at_ + 1]) == 0x80 &&
+               static_cast<unsigned char>(text_[at_ + 2]) == 0x99 && is_alpha(text_[at_ + 3])) {
+      std::size_t before = at_ - begin;
+      at_ += 3;
+      run();
+      std::string plain(text_.substr(begin, before));
+      plain += '\'';
+      plain += text_.substr(begin + before + 3, at_ - begin - before - 3);
+      token.kind = TokenKind::word;
+      token.text = text_.substr(begin, at_ - begin);
+      token.keyword = classify(plain);
+      return true;
     }
     // "R_HAND.x": a part and one of its DOFs.
     if (at_ + 1 < text_.size() && text_[at_] == '.' && is_alpha(text_[at_ + 1])) {

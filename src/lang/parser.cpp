@@ -138,11 +138,14 @@ class Parser {
     Parser& parser;
   };
 
-  // After an error: skip to the next token that can only start a top-level declaration.
+  // After an error: skip to the next token that starts a top-level declaration: define,
+  // include, SCRIPT "s" { or ACTION "a" { without define, or the listing GROUP G ACTION a.
   void synchronize(std::size_t start) {
     if (index_ == start) advance();
     while (!at(T::end)) {
       if (at(K::define) || at(K::include)) return;
+      if ((at(K::script) || at(K::action)) && peek(2).kind == T::lbrace) return;
+      if (at(K::group) && (at_ahead(2, K::action) || at_ahead(2, K::script))) return;
       advance();
     }
   }
@@ -1002,7 +1005,9 @@ class Parser {
     if (accept(K::done)) {
       auto node = make_condition(ConditionKind::is_done, pos);
       node->negated = negated;
-      if (left->kind != ExprKind::text && left->kind != ExprKind::subject) {
+      bool named = left->kind == ExprKind::text ||
+                   (left->kind == ExprKind::subject && left->subject == ast::Subject::named);
+      if (!named) {
         fail_at(left->pos,
              "'is done' needs the name of an action, such as: \"bow\" is done");
       }

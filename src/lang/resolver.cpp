@@ -242,11 +242,11 @@ class Resolver {
       }
       if (part_decl.shape) {
         static constexpr std::string_view kShapes[] = {"box", "sphere", "cylinder", "face"};
-        if (std::find(std::begin(kShapes), std::end(kShapes), part_decl.shape->text) == std::end(kShapes)) {
+        if (std::find(std::begin(kShapes), std::end(kShapes), lower(part_decl.shape->text)) == std::end(kShapes)) {
           d_.error(part_decl.shape->pos, fmt::format("unknown shape {}: use box, sphere, cylinder or face",
                                                      quoted(part_decl.shape->text)));
         }
-        part.shape = intern(*part_decl.shape);
+        part.shape = scene_.names.intern(lower(part_decl.shape->text));
       }
       if (part_decl.color) part.color = intern(*part_decl.color);
       parts.emplace(part.name, static_cast<Id>(model.parts.size()));
@@ -324,7 +324,14 @@ class Resolver {
 
   // --- actions -----------------------------------------------------------------------------
 
-  static std::optional<DofKind> dof_suffix(std::string_view suffix) {
+  static std::string lower(std::string_view text) {
+    std::string out(text);
+    for (char& c : out) c = (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c;
+    return out;
+  }
+
+  static std::optional<DofKind> dof_suffix(std::string_view written) {
+    std::string suffix = lower(written);
     if (suffix == "pitch") return DofKind::pitch;
     if (suffix == "roll") return DofKind::roll;
     if (suffix == "yaw") return DofKind::yaw;
@@ -971,6 +978,7 @@ class Resolver {
       else actor.position = scene_.places[place].at;
     }
     if (decl.position) actor.position = to_vec(*decl.position);
+    actor.explicit_groups = decl.uses.has_value();
     if (decl.uses) {
       std::vector<bool> used(scene_.groups.size(), false);
       for (const ast::Name& name : *decl.uses) {
@@ -1042,6 +1050,11 @@ class Resolver {
                fmt::format("model {} (of actor {}) has no {} {}{}", quoted(text(model.name)),
                            quoted(text(actor.name)), deform ? "deformation" : "part", text(channel.part),
                            suggestion.empty() ? "" : fmt::format("; did you mean {}?", suggestion)));
+      if (!actor.explicit_groups) {
+        d_.note(actor.pos, fmt::format("actor {} plays every group of the scene; list the groups it "
+                                       "plays with uses {{ ... }}",
+                                       quoted(text(actor.name))));
+      }
     }
   }
 

@@ -264,6 +264,7 @@ struct Actor {
   bool controlled_by_user = false;
   Vec3 position;
   std::vector<Id> groups;  // action and script groups, in scene order
+  bool explicit_groups = false;  // written `uses { ... }` (else every group of the scene)
   std::vector<PropertyInit> properties;
   std::uint32_t starts_first = 0, starts_count = 0;  // commands in Scene::commands
 };

@@ -110,3 +110,16 @@ TEST(Lexer, ReportsAStrayCharacter) {
 
 }  // namespace
 }  // namespace improv::lang
+
+namespace improv::lang {
+namespace {
+
+TEST(Lexer, TheTypographicApostropheWorksInDoesnt) {
+  auto l = run("doesn\xE2\x80\x99t");
+  ASSERT_EQ(l->tokens.size(), 2u);
+  EXPECT_EQ(l->tokens[0].keyword, Keyword::doesnt);
+  EXPECT_TRUE(l->diagnostics.all().empty());
+}
+
+}  // namespace
+}  // namespace improv::lang

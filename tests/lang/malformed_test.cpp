@@ -55,6 +55,7 @@ const Case kCases[] = {
     {"define SCRIPT \"s\" { { wait until { my \"x\" does equal 3 } } }", "expected 'not'", 1, 48},
     {"define SCRIPT \"s\" { { wait until { my \"x\" is greater 3 } } }", "expected 'than'", 1, 54},
     {"define SCRIPT \"s\" { { wait until { 3 is done } } }", "'is done' needs the name of an action", 1, 36},
+    {"define SCRIPT \"s\" { { wait until { it is done } } }", "'is done' needs the name of an action", 1, 36},
     {"define SCRIPT \"s\" { { say hello } }", "the quoted text to say", 1, 27},
     {"define SCRIPT \"s\" { { show widget \"x\" } }", "'button', 'slider' or 'choice'", 1, 28},
     {"define SCRIPT \"s\" { { show slider \"Mood\" for 3 } }", "a slider sets a property", 1, 46},

@@ -266,6 +266,13 @@ TEST(Parser, ReportsEveryBrokenDeclarationInOnePass) {
   EXPECT_EQ(p->file.scripts.at(0).name.text, "ok");
 }
 
+TEST(Parser, ResumesAfterAnErrorAtDeclarationsWithoutDefine) {
+  auto p = parse("define ACTION \"a\" { R_UP_ARM } SCRIPT \"s\" { { \"a\" } } GROUP G ACTION a");
+  EXPECT_EQ(p->diagnostics.error_count(), 1) << p->errors();
+  EXPECT_EQ(p->file.scripts.size(), 1u);
+  EXPECT_EQ(p->file.groups.size(), 1u);
+}
+
 TEST(Parser, ParsesDirectiveCommands) {
   SourceSet sources;
   Diagnostics diagnostics;
