@@ -1,8 +1,8 @@
 // The improv command: check, run and serve scenes.
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
 
 #include "lang/loader.h"
@@ -16,7 +16,8 @@ int check(const std::vector<std::string>& files) {
   std::string report = diagnostics.render(sources);
   std::fputs(report.c_str(), stderr);
   if (!scene) {
-    fmt::print(stderr, "{} error{}\n", diagnostics.error_count(), diagnostics.error_count() == 1 ? "" : "s");
+    fmt::print(stderr, "{} error{}\n", diagnostics.error_count(),
+               diagnostics.error_count() == 1 ? "" : "s");
     return 1;
   }
   fmt::print("{}\n", scene->summary());
@@ -30,7 +31,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   std::vector<std::string> check_files;
-  auto* check_command = app.add_subcommand("check", "Check scene files and print what the scene holds");
+  auto* check_command =
+      app.add_subcommand("check", "Check scene files and print what the scene holds");
   check_command->add_option("files", check_files, "Scene files (.improv)")->required();
 
   CLI11_PARSE(app, argc, argv);

@@ -12,13 +12,17 @@ namespace {
 std::string generate_scene(int actions) {
   std::string text;
   text.reserve(static_cast<std::size_t>(actions) * 400);
-  text += "define DECISION_RULE \"fit\"\n{\n  subset \"Calm\" scale 1\n"
-          "  factor {\n    my \"confidence\" is greater than\n      its \"confidence\" to within 0.3\n  } influence .5\n}\n"
-          "define SUBSET \"Calm\"\n{ it is \"reactive\" and \"conversational\" or \"generic\" }\n";
+  text +=
+      "define DECISION_RULE \"fit\"\n{\n  subset \"Calm\" scale 1\n"
+      "  factor {\n    my \"confidence\" is greater than\n      its \"confidence\" to within 0.3\n "
+      " } influence .5\n}\n"
+      "define SUBSET \"Calm\"\n{ it is \"reactive\" and \"conversational\" or \"generic\" }\n";
   for (int i = 0; i < actions; ++i) {
     text += fmt::format(
-        "define ACTION \"Gesture {}\"\n{{\n  is \"reactive\" and \"conversational\"\n  \"confidence\" is .{}\n"
-        "  R_UP_ARM    25:55 0 -35:65    {{ N0 0 N0 }}\n  R_LO_ARM    55:95 0  0        {{ N1 0 0 }}\n"
+        "define ACTION \"Gesture {}\"\n{{\n  is \"reactive\" and \"conversational\"\n  "
+        "\"confidence\" is .{}\n"
+        "  R_UP_ARM    25:55 0 -35:65    {{ N0 0 N0 }}\n  R_LO_ARM    55:95 0  0        {{ N1 0 0 "
+        "}}\n"
         "  R_HAND     -40:25 75:-25 120  {{ N1 N2 0 }}\n}}\n",
         i, i % 10);
     if (i % 8 == 7) {
@@ -27,13 +31,15 @@ std::string generate_scene(int actions) {
       for (int j = i - 7; j <= i; ++j) text += fmt::format(" \"Gesture {}\"", j);
       text += " }\n";
       text += fmt::format(
-          "define SCRIPT \"Choose {}\"\n{{\n  {{ choose from {{ entire set of \"Group {}\" }} based on \"fit\" }}\n"
+          "define SCRIPT \"Choose {}\"\n{{\n  {{ choose from {{ entire set of \"Group {}\" }} "
+          "based on \"fit\" }}\n"
           "  {{ continue for between 3 and 12 seconds }}\n  {{ repeat }}\n}}\n",
           g, g);
     }
   }
   for (int a = 0; a < 100; ++a) {
-    text += fmt::format("define ACTOR \"Actor {}\" {{ \"confidence\" is .5 \"mood\" is .{} }}\n", a, a % 10);
+    text += fmt::format("define ACTOR \"Actor {}\" {{ \"confidence\" is .5 \"mood\" is .{} }}\n", a,
+                        a % 10);
   }
   return text;
 }
@@ -49,7 +55,8 @@ void BM_CheckGeneratedScene(benchmark::State& state) {
     benchmark::DoNotOptimize(scene);
   }
   state.counters["lines"] = static_cast<double>(lines);
-  state.counters["lines/s"] = benchmark::Counter(static_cast<double>(lines) * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["lines/s"] = benchmark::Counter(static_cast<double>(lines) * state.iterations(),
+                                                 benchmark::Counter::kIsRate);
   state.SetBytesProcessed(static_cast<std::int64_t>(text.size()) * state.iterations());
 }
 // 11,264 actions make a scene of just over 100,000 lines.

@@ -3,8 +3,8 @@
 // text that parses to the same text again (the printer's round trip).
 
 #include <cstdint>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include "lang/lexer.h"
@@ -47,7 +47,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   bool clean_again = false;
   std::string twice = print_or_empty(once, &clean_again);
   if (!clean_again || once != twice) {
-    std::fprintf(stderr, "round trip failed\n--- once ---\n%s\n--- twice ---\n%s\n", once.c_str(), twice.c_str());
+    std::fprintf(stderr, "round trip failed\n--- once ---\n%s\n--- twice ---\n%s\n", once.c_str(),
+                 twice.c_str());
     std::abort();
   }
   return 0;

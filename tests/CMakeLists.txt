@@ -16,3 +16,11 @@ target_compile_definitions(improv_tests PRIVATE
   IMPROV_BINARY="$<TARGET_FILE:improv>")
 add_dependencies(improv_tests improv)
 gtest_discover_tests(improv_tests DISCOVERY_TIMEOUT 60)
+
+# Style is never a review topic: every C++ file must be as clang-format (.clang-format) writes it.
+find_program(CLANG_FORMAT clang-format REQUIRED)
+file(GLOB_RECURSE IMPROV_CXX_FILES CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/src/*.h ${PROJECT_SOURCE_DIR}/src/*.cpp
+  ${PROJECT_SOURCE_DIR}/apps/*.cpp ${PROJECT_SOURCE_DIR}/tests/*.cpp
+  ${PROJECT_SOURCE_DIR}/bench/*.cpp ${PROJECT_SOURCE_DIR}/fuzz/*.cpp)
+add_test(NAME Style.ClangFormat COMMAND ${CLANG_FORMAT} --dry-run -Werror ${IMPROV_CXX_FILES})

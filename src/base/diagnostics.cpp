@@ -24,8 +24,8 @@ std::string Diagnostics::render(const Diagnostic& d, const SourceSet& sources) {
     return fmt::format("{}: {}\n", severity, d.message);
   }
   const SourceFile& file = sources.file(d.pos.file);
-  std::string out = fmt::format("{}:{}:{}: {}: {}\n", file.path(), d.pos.line, d.pos.column,
-                                severity, d.message);
+  std::string out =
+      fmt::format("{}:{}:{}: {}: {}\n", file.path(), d.pos.line, d.pos.column, severity, d.message);
   std::string_view line = file.line(d.pos.line);
   if (line.empty() && d.pos.line > file.line_count()) return out;
   out += "  ";

@@ -13,8 +13,8 @@ SourceFile::SourceFile(std::string path, std::string text)
 std::string_view SourceFile::line(std::uint32_t line) const {
   if (line == 0 || line > line_starts_.size()) return {};
   std::uint32_t begin = line_starts_[line - 1];
-  std::uint32_t end =
-      line < line_starts_.size() ? line_starts_[line] - 1 : static_cast<std::uint32_t>(text_.size());
+  std::uint32_t end = line < line_starts_.size() ? line_starts_[line] - 1
+                                                 : static_cast<std::uint32_t>(text_.size());
   std::string_view result(text_.data() + begin, end - begin);
   if (!result.empty() && result.back() == '\r') result.remove_suffix(1);
   return result;

@@ -46,21 +46,24 @@ enum class ExprKind {
   noise,     // N0 .. N9
   time,      // t: seconds since the action started
   negate,    // -a
-  add, subtract, multiply, divide,
-  call,      // sin(a), cos(a), min(a, b), max(a, b), clamp(a, lo, hi), abs(a)
-  choose,    // choose from { ... } [based on "rule"], as a target
+  add,
+  subtract,
+  multiply,
+  divide,
+  call,    // sin(a), cos(a), min(a, b), max(a, b), clamp(a, lo, hi), abs(a)
+  choose,  // choose from { ... } [based on "rule"], as a target
 };
 
 struct Expr {
   ExprKind kind = ExprKind::number;
   SourcePos pos;
-  double number = 0;                // number; truth (0 or 1); noise octave
-  Name name;                        // text; subject (named/current); property; call function
-  Subject subject = Subject::me;    // subject; owner of property and location
-  Name owner;                       // the owner's name when subject is named or current
-  std::vector<ExprPtr> operands;    // negate, binary ops, call arguments; property argument [0]
-  std::shared_ptr<Choice> choice;   // choose
-  bool of_form = false;             // property/location written `"mood" of X` (for printing)
+  double number = 0;               // number; truth (0 or 1); noise octave
+  Name name;                       // text; subject (named/current); property; call function
+  Subject subject = Subject::me;   // subject; owner of property and location
+  Name owner;                      // the owner's name when subject is named or current
+  std::vector<ExprPtr> operands;   // negate, binary ops, call arguments; property argument [0]
+  std::shared_ptr<Choice> choice;  // choose
+  bool of_form = false;            // property/location written `"mood" of X` (for printing)
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -70,13 +73,13 @@ struct Condition;
 using ConditionPtr = std::unique_ptr<Condition>;
 
 enum class ConditionKind {
-  compare,  // a equals b [to within s], a is greater than b, a is between x and y, ...
-  is_tag,   // it is "reactive", current "Joke" is "completed"
-  is_done,  // "turn to camera" is done
-  value,    // a plain value: his/her "Charisma" (its value is the truth)
-  both,     // a and b
-  either,   // a or b
-  negation, // not a
+  compare,   // a equals b [to within s], a is greater than b, a is between x and y, ...
+  is_tag,    // it is "reactive", current "Joke" is "completed"
+  is_done,   // "turn to camera" is done
+  value,     // a plain value: his/her "Charisma" (its value is the truth)
+  both,      // a and b
+  either,    // a or b
+  negation,  // not a
 };
 
 enum class Comparison { equals, greater_than, less_than, between };
@@ -94,13 +97,13 @@ struct Condition {
   ConditionKind kind = ConditionKind::value;
   SourcePos pos;
   Comparison comparison = Comparison::equals;
-  bool negated = false;     // compare / is_tag: not equals, is not greater than, is not "x"
+  bool negated = false;  // compare / is_tag: not equals, is not greater than, is not "x"
   Wording wording = Wording::plain;
-  ExprPtr left;             // compare, is_tag subject, value
-  ExprPtr right;            // compare target (or range low for between)
-  ExprPtr right_high;       // between: range high
+  ExprPtr left;        // compare, is_tag subject, value
+  ExprPtr right;       // compare target (or range low for between)
+  ExprPtr right_high;  // between: range high
   Spread spread;
-  Name tag;                 // is_tag; is_done names the action
+  Name tag;                            // is_tag; is_done names the action
   std::vector<ConditionPtr> operands;  // both, either, negation
 };
 
@@ -118,10 +121,10 @@ enum class ItemKind {
 struct Item {
   ItemKind kind = ItemKind::name;
   SourcePos pos;
-  Name name;                       // name; entire_set group
-  Subject subject = Subject::me;   // subject
-  std::vector<ExprPtr> except;     // others/everyone except ...
-  std::optional<double> weight;    // "Rock" .5
+  Name name;                      // name; entire_set group
+  Subject subject = Subject::me;  // subject
+  std::vector<ExprPtr> except;    // others/everyone except ...
+  std::optional<double> weight;   // "Rock" .5
 };
 
 struct ItemList {
@@ -139,22 +142,22 @@ struct Choice {
 // Script commands and clauses.
 
 struct Duration {
-  ExprPtr seconds;       // for N seconds; or the low end of between A and B
-  ExprPtr seconds_high;  // between A and B seconds
-  bool minutes = false;  // written in minutes (values are still in the author's unit)
-  bool singular = false; // written `second` / `minute`
+  ExprPtr seconds;        // for N seconds; or the low end of between A and B
+  ExprPtr seconds_high;   // between A and B seconds
+  bool minutes = false;   // written in minutes (values are still in the author's unit)
+  bool singular = false;  // written `second` / `minute`
 };
 
 enum class CommandKind {
-  run,       // "X", do "X", "X" for 2 seconds, "X" toward "Camera", do "X" to T
-  choose,    // choose from { ... } [based on "rule"] (runs what it picks)
-  hold,      // wait / continue: for N seconds, for between A and B seconds, until { ... }
-  repeat,    // repeat
-  set,       // set my "Appetite" to 0
-  cue,       // cue { others except player } to "Listen To Joke" [to me]
-  say,       // say "text"
-  show,      // show button "Label" to COMMAND; show slider "Label" for my "mood" [from A to B]
-  hide,      // hide "Label"
+  run,     // "X", do "X", "X" for 2 seconds, "X" toward "Camera", do "X" to T
+  choose,  // choose from { ... } [based on "rule"] (runs what it picks)
+  hold,    // wait / continue: for N seconds, for between A and B seconds, until { ... }
+  repeat,  // repeat
+  set,     // set my "Appetite" to 0
+  cue,     // cue { others except player } to "Listen To Joke" [to me]
+  say,     // say "text"
+  show,    // show button "Label" to COMMAND; show slider "Label" for my "mood" [from A to B]
+  hide,    // hide "Label"
 };
 
 enum class HoldWord { wait, continue_ };
@@ -168,20 +171,20 @@ struct Command {
   SourcePos pos;
   // run / cue: the action or script; show/hide: the widget label; say: the text
   Name name;
-  bool explicit_do = false;                 // run: written `do "X"`
-  std::shared_ptr<Choice> choice;           // choose
-  ExprPtr target;                           // run/choose: to T; cue: to T (the cuees' `it`)
-  bool toward = false;                      // run: written `toward T`
-  std::optional<Duration> duration;         // run/choose: for N seconds; hold: for ...
-  HoldWord hold_word = HoldWord::wait;      // hold
-  ConditionPtr until;                       // hold: until { ... }
-  ExprPtr property;                         // set: the property; slider: what it sets
-  ExprPtr value;                            // set: the new value
-  ItemList recipients;                      // cue
-  WidgetKind widget = WidgetKind::button;   // show
-  std::vector<CommandPtr> body;             // show button/choice: the command(s) it runs
-  ExprPtr low, high;                        // slider range
-  std::vector<Name> options;                // choice list options
+  bool explicit_do = false;                // run: written `do "X"`
+  std::shared_ptr<Choice> choice;          // choose
+  ExprPtr target;                          // run/choose: to T; cue: to T (the cuees' `it`)
+  bool toward = false;                     // run: written `toward T`
+  std::optional<Duration> duration;        // run/choose: for N seconds; hold: for ...
+  HoldWord hold_word = HoldWord::wait;     // hold
+  ConditionPtr until;                      // hold: until { ... }
+  ExprPtr property;                        // set: the property; slider: what it sets
+  ExprPtr value;                           // set: the new value
+  ItemList recipients;                     // cue
+  WidgetKind widget = WidgetKind::button;  // show
+  std::vector<CommandPtr> body;            // show button/choice: the command(s) it runs
+  ExprPtr low, high;                       // slider range
+  std::vector<Name> options;               // choice list options
 };
 
 struct Clause {
@@ -227,12 +230,12 @@ struct ActionDecl {
   std::vector<ActionLine> lines;
   std::vector<PropertyDecl> properties;
   std::vector<TagsDecl> tags;
-  std::optional<double> tempo;       // tempo N: cycles per second of its master clock
+  std::optional<double> tempo;         // tempo N: cycles per second of its master clock
   std::optional<Duration> transition;  // transition N seconds
-  std::optional<Duration> lasts;     // lasts N seconds: the action ends and reports done
-  ExprPtr moves_to;                  // moves to T [speed S]: locomotion of the root
-  std::optional<double> speed;       // metres per second
-  ExprPtr turns_toward;              // turns toward T
+  std::optional<Duration> lasts;       // lasts N seconds: the action ends and reports done
+  ExprPtr moves_to;                    // moves to T [speed S]: locomotion of the root
+  std::optional<double> speed;         // metres per second
+  ExprPtr turns_toward;                // turns toward T
 };
 
 struct ScriptDecl {
@@ -296,8 +299,8 @@ struct ActorDecl {
   bool prop = false;  // define PROP: a light-weight actor, usually without a mind
   std::optional<Name> model;
   bool controlled_by_user = false;
-  std::optional<Name> place;   // at "center"
-  std::optional<Vec3> position;  // at 1 0 2
+  std::optional<Name> place;              // at "center"
+  std::optional<Vec3> position;           // at 1 0 2
   std::optional<std::vector<Name>> uses;  // uses { "Stances" "BEHAVIOR" }: its groups
   std::vector<PropertyDecl> properties;
   std::vector<TagsDecl> tags;
@@ -321,11 +324,11 @@ struct PartDecl {
   SourcePos pos;
   Name name;
   std::optional<Name> parent;
-  Vec3 at;                    // joint position in the parent's frame, metres
-  std::optional<Vec3> size;   // box extents, metres
-  std::optional<Vec3> center; // the shape's centre relative to the joint, metres
-  std::optional<Name> shape;  // box (default), sphere, cylinder, face
-  std::optional<Name> color;  // "#c08040" or a colour name
+  Vec3 at;                     // joint position in the parent's frame, metres
+  std::optional<Vec3> size;    // box extents, metres
+  std::optional<Vec3> center;  // the shape's centre relative to the joint, metres
+  std::optional<Name> shape;   // box (default), sphere, cylinder, face
+  std::optional<Name> color;   // "#c08040" or a colour name
 };
 
 struct DeformDecl {

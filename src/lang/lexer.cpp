@@ -15,56 +15,106 @@ struct KeywordEntry {
 };
 
 constexpr KeywordEntry kKeywords[] = {
-    {"define", Keyword::define},     {"include", Keyword::include},
-    {"action", Keyword::action},     {"actions", Keyword::actions},
-    {"script", Keyword::script},     {"scripts", Keyword::scripts},
-    {"group", Keyword::group},       {"decision", Keyword::decision},
-    {"rule", Keyword::rule},         {"decision_rule", Keyword::decision_rule},
-    {"subset", Keyword::subset},     {"factor", Keyword::factor},
-    {"influence", Keyword::influence}, {"scale", Keyword::scale},
-    {"actor", Keyword::actor},       {"prop", Keyword::prop},
-    {"place", Keyword::place},       {"buffer", Keyword::buffer},
-    {"model", Keyword::model},       {"part", Keyword::part},
-    {"on", Keyword::on},             {"at", Keyword::at},
-    {"size", Keyword::size},         {"shape", Keyword::shape},
-    {"color", Keyword::color},       {"deform", Keyword::deform},
-    {"of", Keyword::of},             {"do", Keyword::do_},
-    {"to", Keyword::to},             {"toward", Keyword::toward},
-    {"towards", Keyword::towards},   {"wait", Keyword::wait},
-    {"until", Keyword::until},       {"continue", Keyword::continue_},
-    {"for", Keyword::for_},          {"between", Keyword::between},
-    {"and", Keyword::and_},          {"or", Keyword::or_},
-    {"not", Keyword::not_},          {"repeat", Keyword::repeat},
-    {"set", Keyword::set},           {"cue", Keyword::cue},
-    {"choose", Keyword::choose},     {"from", Keyword::from},
-    {"based", Keyword::based},       {"entire", Keyword::entire},
-    {"others", Keyword::others},     {"except", Keyword::except},
-    {"everyone", Keyword::everyone}, {"player", Keyword::player},
-    {"me", Keyword::me},             {"my", Keyword::my},
-    {"it", Keyword::it},             {"its", Keyword::its},
-    {"his", Keyword::his},           {"her", Keyword::her},
-    {"his/her", Keyword::his_her},   {"their", Keyword::their},
-    {"current", Keyword::current},   {"is", Keyword::is},
-    {"does", Keyword::does},         {"doesn't", Keyword::doesnt},
-    {"equal", Keyword::equal},       {"equals", Keyword::equals},
-    {"greater", Keyword::greater},   {"less", Keyword::less},
-    {"than", Keyword::than},         {"within", Keyword::within},
-    {"above", Keyword::above},       {"below", Keyword::below},
-    {"done", Keyword::done},         {"location", Keyword::location},
-    {"second", Keyword::second},     {"seconds", Keyword::seconds},
-    {"minute", Keyword::minute},     {"minutes", Keyword::minutes},
-    {"say", Keyword::say},           {"true", Keyword::true_},
-    {"false", Keyword::false_},      {"yes", Keyword::yes},
-    {"no", Keyword::no},             {"controlled", Keyword::controlled},
-    {"by", Keyword::by},             {"user", Keyword::user},
-    {"starts", Keyword::starts},     {"with", Keyword::with},
-    {"tempo", Keyword::tempo},       {"transition", Keyword::transition},
-    {"lasts", Keyword::lasts},       {"moves", Keyword::moves},
-    {"turns", Keyword::turns},       {"speed", Keyword::speed},
-    {"uses", Keyword::uses},         {"show", Keyword::show},
-    {"hide", Keyword::hide},         {"button", Keyword::button},
-    {"slider", Keyword::slider},     {"choice", Keyword::choice},
-    {"if", Keyword::if_},            {"then", Keyword::then},
+    {"define", Keyword::define},
+    {"include", Keyword::include},
+    {"action", Keyword::action},
+    {"actions", Keyword::actions},
+    {"script", Keyword::script},
+    {"scripts", Keyword::scripts},
+    {"group", Keyword::group},
+    {"decision", Keyword::decision},
+    {"rule", Keyword::rule},
+    {"decision_rule", Keyword::decision_rule},
+    {"subset", Keyword::subset},
+    {"factor", Keyword::factor},
+    {"influence", Keyword::influence},
+    {"scale", Keyword::scale},
+    {"actor", Keyword::actor},
+    {"prop", Keyword::prop},
+    {"place", Keyword::place},
+    {"buffer", Keyword::buffer},
+    {"model", Keyword::model},
+    {"part", Keyword::part},
+    {"on", Keyword::on},
+    {"at", Keyword::at},
+    {"size", Keyword::size},
+    {"shape", Keyword::shape},
+    {"color", Keyword::color},
+    {"deform", Keyword::deform},
+    {"of", Keyword::of},
+    {"do", Keyword::do_},
+    {"to", Keyword::to},
+    {"toward", Keyword::toward},
+    {"towards", Keyword::towards},
+    {"wait", Keyword::wait},
+    {"until", Keyword::until},
+    {"continue", Keyword::continue_},
+    {"for", Keyword::for_},
+    {"between", Keyword::between},
+    {"and", Keyword::and_},
+    {"or", Keyword::or_},
+    {"not", Keyword::not_},
+    {"repeat", Keyword::repeat},
+    {"set", Keyword::set},
+    {"cue", Keyword::cue},
+    {"choose", Keyword::choose},
+    {"from", Keyword::from},
+    {"based", Keyword::based},
+    {"entire", Keyword::entire},
+    {"others", Keyword::others},
+    {"except", Keyword::except},
+    {"everyone", Keyword::everyone},
+    {"player", Keyword::player},
+    {"me", Keyword::me},
+    {"my", Keyword::my},
+    {"it", Keyword::it},
+    {"its", Keyword::its},
+    {"his", Keyword::his},
+    {"her", Keyword::her},
+    {"his/her", Keyword::his_her},
+    {"their", Keyword::their},
+    {"current", Keyword::current},
+    {"is", Keyword::is},
+    {"does", Keyword::does},
+    {"doesn't", Keyword::doesnt},
+    {"equal", Keyword::equal},
+    {"equals", Keyword::equals},
+    {"greater", Keyword::greater},
+    {"less", Keyword::less},
+    {"than", Keyword::than},
+    {"within", Keyword::within},
+    {"above", Keyword::above},
+    {"below", Keyword::below},
+    {"done", Keyword::done},
+    {"location", Keyword::location},
+    {"second", Keyword::second},
+    {"seconds", Keyword::seconds},
+    {"minute", Keyword::minute},
+    {"minutes", Keyword::minutes},
+    {"say", Keyword::say},
+    {"true", Keyword::true_},
+    {"false", Keyword::false_},
+    {"yes", Keyword::yes},
+    {"no", Keyword::no},
+    {"controlled", Keyword::controlled},
+    {"by", Keyword::by},
+    {"user", Keyword::user},
+    {"starts", Keyword::starts},
+    {"with", Keyword::with},
+    {"tempo", Keyword::tempo},
+    {"transition", Keyword::transition},
+    {"lasts", Keyword::lasts},
+    {"moves", Keyword::moves},
+    {"turns", Keyword::turns},
+    {"speed", Keyword::speed},
+    {"uses", Keyword::uses},
+    {"show", Keyword::show},
+    {"hide", Keyword::hide},
+    {"button", Keyword::button},
+    {"slider", Keyword::slider},
+    {"choice", Keyword::choice},
+    {"if", Keyword::if_},
+    {"then", Keyword::then},
     {"else", Keyword::else_},
 };
 
@@ -125,7 +175,9 @@ class Lexer {
   }
 
  private:
-  SourcePos here() const { return SourcePos{file_id_, line_, static_cast<std::uint32_t>(at_ - line_start_ + 1)}; }
+  SourcePos here() const {
+    return SourcePos{file_id_, line_, static_cast<std::uint32_t>(at_ - line_start_ + 1)};
+  }
 
   bool skip_space_and_comments() {
     bool skipped = false;
@@ -158,18 +210,30 @@ class Lexer {
       return true;
     };
     switch (c) {
-      case '{': return single(TokenKind::lbrace);
-      case '}': return single(TokenKind::rbrace);
-      case '(': return single(TokenKind::lparen);
-      case ')': return single(TokenKind::rparen);
-      case ':': return single(TokenKind::colon);
-      case ',': return single(TokenKind::comma);
-      case '+': return single(TokenKind::plus);
-      case '-': return single(TokenKind::minus);
-      case '*': return single(TokenKind::star);
-      case '/': return single(TokenKind::slash);
-      case '"': return lex_string(token, 1);
-      default: break;
+      case '{':
+        return single(TokenKind::lbrace);
+      case '}':
+        return single(TokenKind::rbrace);
+      case '(':
+        return single(TokenKind::lparen);
+      case ')':
+        return single(TokenKind::rparen);
+      case ':':
+        return single(TokenKind::colon);
+      case ',':
+        return single(TokenKind::comma);
+      case '+':
+        return single(TokenKind::plus);
+      case '-':
+        return single(TokenKind::minus);
+      case '*':
+        return single(TokenKind::star);
+      case '/':
+        return single(TokenKind::slash);
+      case '"':
+        return lex_string(token, 1);
+      default:
+        break;
     }
     if (is_curly_quote(text_, at_)) return lex_string(token, 3);
     if (is_digit(c) || (c == '.' && at_ + 1 < text_.size() && is_digit(text_[at_ + 1]))) {
@@ -179,9 +243,12 @@ class Lexer {
     // Skip one whole UTF-8 character so the message shows it intact.
     std::size_t length = 1;
     auto lead = static_cast<unsigned char>(c);
-    if (lead >= 0xF0) length = 4;
-    else if (lead >= 0xE0) length = 3;
-    else if (lead >= 0xC0) length = 2;
+    if (lead >= 0xF0)
+      length = 4;
+    else if (lead >= 0xE0)
+      length = 3;
+    else if (lead >= 0xC0)
+      length = 2;
     length = std::min(length, text_.size() - at_);
     std::string_view shown = text_.substr(at_, length);
     if (c == '.') {
@@ -200,13 +267,15 @@ class Lexer {
     at_ += quote_length;
     for (;;) {
       if (at_ >= text_.size() || text_[at_] == '\n') {
-        diagnostics_.error(token.pos, "unterminated name: a quoted name must end with \" on the same line");
+        diagnostics_.error(token.pos,
+                           "unterminated name: a quoted name must end with \" on the same line");
         token.kind = TokenKind::string;
         token.text = text_.substr(begin, at_ - begin);
         return true;
       }
       char c = text_[at_];
-      if (c == '\\' && at_ + 1 < text_.size() && (text_[at_ + 1] == '"' || text_[at_ + 1] == '\\')) {
+      if (c == '\\' && at_ + 1 < text_.size() &&
+          (text_[at_ + 1] == '"' || text_[at_ + 1] == '\\')) {
         at_ += 2;
         continue;
       }
@@ -235,7 +304,8 @@ class Lexer {
     // A number runs into letters, digits or another point: "1.2.3", "5abc", "3x".
     if (at_ < text_.size() && (is_word_char(text_[at_]) || text_[at_] == '.')) {
       while (at_ < text_.size() && (is_word_char(text_[at_]) || text_[at_] == '.')) ++at_;
-      diagnostics_.error(token.pos, fmt::format("malformed number '{}'", text_.substr(begin, at_ - begin)));
+      diagnostics_.error(token.pos,
+                         fmt::format("malformed number '{}'", text_.substr(begin, at_ - begin)));
       token.kind = TokenKind::number;
       token.text = text_.substr(begin, at_ - begin);
       token.number = 0;

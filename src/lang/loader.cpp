@@ -16,7 +16,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-ast::File parse_one(std::string path, std::string text, SourceSet& sources, Diagnostics& diagnostics) {
+ast::File parse_one(std::string path, std::string text, SourceSet& sources,
+                    Diagnostics& diagnostics) {
   std::uint32_t id = sources.add(std::move(path), std::move(text));
   std::vector<Token> tokens = lex(sources.file(id), id, diagnostics);
   return parse_file(tokens, id, diagnostics);
@@ -26,7 +27,8 @@ void add_prelude(LoadedFiles& loaded, SourceSet& sources, Diagnostics& diagnosti
   if (sources.size() != kPreludeFileId) {
     diagnostics.error({}, "internal: the prelude must be the first file of a SourceSet");
   }
-  loaded.files.push_back(parse_one(std::string(kPreludePath), std::string(prelude_text()), sources, diagnostics));
+  loaded.files.push_back(
+      parse_one(std::string(kPreludePath), std::string(prelude_text()), sources, diagnostics));
 }
 
 class FileLoader {
@@ -41,7 +43,8 @@ class FileLoader {
     for (std::size_t i = 0; i < stack_.size(); ++i) {
       if (stack_[i] != canonical) continue;
       std::string cycle;
-      for (std::size_t j = i; j < stack_.size(); ++j) cycle += stack_[j].filename().string() + " -> ";
+      for (std::size_t j = i; j < stack_.size(); ++j)
+        cycle += stack_[j].filename().string() + " -> ";
       cycle += canonical.filename().string();
       diagnostics_.error(included_at, fmt::format("cycle of includes: {}", cycle));
       return;
@@ -101,7 +104,8 @@ LoadedFiles parse_texts(const std::vector<std::pair<std::string, std::string>>& 
                         SourceSet& sources, Diagnostics& diagnostics) {
   LoadedFiles loaded;
   add_prelude(loaded, sources, diagnostics);
-  for (const auto& [name, text] : texts) loaded.files.push_back(parse_one(name, text, sources, diagnostics));
+  for (const auto& [name, text] : texts)
+    loaded.files.push_back(parse_one(name, text, sources, diagnostics));
   return loaded;
 }
 

@@ -22,11 +22,16 @@ constexpr int kMaxDepth = 200;  // nesting of braces, parentheses and expression
 
 std::string describe(const Token& token) {
   switch (token.kind) {
-    case T::end: return "the end of the file";
-    case T::string: return fmt::format("the name {}", token.text);
-    case T::number: return fmt::format("the number {}", token.text);
-    case T::word: return fmt::format("'{}'", token.text);
-    default: return fmt::format("'{}'", token.text);
+    case T::end:
+      return "the end of the file";
+    case T::string:
+      return fmt::format("the name {}", token.text);
+    case T::number:
+      return fmt::format("the number {}", token.text);
+    case T::word:
+      return fmt::format("'{}'", token.text);
+    default:
+      return fmt::format("'{}'", token.text);
   }
 }
 
@@ -173,8 +178,10 @@ class Parser {
   // A number literal, with an optional sign.
   double parse_signed_number(std::string_view what) {
     bool negative = false;
-    if (accept(T::minus)) negative = true;
-    else accept(T::plus);
+    if (accept(T::minus))
+      negative = true;
+    else
+      accept(T::plus);
     const Token& token = expect(T::number, what);
     return negative ? -token.number : token.number;
   }
@@ -229,8 +236,9 @@ class Parser {
     }
     const Token& kind = peek();
     if (kind.kind != T::word) {
-      fail_expected("what to define (ACTION, SCRIPT, GROUP, DECISION_RULE, SUBSET, ACTOR, PROP, "
-                    "PLACE, BUFFER or MODEL)");
+      fail_expected(
+          "what to define (ACTION, SCRIPT, GROUP, DECISION_RULE, SUBSET, ACTOR, PROP, "
+          "PLACE, BUFFER or MODEL)");
     }
     switch (kind.keyword) {
       case K::action:
@@ -267,8 +275,8 @@ class Parser {
       case K::prop:
         advance();
         accept(T::colon);
-        file.order.emplace_back(
-            Kind::actor, push(file.actors, parse_actor(first.pos, kind.keyword == K::prop)));
+        file.order.emplace_back(Kind::actor,
+                                push(file.actors, parse_actor(first.pos, kind.keyword == K::prop)));
         return;
       case K::place:
         advance();
@@ -342,10 +350,18 @@ class Parser {
     }
     const Token& unit = peek();
     switch (unit.keyword) {
-      case K::second: duration.singular = true; break;
-      case K::seconds: break;
-      case K::minute: duration.singular = true; duration.minutes = true; break;
-      case K::minutes: duration.minutes = true; break;
+      case K::second:
+        duration.singular = true;
+        break;
+      case K::seconds:
+        break;
+      case K::minute:
+        duration.singular = true;
+        duration.minutes = true;
+        break;
+      case K::minutes:
+        duration.minutes = true;
+        break;
       default:
         fail_expected("'seconds' (or 'minutes') after the duration");
     }
@@ -464,9 +480,12 @@ class Parser {
     decl.pos = pos;
     decl.name = parse_name("the group's name");
     expect(K::of);
-    if (accept(K::actions) || accept(K::action)) decl.kind = ast::GroupKind::actions;
-    else if (accept(K::scripts) || accept(K::script)) decl.kind = ast::GroupKind::scripts;
-    else fail_expected("'actions' or 'scripts'");
+    if (accept(K::actions) || accept(K::action))
+      decl.kind = ast::GroupKind::actions;
+    else if (accept(K::scripts) || accept(K::script))
+      decl.kind = ast::GroupKind::scripts;
+    else
+      fail_expected("'actions' or 'scripts'");
     if (accept(K::transition)) decl.transition = parse_duration();
     expect(T::lbrace, "'{' and the group's members");
     while (!accept(T::rbrace)) {
@@ -565,8 +584,10 @@ class Parser {
         expect(K::user);
         decl.controlled_by_user = true;
       } else if (accept(K::at)) {
-        if (at_signed_number()) decl.position = parse_vec3("a coordinate");
-        else decl.place = parse_name("a place or three coordinates");
+        if (at_signed_number())
+          decl.position = parse_vec3("a coordinate");
+        else
+          decl.place = parse_name("a place or three coordinates");
       } else if (accept(K::uses)) {
         std::vector<ast::Name> groups;
         bool braced = accept(T::lbrace);
@@ -585,8 +606,9 @@ class Parser {
           decl.starts_with.push_back(parse_command());
         }
       } else {
-        fail_expected("a property (\"Courage\" is .7), 'model', 'controlled by user', 'at', "
-                      "'uses', 'starts with' or '}'");
+        fail_expected(
+            "a property (\"Courage\" is .7), 'model', 'controlled by user', 'at', "
+            "'uses', 'starts with' or '}'");
       }
     }
     return decl;
@@ -622,13 +644,20 @@ class Parser {
         part.pos = advance().pos;
         part.name = parse_name("the part's name");
         for (;;) {
-          if (accept(K::on)) part.parent = parse_name("the parent part's name");
-          else if (accept(K::at)) part.at = parse_vec3("a coordinate (x y z in metres)");
-          else if (accept(K::size)) part.size = parse_vec3("a size (x y z in metres)");
-          else if (accept_word("center")) part.center = parse_vec3("the shape's centre (x y z in metres)");
-          else if (accept(K::shape)) part.shape = parse_name("a shape (box, sphere, cylinder)");
-          else if (accept(K::color)) part.color = parse_name("a colour such as \"#c08040\"");
-          else break;
+          if (accept(K::on))
+            part.parent = parse_name("the parent part's name");
+          else if (accept(K::at))
+            part.at = parse_vec3("a coordinate (x y z in metres)");
+          else if (accept(K::size))
+            part.size = parse_vec3("a size (x y z in metres)");
+          else if (accept_word("center"))
+            part.center = parse_vec3("the shape's centre (x y z in metres)");
+          else if (accept(K::shape))
+            part.shape = parse_name("a shape (box, sphere, cylinder)");
+          else if (accept(K::color))
+            part.color = parse_name("a colour such as \"#c08040\"");
+          else
+            break;
         }
         decl.parts.push_back(std::move(part));
       } else if (at(K::deform)) {
@@ -675,7 +704,8 @@ class Parser {
         case K::continue_:
           advance();
           command->kind = ast::CommandKind::hold;
-          command->hold_word = first.keyword == K::wait ? ast::HoldWord::wait : ast::HoldWord::continue_;
+          command->hold_word =
+              first.keyword == K::wait ? ast::HoldWord::wait : ast::HoldWord::continue_;
           if (accept(K::until)) {
             if (accept(T::lbrace)) {
               command->until = parse_condition();
@@ -698,7 +728,7 @@ class Parser {
           command->property = parse_unary();
           if (command->property->kind != ExprKind::property) {
             fail_at(command->property->pos,
-                 "'set' needs a property, such as: set my \"Appetite\" to 0");
+                    "'set' needs a property, such as: set my \"Appetite\" to 0");
           }
           expect(K::to);
           command->value = parse_expression();
@@ -706,8 +736,10 @@ class Parser {
         case K::cue:
           advance();
           command->kind = ast::CommandKind::cue;
-          if (at(T::lbrace) || at(T::lparen)) command->recipients = parse_item_list();
-          else command->recipients.items.push_back(parse_item());
+          if (at(T::lbrace) || at(T::lparen))
+            command->recipients = parse_item_list();
+          else
+            command->recipients.items.push_back(parse_item());
           expect(K::to);
           command->name = parse_name("the name of the script to cue");
           if (accept(K::to)) command->target = parse_target();
@@ -732,8 +764,9 @@ class Parser {
       }
     }
     if (!at_name()) {
-      fail_expected("a command (an action or script name, do, choose, wait, continue, repeat, "
-                    "set, cue, say, show or hide)");
+      fail_expected(
+          "a command (an action or script name, do, choose, wait, continue, repeat, "
+          "set, cue, say, show or hide)");
     }
     command->name = parse_name("an action or script name");
     parse_run_modifiers(*command);
@@ -782,7 +815,7 @@ class Parser {
       command.property = parse_unary();
       if (command.property->kind != ExprKind::property) {
         fail_at(command.property->pos,
-             "a slider sets a property, such as: show slider \"Mood\" for my \"mood\"");
+                "a slider sets a property, such as: show slider \"Mood\" for my \"mood\"");
       }
       if (accept(K::from)) {
         command.low = parse_expression();
@@ -836,9 +869,7 @@ class Parser {
     return list;
   }
 
-  bool at_subject_word() const {
-    return at(K::player) || at(K::me) || at(K::it) || at_name();
-  }
+  bool at_subject_word() const { return at(K::player) || at(K::me) || at(K::it) || at_name(); }
 
   ast::Item parse_item() {
     ast::Item item;
@@ -1008,15 +1039,15 @@ class Parser {
       bool named = left->kind == ExprKind::text ||
                    (left->kind == ExprKind::subject && left->subject == ast::Subject::named);
       if (!named) {
-        fail_at(left->pos,
-             "'is done' needs the name of an action, such as: \"bow\" is done");
+        fail_at(left->pos, "'is done' needs the name of an action, such as: \"bow\" is done");
       }
       node->tag = left->kind == ExprKind::text ? left->name : left->owner;
       return node;
     }
     if (at(T::string)) return parse_tag_run(std::move(left), negated);
-    fail_expected("'greater than', 'less than', 'equal to', 'between', 'done' or a quoted tag "
-                  "after 'is'");
+    fail_expected(
+        "'greater than', 'less than', 'equal to', 'between', 'done' or a quoted tag "
+        "after 'is'");
   }
 
   // it is "reactive" and "conversational" or "generic": tags of one subject, `and` binding
@@ -1052,8 +1083,9 @@ class Parser {
       if (is_and) {
         term = join(ast::ConditionKind::both, pos, std::move(term), make_tag());
       } else {
-        result = result ? join(ast::ConditionKind::either, or_pos, std::move(result), std::move(term))
-                        : std::move(term);
+        result = result
+                     ? join(ast::ConditionKind::either, or_pos, std::move(result), std::move(term))
+                     : std::move(term);
         or_pos = pos;
         term = make_tag();
       }
@@ -1093,11 +1125,10 @@ class Parser {
     (first_side < 0 ? node.spread.below : node.spread.above) = std::move(first);
     // `and S above`: only when a number and the other side follow; else `and` joins conditions.
     if (!at(K::and_)) return;
-    std::size_t number_at = peek(1).kind == T::number ? 1
-                            : ((peek(1).kind == T::minus || peek(1).kind == T::plus) &&
-                               peek(2).kind == T::number)
-                                ? 2
-                                : 0;
+    std::size_t number_at =
+        peek(1).kind == T::number                                                              ? 1
+        : ((peek(1).kind == T::minus || peek(1).kind == T::plus) && peek(2).kind == T::number) ? 2
+                                                                                               : 0;
     K other = first_side < 0 ? K::above : K::below;
     if (number_at == 0 || !at_ahead(number_at + 1, other)) return;
     advance();  // and
@@ -1191,9 +1222,14 @@ class Parser {
 
   ast::Subject pronoun_subject(K keyword) const {
     switch (keyword) {
-      case K::my: case K::me: return ast::Subject::me;
-      case K::its: case K::it: return ast::Subject::it;
-      default: return ast::Subject::his_her;
+      case K::my:
+      case K::me:
+        return ast::Subject::me;
+      case K::its:
+      case K::it:
+        return ast::Subject::it;
+      default:
+        return ast::Subject::his_her;
     }
   }
 
@@ -1239,13 +1275,19 @@ class Parser {
         expect(T::rparen, "')'");
         return inner;
       }
-      case T::word: break;
+      case T::word:
+        break;
       default:
         fail_expected("a value (a number, a name, or a property such as my \"mood\")");
     }
     advance();
     switch (token.keyword) {
-      case K::my: case K::its: case K::his: case K::her: case K::his_her: case K::their: {
+      case K::my:
+      case K::its:
+      case K::his:
+      case K::her:
+      case K::his_her:
+      case K::their: {
         if (accept(K::location)) {
           auto expr = make_expr(ExprKind::location, token.pos);
           expr->subject = pronoun_subject(token.keyword);
@@ -1253,7 +1295,8 @@ class Parser {
         }
         auto expr = make_expr(ExprKind::property, token.pos);
         expr->subject = pronoun_subject(token.keyword);
-        if (!at(T::string)) fail_expected(fmt::format("a quoted property name after '{}'", token.text));
+        if (!at(T::string))
+          fail_expected(fmt::format("a quoted property name after '{}'", token.text));
         expr->name = parse_name("a property name");
         parse_property_argument(*expr);
         return expr;
@@ -1265,7 +1308,9 @@ class Parser {
         set_owner(*expr, parse_primary());
         return expr;
       }
-      case K::me: case K::it: case K::player: {
+      case K::me:
+      case K::it:
+      case K::player: {
         auto expr = make_expr(ExprKind::subject, token.pos);
         expr->subject = token.keyword == K::me   ? ast::Subject::me
                         : token.keyword == K::it ? ast::Subject::it
@@ -1283,13 +1328,17 @@ class Parser {
         expr->choice = parse_choice_rest(token.pos);
         return expr;
       }
-      case K::true_: case K::false_: case K::yes: case K::no: {
+      case K::true_:
+      case K::false_:
+      case K::yes:
+      case K::no: {
         auto expr = make_expr(ExprKind::truth, token.pos);
         expr->number = (token.keyword == K::true_ || token.keyword == K::yes) ? 1 : 0;
         expr->name = ast::Name{std::string(token.text), token.pos, false};
         return expr;
       }
-      case K::none: break;
+      case K::none:
+        break;
       default:
         fail(token, fmt::format("expected a value, found the keyword '{}'", token.text));
     }
@@ -1336,8 +1385,7 @@ class Parser {
       expr.subject = ast::Subject::named;
       expr.owner = owner->name;
     } else {
-      fail_at(owner->pos,
-           "expected whose property this is (me, it, player or a name) after 'of'");
+      fail_at(owner->pos, "expected whose property this is (me, it, player or a name) after 'of'");
     }
   }
 

@@ -42,12 +42,17 @@ class Printer {
   static int precedence(const ast::Expr& e) {
     switch (e.kind) {
       case ast::ExprKind::add:
-      case ast::ExprKind::subtract: return 1;
+      case ast::ExprKind::subtract:
+        return 1;
       case ast::ExprKind::multiply:
-      case ast::ExprKind::divide: return 2;
-      case ast::ExprKind::negate: return 3;
-      case ast::ExprKind::number: return e.number < 0 ? 3 : 4;
-      default: return 4;
+      case ast::ExprKind::divide:
+        return 2;
+      case ast::ExprKind::negate:
+        return 3;
+      case ast::ExprKind::number:
+        return e.number < 0 ? 3 : 4;
+      default:
+        return 4;
     }
   }
 
@@ -58,21 +63,38 @@ class Printer {
 
   void subject(ast::Subject s, const ast::Name& owner) {
     switch (s) {
-      case ast::Subject::me: out += "me"; break;
-      case ast::Subject::it: out += "it"; break;
-      case ast::Subject::his_her: out += "it"; break;
-      case ast::Subject::player: out += "player"; break;
-      case ast::Subject::named: name(owner); break;
-      case ast::Subject::current: out += "current "; name(owner); break;
+      case ast::Subject::me:
+        out += "me";
+        break;
+      case ast::Subject::it:
+        out += "it";
+        break;
+      case ast::Subject::his_her:
+        out += "it";
+        break;
+      case ast::Subject::player:
+        out += "player";
+        break;
+      case ast::Subject::named:
+        name(owner);
+        break;
+      case ast::Subject::current:
+        out += "current ";
+        name(owner);
+        break;
     }
   }
 
   static const char* pronoun(ast::Subject s) {
     switch (s) {
-      case ast::Subject::me: return "my";
-      case ast::Subject::it: return "its";
-      case ast::Subject::his_her: return "his/her";
-      default: return nullptr;
+      case ast::Subject::me:
+        return "my";
+      case ast::Subject::it:
+        return "its";
+      case ast::Subject::his_her:
+        return "his/her";
+      default:
+        return nullptr;
     }
   }
 
@@ -80,12 +102,20 @@ class Printer {
     using ast::ExprKind;
     switch (e.kind) {
       case ExprKind::number:
-        if (!e.name.text.empty()) out += e.name.text;  // pi
-        else number(e.number);
+        if (!e.name.text.empty())
+          out += e.name.text;  // pi
+        else
+          number(e.number);
         return;
-      case ExprKind::text: name(e.name); return;
-      case ExprKind::truth: out += e.number != 0 ? "true" : "false"; return;
-      case ExprKind::subject: subject(e.subject, e.owner); return;
+      case ExprKind::text:
+        name(e.name);
+        return;
+      case ExprKind::truth:
+        out += e.number != 0 ? "true" : "false";
+        return;
+      case ExprKind::subject:
+        subject(e.subject, e.owner);
+        return;
       case ExprKind::property: {
         bool parens = in_list && !e.operands.empty();
         if (parens) out += '(';
@@ -113,8 +143,12 @@ class Printer {
           owner_suffix(e);
         }
         return;
-      case ExprKind::noise: out += fmt::format("N{}", static_cast<int>(e.number)); return;
-      case ExprKind::time: out += 't'; return;
+      case ExprKind::noise:
+        out += fmt::format("N{}", static_cast<int>(e.number));
+        return;
+      case ExprKind::time:
+        out += 't';
+        return;
       case ExprKind::negate:
         out += '-';
         operand(*e.operands[0], 3, false);
@@ -140,7 +174,9 @@ class Printer {
         out += ')';
         return;
       }
-      case ExprKind::choose: choice(*e.choice); return;
+      case ExprKind::choose:
+        choice(*e.choice);
+        return;
     }
   }
 
@@ -156,10 +192,14 @@ class Printer {
 
   static int precedence(const ast::Condition& c) {
     switch (c.kind) {
-      case ast::ConditionKind::either: return 1;
-      case ast::ConditionKind::both: return 2;
-      case ast::ConditionKind::negation: return 3;
-      default: return 4;
+      case ast::ConditionKind::either:
+        return 1;
+      case ast::ConditionKind::both:
+        return 2;
+      case ast::ConditionKind::negation:
+        return 3;
+      default:
+        return 4;
     }
   }
 
@@ -185,7 +225,9 @@ class Printer {
         out += "not ";
         condition_operand(*c.operands[0], 3);
         return;
-      case ConditionKind::value: value_operand(*c.left); return;
+      case ConditionKind::value:
+        value_operand(*c.left);
+        return;
       case ConditionKind::is_done:
         name(c.tag);
         out += c.negated ? " is not done" : " is done";
@@ -195,7 +237,9 @@ class Printer {
         out += c.negated ? " is not " : " is ";
         name(c.tag);
         return;
-      case ConditionKind::compare: compare(c); return;
+      case ConditionKind::compare:
+        compare(c);
+        return;
     }
   }
 
@@ -209,13 +253,23 @@ class Printer {
     const char* is = c.negated ? " is not " : " is ";
     switch (c.comparison) {
       case Comparison::equals:
-        if (!c.negated) out += " equals ";
-        else if (c.wording == ast::Wording::does_not) out += " does not equal ";
-        else if (c.wording == ast::Wording::is_not) out += " is not equal to ";
-        else out += " doesn't equal ";
+        if (!c.negated)
+          out += " equals ";
+        else if (c.wording == ast::Wording::does_not)
+          out += " does not equal ";
+        else if (c.wording == ast::Wording::is_not)
+          out += " is not equal to ";
+        else
+          out += " doesn't equal ";
         break;
-      case Comparison::greater_than: out += is; out += "greater than "; break;
-      case Comparison::less_than: out += is; out += "less than "; break;
+      case Comparison::greater_than:
+        out += is;
+        out += "greater than ";
+        break;
+      case Comparison::less_than:
+        out += is;
+        out += "less than ";
+        break;
       case Comparison::between:
         out += is;
         out += "between ";
@@ -260,8 +314,10 @@ class Printer {
       return;
     }
     expr(*d.seconds);
-    if (d.minutes) out += d.singular ? " minute" : " minutes";
-    else out += d.singular ? " second" : " seconds";
+    if (d.minutes)
+      out += d.singular ? " minute" : " minutes";
+    else
+      out += d.singular ? " second" : " seconds";
   }
 
   void item(const ast::Item& i) {
@@ -288,7 +344,9 @@ class Printer {
           }
         }
         return;
-      case ast::ItemKind::subject: subject(i.subject, {}); return;
+      case ast::ItemKind::subject:
+        subject(i.subject, {});
+        return;
     }
   }
 
@@ -345,7 +403,9 @@ class Printer {
           duration(*c.duration);
         }
         return;
-      case CommandKind::repeat: out += "repeat"; return;
+      case CommandKind::repeat:
+        out += "repeat";
+        return;
       case CommandKind::set:
         out += "set ";
         expr(*c.property);
@@ -366,7 +426,9 @@ class Printer {
         out += "say ";
         name(c.name);
         return;
-      case CommandKind::show: show(c); return;
+      case CommandKind::show:
+        show(c);
+        return;
       case CommandKind::hide:
         out += "hide ";
         name(c.name);
@@ -427,8 +489,8 @@ class Printer {
 
   // --- declarations ------------------------------------------------------------------------
 
-  void properties(const std::vector<ast::PropertyDecl>& list, const std::vector<ast::TagsDecl>& tags,
-                  const char* indent) {
+  void properties(const std::vector<ast::PropertyDecl>& list,
+                  const std::vector<ast::TagsDecl>& tags, const char* indent) {
     for (const auto& p : list) {
       out += indent;
       name(p.name);
@@ -544,7 +606,8 @@ class Printer {
   }
 
   void rule(const ast::RuleDecl& r) {
-    out += r.spelling == ast::RuleSpelling::hyphen ? "define DECISION-RULE" : "define DECISION_RULE";
+    out +=
+        r.spelling == ast::RuleSpelling::hyphen ? "define DECISION-RULE" : "define DECISION_RULE";
     if (r.colon) out += ':';
     out += ' ';
     name(r.name);
@@ -670,12 +733,24 @@ class Printer {
           name(f.includes[index].path);
           out += '\n';
           break;
-        case Kind::action: action(f.actions[index]); break;
-        case Kind::script: script(f.scripts[index]); break;
-        case Kind::group: group(f.groups[index]); break;
-        case Kind::rule: rule(f.rules[index]); break;
-        case Kind::subset: subset(f.subsets[index]); break;
-        case Kind::actor: actor(f.actors[index]); break;
+        case Kind::action:
+          action(f.actions[index]);
+          break;
+        case Kind::script:
+          script(f.scripts[index]);
+          break;
+        case Kind::group:
+          group(f.groups[index]);
+          break;
+        case Kind::rule:
+          rule(f.rules[index]);
+          break;
+        case Kind::subset:
+          subset(f.subsets[index]);
+          break;
+        case Kind::actor:
+          actor(f.actors[index]);
+          break;
         case Kind::place:
           out += "define PLACE ";
           name(f.places[index].name);
@@ -690,7 +765,9 @@ class Printer {
           name(f.buffers[index].buffered);
           out += '\n';
           break;
-        case Kind::model: model(f.models[index]); break;
+        case Kind::model:
+          model(f.models[index]);
+          break;
       }
     }
   }

@@ -80,19 +80,23 @@ class Resolver {
     bool builtin = file.file_id == kPreludeFileId;
     for (const auto& decl : file.actions) {
       if (scripts_.count(scene_.names.find(decl.name.text))) {
-        d_.error(decl.name.pos, fmt::format("{} names both a script and an action", quoted(decl.name.text)));
+        d_.error(decl.name.pos,
+                 fmt::format("{} names both a script and an action", quoted(decl.name.text)));
       }
       add(actions_, scene_.actions, decl.name, decl.pos, "action");
       action_decls_.push_back(&decl);
     }
     for (const auto& decl : file.scripts) {
       if (actions_.count(scene_.names.find(decl.name.text))) {
-        d_.error(decl.name.pos, fmt::format("{} names both an action and a script", quoted(decl.name.text)));
+        d_.error(decl.name.pos,
+                 fmt::format("{} names both an action and a script", quoted(decl.name.text)));
       }
       add(scripts_, scene_.scripts, decl.name, decl.pos, "script");
     }
-    for (const auto& decl : file.rules) add(rules_, scene_.rules, decl.name, decl.pos, "decision rule");
-    for (const auto& decl : file.subsets) add(subsets_, scene_.subsets, decl.name, decl.pos, "subset");
+    for (const auto& decl : file.rules)
+      add(rules_, scene_.rules, decl.name, decl.pos, "decision rule");
+    for (const auto& decl : file.subsets)
+      add(subsets_, scene_.subsets, decl.name, decl.pos, "subset");
     for (const auto& decl : file.actors) {
       add(actors_, scene_.actors, decl.name, decl.pos, decl.prop ? "prop" : "actor");
     }
@@ -110,7 +114,8 @@ class Resolver {
       }
     }
     for (const auto& decl : file.models) {
-      if (add(models_, scene_.models, decl.name, decl.pos, "model")) scene_.models.back().builtin = builtin;
+      if (add(models_, scene_.models, decl.name, decl.pos, "model"))
+        scene_.models.back().builtin = builtin;
     }
     for (const auto& decl : file.groups) {
       if (add(groups_, scene_.groups, decl.name, decl.pos, "group")) {
@@ -147,7 +152,8 @@ class Resolver {
     return out;
   }
 
-  void unknown(const ast::Name& name, std::string_view what, std::initializer_list<const Table*> tables) {
+  void unknown(const ast::Name& name, std::string_view what,
+               std::initializer_list<const Table*> tables) {
     std::vector<std::string_view> candidates;
     for (const Table* table : tables) {
       auto more = names_of(*table);
@@ -180,11 +186,11 @@ class Resolver {
     if (suggestion.empty()) {
       d_.error(name.pos, fmt::format("unknown action or script {}", quoted(name.text)));
     } else {
-      bool is_action = scene_.names.find(suggestion).valid() &&
-                       actions_.count(scene_.names.find(suggestion));
-      d_.error(name.pos, fmt::format("unknown {} {}; did you mean {}?",
-                                     is_action ? "action" : "script", quoted(name.text),
-                                     quoted(suggestion)));
+      bool is_action =
+          scene_.names.find(suggestion).valid() && actions_.count(scene_.names.find(suggestion));
+      d_.error(name.pos,
+               fmt::format("unknown {} {}; did you mean {}?", is_action ? "action" : "script",
+                           quoted(name.text), quoted(suggestion)));
     }
     return {};
   }
@@ -209,8 +215,9 @@ class Resolver {
       Part part;
       part.name = intern(part_decl.name);
       if (parts.count(part.name)) {
-        d_.error(part_decl.name.pos, fmt::format("part {} is defined twice in model {}",
-                                                 quoted(part_decl.name.text), quoted(decl.name.text)));
+        d_.error(part_decl.name.pos,
+                 fmt::format("part {} is defined twice in model {}", quoted(part_decl.name.text),
+                             quoted(decl.name.text)));
         continue;
       }
       if (part_decl.parent) {
@@ -219,18 +226,21 @@ class Resolver {
           std::vector<std::string_view> known;
           for (const Part& p : model.parts) known.push_back(text(p.name));
           std::string suggestion = closest_name(part_decl.parent->text, known);
-          d_.error(part_decl.parent->pos,
-                   fmt::format("part {} is on {}, which is not a part defined before it in model {}{}",
-                               quoted(part_decl.name.text), quoted(part_decl.parent->text),
-                               quoted(decl.name.text),
-                               suggestion.empty() ? "" : fmt::format("; did you mean {}?", quoted(suggestion))));
+          d_.error(
+              part_decl.parent->pos,
+              fmt::format(
+                  "part {} is on {}, which is not a part defined before it in model {}{}",
+                  quoted(part_decl.name.text), quoted(part_decl.parent->text),
+                  quoted(decl.name.text),
+                  suggestion.empty() ? "" : fmt::format("; did you mean {}?", quoted(suggestion))));
         } else {
           part.parent = parent->second;
         }
       } else if (!model.parts.empty()) {
-        d_.error(part_decl.pos, fmt::format("part {} needs 'on' and its parent part: only the first "
-                                            "part of a model is its root",
-                                            quoted(part_decl.name.text)));
+        d_.error(part_decl.pos,
+                 fmt::format("part {} needs 'on' and its parent part: only the first "
+                             "part of a model is its root",
+                             quoted(part_decl.name.text)));
       }
       part.at = to_vec(part_decl.at);
       if (part_decl.center) part.center = to_vec(*part_decl.center);
@@ -242,9 +252,11 @@ class Resolver {
       }
       if (part_decl.shape) {
         static constexpr std::string_view kShapes[] = {"box", "sphere", "cylinder", "face"};
-        if (std::find(std::begin(kShapes), std::end(kShapes), lower(part_decl.shape->text)) == std::end(kShapes)) {
-          d_.error(part_decl.shape->pos, fmt::format("unknown shape {}: use box, sphere, cylinder or face",
-                                                     quoted(part_decl.shape->text)));
+        if (std::find(std::begin(kShapes), std::end(kShapes), lower(part_decl.shape->text)) ==
+            std::end(kShapes)) {
+          d_.error(part_decl.shape->pos,
+                   fmt::format("unknown shape {}: use box, sphere, cylinder or face",
+                               quoted(part_decl.shape->text)));
         }
         part.shape = scene_.names.intern(lower(part_decl.shape->text));
       }
@@ -258,8 +270,9 @@ class Resolver {
       if (deform_decl.part) {
         auto part = parts.find(intern(*deform_decl.part));
         if (part == parts.end()) {
-          d_.error(deform_decl.part->pos, fmt::format("model {} has no part {}", quoted(decl.name.text),
-                                                      quoted(deform_decl.part->text)));
+          d_.error(deform_decl.part->pos,
+                   fmt::format("model {} has no part {}", quoted(decl.name.text),
+                               quoted(deform_decl.part->text)));
         } else {
           deform.part = part->second;
         }
@@ -282,9 +295,10 @@ class Resolver {
       Id member_id = find(actions ? actions_ : scripts_, member);
       if (member_id == kNoId) {
         if (find(actions ? scripts_ : actions_, member) != kNoId) {
-          d_.error(member.pos, fmt::format("{} is {}, but group {} holds {}", quoted(member.text),
-                                           actions ? "a script" : "an action", quoted(decl.name.text),
-                                           actions ? "actions" : "scripts"));
+          d_.error(member.pos,
+                   fmt::format("{} is {}, but group {} holds {}", quoted(member.text),
+                               actions ? "a script" : "an action", quoted(decl.name.text),
+                               actions ? "actions" : "scripts"));
         } else {
           unknown(member, actions ? "action" : "script", {actions ? &actions_ : &scripts_});
         }
@@ -292,9 +306,10 @@ class Resolver {
       }
       Id& owner = actions ? scene_.actions[member_id].group : scene_.scripts[member_id].group;
       if (owner != kNoId) {
-        d_.error(member.pos, fmt::format("{} {} is in two groups, {} and {}",
-                                         actions ? "action" : "script", quoted(member.text),
-                                         quoted(text(scene_.groups[owner].name)), quoted(decl.name.text)));
+        d_.error(member.pos,
+                 fmt::format("{} {} is in two groups, {} and {}", actions ? "action" : "script",
+                             quoted(member.text), quoted(text(scene_.groups[owner].name)),
+                             quoted(decl.name.text)));
         continue;
       }
       owner = id;
@@ -349,10 +364,11 @@ class Resolver {
       std::string_view target = line.target.text;
       std::size_t dot = target.find('.');
       if (line.ranges.size() != line.interpolants.size()) {
-        d_.error(line.pos, fmt::format("{} has {} interval{} but {} interpolant{}: each interval "
-                                       "needs one interpolant in the braces",
-                                       target, line.ranges.size(), line.ranges.size() == 1 ? "" : "s",
-                                       line.interpolants.size(), line.interpolants.size() == 1 ? "" : "s"));
+        d_.error(line.pos,
+                 fmt::format("{} has {} interval{} but {} interpolant{}: each interval "
+                             "needs one interpolant in the braces",
+                             target, line.ranges.size(), line.ranges.size() == 1 ? "" : "s",
+                             line.interpolants.size(), line.interpolants.size() == 1 ? "" : "s"));
         continue;
       }
       if (dot == std::string_view::npos && line.ranges.size() == 3) {
@@ -365,16 +381,18 @@ class Resolver {
       } else if (dot != std::string_view::npos && line.ranges.size() == 1) {
         auto dof = dof_suffix(target.substr(dot + 1));
         if (!dof) {
-          d_.error(line.pos, fmt::format("unknown DOF '{}' of part {}: use pitch, roll, yaw, x, y or z",
-                                         target.substr(dot + 1), target.substr(0, dot)));
+          d_.error(line.pos,
+                   fmt::format("unknown DOF '{}' of part {}: use pitch, roll, yaw, x, y or z",
+                               target.substr(dot + 1), target.substr(0, dot)));
           continue;
         }
         add_channel(action, line, scene_.names.intern(target.substr(0, dot)), *dof, 0);
       } else {
-        d_.error(line.pos, fmt::format("{} has {} intervals: a part takes three (pitch, roll, yaw), "
-                                       "and a single DOF such as {}.x or SMILE takes one",
-                                       target, line.ranges.size(),
-                                       dot == std::string_view::npos ? target : target.substr(0, dot)));
+        d_.error(line.pos,
+                 fmt::format("{} has {} intervals: a part takes three (pitch, roll, yaw), "
+                             "and a single DOF such as {}.x or SMILE takes one",
+                             target, line.ranges.size(),
+                             dot == std::string_view::npos ? target : target.substr(0, dot)));
       }
     }
     action.properties = property_inits(decl.properties, decl.tags);
@@ -394,7 +412,8 @@ class Resolver {
     if (decl.turns_toward) action.turns_toward = compile_target(*decl.turns_toward);
   }
 
-  void add_channel(Action& action, const ast::ActionLine& line, Symbol part, DofKind dof, int index) {
+  void add_channel(Action& action, const ast::ActionLine& line, Symbol part, DofKind dof,
+                   int index) {
     Channel channel;
     channel.part = part;
     channel.dof = dof;
@@ -431,16 +450,18 @@ class Resolver {
     }
     Action& target = scene_.actions[buffered];
     if (scene_.actions[buffer].group != target.group) {
-      d_.error(decl.pos, fmt::format("a buffering action must be in the same group as the action it "
-                                     "buffers: {} is in {}, {} in {}",
-                                     quoted(decl.buffer.text),
-                                     quoted(text(scene_.groups[scene_.actions[buffer].group].name)),
-                                     quoted(decl.buffered.text),
-                                     quoted(text(scene_.groups[target.group].name))));
+      d_.error(
+          decl.pos,
+          fmt::format("a buffering action must be in the same group as the action it "
+                      "buffers: {} is in {}, {} in {}",
+                      quoted(decl.buffer.text),
+                      quoted(text(scene_.groups[scene_.actions[buffer].group].name)),
+                      quoted(decl.buffered.text), quoted(text(scene_.groups[target.group].name))));
       return;
     }
     if (target.buffer != kNoId) {
-      d_.error(decl.pos, fmt::format("action {} already has a buffering action, {}", quoted(decl.buffered.text),
+      d_.error(decl.pos, fmt::format("action {} already has a buffering action, {}",
+                                     quoted(decl.buffered.text),
                                      quoted(text(scene_.actions[target.buffer].name))));
       return;
     }
@@ -458,11 +479,13 @@ class Resolver {
       init.pos = decl.pos;
       if (decl.argument) {
         ObjectRef argument = find_object(*decl.argument);
-        if (argument.kind == ObjectKind::none && decl.argument->text == "player" && !decl.argument->quoted) {
+        if (argument.kind == ObjectKind::none && decl.argument->text == "player" &&
+            !decl.argument->quoted) {
           // `"sympathy toward" player is .2` is about whoever the user controls.
           argument = ObjectRef{ObjectKind::none, kNoId};
-          d_.error(decl.argument->pos, "name the actor here rather than 'player', which is only "
-                                       "known while the scene runs");
+          d_.error(decl.argument->pos,
+                   "name the actor here rather than 'player', which is only "
+                   "known while the scene runs");
         } else if (argument.kind == ObjectKind::none) {
           unknown(*decl.argument, "actor or place", {&actors_, &places_});
         }
@@ -470,7 +493,9 @@ class Resolver {
       }
       const ast::Expr& e = *decl.value;
       switch (e.kind) {
-        case ast::ExprKind::number: init.value.number = e.number; break;
+        case ast::ExprKind::number:
+          init.value.number = e.number;
+          break;
         case ast::ExprKind::truth:
           init.value.kind = Value::Kind::truth;
           init.value.number = e.number;
@@ -511,10 +536,13 @@ class Resolver {
 
   std::optional<Subject> subject_of(ast::Subject kind, const ast::Name& owner, SourcePos pos) {
     switch (kind) {
-      case ast::Subject::me: return Subject{SubjectKind::me, {}};
+      case ast::Subject::me:
+        return Subject{SubjectKind::me, {}};
       case ast::Subject::it:
-      case ast::Subject::his_her: return Subject{SubjectKind::it, {}};
-      case ast::Subject::player: return Subject{SubjectKind::player, {}};
+      case ast::Subject::his_her:
+        return Subject{SubjectKind::it, {}};
+      case ast::Subject::player:
+        return Subject{SubjectKind::player, {}};
       case ast::Subject::current: {
         Id group = find(groups_, owner);
         if (group == kNoId) {
@@ -522,8 +550,9 @@ class Resolver {
           return std::nullopt;
         }
         if (scene_.groups[group].kind != GroupKind::scripts) {
-          d_.error(owner.pos, fmt::format("'current' names a group of scripts, and {} holds actions",
-                                          quoted(owner.text)));
+          d_.error(owner.pos,
+                   fmt::format("'current' names a group of scripts, and {} holds actions",
+                               quoted(owner.text)));
           return std::nullopt;
         }
         return Subject{SubjectKind::current, {ObjectKind::group, group}};
@@ -602,14 +631,18 @@ class Resolver {
           d_.error(e.pos, "an interpolant is a number; a location cannot stand in one");
           return;
         }
-        if (auto owner = subject_of(e.subject, e.owner, e.pos)) emit(Op::location, push(program.subjects, *owner));
+        if (auto owner = subject_of(e.subject, e.owner, e.pos))
+          emit(Op::location, push(program.subjects, *owner));
         return;
       }
       case ExprKind::noise:
       case ExprKind::time:
         if (!interpolant) {
-          d_.error(e.pos, fmt::format("{} is a signal of an action; use it in an action's interpolants",
-                                      e.kind == ExprKind::time ? "t" : fmt::format("N{}", static_cast<int>(e.number))));
+          d_.error(
+              e.pos,
+              fmt::format(
+                  "{} is a signal of an action; use it in an action's interpolants",
+                  e.kind == ExprKind::time ? "t" : fmt::format("N{}", static_cast<int>(e.number))));
           return;
         }
         emit(e.kind == ExprKind::time ? Op::time : Op::noise, static_cast<std::uint32_t>(e.number));
@@ -711,7 +744,8 @@ class Resolver {
         }
         case ast::ItemKind::others:
         case ast::ItemKind::everyone:
-          candidate.kind = item.kind == ast::ItemKind::others ? CandidateKind::others : CandidateKind::everyone;
+          candidate.kind =
+              item.kind == ast::ItemKind::others ? CandidateKind::others : CandidateKind::everyone;
           for (const auto& except : item.except) {
             if (auto subject = subject_expr(*except)) candidate.except.push_back(*subject);
           }
@@ -737,7 +771,8 @@ class Resolver {
     Choice compiled;
     compiled.pos = choice.pos;
     compiled.candidates = compile_items(choice.from, &compiled.weighted);
-    if (choice.from.items.empty()) d_.error(choice.pos, "'choose from' needs at least one candidate");
+    if (choice.from.items.empty())
+      d_.error(choice.pos, "'choose from' needs at least one candidate");
     if (choice.rule) {
       compiled.rule = find(rules_, *choice.rule);
       if (compiled.rule == kNoId) unknown(*choice.rule, "decision rule", {&rules_});
@@ -780,18 +815,28 @@ class Resolver {
       }
       case ast::ConditionKind::compare:
         switch (c.comparison) {
-          case ast::Comparison::equals: out.kind = ConditionKind::equals; break;
-          case ast::Comparison::greater_than: out.kind = ConditionKind::greater_than; break;
-          case ast::Comparison::less_than: out.kind = ConditionKind::less_than; break;
-          case ast::Comparison::between: out.kind = ConditionKind::between; break;
+          case ast::Comparison::equals:
+            out.kind = ConditionKind::equals;
+            break;
+          case ast::Comparison::greater_than:
+            out.kind = ConditionKind::greater_than;
+            break;
+          case ast::Comparison::less_than:
+            out.kind = ConditionKind::less_than;
+            break;
+          case ast::Comparison::between:
+            out.kind = ConditionKind::between;
+            break;
         }
         out.left = compile_value(*c.left);
         out.right = compile_value(*c.right);
         if (c.right_high) out.right_high = compile_value(*c.right_high);
         // `to within s` is the spread on the side that the comparison leaves finite.
         if (c.spread.both) {
-          if (out.kind != ConditionKind::less_than) out.spread_below = compile_value(*c.spread.both);
-          if (out.kind != ConditionKind::greater_than) out.spread_above = compile_value(*c.spread.both);
+          if (out.kind != ConditionKind::less_than)
+            out.spread_below = compile_value(*c.spread.both);
+          if (out.kind != ConditionKind::greater_than)
+            out.spread_above = compile_value(*c.spread.both);
         }
         if (c.spread.below) out.spread_below = compile_value(*c.spread.below);
         if (c.spread.above) out.spread_above = compile_value(*c.spread.above);
@@ -804,14 +849,17 @@ class Resolver {
 
   void define_subset(const ast::SubsetDecl& decl) {
     Id id = find(subsets_, decl.name);
-    if (scene_.subsets[id].pos.line != decl.pos.line || scene_.subsets[id].pos.file != decl.pos.file) return;
+    if (scene_.subsets[id].pos.line != decl.pos.line ||
+        scene_.subsets[id].pos.file != decl.pos.file)
+      return;
     Id condition = compile_condition(*decl.condition);
     scene_.subsets[id].condition = condition;
   }
 
   void define_rule(const ast::RuleDecl& decl) {
     Id id = find(rules_, decl.name);
-    if (scene_.rules[id].pos.line != decl.pos.line || scene_.rules[id].pos.file != decl.pos.file) return;
+    if (scene_.rules[id].pos.line != decl.pos.line || scene_.rules[id].pos.file != decl.pos.file)
+      return;
     std::vector<RuleSection> sections;
     bool has_subsets = false;
     for (const ast::RuleSection& section_decl : decl.sections) {
@@ -843,7 +891,8 @@ class Resolver {
     }
     if (d.seconds_high) {
       out.seconds_high = compile_value(*d.seconds_high);
-      if (d.seconds->kind == ast::ExprKind::number && d.seconds_high->kind == ast::ExprKind::number &&
+      if (d.seconds->kind == ast::ExprKind::number &&
+          d.seconds_high->kind == ast::ExprKind::number &&
           d.seconds_high->number < d.seconds->number) {
         d_.error(d.seconds_high->pos, "in 'between A and B seconds', B cannot be less than A");
       }
@@ -859,7 +908,8 @@ class Resolver {
   }
 
   // Compiles commands into a contiguous run of Scene::commands.
-  std::pair<std::uint32_t, std::uint32_t> compile_commands(const std::vector<ast::CommandPtr>& list) {
+  std::pair<std::uint32_t, std::uint32_t> compile_commands(
+      const std::vector<ast::CommandPtr>& list) {
     std::vector<Command> compiled;
     compiled.reserve(list.size());
     for (const auto& command : list) compiled.push_back(compile_command(*command));
@@ -889,7 +939,9 @@ class Resolver {
         out.kind = CommandKind::hold;
         if (c.until) out.until = compile_condition(*c.until);
         break;
-      case ast::CommandKind::repeat: out.kind = CommandKind::repeat; break;
+      case ast::CommandKind::repeat:
+        out.kind = CommandKind::repeat;
+        break;
       case ast::CommandKind::set:
         out.kind = CommandKind::set;
         out.property = property_ref(*c.property);
@@ -942,9 +994,12 @@ class Resolver {
 
   void define_script(const ast::ScriptDecl& decl) {
     Id id = find(scripts_, decl.name);
-    if (scene_.scripts[id].pos.line != decl.pos.line || scene_.scripts[id].pos.file != decl.pos.file) return;
+    if (scene_.scripts[id].pos.line != decl.pos.line ||
+        scene_.scripts[id].pos.file != decl.pos.file)
+      return;
     std::vector<Clause> clauses;
-    for (const ast::Clause& clause : decl.clauses) clauses.push_back(compile_clause(clause.commands, clause.pos));
+    for (const ast::Clause& clause : decl.clauses)
+      clauses.push_back(compile_clause(clause.commands, clause.pos));
     Script& script = scene_.scripts[id];
     script.clauses = std::move(clauses);
     script.properties = property_inits(decl.properties, decl.tags);
@@ -954,7 +1009,8 @@ class Resolver {
 
   void define_actor(const ast::ActorDecl& decl) {
     Id id = find(actors_, decl.name);
-    if (scene_.actors[id].pos.line != decl.pos.line || scene_.actors[id].pos.file != decl.pos.file) return;
+    if (scene_.actors[id].pos.line != decl.pos.line || scene_.actors[id].pos.file != decl.pos.file)
+      return;
     Actor actor = scene_.actors[id];
     actor.prop = decl.prop;
     if (decl.model) {
@@ -966,16 +1022,19 @@ class Resolver {
     actor.controlled_by_user = decl.controlled_by_user;
     if (decl.controlled_by_user) {
       if (scene_.player != kNoId) {
-        d_.error(decl.pos, fmt::format("only one actor can be controlled by the user, and {} already is",
-                                       quoted(text(scene_.actors[scene_.player].name))));
+        d_.error(decl.pos,
+                 fmt::format("only one actor can be controlled by the user, and {} already is",
+                             quoted(text(scene_.actors[scene_.player].name))));
       } else {
         scene_.player = id;
       }
     }
     if (decl.place) {
       Id place = find(places_, *decl.place);
-      if (place == kNoId) unknown(*decl.place, "place", {&places_});
-      else actor.position = scene_.places[place].at;
+      if (place == kNoId)
+        unknown(*decl.place, "place", {&places_});
+      else
+        actor.position = scene_.places[place].at;
     }
     if (decl.position) actor.position = to_vec(*decl.position);
     actor.explicit_groups = decl.uses.has_value();
@@ -986,8 +1045,10 @@ class Resolver {
         if (group == kNoId) {
           // An action or script in no group is used by its own name.
           ObjectRef runnable = find_object(name);
-          if (runnable.kind == ObjectKind::action) group = scene_.actions[runnable.id].group;
-          else if (runnable.kind == ObjectKind::script) group = scene_.scripts[runnable.id].group;
+          if (runnable.kind == ObjectKind::action)
+            group = scene_.actions[runnable.id].group;
+          else if (runnable.kind == ObjectKind::script)
+            group = scene_.scripts[runnable.id].group;
         }
         if (group == kNoId) {
           unknown(name, "group", {&groups_});
@@ -1046,14 +1107,16 @@ class Resolver {
       }
       if (found) continue;
       std::string suggestion = closest_name(text(channel.part), known);
-      d_.error(channel.pos,
-               fmt::format("model {} (of actor {}) has no {} {}{}", quoted(text(model.name)),
-                           quoted(text(actor.name)), deform ? "deformation" : "part", text(channel.part),
-                           suggestion.empty() ? "" : fmt::format("; did you mean {}?", suggestion)));
+      d_.error(
+          channel.pos,
+          fmt::format("model {} (of actor {}) has no {} {}{}", quoted(text(model.name)),
+                      quoted(text(actor.name)), deform ? "deformation" : "part", text(channel.part),
+                      suggestion.empty() ? "" : fmt::format("; did you mean {}?", suggestion)));
       if (!actor.explicit_groups) {
-        d_.note(actor.pos, fmt::format("actor {} plays every group of the scene; list the groups it "
-                                       "plays with uses {{ ... }}",
-                                       quoted(text(actor.name))));
+        d_.note(actor.pos,
+                fmt::format("actor {} plays every group of the scene; list the groups it "
+                            "plays with uses {{ ... }}",
+                            quoted(text(actor.name))));
       }
     }
   }
@@ -1118,14 +1181,18 @@ std::string Scene::summary() const {
   }
   std::size_t actor_count = 0, prop_count = 0;
   for (const Actor& a : actors) (a.prop ? prop_count : actor_count)++;
-  std::size_t place_count = std::count_if(places.begin(), places.end(), [](const Place& p) { return !p.builtin; });
-  std::size_t model_count = std::count_if(models.begin(), models.end(), [](const Model& m) { return !m.builtin; });
-  return fmt::format("{}, {}, {} in {}, {} in {}, {}, {}, {}, {}", count(actor_count, "actor", "actors"),
-                     count(prop_count, "prop", "props"), count(actions.size(), "action", "actions"),
-                     count(action_groups, "group", "groups"), count(scripts.size(), "script", "scripts"),
-                     count(script_groups, "group", "groups"), count(rules.size(), "decision rule", "decision rules"),
-                     count(subsets.size(), "subset", "subsets"), count(place_count, "place", "places"),
-                     count(model_count, "model", "models"));
+  std::size_t place_count =
+      std::count_if(places.begin(), places.end(), [](const Place& p) { return !p.builtin; });
+  std::size_t model_count =
+      std::count_if(models.begin(), models.end(), [](const Model& m) { return !m.builtin; });
+  return fmt::format(
+      "{}, {}, {} in {}, {} in {}, {}, {}, {}, {}", count(actor_count, "actor", "actors"),
+      count(prop_count, "prop", "props"), count(actions.size(), "action", "actions"),
+      count(action_groups, "group", "groups"), count(scripts.size(), "script", "scripts"),
+      count(script_groups, "group", "groups"),
+      count(rules.size(), "decision rule", "decision rules"),
+      count(subsets.size(), "subset", "subsets"), count(place_count, "place", "places"),
+      count(model_count, "model", "models"));
 }
 
 }  // namespace improv::lang

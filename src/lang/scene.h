@@ -20,7 +20,17 @@ struct Vec3 {
   double x = 0, y = 0, z = 0;
 };
 
-enum class ObjectKind : std::uint8_t { none, action, script, group, rule, subset, actor, place, model };
+enum class ObjectKind : std::uint8_t {
+  none,
+  action,
+  script,
+  group,
+  rule,
+  subset,
+  actor,
+  place,
+  model
+};
 
 struct ObjectRef {
   ObjectKind kind = ObjectKind::none;
@@ -54,9 +64,18 @@ enum class Op : std::uint8_t {
   location,  // push the location of subjects[index]
   noise,     // push N<index> of this action instance
   time,      // push t, seconds since the action instance started
-  negate, add, subtract, multiply, divide,
-  sin, cos, abs, min, max, clamp,
-  choose,    // push what choices[index] picks (an object reference)
+  negate,
+  add,
+  subtract,
+  multiply,
+  divide,
+  sin,
+  cos,
+  abs,
+  min,
+  max,
+  clamp,
+  choose,  // push what choices[index] picks (an object reference)
 };
 
 struct Instruction {
@@ -99,19 +118,30 @@ struct PropertyInit {
 
 // --- conditions (Appendix B) ---------------------------------------------------------------
 
-enum class ConditionKind : std::uint8_t { equals, greater_than, less_than, between, is_tag, is_done, value, both, either, negation };
+enum class ConditionKind : std::uint8_t {
+  equals,
+  greater_than,
+  less_than,
+  between,
+  is_tag,
+  is_done,
+  value,
+  both,
+  either,
+  negation
+};
 
 struct Condition {
   ConditionKind kind = ConditionKind::value;
-  bool negated = false;          // not equals, is not greater than, ...
-  Program left;                  // compare: input; is_tag: subject; value: the value
-  Program right;                 // target value (between: range low)
-  Program right_high;            // between: range high
-  Program spread_below;          // empty: the default of Appendix B for this comparison
+  bool negated = false;  // not equals, is not greater than, ...
+  Program left;          // compare: input; is_tag: subject; value: the value
+  Program right;         // target value (between: range low)
+  Program right_high;    // between: range high
+  Program spread_below;  // empty: the default of Appendix B for this comparison
   Program spread_above;
-  Symbol tag;                    // is_tag
-  ObjectRef done;                // is_done: an action or script
-  Id a = kNoId, b = kNoId;       // both, either, negation: operands in Scene::conditions
+  Symbol tag;               // is_tag
+  ObjectRef done;           // is_done: an action or script
+  Id a = kNoId, b = kNoId;  // both, either, negation: operands in Scene::conditions
 };
 
 // --- choices -------------------------------------------------------------------------------
@@ -120,9 +150,9 @@ enum class CandidateKind : std::uint8_t { object, entire_set, others, everyone, 
 
 struct Candidate {
   CandidateKind kind = CandidateKind::object;
-  ObjectRef object;                // object; entire_set: the group
-  Subject subject;                 // subject
-  std::vector<Subject> except;     // others / everyone except ...
+  ObjectRef object;             // object; entire_set: the group
+  Subject subject;              // subject
+  std::vector<Subject> except;  // others / everyone except ...
   double weight = 1;
 };
 
@@ -147,19 +177,19 @@ struct DurationSpec {
 struct Command {
   CommandKind kind = CommandKind::run;
   SourcePos pos;
-  ObjectRef what;             // run, cue: the action or script
-  Id choice = kNoId;          // choose
-  Program target;             // run/choose/cue: to T (empty: none)
-  DurationSpec duration;      // run/choose: for; hold: for
-  Id until = kNoId;           // hold: until (a condition)
+  ObjectRef what;                       // run, cue: the action or script
+  Id choice = kNoId;                    // choose
+  Program target;                       // run/choose/cue: to T (empty: none)
+  DurationSpec duration;                // run/choose: for; hold: for
+  Id until = kNoId;                     // hold: until (a condition)
   std::optional<PropertyRef> property;  // set, slider
-  Program value;              // set
+  Program value;                        // set
   std::vector<Candidate> recipients;    // cue
-  Symbol text;                // say: the text; show/hide: the label
+  Symbol text;                          // say: the text; show/hide: the label
   WidgetKind widget = WidgetKind::button;
   std::uint32_t body_first = 0, body_count = 0;  // show button: commands in Scene::commands
-  Program low, high;          // slider range
-  std::vector<ObjectRef> options;  // show choice
+  Program low, high;                             // slider range
+  std::vector<ObjectRef> options;                // show choice
 };
 
 struct Clause {
@@ -173,7 +203,7 @@ enum class DofKind : std::uint8_t { pitch, roll, yaw, x, y, z, deform };
 
 // One DOF of one action: value = low + (high - low) * interpolant.
 struct Channel {
-  Symbol part;         // the part, or the deformation (SMILE) for DofKind::deform
+  Symbol part;  // the part, or the deformation (SMILE) for DofKind::deform
   DofKind dof = DofKind::pitch;
   double low = 0, high = 0;
   Program interpolant;
@@ -186,13 +216,13 @@ struct Action {
   Id group = kNoId;
   std::vector<Channel> channels;
   std::vector<PropertyInit> properties;
-  double tempo = 0;            // cycles per second of its master clock; 0: none declared
-  double transition = -1;      // seconds; < 0: the group's
-  double lasts = -1;           // seconds until it is done; < 0: it loops until replaced
+  double tempo = 0;                 // cycles per second of its master clock; 0: none declared
+  double transition = -1;           // seconds; < 0: the group's
+  double lasts = -1;                // seconds until it is done; < 0: it loops until replaced
   std::optional<Program> moves_to;  // locomotion target
-  double speed = 1.2;          // metres per second
+  double speed = 1.2;               // metres per second
   std::optional<Program> turns_toward;
-  Id buffer = kNoId;           // the action every transition into or out of this one passes
+  Id buffer = kNoId;  // the action every transition into or out of this one passes
 };
 
 struct Script {
@@ -235,8 +265,8 @@ struct SubsetDef {
 
 struct Part {
   Symbol name;
-  Id parent = kNoId;  // index into Model::parts; kNoId for the root
-  Vec3 at;            // joint position in the parent's frame, metres
+  Id parent = kNoId;         // index into Model::parts; kNoId for the root
+  Vec3 at;                   // joint position in the parent's frame, metres
   Vec3 size{0.1, 0.1, 0.1};  // extents of its shape, metres
   Vec3 center;               // the shape's centre relative to the joint, metres
   Symbol shape;
@@ -263,7 +293,7 @@ struct Actor {
   Id model = kNoId;  // kNoId: no body
   bool controlled_by_user = false;
   Vec3 position;
-  std::vector<Id> groups;  // action and script groups, in scene order
+  std::vector<Id> groups;        // action and script groups, in scene order
   bool explicit_groups = false;  // written `uses { ... }` (else every group of the scene)
   std::vector<PropertyInit> properties;
   std::uint32_t starts_first = 0, starts_count = 0;  // commands in Scene::commands

@@ -24,7 +24,8 @@ Result run(const std::string& arguments) {
   FILE* pipe = popen(command.c_str(), "r");
   if (!pipe) return result;
   std::array<char, 4096> buffer;
-  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) result.out.append(buffer.data(), n);
+  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe))
+    result.out.append(buffer.data(), n);
   int status = pclose(pipe);
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return result;
@@ -38,25 +39,33 @@ fs::path write(const std::string& name, const std::string& text) {
 }
 
 TEST(Check, AGoodSceneExitsZeroWithAOneLineSummary) {
-  fs::path scene = write("good.improv",
-                         "define ACTOR \"Otto\" { }\ndefine ACTION \"Wave\" { R_UP_ARM -150:-120 0 0 { N0 0 0 } }\n"
-                         "define GROUP \"Gestures\" of actions { \"Wave\" }\ndefine SCRIPT \"s\" { { \"Wave\" } }");
+  fs::path scene = write(
+      "good.improv",
+      "define ACTOR \"Otto\" { }\ndefine ACTION \"Wave\" { R_UP_ARM -150:-120 0 0 { N0 0 0 } }\n"
+      "define GROUP \"Gestures\" of actions { \"Wave\" }\ndefine SCRIPT \"s\" { { \"Wave\" } }");
   Result r = run("check " + scene.string());
   EXPECT_EQ(r.exit_code, 0) << r.out;
-  EXPECT_EQ(r.out, "1 actor, 0 props, 1 action in 1 group, 1 script in 0 groups, 0 decision rules, 0 subsets, 0 places, 0 models\n");
+  EXPECT_EQ(r.out,
+            "1 actor, 0 props, 1 action in 1 group, 1 script in 0 groups, 0 decision rules, 0 "
+            "subsets, 0 places, 0 models\n");
 }
 
 TEST(Check, EveryErrorOfEveryFileComesInOnePassTheWayCompilersPrintThem) {
-  fs::path a = write("a.improv", "define ACTION \"Talk Gesture1\" { }\ndefine SCRIPT \"s\" { { \"Talk Gesture 1\" } }\n");
+  fs::path a = write(
+      "a.improv",
+      "define ACTION \"Talk Gesture1\" { }\ndefine SCRIPT \"s\" { { \"Talk Gesture 1\" } }\n");
   fs::path b = write("b.improv", "define PLACE \"p\" at 1 2\n");
   Result r = run("check " + a.string() + " " + b.string());
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.out.find(a.string() + ":2:23: error: unknown action \"Talk Gesture 1\"; did you mean \"Talk Gesture1\"?\n"
-                       "  define SCRIPT \"s\" { { \"Talk Gesture 1\" } }\n"
-                       "                        ^\n"),
+  EXPECT_NE(r.out.find(
+                a.string() +
+                ":2:23: error: unknown action \"Talk Gesture 1\"; did you mean \"Talk Gesture1\"?\n"
+                "  define SCRIPT \"s\" { { \"Talk Gesture 1\" } }\n"
+                "                        ^\n"),
             std::string::npos)
       << r.out;
-  EXPECT_NE(r.out.find(b.string() + ":2:1: error: expected a coordinate"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(b.string() + ":2:1: error: expected a coordinate"), std::string::npos)
+      << r.out;
   EXPECT_NE(r.out.find("2 errors"), std::string::npos) << r.out;
 }
 

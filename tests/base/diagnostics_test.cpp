@@ -9,7 +9,8 @@ namespace {
 
 TEST(Diagnostics, RendersFileLineColumnSourceLineAndCaret) {
   SourceSet sources;
-  std::uint32_t id = sources.add("scene.improv", "define SCRIPT \"a\"\n{ { \"Talk Gesture 1\" } }\n");
+  std::uint32_t id =
+      sources.add("scene.improv", "define SCRIPT \"a\"\n{ { \"Talk Gesture 1\" } }\n");
   Diagnostics diagnostics;
   diagnostics.error({id, 2, 5}, "unknown action \"Talk Gesture 1\"");
   EXPECT_EQ(diagnostics.render(sources),

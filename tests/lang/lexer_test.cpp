@@ -28,8 +28,8 @@ TEST(Lexer, ReadsAPartLineOfTheTalkGesture) {
   auto l = run("R_HAND     -40:25 75:-25 120   { N1 N2 0 }");
   using T = TokenKind;
   EXPECT_EQ(kinds(*l), (std::vector<T>{T::word, T::minus, T::number, T::colon, T::number, T::number,
-                                      T::colon, T::minus, T::number, T::number, T::lbrace, T::word,
-                                      T::word, T::number, T::rbrace, T::end}));
+                                       T::colon, T::minus, T::number, T::number, T::lbrace, T::word,
+                                       T::word, T::number, T::rbrace, T::end}));
   EXPECT_TRUE(l->diagnostics.all().empty());
 }
 

@@ -42,7 +42,8 @@ const Case kCases[] = {
     {"define SCRIPT \"s\" { { wait } }", "expected a value", 1, 28},
     {"define SCRIPT \"s\" { { wait 3 } }", "'seconds'", 1, 30},
     {"define SCRIPT \"s\" { { continue for between 3 12 seconds } }", "expected 'and'", 1, 46},
-    {"define SCRIPT \"s\" { { wait until { my \"x\" equals 1 } }", "'}' to close the script", 1, 55},
+    {"define SCRIPT \"s\" { { wait until { my \"x\" equals 1 } }", "'}' to close the script", 1,
+     55},
     {"define SCRIPT \"s\" { { set \"x\" to 1 } }", "'set' needs a property", 1, 27},
     {"define SCRIPT \"s\" { { set my \"x\" 1 } }", "expected 'to'", 1, 34},
     {"define SCRIPT \"s\" { { set my to 1 } }", "quoted property name after 'my'", 1, 30},
@@ -54,8 +55,10 @@ const Case kCases[] = {
     {"define SCRIPT \"s\" { { wait until { my \"x\" is 3 } } }", "after 'is'", 1, 46},
     {"define SCRIPT \"s\" { { wait until { my \"x\" does equal 3 } } }", "expected 'not'", 1, 48},
     {"define SCRIPT \"s\" { { wait until { my \"x\" is greater 3 } } }", "expected 'than'", 1, 54},
-    {"define SCRIPT \"s\" { { wait until { 3 is done } } }", "'is done' needs the name of an action", 1, 36},
-    {"define SCRIPT \"s\" { { wait until { it is done } } }", "'is done' needs the name of an action", 1, 36},
+    {"define SCRIPT \"s\" { { wait until { 3 is done } } }",
+     "'is done' needs the name of an action", 1, 36},
+    {"define SCRIPT \"s\" { { wait until { it is done } } }",
+     "'is done' needs the name of an action", 1, 36},
     {"define SCRIPT \"s\" { { say hello } }", "the quoted text to say", 1, 27},
     {"define SCRIPT \"s\" { { show widget \"x\" } }", "'button', 'slider' or 'choice'", 1, 28},
     {"define SCRIPT \"s\" { { show slider \"Mood\" for 3 } }", "a slider sets a property", 1, 46},
@@ -68,7 +71,8 @@ const Case kCases[] = {
     {"GROUP Stances", "the group's members", 1, 14},
     {"GROUP G ACTION a SCRIPT b", "either actions or scripts", 1, 18},
     {"define DECISION_RULE \"r\" { factor my \"x\" }", "'{' and the factor's condition", 1, 35},
-    {"define DECISION_RULE \"r\" { factor { my \"x\" } influence }", "the factor's influence", 1, 56},
+    {"define DECISION_RULE \"r\" { factor { my \"x\" } influence }", "the factor's influence", 1,
+     56},
     {"define DECISION_RULE \"r\" { scale 1 }", "'subset', 'factor' or '}'", 1, 28},
     {"define DECISION-RUL \"r\" { }", "expected 'rule'", 1, 17},
     {"define SUBSET \"s\" it is \"a\"", "'{' and the subset's condition", 1, 19},
@@ -82,7 +86,10 @@ const Case kCases[] = {
     {"define MODEL \"m\" { limb \"x\" }", "'part', 'deform' or '}'", 1, 20},
     {"define MODEL \"m\" { part \"x\" size 1 2 }", "a size", 1, 38},
     {"include gestures.improv", "the quoted name of the file to include", 1, 9},
-    {"define ACTION \"a\" { R_UP_ARM 1 2 3 { ((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((N0 0 0 } }",
+    {"define ACTION \"a\" { R_UP_ARM 1 2 3 { "
+     "((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((("
+     "((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((((("
+     "((((((((((((((((((((((((N0 0 0 } }",
      "nested too deeply", 1, 0},
     {"define SCRIPT \"s\" { { define ACTION \"x\" { } } }", "expected a command", 1, 23},
     // Resolution
@@ -97,28 +104,39 @@ const Case kCases[] = {
     {"define ACTION \"a\" { tempo -1 }", "tempo must be greater than 0", 1, 1},
     {"define ACTION \"a\" { transition -1 seconds }", "", 1, 0},
     {"define SCRIPT \"s\" { { wait -2 seconds } }", "a duration cannot be negative", 1, 28},
-    {"define SCRIPT \"s\" { { continue for between 5 and 2 seconds } }", "B cannot be less than A", 1, 50},
-    {"define SCRIPT \"s\" { { wait until { current \"G\" is \"done\" } } }", "unknown group \"G\"", 1, 44},
-    {"define SCRIPT \"s\" { { wait until { my location equals nowhere } } }", "unknown actor or place \"nowhere\"", 1, 55},
+    {"define SCRIPT \"s\" { { continue for between 5 and 2 seconds } }", "B cannot be less than A",
+     1, 50},
+    {"define SCRIPT \"s\" { { wait until { current \"G\" is \"done\" } } }", "unknown group \"G\"",
+     1, 44},
+    {"define SCRIPT \"s\" { { wait until { my location equals nowhere } } }",
+     "unknown actor or place \"nowhere\"", 1, 55},
     {"define SCRIPT \"s\" { { choose from { } } }", "needs at least one candidate", 1, 23},
-    {"define SCRIPT \"s\" { { choose from { entire set of \"G\" } } }", "unknown group \"G\"", 1, 51},
-    {"define SCRIPT \"s\" { { cue { \"Nobody\" } to \"s\" } }", "unknown action, script or actor \"Nobody\"", 1, 29},
+    {"define SCRIPT \"s\" { { choose from { entire set of \"G\" } } }", "unknown group \"G\"", 1,
+     51},
+    {"define SCRIPT \"s\" { { cue { \"Nobody\" } to \"s\" } }",
+     "unknown action, script or actor \"Nobody\"", 1, 29},
     {"define ACTION \"a\" { } define SCRIPT \"a\" { }", "names both an action and a script", 1, 37},
-    {"define GROUP \"G\" of actions { \"a\" } define GROUP \"G\" of actions { }", "group \"G\" is defined twice", 1, 50},
+    {"define GROUP \"G\" of actions { \"a\" } define GROUP \"G\" of actions { }",
+     "group \"G\" is defined twice", 1, 50},
     {"define ACTOR \"A\" { uses { \"Nothing\" } }", "unknown group \"Nothing\"", 1, 27},
     {"define ACTOR \"A\" { at nowhere }", "unknown place \"nowhere\"", 1, 23},
     {"define ACTOR \"A\" { \"x\" is my \"y\" }", "a property's value here", 1, 27},
-    {"define ACTOR \"A\" { \"sympathy toward\" \"Nobody\" is .2 }", "unknown actor or place \"Nobody\"", 1, 38},
+    {"define ACTOR \"A\" { \"sympathy toward\" \"Nobody\" is .2 }",
+     "unknown actor or place \"Nobody\"", 1, 38},
     {"define MODEL \"m\" { part \"a\" part \"b\" }", "needs 'on' and its parent part", 1, 29},
-    {"define MODEL \"m\" { part \"a\" part \"b\" on \"c\" }", "not a part defined before it", 1, 41},
+    {"define MODEL \"m\" { part \"a\" part \"b\" on \"c\" }", "not a part defined before it", 1,
+     41},
     {"define MODEL \"m\" { part \"a\" part \"a\" on \"a\" }", "part \"a\" is defined twice", 1, 34},
     {"define MODEL \"m\" { part \"a\" shape blob }", "unknown shape \"blob\"", 1, 35},
     {"define MODEL \"m\" { part \"a\" size -1 1 1 }", "cannot be negative", 1, 20},
-    {"define MODEL \"m\" { part \"a\" deform \"SMILE\" on \"face\" }", "has no part \"face\"", 1, 47},
+    {"define MODEL \"m\" { part \"a\" deform \"SMILE\" on \"face\" }", "has no part \"face\"", 1,
+     47},
     {"define BUFFER \"a\" for \"b\"", "unknown action \"a\"", 1, 15},
     {"define ACTION \"a\" { } define BUFFER \"a\" for \"a\"", "cannot buffer itself", 1, 37},
-    {"define DECISION_RULE \"r\" { subset \"nobody\" factor { my \"x\" } }", "unknown subset \"nobody\"", 1, 35},
-    {"define ACTION \"A\" { } define SCRIPT \"s\" { { choose from { \"A\" 1 } based on \"r\" } } define DECISION_RULE \"r\" { }",
+    {"define DECISION_RULE \"r\" { subset \"nobody\" factor { my \"x\" } }",
+     "unknown subset \"nobody\"", 1, 35},
+    {"define ACTION \"A\" { } define SCRIPT \"s\" { { choose from { \"A\" 1 } based on \"r\" } } "
+     "define DECISION_RULE \"r\" { }",
      "weights or a decision rule, not both", 1, 76},
 };
 
@@ -131,8 +149,9 @@ TEST_P(Malformed, IsAnErrorThatPointsIntoTheFile) {
   auto scene = load_scene_text({{"bad.improv", c.text}}, sources, diagnostics);
   EXPECT_FALSE(scene.has_value());
   ASSERT_TRUE(diagnostics.has_errors());
-  const Diagnostic& first = *std::find_if(diagnostics.all().begin(), diagnostics.all().end(),
-                                          [](const Diagnostic& d) { return d.severity == Severity::error; });
+  const Diagnostic& first =
+      *std::find_if(diagnostics.all().begin(), diagnostics.all().end(),
+                    [](const Diagnostic& d) { return d.severity == Severity::error; });
   EXPECT_NE(first.message.find(c.message), std::string::npos)
       << "expected \"" << c.message << "\" in: " << diagnostics.render(sources);
   ASSERT_EQ(sources.file(first.pos.file).path(), "bad.improv") << diagnostics.render(sources);
@@ -147,8 +166,10 @@ INSTANTIATE_TEST_SUITE_P(Scenes, Malformed, testing::ValuesIn(kCases));
 
 TEST(Malformed, EveryPrefixOfAPaperScriptIsHandled) {
   std::string text =
-      "define SCRIPT \"Tell Joke\" { { do \"Turn to Face\" to choose from { others except player } } "
-      "{ cue { others except player } to \"Listen To Joke\" to me } { wait until { current \"Joke\" is "
+      "define SCRIPT \"Tell Joke\" { { do \"Turn to Face\" to choose from { others except player } "
+      "} "
+      "{ cue { others except player } to \"Listen To Joke\" to me } { wait until { current "
+      "\"Joke\" is "
       "\"completed\" } } { do \"Laugh\" for 3 seconds } }";
   for (std::size_t n = 0; n <= text.size(); ++n) {
     SourceSet sources;

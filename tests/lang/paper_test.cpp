@@ -28,7 +28,8 @@ std::string read(const fs::path& path) {
 
 std::vector<fs::path> examples() {
   std::vector<fs::path> out;
-  for (const auto& entry : fs::directory_iterator(fs::path(IMPROV_SOURCE_DIR) / "tests/lang/paper")) {
+  for (const auto& entry :
+       fs::directory_iterator(fs::path(IMPROV_SOURCE_DIR) / "tests/lang/paper")) {
     std::string name = entry.path().filename().string();
     if (name.ends_with(".improv") && !name.ends_with(".decls.improv")) out.push_back(entry.path());
   }
@@ -75,7 +76,10 @@ TEST_P(PaperExample, RoundTripsThroughThePrinter) {
 INSTANTIATE_TEST_SUITE_P(Paper, PaperExample, testing::ValuesIn(examples()),
                          [](const testing::TestParamInfo<fs::path>& info) {
                            std::string name = info.param.stem().string();
-                           std::replace_if(name.begin(), name.end(), [](char c) { return !std::isalnum(static_cast<unsigned char>(c)); }, '_');
+                           std::replace_if(
+                               name.begin(), name.end(),
+                               [](char c) { return !std::isalnum(static_cast<unsigned char>(c)); },
+                               '_');
                            return name;
                          });
 

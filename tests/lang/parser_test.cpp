@@ -57,7 +57,8 @@ TEST(Parser, ReadsAnActionLineAsIntervalsAndInterpolants) {
 }
 
 TEST(Parser, ASignWithSpaceBeforeAndNoneAfterStartsTheNextInterpolant) {
-  auto p = parse("define ACTION \"a\" { A 0 0 0 { N0 -N1 0 } B 0 0 0 { N0 - N1 0 0 } C 0 0 0 { N0-N1 0 0 } }");
+  auto p = parse(
+      "define ACTION \"a\" { A 0 0 0 { N0 -N1 0 } B 0 0 0 { N0 - N1 0 0 } C 0 0 0 { N0-N1 0 0 } }");
   ASSERT_FALSE(p->diagnostics.has_errors()) << p->errors();
   const auto& lines = p->file.actions.at(0).lines;
   EXPECT_EQ(lines[0].interpolants.size(), 3u);
@@ -68,14 +69,18 @@ TEST(Parser, ASignWithSpaceBeforeAndNoneAfterStartsTheNextInterpolant) {
 }
 
 TEST(Parser, InterpolantsAreExpressions) {
-  auto p = parse("define ACTION \"a\" { R_HAND.x -.2:.2 { clamp(.5 + .5 * sin(2 * pi * t) * my \"energy\", 0, 1) } }");
+  auto p = parse(
+      "define ACTION \"a\" { R_HAND.x -.2:.2 { clamp(.5 + .5 * sin(2 * pi * t) * my \"energy\", 0, "
+      "1) } }");
   ASSERT_FALSE(p->diagnostics.has_errors()) << p->errors();
   EXPECT_EQ(print(*p->file.actions.at(0).lines.at(0).interpolants.at(0)),
             "clamp(0.5 + 0.5 * sin(2 * pi * t) * my \"energy\", 0, 1)");
 }
 
 TEST(Parser, AnActionMayBeEmptyAndCarryPropertiesAndTags) {
-  auto p = parse("define ACTION \"No_waving\" { }  define ACTION \"Nod\" { \"confidence\" is .6 is \"reactive\" and \"conversational\" tempo 2 lasts 1.5 seconds }");
+  auto p = parse(
+      "define ACTION \"No_waving\" { }  define ACTION \"Nod\" { \"confidence\" is .6 is "
+      "\"reactive\" and \"conversational\" tempo 2 lasts 1.5 seconds }");
   ASSERT_FALSE(p->diagnostics.has_errors()) << p->errors();
   EXPECT_TRUE(p->file.actions.at(0).lines.empty());
   const ast::ActionDecl& nod = p->file.actions.at(1);
@@ -85,7 +90,8 @@ TEST(Parser, AnActionMayBeEmptyAndCarryPropertiesAndTags) {
 }
 
 TEST(Parser, ScriptWithoutDefineAndCommandsStraightInsideItsBraces) {
-  auto p = parse("SCRIPT \"Rock Paper Scissors\" { choose from { \"Rock\" \"Paper\" \"Scissors\" } }");
+  auto p =
+      parse("SCRIPT \"Rock Paper Scissors\" { choose from { \"Rock\" \"Paper\" \"Scissors\" } }");
   ASSERT_FALSE(p->diagnostics.has_errors()) << p->errors();
   const ast::ScriptDecl& s = p->file.scripts.at(0);
   EXPECT_FALSE(s.defined);
@@ -104,7 +110,8 @@ TEST(Parser, ReadsEveryClauseCommandOfThePaper) {
   EXPECT_EQ(clause("wait 4 seconds"), "wait 4 seconds");
   EXPECT_EQ(clause("wait 1 second"), "wait 1 second");
   EXPECT_EQ(clause("continue for 3 seconds"), "continue for 3 seconds");
-  EXPECT_EQ(clause("continue for between 3 and 12 seconds"), "continue for between 3 and 12 seconds");
+  EXPECT_EQ(clause("continue for between 3 and 12 seconds"),
+            "continue for between 3 and 12 seconds");
   EXPECT_EQ(clause("continue until { my location equals center }"),
             "continue until { my location equals center }");
   EXPECT_EQ(clause("wait until { current \"Joke\" is \"completed\" }"),
@@ -112,7 +119,8 @@ TEST(Parser, ReadsEveryClauseCommandOfThePaper) {
   EXPECT_EQ(clause("repeat"), "repeat");
   EXPECT_EQ(clause("set my \"Appetite\" to 0"), "set my \"Appetite\" to 0");
   EXPECT_EQ(clause("set its \"mood\" to .2"), "set its \"mood\" to 0.2");
-  EXPECT_EQ(clause("set \"mood\" of \"Otto\" to my \"mood\" - .1"), "set \"mood\" of \"Otto\" to my \"mood\" - 0.1");
+  EXPECT_EQ(clause("set \"mood\" of \"Otto\" to my \"mood\" - .1"),
+            "set \"mood\" of \"Otto\" to my \"mood\" - 0.1");
   EXPECT_EQ(clause("cue { others except player } to \"Listen To Joke\" to me"),
             "cue { others except player } to \"Listen To Joke\" to me");
   EXPECT_EQ(clause("do \"Turn to Face\" to choose from { others except player }"),
@@ -128,18 +136,26 @@ TEST(Parser, ReadsChoices) {
             "choose from ( \"Fight\" \"Flee\" ) based on \"how courageous\"");
   EXPECT_EQ(clause("choose from { entire set of \"Stances\" } based on \"r\""),
             "choose from { entire set of \"Stances\" } based on \"r\"");
-  EXPECT_EQ(clause("choose from { everyone except me player }"), "choose from { everyone except me player }");
+  EXPECT_EQ(clause("choose from { everyone except me player }"),
+            "choose from { everyone except me player }");
 }
 
 TEST(Parser, ReadsEveryFuzzyComparisonOfAppendixB) {
   EXPECT_EQ(clause("wait until { my \"a\" equals 1 }"), "wait until { my \"a\" equals 1 }");
-  EXPECT_EQ(clause("wait until { my \"a\" does not equal 1 }"), "wait until { my \"a\" does not equal 1 }");
-  EXPECT_EQ(clause("wait until { my \"a\" doesn't equal 1 }"), "wait until { my \"a\" doesn't equal 1 }");
-  EXPECT_EQ(clause("wait until { my \"a\" is not equal to 1 }"), "wait until { my \"a\" is not equal to 1 }");
-  EXPECT_EQ(clause("wait until { my \"a\" is greater than 1 }"), "wait until { my \"a\" is greater than 1 }");
-  EXPECT_EQ(clause("wait until { my \"a\" is not greater than 1 }"), "wait until { my \"a\" is not greater than 1 }");
-  EXPECT_EQ(clause("wait until { my \"a\" is less than 1 }"), "wait until { my \"a\" is less than 1 }");
-  EXPECT_EQ(clause("wait until { my \"a\" is not less than 1 }"), "wait until { my \"a\" is not less than 1 }");
+  EXPECT_EQ(clause("wait until { my \"a\" does not equal 1 }"),
+            "wait until { my \"a\" does not equal 1 }");
+  EXPECT_EQ(clause("wait until { my \"a\" doesn't equal 1 }"),
+            "wait until { my \"a\" doesn't equal 1 }");
+  EXPECT_EQ(clause("wait until { my \"a\" is not equal to 1 }"),
+            "wait until { my \"a\" is not equal to 1 }");
+  EXPECT_EQ(clause("wait until { my \"a\" is greater than 1 }"),
+            "wait until { my \"a\" is greater than 1 }");
+  EXPECT_EQ(clause("wait until { my \"a\" is not greater than 1 }"),
+            "wait until { my \"a\" is not greater than 1 }");
+  EXPECT_EQ(clause("wait until { my \"a\" is less than 1 }"),
+            "wait until { my \"a\" is less than 1 }");
+  EXPECT_EQ(clause("wait until { my \"a\" is not less than 1 }"),
+            "wait until { my \"a\" is not less than 1 }");
   EXPECT_EQ(clause("wait until { my \"a\" is between .2 and .4 to within .1 }"),
             "wait until { my \"a\" is between 0.2 and 0.4 to within 0.1 }");
   EXPECT_EQ(clause("wait until { my \"a\" equals its \"b\" to within .3 }"),
@@ -151,7 +167,9 @@ TEST(Parser, ReadsEveryFuzzyComparisonOfAppendixB) {
 }
 
 TEST(Parser, TheSpreadBelowAndAboveAreKeptApart) {
-  auto p = parse("define SCRIPT \"s\" { { wait until { my \"a\" equals 1 to within .2 below and .5 above } } }");
+  auto p = parse(
+      "define SCRIPT \"s\" { { wait until { my \"a\" equals 1 to within .2 below and .5 above } } "
+      "}");
   ASSERT_FALSE(p->diagnostics.has_errors()) << p->errors();
   const ast::Condition& c = until(*p);
   ASSERT_EQ(c.kind, ast::ConditionKind::compare);
@@ -161,7 +179,9 @@ TEST(Parser, TheSpreadBelowAndAboveAreKeptApart) {
 }
 
 TEST(Parser, PropertiesMayTakeAnArgument) {
-  auto p = parse("define SCRIPT \"s\" { { wait until { my \"sympathy toward\" player does not equal its \"mood\" to within .4 } } }");
+  auto p = parse(
+      "define SCRIPT \"s\" { { wait until { my \"sympathy toward\" player does not equal its "
+      "\"mood\" to within .4 } } }");
   ASSERT_FALSE(p->diagnostics.has_errors()) << p->errors();
   const ast::Condition& c = until(*p);
   ASSERT_EQ(c.left->kind, ast::ExprKind::property);
@@ -171,7 +191,8 @@ TEST(Parser, PropertiesMayTakeAnArgument) {
 }
 
 TEST(Parser, TagsJoinWithAndBeforeOr) {
-  auto p = parse("define SUBSET \"Listening?\" { it is \"reactive\" and \"conversational\" or \"generic\" }");
+  auto p = parse(
+      "define SUBSET \"Listening?\" { it is \"reactive\" and \"conversational\" or \"generic\" }");
   ASSERT_FALSE(p->diagnostics.has_errors()) << p->errors();
   const ast::Condition& c = *p->file.subsets.at(0).condition;
   ASSERT_EQ(c.kind, ast::ConditionKind::either);
@@ -182,8 +203,9 @@ TEST(Parser, TagsJoinWithAndBeforeOr) {
 }
 
 TEST(Parser, ConditionsNestWithParenthesesAndNot) {
-  EXPECT_EQ(clause("wait until { not (my \"a\" equals 1 or my \"b\" equals 2) and \"bow\" is done }"),
-            "wait until { not (my \"a\" equals 1 or my \"b\" equals 2) and \"bow\" is done }");
+  EXPECT_EQ(
+      clause("wait until { not (my \"a\" equals 1 or my \"b\" equals 2) and \"bow\" is done }"),
+      "wait until { not (my \"a\" equals 1 or my \"b\" equals 2) and \"bow\" is done }");
   EXPECT_EQ(clause("wait until { (my \"a\" + 1) * 2 is greater than 3 }"),
             "wait until { (my \"a\" + 1) * 2 is greater than 3 }");
 }
@@ -191,8 +213,10 @@ TEST(Parser, ConditionsNestWithParenthesesAndNot) {
 TEST(Parser, ReadsDecisionRulesInEveryPaperSpelling) {
   auto p = parse(
       "define DECISION_RULE \"a\" { factor { his/her \"Charisma\" } influence .8 }\n"
-      "define DECISION-RULE: \"b\" { subset \"S\" scale .8 factor { my \"x\" equals its \"y\" to within .5 } }\n"
-      "define DECISION-RULE \"c\" factor { his/her \"Charisma\" } influence .8 factor { his/her \"Intelligence\" }\n"
+      "define DECISION-RULE: \"b\" { subset \"S\" scale .8 factor { my \"x\" equals its \"y\" to "
+      "within .5 } }\n"
+      "define DECISION-RULE \"c\" factor { his/her \"Charisma\" } influence .8 factor { his/her "
+      "\"Intelligence\" }\n"
       "define SUBSET: \"S\" { his/her \"Gender\" doesn't equal my \"Preferred Gender\" }");
   ASSERT_FALSE(p->diagnostics.has_errors()) << p->errors();
   ASSERT_EQ(p->file.rules.size(), 3u);
@@ -241,26 +265,31 @@ TEST(Parser, ReadsThePapersGroupListing) {
 
 TEST(Parser, LineBreaksCarryNoMeaning) {
   auto one = parse("define SCRIPT \"greeting\" { { \"enter\" } { wait 4 seconds } }");
-  auto many = parse("define\nSCRIPT\n\"greeting\"\n{\n{\n\"enter\"\n}\n{\nwait\n4\nseconds\n}\n}\n");
+  auto many =
+      parse("define\nSCRIPT\n\"greeting\"\n{\n{\n\"enter\"\n}\n{\nwait\n4\nseconds\n}\n}\n");
   ASSERT_FALSE(one->diagnostics.has_errors());
   ASSERT_FALSE(many->diagnostics.has_errors());
   EXPECT_EQ(print(one->file), print(many->file));
 }
 
 TEST(Parser, ReadsWidgetCommands) {
-  EXPECT_EQ(clause("show button \"Tell a joke\" to do \"Tell Joke\""), "show button \"Tell a joke\" to do \"Tell Joke\"");
-  EXPECT_EQ(clause("show button \"Both\" to { \"a\" \"b\" }"), "show button \"Both\" to { \"a\" \"b\" }");
-  EXPECT_EQ(clause("show slider \"Mood\" for my \"mood\" from 0 to 1"), "show slider \"Mood\" for my \"mood\" from 0 to 1");
+  EXPECT_EQ(clause("show button \"Tell a joke\" to do \"Tell Joke\""),
+            "show button \"Tell a joke\" to do \"Tell Joke\"");
+  EXPECT_EQ(clause("show button \"Both\" to { \"a\" \"b\" }"),
+            "show button \"Both\" to { \"a\" \"b\" }");
+  EXPECT_EQ(clause("show slider \"Mood\" for my \"mood\" from 0 to 1"),
+            "show slider \"Mood\" for my \"mood\" from 0 to 1");
   EXPECT_EQ(clause("show choice \"Wave\" from { \"Wave_left\" \"Wave_right\" }"),
             "show choice \"Wave\" from { \"Wave_left\" \"Wave_right\" }");
   EXPECT_EQ(clause("hide \"Tell a joke\""), "hide \"Tell a joke\"");
 }
 
 TEST(Parser, ReportsEveryBrokenDeclarationInOnePass) {
-  auto p = parse("define ACTION \"a\" { R_UP_ARM 1 2 { N0 } }\n"
-                 "define SCRIPT \"s\" { { wait 3 } }\n"
-                 "define PLACE \"p\" at 1 2\n"
-                 "define SCRIPT \"ok\" { { \"a\" } }\n");
+  auto p = parse(
+      "define ACTION \"a\" { R_UP_ARM 1 2 { N0 } }\n"
+      "define SCRIPT \"s\" { { wait 3 } }\n"
+      "define PLACE \"p\" at 1 2\n"
+      "define SCRIPT \"ok\" { { \"a\" } }\n");
   EXPECT_EQ(p->diagnostics.error_count(), 2) << p->errors();
   EXPECT_EQ(p->file.scripts.size(), 1u);  // the good script after the errors is still read
   EXPECT_EQ(p->file.scripts.at(0).name.text, "ok");

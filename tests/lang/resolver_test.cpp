@@ -48,30 +48,38 @@ Id find(const Scene& scene, const auto& list, std::string_view name) {
 }
 
 TEST(Resolver, SuggestsTheNameTheAuthorProbablyMeant) {
-  auto l = load("define ACTION \"Talk Gesture1\" { }\ndefine SCRIPT \"s\" { { \"Talk Gesture 1\" } }");
+  auto l =
+      load("define ACTION \"Talk Gesture1\" { }\ndefine SCRIPT \"s\" { { \"Talk Gesture 1\" } }");
   ASSERT_FALSE(l->scene);
-  EXPECT_EQ(l->messages(), std::vector<std::string>{"unknown action \"Talk Gesture 1\"; did you mean \"Talk Gesture1\"?"});
+  EXPECT_EQ(l->messages(),
+            std::vector<std::string>{
+                "unknown action \"Talk Gesture 1\"; did you mean \"Talk Gesture1\"?"});
   EXPECT_EQ(l->diagnostics.all()[0].pos.line, 2u);
   EXPECT_EQ(l->diagnostics.all()[0].pos.column, 23u);
 }
 
 TEST(Resolver, SuggestsNothingWhenNothingIsClose) {
   auto l = load("define ACTION \"Walk\" { }\ndefine SCRIPT \"s\" { { \"Dance the tango\" } }");
-  EXPECT_EQ(l->messages(), std::vector<std::string>{"unknown action or script \"Dance the tango\""});
+  EXPECT_EQ(l->messages(),
+            std::vector<std::string>{"unknown action or script \"Dance the tango\""});
 }
 
 TEST(Resolver, APartTheActorsModelLacksIsAnError) {
-  auto l = load("define MODEL \"bat\" { part \"BODY\" size .2 .1 .3 part \"L_WING\" on \"BODY\" at -.1 0 0 size .4 .02 .2 }\n"
-                "define ACTION \"Flap\" { L_WINGS 0:40 0 0 { N0 0 0 } }\n"
-                "define ACTOR \"Batty\" { model \"bat\" }");
-  EXPECT_EQ(l->messages(), std::vector<std::string>{
-                               "model \"bat\" (of actor \"Batty\") has no part L_WINGS; did you mean L_WING?"});
+  auto l = load(
+      "define MODEL \"bat\" { part \"BODY\" size .2 .1 .3 part \"L_WING\" on \"BODY\" at -.1 0 0 "
+      "size .4 .02 .2 }\n"
+      "define ACTION \"Flap\" { L_WINGS 0:40 0 0 { N0 0 0 } }\n"
+      "define ACTOR \"Batty\" { model \"bat\" }");
+  EXPECT_EQ(l->messages(),
+            std::vector<std::string>{
+                "model \"bat\" (of actor \"Batty\") has no part L_WINGS; did you mean L_WING?"});
   EXPECT_EQ(l->diagnostics.all()[0].pos.line, 2u);
 }
 
 TEST(Resolver, TheHumanoidHasThePapersParts) {
-  const char* parts[] = {"PELVIS", "CHEST", "NECK", "HEAD", "R_UP_ARM", "R_LO_ARM", "R_HAND", "R_UP_LEG",
-                         "R_LO_LEG", "R_FOOT", "L_UP_ARM", "L_LO_ARM", "L_HAND", "L_UP_LEG", "L_LO_LEG", "L_FOOT"};
+  const char* parts[] = {"PELVIS", "CHEST",    "NECK",     "HEAD",   "R_UP_ARM", "R_LO_ARM",
+                         "R_HAND", "R_UP_LEG", "R_LO_LEG", "R_FOOT", "L_UP_ARM", "L_LO_ARM",
+                         "L_HAND", "L_UP_LEG", "L_LO_LEG", "L_FOOT"};
   std::string action = "define ACTION \"everything\" {";
   for (const char* p : parts) action += std::string(" ") + p + " 0 0 0 { 0 0 0 }";
   action += " SMILE -1:1 { N0 } BLINK 0:1 { N1 } R_HAND.x 0 { 0 } }\ndefine ACTOR \"Otto\" { }";
@@ -85,24 +93,29 @@ TEST(Resolver, TheHumanoidHasThePapersParts) {
 }
 
 TEST(Resolver, ARuleThatIsNeverDefinedIsAnError) {
-  auto l = load("define ACTION \"Fight\" { } define ACTION \"Flee\" { }\n"
-                "define SCRIPT \"s\" { { choose from (\"Fight\" \"Flee\") based on \"how courageus\" } }\n"
-                "define DECISION_RULE \"how courageous\" { factor { my \"Courage\" } }");
-  EXPECT_EQ(l->messages(), std::vector<std::string>{
-                               "unknown decision rule \"how courageus\"; did you mean \"how courageous\"?"});
+  auto l = load(
+      "define ACTION \"Fight\" { } define ACTION \"Flee\" { }\n"
+      "define SCRIPT \"s\" { { choose from (\"Fight\" \"Flee\") based on \"how courageus\" } }\n"
+      "define DECISION_RULE \"how courageous\" { factor { my \"Courage\" } }");
+  EXPECT_EQ(l->messages(),
+            std::vector<std::string>{
+                "unknown decision rule \"how courageus\"; did you mean \"how courageous\"?"});
 }
 
 TEST(Resolver, AScriptNamedInTwoGroupsIsAnError) {
-  auto l = load("define SCRIPT \"Eating\" { }\n"
-                "define GROUP \"A\" of scripts { \"Eating\" }\n"
-                "define GROUP \"B\" of scripts { \"Eating\" }");
-  EXPECT_EQ(l->messages(), std::vector<std::string>{"script \"Eating\" is in two groups, \"A\" and \"B\""});
+  auto l = load(
+      "define SCRIPT \"Eating\" { }\n"
+      "define GROUP \"A\" of scripts { \"Eating\" }\n"
+      "define GROUP \"B\" of scripts { \"Eating\" }");
+  EXPECT_EQ(l->messages(),
+            std::vector<std::string>{"script \"Eating\" is in two groups, \"A\" and \"B\""});
   EXPECT_EQ(l->diagnostics.all()[0].pos.line, 3u);
 }
 
 TEST(Resolver, AGroupHoldsOnlyItsKind) {
   auto l = load("define SCRIPT \"Eating\" { }\ndefine GROUP \"A\" of actions { \"Eating\" }");
-  EXPECT_EQ(l->messages(), std::vector<std::string>{"\"Eating\" is a script, but group \"A\" holds actions"});
+  EXPECT_EQ(l->messages(),
+            std::vector<std::string>{"\"Eating\" is a script, but group \"A\" holds actions"});
 }
 
 TEST(Resolver, DefiningANameTwiceIsAnErrorWithANoteAtTheFirst) {
@@ -115,18 +128,24 @@ TEST(Resolver, DefiningANameTwiceIsAnErrorWithANoteAtTheFirst) {
 
 TEST(Resolver, ReportsEveryErrorOfEveryFileInOnePass) {
   auto l = load({{"a.improv", "define SCRIPT \"s\" { { \"nope\" } }"},
-                 {"b.improv", "define SCRIPT \"t\" { { wait until { my \"x\" equals } } }\ndefine ACTOR \"A\" { model \"robot\" }"}});
+                 {"b.improv",
+                  "define SCRIPT \"t\" { { wait until { my \"x\" equals } } }\ndefine ACTOR \"A\" "
+                  "{ model \"robot\" }"}});
   ASSERT_FALSE(l->scene);
   std::string errors = l->errors();
-  EXPECT_NE(errors.find("a.improv:1:23: error: unknown action or script \"nope\""), std::string::npos) << errors;
+  EXPECT_NE(errors.find("a.improv:1:23: error: unknown action or script \"nope\""),
+            std::string::npos)
+      << errors;
   EXPECT_NE(errors.find("b.improv:1:50: error: expected a value"), std::string::npos) << errors;
-  EXPECT_NE(errors.find("b.improv:2:26: error: unknown model \"robot\""), std::string::npos) << errors;
+  EXPECT_NE(errors.find("b.improv:2:26: error: unknown model \"robot\""), std::string::npos)
+      << errors;
 }
 
 TEST(Resolver, GroupsStayInTheOrderOfDefinitionWithTheRestMemberFirst) {
-  auto l = load("GROUP Stances ACTION Stand ACTION Walk GROUP Gestures ACTION No_waving ACTION Wave_left\n"
-                "define ACTION Stand { } define ACTION Walk { } define ACTION No_waving { }\n"
-                "define ACTION Wave_left { L_UP_ARM -150:-120 0 0 { N0 0 0 } }");
+  auto l = load(
+      "GROUP Stances ACTION Stand ACTION Walk GROUP Gestures ACTION No_waving ACTION Wave_left\n"
+      "define ACTION Stand { } define ACTION Walk { } define ACTION No_waving { }\n"
+      "define ACTION Wave_left { L_UP_ARM -150:-120 0 0 { N0 0 0 } }");
   const Scene& scene = ok(*l);
   ASSERT_GE(scene.groups.size(), 2u);
   EXPECT_EQ(scene.names.text(scene.groups[0].name), "Stances");
@@ -145,7 +164,9 @@ TEST(Resolver, AnActionInNoGroupGetsAGroupOfItsOwn) {
 }
 
 TEST(Resolver, CompilesAPartLineIntoThreeChannels) {
-  auto l = load("define ACTION \"Talk Gesture1\" { R_UP_ARM 25:55 0 -35:65 { N0 0 N0 } SMILE -1:1 { N1 } R_HAND.x -.1:.1 { N2 } }");
+  auto l = load(
+      "define ACTION \"Talk Gesture1\" { R_UP_ARM 25:55 0 -35:65 { N0 0 N0 } SMILE -1:1 { N1 } "
+      "R_HAND.x -.1:.1 { N2 } }");
   const Scene& scene = ok(*l);
   const auto& channels = scene.actions.at(0).channels;
   ASSERT_EQ(channels.size(), 5u);
@@ -165,20 +186,23 @@ TEST(Resolver, CompilesAPartLineIntoThreeChannels) {
 }
 
 TEST(Resolver, ChecksTheShapeOfAnActionLine) {
-  auto l = load("define ACTION \"a\" { R_UP_ARM 1 2 { N0 N0 } R_HAND 1 2 3 { N0 } R_HAND.w 1 { N0 } }");
+  auto l =
+      load("define ACTION \"a\" { R_UP_ARM 1 2 { N0 N0 } R_HAND 1 2 3 { N0 } R_HAND.w 1 { N0 } }");
   EXPECT_EQ(l->messages().size(), 3u) << l->errors();
 }
 
 TEST(Resolver, NoiseBelongsInActionsOnly) {
   auto l = load("define SCRIPT \"s\" { { wait until { N0 is greater than .5 } } }");
-  EXPECT_EQ(l->messages(), std::vector<std::string>{"N0 is a signal of an action; use it in an action's interpolants"});
+  EXPECT_EQ(l->messages(), std::vector<std::string>{
+                               "N0 is a signal of an action; use it in an action's interpolants"});
 }
 
 TEST(Resolver, ResolvesActorsPlacesAndThePlayer) {
-  auto l = load("define PLACE \"center\" at 1 0 2\n"
-                "define ACTOR \"Elli\" { at center }\n"
-                "define ACTOR \"Otto\" { controlled by user \"Courage\" is .7 \"Gender\" is \"Male\" "
-                "\"sympathy toward\" \"Elli\" is .2 \"brave\" is true }");
+  auto l = load(
+      "define PLACE \"center\" at 1 0 2\n"
+      "define ACTOR \"Elli\" { at center }\n"
+      "define ACTOR \"Otto\" { controlled by user \"Courage\" is .7 \"Gender\" is \"Male\" "
+      "\"sympathy toward\" \"Elli\" is .2 \"brave\" is true }");
   const Scene& scene = ok(*l);
   EXPECT_EQ(scene.player, find(scene, scene.actors, "Otto"));
   const Actor& elli = scene.actors[find(scene, scene.actors, "Elli")];
@@ -194,19 +218,26 @@ TEST(Resolver, ResolvesActorsPlacesAndThePlayer) {
 }
 
 TEST(Resolver, OnlyOneActorIsControlledByTheUser) {
-  auto l = load("define ACTOR \"A\" { controlled by user } define ACTOR \"B\" { controlled by user }");
-  EXPECT_EQ(l->messages(), std::vector<std::string>{"only one actor can be controlled by the user, and \"A\" already is"});
+  auto l =
+      load("define ACTOR \"A\" { controlled by user } define ACTOR \"B\" { controlled by user }");
+  EXPECT_EQ(l->messages(),
+            std::vector<std::string>{
+                "only one actor can be controlled by the user, and \"A\" already is"});
 }
 
 TEST(Resolver, WeightsAreAllOrNothingAndNeverNegative) {
-  auto l = load("define ACTION \"R\" { } define ACTION \"P\" { }\n"
-                "define SCRIPT \"s\" { { choose from { \"R\" .5 \"P\" } } { choose from { \"R\" -1 \"P\" 1 } } }");
-  EXPECT_EQ(l->messages(), (std::vector<std::string>{"give every candidate a weight, or none", "a weight cannot be negative"}));
+  auto l = load(
+      "define ACTION \"R\" { } define ACTION \"P\" { }\n"
+      "define SCRIPT \"s\" { { choose from { \"R\" .5 \"P\" } } { choose from { \"R\" -1 \"P\" 1 } "
+      "} }");
+  EXPECT_EQ(l->messages(), (std::vector<std::string>{"give every candidate a weight, or none",
+                                                     "a weight cannot be negative"}));
 }
 
 TEST(Resolver, WeightsOfAChoiceAreKept) {
-  auto l = load("define ACTION \"Rock\" { } define ACTION \"Paper\" { } define ACTION \"Scissors\" { }\n"
-                "define SCRIPT \"s\" { { choose from { \"Rock\" .5 \"Paper\" .3 \"Scissors\" .1 } } }");
+  auto l = load(
+      "define ACTION \"Rock\" { } define ACTION \"Paper\" { } define ACTION \"Scissors\" { }\n"
+      "define SCRIPT \"s\" { { choose from { \"Rock\" .5 \"Paper\" .3 \"Scissors\" .1 } } }");
   const Scene& scene = ok(*l);
   const Choice& choice = scene.choices.at(0);
   EXPECT_TRUE(choice.weighted);
@@ -216,8 +247,10 @@ TEST(Resolver, WeightsOfAChoiceAreKept) {
 }
 
 TEST(Resolver, RulesKeepTheirSubsetsScalesAndInfluences) {
-  auto l = load("define DECISION-RULE: \"r\" { subset \"A\" scale 1 factor { his/her \"x\" } subset \"B\" scale .8 factor { his/her \"y\" } influence .2 }\n"
-                "define SUBSET \"A\" { it is \"a\" } define SUBSET \"B\" { it is \"b\" }");
+  auto l = load(
+      "define DECISION-RULE: \"r\" { subset \"A\" scale 1 factor { his/her \"x\" } subset \"B\" "
+      "scale .8 factor { his/her \"y\" } influence .2 }\n"
+      "define SUBSET \"A\" { it is \"a\" } define SUBSET \"B\" { it is \"b\" }");
   const Scene& scene = ok(*l);
   const Rule& rule = scene.rules.at(0);
   EXPECT_TRUE(rule.has_subsets);
@@ -228,7 +261,10 @@ TEST(Resolver, RulesKeepTheirSubsetsScalesAndInfluences) {
 }
 
 TEST(Resolver, ToWithinSetsTheFiniteSideOfGreaterAndLessThan) {
-  auto l = load("define SCRIPT \"s\" { { wait until { my \"a\" is greater than 1 to within .3 } } { wait until { my \"a\" is less than 1 to within .3 } } { wait until { my \"a\" equals 1 to within .3 } } }");
+  auto l = load(
+      "define SCRIPT \"s\" { { wait until { my \"a\" is greater than 1 to within .3 } } { wait "
+      "until { my \"a\" is less than 1 to within .3 } } { wait until { my \"a\" equals 1 to within "
+      ".3 } } }");
   const Scene& scene = ok(*l);
   ASSERT_EQ(scene.conditions.size(), 3u);
   EXPECT_FALSE(scene.conditions[0].spread_below.empty());
@@ -240,16 +276,20 @@ TEST(Resolver, ToWithinSetsTheFiniteSideOfGreaterAndLessThan) {
 }
 
 TEST(Resolver, ABufferMustShareTheGroupOfTheActionItBuffers) {
-  auto l = load("define GROUP \"Hands\" of actions { \"Hands_at_sides\" \"Hands_behind_back\" \"Clap\" }\n"
-                "define ACTION \"Hands_at_sides\" { } define ACTION \"Hands_behind_back\" { } define ACTION \"Clap\" { } define ACTION \"Elsewhere\" { }\n"
-                "define BUFFER \"Hands_at_sides\" for \"Hands_behind_back\"\n"
-                "define BUFFER \"Elsewhere\" for \"Clap\"");
+  auto l = load(
+      "define GROUP \"Hands\" of actions { \"Hands_at_sides\" \"Hands_behind_back\" \"Clap\" }\n"
+      "define ACTION \"Hands_at_sides\" { } define ACTION \"Hands_behind_back\" { } define ACTION "
+      "\"Clap\" { } define ACTION \"Elsewhere\" { }\n"
+      "define BUFFER \"Hands_at_sides\" for \"Hands_behind_back\"\n"
+      "define BUFFER \"Elsewhere\" for \"Clap\"");
   ASSERT_EQ(l->messages().size(), 1u) << l->errors();
   EXPECT_NE(l->messages()[0].find("same group"), std::string::npos);
 }
 
 TEST(Resolver, AnAuthorsCameraReplacesTheBuiltInOne) {
-  auto l = load("define PLACE \"Camera\" at 0 2 9 define SCRIPT \"s\" { { \"bow\" toward \"Camera\" } } define ACTION \"bow\" { }");
+  auto l = load(
+      "define PLACE \"Camera\" at 0 2 9 define SCRIPT \"s\" { { \"bow\" toward \"Camera\" } } "
+      "define ACTION \"bow\" { }");
   const Scene& scene = ok(*l);
   const Place& camera = scene.places.at(find(scene, scene.places, "Camera"));
   EXPECT_EQ(camera.at.z, 9);
@@ -279,8 +319,10 @@ TEST(Loader, FollowsIncludesRelativeToTheIncludingFile) {
   namespace fs = std::filesystem;
   fs::path dir = fs::temp_directory_path() / "improv-loader-include";
   fs::create_directories(dir / "lib");
-  std::ofstream(dir / "scene.improv") << "include \"lib/gestures.improv\"\ndefine SCRIPT \"s\" { { \"Wave\" } }\n";
-  std::ofstream(dir / "lib/gestures.improv") << "define ACTION \"Wave\" { }\ninclude \"more.improv\"\n";
+  std::ofstream(dir / "scene.improv")
+      << "include \"lib/gestures.improv\"\ndefine SCRIPT \"s\" { { \"Wave\" } }\n";
+  std::ofstream(dir / "lib/gestures.improv")
+      << "define ACTION \"Wave\" { }\ninclude \"more.improv\"\n";
   std::ofstream(dir / "lib/more.improv") << "define ACTION \"Nod\" { }\n";
   SourceSet sources;
   Diagnostics diagnostics;
