@@ -18,6 +18,11 @@ add_library(improv_lang
 )
 target_link_libraries(improv_lang PUBLIC improv_base)
 
+add_library(improv_mind
+  mind/fuzzy.cpp
+)
+target_link_libraries(improv_mind PUBLIC improv_lang)
+
 add_library(improv_signal
   signal/noise.cpp
 )

@@ -8,9 +8,10 @@ add_executable(improv_tests
   lang/resolver_test.cpp
   lang/malformed_test.cpp
   apps/check_test.cpp
+  mind/fuzzy_test.cpp
   signal/noise_test.cpp
 )
-target_link_libraries(improv_tests PRIVATE improv_lang improv_signal GTest::gtest_main)
+target_link_libraries(improv_tests PRIVATE improv_lang improv_mind improv_signal GTest::gtest_main)
 target_compile_definitions(improv_tests PRIVATE
   IMPROV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   IMPROV_BINARY="$<TARGET_FILE:improv>")
