@@ -14,6 +14,7 @@ add_library(improv_lang
   lang/printer.cpp
   lang/prelude.cpp
   lang/resolver.cpp
+  lang/scene.cpp
   lang/loader.cpp
 )
 target_link_libraries(improv_lang PUBLIC improv_base)
@@ -25,5 +26,6 @@ target_link_libraries(improv_mind PUBLIC improv_lang)
 
 add_library(improv_signal
   signal/noise.cpp
+  signal/interpolant.cpp
 )
-target_link_libraries(improv_signal PUBLIC improv_base)
+target_link_libraries(improv_signal PUBLIC improv_lang)

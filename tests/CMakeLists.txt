@@ -9,6 +9,7 @@ add_executable(improv_tests
   lang/malformed_test.cpp
   apps/check_test.cpp
   mind/fuzzy_test.cpp
+  signal/interpolant_test.cpp
   signal/noise_test.cpp
 )
 target_link_libraries(improv_tests PRIVATE improv_lang improv_mind improv_signal GTest::gtest_main)

@@ -421,6 +421,10 @@ class Resolver {
     channel.high = line.ranges[index].high;
     channel.pos = line.pos;
     compile_expr(*line.interpolants[index], channel.interpolant, Context::interpolant);
+    channel.interpolant.max_stack = stack_depth(channel.interpolant);
+    if (channel.interpolant.max_stack > kMaxInterpolantStack) {
+      d_.error(line.interpolants[index]->pos, "this interpolant is too deeply nested; split it up");
+    }
     action.channels.push_back(std::move(channel));
   }
 
@@ -1168,31 +1172,6 @@ Scene resolve(const std::vector<ast::File>& files, Diagnostics& diagnostics) {
 std::optional<Clause> resolve_commands(Scene& scene, const std::vector<ast::CommandPtr>& commands,
                                        Diagnostics& diagnostics) {
   return Resolver(scene, diagnostics).commands(commands);
-}
-
-std::string Scene::summary() const {
-  auto count = [](std::size_t n, std::string_view one, std::string_view many) {
-    return fmt::format("{} {}", n, n == 1 ? one : many);
-  };
-  std::size_t action_groups = 0, script_groups = 0;
-  for (const Group& g : groups) {
-    if (g.implicit) continue;
-    (g.kind == GroupKind::actions ? action_groups : script_groups)++;
-  }
-  std::size_t actor_count = 0, prop_count = 0;
-  for (const Actor& a : actors) (a.prop ? prop_count : actor_count)++;
-  std::size_t place_count =
-      std::count_if(places.begin(), places.end(), [](const Place& p) { return !p.builtin; });
-  std::size_t model_count =
-      std::count_if(models.begin(), models.end(), [](const Model& m) { return !m.builtin; });
-  return fmt::format(
-      "{}, {}, {} in {}, {} in {}, {}, {}, {}, {}", count(actor_count, "actor", "actors"),
-      count(prop_count, "prop", "props"), count(actions.size(), "action", "actions"),
-      count(action_groups, "group", "groups"), count(scripts.size(), "script", "scripts"),
-      count(script_groups, "group", "groups"),
-      count(rules.size(), "decision rule", "decision rules"),
-      count(subsets.size(), "subset", "subsets"), count(place_count, "place", "places"),
-      count(model_count, "model", "models"));
 }
 
 }  // namespace improv::lang

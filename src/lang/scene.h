@@ -95,9 +95,16 @@ struct Program {
   std::vector<Symbol> texts;
   std::vector<Subject> subjects;
   std::vector<PropertyRef> properties;
-  std::vector<Id> choices;  // into Scene::choices
+  std::vector<Id> choices;      // into Scene::choices
+  std::uint32_t max_stack = 0;  // the deepest the value stack gets while it runs
   bool empty() const { return code.empty(); }
 };
+
+// How deep the value stack of `program` gets while it runs.
+std::uint32_t stack_depth(const Program& program);
+
+// Interpolants run on a fixed stack of this many values; the resolver rejects deeper ones.
+inline constexpr std::uint32_t kMaxInterpolantStack = 32;
 
 // --- values --------------------------------------------------------------------------------------
 

@@ -1,0 +1,63 @@
+#include "lang/scene.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+namespace improv::lang {
+
+std::uint32_t stack_depth(const Program& program) {
+  std::int64_t depth = 0, deepest = 0;
+  for (const Instruction& instruction : program.code) {
+    switch (instruction.op) {
+      case Op::negate:
+      case Op::sin:
+      case Op::cos:
+      case Op::abs:
+        break;
+      case Op::add:
+      case Op::subtract:
+      case Op::multiply:
+      case Op::divide:
+      case Op::min:
+      case Op::max:
+        --depth;
+        break;
+      case Op::clamp:
+        depth -= 2;
+        break;
+      default:
+        ++depth;
+        break;
+    }
+    deepest = std::max(deepest, depth);
+  }
+  return static_cast<std::uint32_t>(deepest);
+}
+
+std::string Scene::summary() const {
+  auto count = [](std::size_t n, std::string_view one, std::string_view many) {
+    return fmt::format("{} {}", n, n == 1 ? one : many);
+  };
+  std::size_t action_groups = 0, script_groups = 0;
+  for (const Group& g : groups) {
+    if (g.implicit) continue;
+    (g.kind == GroupKind::actions ? action_groups : script_groups)++;
+  }
+  std::size_t actor_count = 0, prop_count = 0;
+  for (const Actor& a : actors) (a.prop ? prop_count : actor_count)++;
+  std::size_t place_count =
+      std::count_if(places.begin(), places.end(), [](const Place& p) { return !p.builtin; });
+  std::size_t model_count =
+      std::count_if(models.begin(), models.end(), [](const Model& m) { return !m.builtin; });
+  return fmt::format(
+      "{}, {}, {} in {}, {} in {}, {}, {}, {}, {}", count(actor_count, "actor", "actors"),
+      count(prop_count, "prop", "props"), count(actions.size(), "action", "actions"),
+      count(action_groups, "group", "groups"), count(scripts.size(), "script", "scripts"),
+      count(script_groups, "group", "groups"),
+      count(rules.size(), "decision rule", "decision rules"),
+      count(subsets.size(), "subset", "subsets"), count(place_count, "place", "places"),
+      count(model_count, "model", "models"));
+}
+
+}  // namespace improv::lang
