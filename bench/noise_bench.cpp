@@ -4,6 +4,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <array>
 #include <cstdint>
 #include <random>
 #include <string>
@@ -130,6 +131,21 @@ void BM_Interpolant(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * kPoints));
 }
 BENCHMARK(BM_Interpolant);
+
+// N0 … N9 of one action instance, as its interpolants read them (one call per instance).
+void BM_InterpolantOctaves(benchmark::State& state) {
+  const NoiseSeed seed = seed_for(1, 1);
+  std::array<float, kOctaveCount> octaves;
+  double t = 12.5;
+  for (auto _ : state) {
+    interpolant_octaves(t, seed, octaves);
+    benchmark::DoNotOptimize(octaves.data());
+    benchmark::ClobberMemory();
+    t += 1.0 / 60;
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * kOctaveCount));
+}
+BENCHMARK(BM_InterpolantOctaves);
 
 void BM_InterpolantBatch(benchmark::State& state) {
   const std::vector<NoiseSeed> seeds = actor_seeds();

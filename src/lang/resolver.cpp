@@ -84,7 +84,6 @@ class Resolver {
                  fmt::format("{} names both a script and an action", quoted(decl.name.text)));
       }
       add(actions_, scene_.actions, decl.name, decl.pos, "action");
-      action_decls_.push_back(&decl);
     }
     for (const auto& decl : file.scripts) {
       if (actions_.count(scene_.names.find(decl.name.text))) {
@@ -1128,7 +1127,6 @@ class Resolver {
   Scene& scene_;
   Diagnostics& d_;
   Table actions_, scripts_, groups_, rules_, subsets_, actors_, places_, models_;
-  std::vector<const ast::ActionDecl*> action_decls_;
 };
 
 }  // namespace

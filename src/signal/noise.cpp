@@ -91,7 +91,7 @@ double lerp(double t, double a, double b) { return a + t * (b - a); }
 //   int h = hash & 15; double u = h<8 ? x : y, v = h<4 ? y : h==12||h==14 ? x : z;
 //   return ((h&1)==0 ? u : -u) + ((h&2)==0 ? v : -v);
 // with its choices read from tables: the hashes are random, so branches on them mispredict about
-// half the time (a 4x slower scalar noise). Multiplying by ±1 is exact, so the sum is the same.
+// half the time (a scalar noise 5 times slower). Multiplying by ±1 is exact: the sum is the same.
 constexpr std::uint8_t kU[16] = {0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1};  // 0 x, 1 y, 2 z
 constexpr std::uint8_t kV[16] = {1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 2, 2, 0, 2, 0, 2};
 
@@ -115,10 +115,6 @@ int lattice_cell(double floored) {
 // 4, 8 or 16 floats), so that every variant performs the same IEEE operations in the same order.
 // ---------------------------------------------------------------------------------------------
 
-// The float path computes the fade curve in double and rounds it once: a float fade is off by up
-// to 3 ulp, which the lerps multiply by gradient differences of up to 4, 1.7e-6 in all; this way
-// the whole float path stays within 3e-7 of the reference.
-
 // One float, the scalar model every vector variant must reproduce bit for bit.
 struct ScalarLanes {
   using F = float;
@@ -139,6 +135,9 @@ struct ScalarLanes {
     return c - floored;
   }
 
+  // Every variant computes the fade curve in double and rounds it once. A float fade is off by up
+  // to 3 ulp, which the lerps multiply by gradient differences of up to 4: 1.7e-6 in all. This
+  // way the float path stays within 3e-7 of the double reference.
   F fade(F t) const { return static_cast<float>(signal::fade(static_cast<double>(t))); }
 
   // first = p[index], second = p[index + 1], for index in [0, 510].
@@ -152,7 +151,7 @@ struct ScalarLanes {
 
 // The generic kernel takes vectors by reference: GCC notes an ABI change for 64-byte vectors
 // passed by value, even to functions that are always inlined.
-
+//
 // a + t * (b - a).
 template <class Lanes>
 IMPROV_NOISE_INLINE typename Lanes::F lerp_lanes(const Lanes& l, const typename Lanes::F& t,
@@ -568,6 +567,12 @@ NoiseSeed seed_for(std::uint64_t actor_key, std::uint64_t instance_key) {
 float interpolant(int octave, double t_seconds, NoiseSeed seed) {
   const LatticePoint p = interpolant_path(clamp_octave(octave), t_seconds);
   return static_cast<float>(to_unit(noise(seed.x + p.x, seed.y + p.y, seed.z + p.z)));
+}
+
+void interpolant_octaves(double t_seconds, NoiseSeed seed, std::span<float, kOctaveCount> out) {
+  for (int octave = 0; octave < kOctaveCount; ++octave) {
+    out[static_cast<std::size_t>(octave)] = interpolant(octave, t_seconds, seed);
+  }
 }
 
 void interpolant_batch(int octave, double t_seconds, std::span<const NoiseSeed> seeds,

@@ -8,7 +8,8 @@
 // - noisef(float...) and noise_batch(...) are the float hot path. Every instruction set variant of
 //   noise_batch returns exactly the floats noisef returns (no fused multiply-add anywhere, the same
 //   operation order), so bodies replicated on different machines compute the same poses.
-// None of these functions allocates, locks or keeps state; all are safe to call from any thread.
+// None of these functions allocates or keeps state (but for the choice of variant, made once on
+// first use); all are safe to call from any thread.
 
 #include <cstddef>
 #include <cstdint>
@@ -40,8 +41,8 @@ float noisef(float x, float y, float z);
 enum class NoiseIsa : std::uint8_t {
   kScalar,      // a loop over noisef; every machine
   kSse2,        // 4 lanes; every x86-64 machine
-  kAvx2,        // 8 lanes, table lookups by gather
-  kAvx512Vbmi,  // 16 lanes, table lookups by byte permutes held in registers (AVX-512 VBMI)
+  kAvx2,        // 8 lanes, table lookups by gather; GCC builds only (Clang stops at kSse2)
+  kAvx512Vbmi,  // 16 lanes, table lookups by byte permutes held in registers; GCC builds only
 };
 
 // The best variant this machine runs; noise_batch without a NoiseIsa uses it. Decided once, on
@@ -54,7 +55,7 @@ bool noise_isa_supported(NoiseIsa isa);
 // out[i] = noisef(x[i], y[i], z[i]) for i < out.size(), 16, 8 or 4 points at a time. x, y and z
 // must each hold at least out.size() values (checked by assert in debug builds). out may be the
 // same array as x, y or z (evaluation in place) but must not partly overlap one.
-// n need not be a multiple of the vector width; out.size() == 0 does nothing.
+// out.size() need not be a multiple of the vector width; 0 does nothing.
 void noise_batch(std::span<const float> x, std::span<const float> y, std::span<const float> z,
                  std::span<float> out);
 
@@ -100,15 +101,19 @@ NoiseSeed seed_for(std::uint64_t actor_key, std::uint64_t instance_key);
 //   deviation near 0.27 and 99 % of it within ±0.63, so N spends about 98 % of its time within
 //   [0.05, 0.95] and is clamped (held at 0 or 1) about 0.5 % of the time.
 // - The time axis is slanted through the lattice (irrational direction), so the signal never
-//   repeats with the lattice period of 256 and does not pass through lattice points (where noise
-//   is 0, i.e. N = 0.5) at whole seconds.
+//   repeats with the lattice period of 256, and whole seconds are nothing special: the line meets
+//   no lattice point (where noise is 0, i.e. N = 0.5) there.
 // - Each octave starts from its own cells (the 158.2 k, 106.0 k shifts), so N0 and N1 of one seed
 //   are as unrelated as the signals of two seeds.
 //
-// octave: 0 … 9; other values are clamped into that range. t_seconds: any finite time; the
-// result is exact (double noise) for |t| up to about 1e6 s at N9 and far beyond for low octaves.
-// A NaN or infinite time returns 0.5, the signal's centre.
+// octave: 0 … 9; other values are clamped into that range. t_seconds: any finite time, in
+// seconds; evaluated in double, precise to about 1e-7 for |t| up to 1e6 s at N9 (and further at
+// lower octaves). A NaN or infinite time (or seed) returns 0.5, the signal's centre.
 float interpolant(int octave, double t_seconds, NoiseSeed seed);
+
+// N0 … N9 of one seed at once, what an action instance's interpolants read at each update
+// (signal::InterpolantInputs::noise): out[k] == interpolant(k, t_seconds, seed), exactly.
+void interpolant_octaves(double t_seconds, NoiseSeed seed, std::span<float, kOctaveCount> out);
 
 // out[i] = N<octave> at t_seconds for seeds[i], for i < min(seeds.size(), out.size()), on the
 // float hot path (noise_batch). Within 1e-4 of interpolant() (the lattice coordinates are

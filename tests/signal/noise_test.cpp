@@ -368,6 +368,17 @@ TEST(Noise, SameSeedOctaveAndTimeGiveTheSameValue) {
   }
 }
 
+TEST(Noise, InterpolantOctavesAreTheInterpolants) {
+  const NoiseSeed seed = seed_for(12, 4);
+  std::array<float, kOctaveCount> octaves;
+  for (double t : {0.0, 0.5, 7.25, -2.0, 86400.1}) {
+    interpolant_octaves(t, seed, octaves);
+    for (int k = 0; k < kOctaveCount; ++k) {
+      EXPECT_EQ(octaves[static_cast<std::size_t>(k)], interpolant(k, t, seed)) << "N" << k;
+    }
+  }
+}
+
 // 60 s of N0 at 60 Hz for pairs of seeds: two independent signals of about one swing a second
 // have a sample correlation of spread about 0.1 over a minute.
 void expect_decorrelated(NoiseSeed a, NoiseSeed b, double& sum_of_magnitudes) {
