@@ -151,7 +151,7 @@ class Printer {
         return;
       case ExprKind::negate:
         out += '-';
-        operand(*e.operands[0], 3, false);
+        operand(*e.operands[0], 4, false);  // -(-3), never --3, which starts a comment
         return;
       case ExprKind::add:
       case ExprKind::subtract:

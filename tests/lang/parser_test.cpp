@@ -77,6 +77,16 @@ TEST(Parser, InterpolantsAreExpressions) {
             "clamp(0.5 + 0.5 * sin(2 * pi * t) * my \"energy\", 0, 1)");
 }
 
+TEST(Parser, ANegatedNegativeNumberPrintsWithoutStartingAComment) {
+  auto p = parse("define ACTION \"a\" { R_HAND.x 0:1 { - -3 } }");
+  ASSERT_FALSE(p->diagnostics.has_errors()) << p->errors();
+  std::string printed = print(p->file);
+  EXPECT_NE(printed.find("{ -(-3) }"), std::string::npos) << printed;
+  auto again = parse(printed);
+  EXPECT_FALSE(again->diagnostics.has_errors()) << again->errors();
+  EXPECT_EQ(print(again->file), printed);
+}
+
 TEST(Parser, AnActionMayBeEmptyAndCarryPropertiesAndTags) {
   auto p = parse(
       "define ACTION \"No_waving\" { }  define ACTION \"Nod\" { \"confidence\" is .6 is "
