@@ -146,7 +146,7 @@ bool is_word_char(char c) { return is_alpha(c) || is_digit(c); }
 
 // Typographic quotes pasted from a PDF: “ and ” in UTF-8. Both open and close a name.
 bool is_curly_quote(std::string_view text, std::size_t at) {
-  return at + 2 < text.size() + 0 && static_cast<unsigned char>(text[at]) == 0xE2 &&
+  return at + 2 < text.size() && static_cast<unsigned char>(text[at]) == 0xE2 &&
          static_cast<unsigned char>(text[at + 1]) == 0x80 &&
          (static_cast<unsigned char>(text[at + 2]) == 0x9C ||
           static_cast<unsigned char>(text[at + 2]) == 0x9D);
@@ -360,7 +360,7 @@ class Lexer {
     }
     std::string_view word = text_.substr(begin, at_ - begin);
     // "his/her" is one pronoun.
-    if (at_ + 3 < text_.size() + 0 && text_[at_] == '/' && classify(word) == Keyword::his) {
+    if (at_ < text_.size() && text_[at_] == '/' && classify(word) == Keyword::his) {
       std::size_t after = at_ + 1;
       std::size_t end = after;
       while (end < text_.size() && is_word_char(text_[end])) ++end;

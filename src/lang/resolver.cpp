@@ -537,7 +537,7 @@ class Resolver {
 
   // --- expressions -------------------------------------------------------------------------
 
-  std::optional<Subject> subject_of(ast::Subject kind, const ast::Name& owner, SourcePos pos) {
+  std::optional<Subject> subject_of(ast::Subject kind, const ast::Name& owner) {
     switch (kind) {
       case ast::Subject::me:
         return Subject{SubjectKind::me, {}};
@@ -569,14 +569,13 @@ class Resolver {
         return Subject{SubjectKind::object, object};
       }
     }
-    (void)pos;
     return std::nullopt;
   }
 
   // A subject written as an expression (me, player, "Otto", center, current "Joke").
   std::optional<Subject> subject_expr(const ast::Expr& e) {
-    if (e.kind == ast::ExprKind::subject) return subject_of(e.subject, e.owner, e.pos);
-    if (e.kind == ast::ExprKind::text) return subject_of(ast::Subject::named, e.name, e.pos);
+    if (e.kind == ast::ExprKind::subject) return subject_of(e.subject, e.owner);
+    if (e.kind == ast::ExprKind::text) return subject_of(ast::Subject::named, e.name);
     d_.error(e.pos, "expected an actor, a place, me, it or player here");
     return std::nullopt;
   }
@@ -618,7 +617,7 @@ class Resolver {
         return;
       }
       case ExprKind::property: {
-        auto owner = subject_of(e.subject, e.owner, e.pos);
+        auto owner = subject_of(e.subject, e.owner);
         if (!owner) return;
         PropertyRef ref{*owner, intern(e.name), std::nullopt};
         if (!e.operands.empty()) {
@@ -634,7 +633,7 @@ class Resolver {
           d_.error(e.pos, "an interpolant is a number; a location cannot stand in one");
           return;
         }
-        if (auto owner = subject_of(e.subject, e.owner, e.pos))
+        if (auto owner = subject_of(e.subject, e.owner))
           emit(Op::location, push(program.subjects, *owner));
         return;
       }
@@ -756,7 +755,7 @@ class Resolver {
         case ast::ItemKind::subject: {
           candidate.kind = CandidateKind::subject;
           ast::Name none;
-          candidate.subject = *subject_of(item.subject, none, item.pos);
+          candidate.subject = *subject_of(item.subject, none);
           break;
         }
       }
