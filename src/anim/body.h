@@ -1,0 +1,82 @@
+#pragma once
+// One actor's body (the paper's Animation Engine for one actor): it turns the stream of action
+// selections that the mind published on the blackboard into degrees of freedom, locally. Its
+// pose at stage time t is a pure function of (model, action library, the selection events with
+// their times, its noise seed, t, and the property values interpolants read), so any node can
+// compute the same body ("Virtual Simultaneity").
+//
+// Ownership: a Body keeps a reference to the Scene, which must outlive it. It allocates only in
+// its constructor; apply() and step() allocate nothing in steady state.
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string_view>
+
+#include "lang/scene.h"
+
+namespace improv::anim {
+
+// One selection, as the blackboard carries it: `action` was selected in its group at `time`.
+struct SelectionEvent {
+  lang::Id action = lang::kNoId;  // an action of the scene (its group is scene.actions[action].group)
+  double time = 0;                // stage seconds at which it was selected
+  bool has_target = false;        // the action's `it` (do "X" to T, "X" toward T)
+  lang::Vec3 target;              // world position of the target at selection time, metres
+};
+
+// How interpolants read the actor's properties (`my "energy"`): a plain function pointer with a
+// context, so a step costs no allocation. Returns the property's numeric value (0 when unset).
+struct PropertyReader {
+  void* context = nullptr;
+  double (*read)(void* context, const lang::PropertyRef& property) = nullptr;
+};
+
+class Body {
+ public:
+  // The body of scene.actors[actor], which must have a model. `seed` decorrelates this actor's
+  // noise from every other actor's (the stage derives it from its seed and the actor's name).
+  Body(const lang::Scene& scene, lang::Id actor, std::uint64_t seed);
+  ~Body();
+  Body(Body&&) noexcept;
+  Body& operator=(Body&&) noexcept;
+
+  // Selections, in stage-time order (time >= the last step's time). Selecting the action that
+  // already leads its group again restarts it (a fresh instance, its `lasts` counting anew).
+  void apply(const SelectionEvent& event);
+
+  // Advances the body to stage time `t` (>= the previous t): group weights and the tempo clock,
+  // every active action's DOF expressions, compositing back to front, locomotion, IK, FK.
+  void step(double t, PropertyReader properties);
+
+  // --- what the body shows --------------------------------------------------------------------
+  // Every DOF of the model in a fixed order: "R_UP_ARM.pitch" (degrees), "R_HAND.x" (metres,
+  // the part's position relative to the actor's root), "SMILE" (a deformation weight).
+  std::size_t dof_count() const;
+  std::string_view dof_name(std::size_t index) const;
+  float dof(std::size_t index) const;
+  // Whether any action has touched DOF `index` since the start (untouched DOFs rest at 0).
+  bool dof_driven(std::size_t index) const;
+
+  // The weight (opacity, 0..1) of `action` in its group now.
+  float weight(lang::Id action) const;
+
+  // A non-looping action (one with `lasts`, or a turn that has reached its heading, or a
+  // locomotion that has arrived) has finished since it was last selected.
+  bool done(lang::Id action) const;
+
+  // Where the actor stands (the root's ground position, metres) and which way it faces
+  // (radians about +y; 0 faces +z).
+  lang::Vec3 location() const;
+  double heading() const;
+
+  // World transform of each part of the model (index as in scene.models[model].parts): a 4x4
+  // column-major matrix, metres.
+  std::span<const float> part_matrices() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace improv::anim
