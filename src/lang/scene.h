@@ -18,6 +18,7 @@ inline constexpr Id kNoId = 0xffffffffu;
 
 struct Vec3 {
   double x = 0, y = 0, z = 0;
+  friend bool operator==(const Vec3&, const Vec3&) = default;
 };
 
 enum class ObjectKind : std::uint8_t {

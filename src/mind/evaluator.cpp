@@ -1,0 +1,205 @@
+#include "mind/evaluator.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "mind/decision.h"
+#include "mind/fuzzy.h"
+
+namespace improv::mind {
+
+ObjectRef resolve(const lang::Subject& subject, const Context& context) {
+  switch (subject.kind) {
+    case lang::SubjectKind::me:
+      return {lang::ObjectKind::actor, context.me};
+    case lang::SubjectKind::it:
+      return context.it;
+    case lang::SubjectKind::player:
+      return context.world.player() == kNoId
+                 ? ObjectRef{}
+                 : ObjectRef{lang::ObjectKind::actor, context.world.player()};
+    case lang::SubjectKind::object:
+      return subject.object;
+    case lang::SubjectKind::current: {
+      Id script = context.world.running_script(context.me, subject.object.id);
+      return script == kNoId ? ObjectRef{} : ObjectRef{lang::ObjectKind::script, script};
+    }
+  }
+  return {};
+}
+
+namespace {
+
+constexpr int kStack = 32;
+
+PropertyKey key_of(const lang::PropertyRef& ref, const Context& context) {
+  PropertyKey key{resolve(ref.owner, context), ref.name, {}};
+  if (ref.argument) key.argument = resolve(*ref.argument, context);
+  return key;
+}
+
+double arithmetic(lang::Op op, double a, double b) {
+  switch (op) {
+    case lang::Op::add:
+      return a + b;
+    case lang::Op::subtract:
+      return a - b;
+    case lang::Op::multiply:
+      return a * b;
+    case lang::Op::divide:
+      return b == 0 ? 0 : a / b;
+    case lang::Op::min:
+      return std::min(a, b);
+    case lang::Op::max:
+      return std::max(a, b);
+    default:
+      return 0;
+  }
+}
+
+}  // namespace
+
+Value evaluate(const lang::Program& program, Context& context) {
+  using lang::Op;
+  Value stack[kStack];
+  int top = -1;
+  for (const lang::Instruction& in : program.code) {
+    if (top >= kStack - 1) return {};  // deeper than any program the resolver makes
+    switch (in.op) {
+      case Op::number:
+        stack[++top] = Value::of(program.constants[in.index]);
+        break;
+      case Op::text:
+        stack[++top] = Value::of(program.texts[in.index]);
+        break;
+      case Op::subject:
+        stack[++top] = Value::of(resolve(program.subjects[in.index], context));
+        break;
+      case Op::property:
+        stack[++top] = context.world.property(key_of(program.properties[in.index], context));
+        break;
+      case Op::location: {
+        auto where = context.world.location(resolve(program.subjects[in.index], context));
+        stack[++top] = where ? Value::at(*where) : Value{};
+        break;
+      }
+      case Op::noise:
+      case Op::time:
+        stack[++top] = Value::of(0.0);
+        break;  // signals live in actions only
+      case Op::choose: {
+        auto picked = choose(program.choices[in.index], context);
+        stack[++top] = picked ? Value::of(*picked) : Value{};
+        break;
+      }
+      case Op::negate:
+        stack[top] = Value::of(-stack[top].as_number());
+        break;
+      case Op::sin:
+        stack[top] = Value::of(std::sin(stack[top].as_number()));
+        break;
+      case Op::cos:
+        stack[top] = Value::of(std::cos(stack[top].as_number()));
+        break;
+      case Op::abs:
+        stack[top] = Value::of(std::abs(stack[top].as_number()));
+        break;
+      case Op::clamp: {
+        top -= 2;
+        double lo = stack[top + 1].as_number(), hi = stack[top + 2].as_number();
+        stack[top] =
+            Value::of(std::clamp(stack[top].as_number(), std::min(lo, hi), std::max(lo, hi)));
+        break;
+      }
+      default:
+        --top;
+        stack[top] =
+            Value::of(arithmetic(in.op, stack[top].as_number(), stack[top + 1].as_number()));
+        break;
+    }
+  }
+  if (top < 0) return {};
+  Value result = stack[top];
+  if (result.kind == Value::Kind::number && !std::isfinite(result.number)) result.number = 0;
+  return result;
+}
+
+namespace {
+
+// A position for a value that names a place or an actor, or is one.
+std::optional<lang::Vec3> position_of(const Value& v, const Context& context) {
+  if (v.kind == Value::Kind::position) return v.position;
+  if (v.kind == Value::Kind::object) return context.world.location(v.object);
+  return std::nullopt;
+}
+
+double spread_or(const lang::Program& program, Context& context, double otherwise) {
+  if (program.empty()) return otherwise;
+  return std::max(0.0, evaluate(program, context).as_number());
+}
+
+double compare(const lang::Condition& c, Context& context) {
+  Value left = evaluate(c.left, context);
+  Value right = evaluate(c.right, context);
+  double below = spread_or(c.spread_below, context, 0);
+  double above = spread_or(c.spread_above, context, 0);
+  FuzzyComparison comparison = FuzzyComparison::equals;
+  if (c.kind == lang::ConditionKind::greater_than) comparison = FuzzyComparison::greater_than;
+  if (c.kind == lang::ConditionKind::less_than) comparison = FuzzyComparison::less_than;
+
+  // Locations compare by distance: `my location equals center`.
+  if (left.kind == Value::Kind::position || right.kind == Value::Kind::position) {
+    auto a = position_of(left, context), b = position_of(right, context);
+    if (!a || !b) return c.negated ? 1 : 0;
+    double dx = a->x - b->x, dz = a->z - b->z, dy = a->y - b->y;
+    double distance = std::sqrt(dx * dx + dy * dy + dz * dz);
+    return fuzzy_compare(FuzzyComparison::equals, c.negated, distance,
+                         {0, kArrivalDistance, 0, above});
+  }
+  // Texts and objects are the same or not.
+  if (left.kind == Value::Kind::text || right.kind == Value::Kind::text ||
+      left.kind == Value::Kind::object || right.kind == Value::Kind::object) {
+    double same = (left.kind == right.kind && left == right) ? 1 : 0;
+    return c.negated ? 1 - same : same;
+  }
+  FuzzyTarget target{right.as_number(), right.as_number(), below, above};
+  if (c.kind == lang::ConditionKind::between) {
+    target.high = evaluate(c.right_high, context).as_number();
+  }
+  return fuzzy_compare(comparison, c.negated, left.as_number(), target);
+}
+
+}  // namespace
+
+double truth(Id id, Context& context) {
+  const lang::Condition& c = context.world.scene().conditions[id];
+  switch (c.kind) {
+    case lang::ConditionKind::both:
+      return std::min(truth(c.a, context), truth(c.b, context));
+    case lang::ConditionKind::either:
+      return std::max(truth(c.a, context), truth(c.b, context));
+    case lang::ConditionKind::negation:
+      return 1 - std::clamp(truth(c.a, context), 0.0, 1.0);
+    case lang::ConditionKind::value: {
+      Value v = evaluate(c.left, context);
+      return v.kind == Value::Kind::number ? v.number : v.kind == Value::Kind::nothing ? 0 : 1;
+    }
+    case lang::ConditionKind::is_tag: {
+      Value subject = evaluate(c.left, context);
+      double y = 0;
+      if (subject.kind == Value::Kind::object) {
+        Value tag = context.world.property({subject.object, c.tag, {}});
+        y = std::clamp(tag.as_number(), 0.0, 1.0);
+      }
+      return c.negated ? 1 - y : y;
+    }
+    case lang::ConditionKind::is_done: {
+      double y = context.world.done(context.me, c.done) ? 1 : 0;
+      return c.negated ? 1 - y : y;
+    }
+    default:
+      return compare(c, context);
+  }
+}
+
+}  // namespace improv::mind

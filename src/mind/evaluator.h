@@ -1,0 +1,34 @@
+#pragma once
+// Evaluating what scripts and decision rules say: value programs, fuzzy conditions (Appendix B)
+// and the subjects they are about.
+
+#include "base/random.h"
+#include "mind/world.h"
+
+namespace improv::mind {
+
+// Who `my`, `it` and `his/her` mean while something is evaluated.
+struct Context {
+  World& world;
+  Id me = kNoId;   // the actor running the script or making the decision
+  ObjectRef it;    // the script's target, or the candidate being judged
+  Random& random;  // the actor's own generator, for choices made inside expressions
+};
+
+// The object a subject names now (nothing when, say, there is no player).
+ObjectRef resolve(const lang::Subject& subject, const Context& context);
+
+// The value of a program compiled in value context.
+Value evaluate(const lang::Program& program, Context& context);
+
+// How true condition `id` of the scene is, in [0, 1]; a plain value used as a condition gives
+// its number unclamped (so a property can be a decision factor).
+double truth(Id condition, Context& context);
+
+// A condition holds (for `until`, subsets) when it is at least half true.
+inline constexpr double kHolds = 0.5;
+
+// Within this distance, in metres, a location equals another without `to within`.
+inline constexpr double kArrivalDistance = 0.1;
+
+}  // namespace improv::mind

@@ -1,0 +1,384 @@
+#include "mind/mind.h"
+
+#include <cmath>
+#include <limits>
+
+#include "mind/decision.h"
+#include "mind/evaluator.h"
+
+namespace improv::mind {
+namespace {
+
+// A script whose clauses all pass at once and repeat would loop forever inside one step; past
+// this many clause entries in one step the script waits for the next step.
+constexpr int kMaxClausesPerStep = 256;
+// Stage times are multiples of the step; compare them with room for rounding.
+constexpr double kTimeEpsilon = 1e-9;
+// Headless speech: about 150 words a minute.
+constexpr double kWordsPerSecond = 2.5;
+
+}  // namespace
+
+Mind::Mind(const lang::Scene& scene, Id actor, std::uint64_t seed)
+    : scene_(scene),
+      actor_(actor),
+      random_(seed),
+      selected_(scene.groups.size(), kNoId),
+      completed_(scene.names.find("completed")) {
+  for (Id group : scene.actors[actor].groups) {
+    if (scene.groups[group].kind == lang::GroupKind::scripts) {
+      Runner runner;
+      runner.group = group;
+      runners_.push_back(runner);
+    }
+  }
+}
+
+Mind::Runner* Mind::runner_for(Id group) {
+  for (Runner& runner : runners_) {
+    if (runner.group == group) return &runner;
+  }
+  return nullptr;
+}
+
+void Mind::warn(World& world, std::string text) {
+  Event event;
+  event.kind = Event::Kind::warning;
+  event.actor = actor_;
+  event.text = std::move(text);
+  world.emit(event);
+}
+
+void Mind::start_groups(World& world) {
+  for (Runner& runner : runners_) {
+    const lang::Group& group = scene_.groups[runner.group];
+    if (!group.implicit && !group.members.empty()) {
+      start_script(world, runner, group.members.front(), {}, kNoId);
+    }
+  }
+}
+
+void Mind::start_with(World& world) {
+  const lang::Actor& actor = scene_.actors[actor_];
+  for (std::uint32_t i = 0; i < actor.starts_count; ++i) {
+    execute(world, scene_.commands[actor.starts_first + i], nullptr, true);
+  }
+}
+
+void Mind::step(World& world) {
+  double now = world.time();
+  for (std::size_t i = 0; i < timers_.size();) {
+    Timer timer = timers_[i];
+    if (timer.time > now + kTimeEpsilon) {
+      ++i;
+      continue;
+    }
+    timers_.erase(timers_.begin() + static_cast<std::ptrdiff_t>(i));
+    switch (timer.kind) {
+      case Timer::Kind::rest_action: {
+        const lang::Group& group = scene_.groups[timer.group];
+        if (selected_[timer.group] == timer.what && !group.implicit && !group.members.empty()) {
+          select_action(world, group.members.front(), {}, -1);
+        }
+        break;
+      }
+      case Timer::Kind::stop_script: {
+        Runner* runner = runner_for(timer.group);
+        if (runner && runner->script == timer.what) {
+          stop_script(world, *runner, false);
+          const lang::Group& group = scene_.groups[timer.group];
+          if (!group.implicit && group.members.front() != timer.what) {
+            start_script(world, *runner, group.members.front(), {}, kNoId);
+          }
+        }
+        break;
+      }
+      case Timer::Kind::said:
+        world.set_property({{lang::ObjectKind::script, timer.what}, completed_, {}}, Value::of(1.0),
+                           actor_);
+        break;
+    }
+  }
+  warned_loop_ = false;
+  for (Runner& runner : runners_) advance(world, runner);
+}
+
+void Mind::start_script(World& world, Runner& runner, Id script, ObjectRef it, Id by) {
+  if (runner.script != kNoId) stop_script(world, runner, true);
+  runner.script = script;
+  runner.clause = 0;
+  runner.entered = false;
+  runner.repeat = false;
+  runner.it = it;
+  runner.holds.clear();
+  world.publish_script(actor_, runner.group, script);
+  Event event;
+  event.kind = Event::Kind::script_start;
+  event.actor = actor_;
+  event.group = runner.group;
+  event.what = {lang::ObjectKind::script, script};
+  event.by = by;
+  world.emit(event);
+  advance(world, runner);
+}
+
+void Mind::stop_script(World& world, Runner& runner, bool replaced) {
+  Event event;
+  event.kind = Event::Kind::script_stop;
+  event.actor = actor_;
+  event.group = runner.group;
+  event.what = {lang::ObjectKind::script, runner.script};
+  event.replaced = replaced;
+  world.emit(event);
+  if (!replaced) world.finish_script(actor_, runner.script);
+  runner.script = kNoId;
+  runner.holds.clear();
+  world.publish_script(actor_, runner.group, kNoId);
+}
+
+bool Mind::holding(World& world, Runner& runner) {
+  Context context{world, actor_, runner.it, random_};
+  for (const Hold& hold : runner.holds) {
+    if (hold.speech != kNoId) {
+      if (world.time() + kTimeEpsilon < hold.until) return true;
+      if (world.property({{lang::ObjectKind::script, hold.speech}, completed_, {}}).as_number() <
+          kHolds) {
+        return true;
+      }
+    } else if (hold.condition != kNoId) {
+      if (truth(hold.condition, context) < kHolds) return true;
+    } else if (world.time() + kTimeEpsilon < hold.until) {
+      return true;
+    }
+  }
+  return false;
+}
+
+void Mind::advance(World& world, Runner& runner) {
+  for (int entries = 0; runner.script != kNoId;) {
+    const lang::Script& script = scene_.scripts[runner.script];
+    if (runner.clause >= script.clauses.size()) {
+      // Past its last clause: the group goes back to its first member; when that one ends
+      // too, the group idles until something is selected.
+      Id finished = runner.script;
+      stop_script(world, runner, false);
+      const lang::Group& group = scene_.groups[runner.group];
+      if (!group.implicit && group.members.front() != finished) {
+        start_script(world, runner, group.members.front(), {}, kNoId);
+      }
+      return;
+    }
+    if (!runner.entered) {
+      if (++entries > kMaxClausesPerStep) {
+        if (!warned_loop_) {
+          warn(world, "script \"" + scene_.names.text(script.name) +
+                          "\" repeats without waiting; it goes on next step");
+          warned_loop_ = true;
+        }
+        return;
+      }
+      runner.entered = true;
+      runner.holds.clear();
+      runner.repeat = false;
+      const lang::Clause& clause = script.clauses[runner.clause];
+      Id running = runner.script;
+      for (std::uint32_t i = 0; i < clause.count; ++i) {
+        execute(world, scene_.commands[clause.first + i], &runner, false);
+        if (runner.script != running) return;  // the clause selected another script here
+      }
+    }
+    if (holding(world, runner)) return;
+    runner.clause = runner.repeat ? 0 : runner.clause + 1;
+    runner.entered = false;
+  }
+}
+
+double Mind::duration(World& world, const lang::DurationSpec& spec, ObjectRef it) {
+  if (spec.seconds.empty()) return -1;
+  Context context{world, actor_, it, random_};
+  double low = evaluate(spec.seconds, context).as_number();
+  double seconds = low;
+  if (!spec.seconds_high.empty()) {
+    double high = evaluate(spec.seconds_high, context).as_number();
+    seconds = random_.between(std::min(low, high), std::max(low, high));
+  }
+  return std::max(0.0, seconds * spec.unit);
+}
+
+void Mind::select_action(World& world, Id action, ObjectRef it, double seconds) {
+  Id group = scene_.actions[action].group;
+  selected_[group] = action;
+  world.select_action(actor_, action,
+                      it.kind == lang::ObjectKind::none ? std::nullopt : std::optional(it));
+  Event event;
+  event.kind = Event::Kind::action_select;
+  event.actor = actor_;
+  event.group = group;
+  event.what = {lang::ObjectKind::action, action};
+  event.seconds = seconds;
+  world.emit(event);
+  if (seconds >= 0) {
+    timers_.push_back({Timer::Kind::rest_action, world.time() + seconds, group, action});
+  }
+}
+
+void Mind::run(World& world, ObjectRef what, ObjectRef it, Id by, double seconds) {
+  const lang::Actor& actor = scene_.actors[actor_];
+  auto plays = [&](Id group) {
+    for (Id g : actor.groups) {
+      if (g == group) return true;
+    }
+    return false;
+  };
+  if (what.kind == lang::ObjectKind::action) {
+    Id group = scene_.actions[what.id].group;
+    if (!plays(group)) {
+      warn(world, "\"" + scene_.names.text(scene_.actions[what.id].name) +
+                      "\" is in a group this actor does not play");
+      return;
+    }
+    select_action(world, what.id, it, seconds);
+  } else if (what.kind == lang::ObjectKind::script) {
+    Runner* runner = runner_for(scene_.scripts[what.id].group);
+    if (!runner) {
+      warn(world, "\"" + scene_.names.text(scene_.scripts[what.id].name) +
+                      "\" is in a group this actor does not play");
+      return;
+    }
+    if (seconds >= 0) {
+      timers_.push_back({Timer::Kind::stop_script, world.time() + seconds, runner->group, what.id});
+    }
+    start_script(world, *runner, what.id, it, by);
+  } else {
+    warn(world, "only an action or a script can be run");
+  }
+}
+
+void Mind::run_directive(World& world, const lang::Clause& clause) {
+  for (std::uint32_t i = 0; i < clause.count; ++i) {
+    execute(world, scene_.commands[clause.first + i], nullptr, true);
+  }
+}
+
+void Mind::execute(World& world, const lang::Command& c, Runner* runner, bool directive) {
+  ObjectRef it = runner ? runner->it : ObjectRef{};
+  Context context{world, actor_, it, random_};
+  auto target = [&]() -> ObjectRef {
+    if (c.target.empty()) return {};
+    Value v = evaluate(c.target, context);
+    return v.kind == Value::Kind::object ? v.object : ObjectRef{};
+  };
+  switch (c.kind) {
+    case lang::CommandKind::run: {
+      ObjectRef to = target();
+      run(world, c.what, to, kNoId, duration(world, c.duration, it));
+      return;
+    }
+    case lang::CommandKind::choose: {
+      auto picked = choose(c.choice, context);
+      if (!picked) return;
+      if (picked->kind != lang::ObjectKind::action && picked->kind != lang::ObjectKind::script) {
+        warn(world,
+             "'choose from' picked an actor or place, which cannot be run; use it as a target");
+        return;
+      }
+      ObjectRef to = target();
+      run(world, *picked, to, kNoId, duration(world, c.duration, it));
+      return;
+    }
+    case lang::CommandKind::hold: {
+      if (directive || !runner) {
+        warn(world, "wait and continue only hold inside a script");
+        return;
+      }
+      Hold hold;
+      if (c.until != kNoId) {
+        hold.condition = c.until;
+      } else {
+        hold.until = world.time() + duration(world, c.duration, it);
+      }
+      runner->holds.push_back(hold);
+      return;
+    }
+    case lang::CommandKind::repeat:
+      if (runner) runner->repeat = true;
+      return;
+    case lang::CommandKind::set: {
+      if (!c.property) return;
+      PropertyKey key{resolve(c.property->owner, context), c.property->name, {}};
+      if (c.property->argument) key.argument = resolve(*c.property->argument, context);
+      if (key.owner.kind == lang::ObjectKind::none) {
+        warn(world, "'set' found nobody to set the property of");
+        return;
+      }
+      Value value = evaluate(c.value, context);
+      world.set_property(key, value, actor_);
+      Event event;
+      event.kind = Event::Kind::property_set;
+      event.actor = actor_;
+      event.property = key;
+      event.value = value;
+      world.emit(event);
+      return;
+    }
+    case lang::CommandKind::cue: {
+      Event event;
+      event.kind = Event::Kind::cue;
+      event.actor = actor_;
+      event.what = c.what;
+      std::vector<ObjectRef> recipients;
+      std::vector<double> unused;
+      expand_candidates(c.recipients, context, recipients, unused);
+      ObjectRef their_it = c.target.empty() ? ObjectRef{lang::ObjectKind::actor, actor_} : target();
+      for (ObjectRef r : recipients) {
+        if (r.kind == lang::ObjectKind::actor) event.recipients.push_back(r.id);
+      }
+      world.emit(event);
+      for (Id recipient : event.recipients) world.cue(recipient, c.what, their_it, actor_);
+      return;
+    }
+    case lang::CommandKind::say: {
+      Event event;
+      event.kind = Event::Kind::say;
+      event.actor = actor_;
+      event.text = scene_.names.text(c.text);
+      int words = 0;
+      bool in_word = false;
+      for (char ch : event.text) {
+        bool letter = ch != ' ' && ch != '\t' && ch != '\n';
+        if (letter && !in_word) ++words;
+        in_word = letter;
+      }
+      event.seconds = std::max(1.0, words / kWordsPerSecond);
+      world.emit(event);
+      // Speaking holds the clause until the words are said; then the script's "completed"
+      // property becomes true, and the clause goes on once that is committed, so that other
+      // scripts waiting for it (`current "Joke" is "completed"`) see it while this one runs.
+      if (runner && runner->script != kNoId) {
+        Hold hold;
+        hold.until = world.time() + event.seconds;
+        if (completed_.valid()) {
+          hold.speech = runner->script;
+          world.set_property({{lang::ObjectKind::script, runner->script}, completed_, {}},
+                             Value::of(0.0), actor_);
+          timers_.push_back({Timer::Kind::said, hold.until, runner->group, runner->script});
+        }
+        runner->holds.push_back(hold);
+      }
+      return;
+    }
+    case lang::CommandKind::show:
+    case lang::CommandKind::hide: {
+      Event event;
+      event.kind =
+          c.kind == lang::CommandKind::show ? Event::Kind::widget_show : Event::Kind::widget_hide;
+      event.actor = actor_;
+      event.text = scene_.names.text(c.text);
+      event.widget = &c;
+      world.emit(event);
+      return;
+    }
+  }
+}
+
+}  // namespace improv::mind

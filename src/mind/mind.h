@@ -1,0 +1,79 @@
+#pragma once
+// One actor's mind (the paper's Behavior Engine for one actor): a script runs in each of its
+// script groups, all groups in parallel in the order they were defined; clauses run in
+// sequence, each holding while a wait or continue in it holds ("Individual Scripts").
+
+#include <cstdint>
+#include <vector>
+
+#include "base/random.h"
+#include "mind/world.h"
+
+namespace improv::mind {
+
+class Mind {
+ public:
+  // The mind of scene.actors[actor]; `seed` seeds its own random generator.
+  Mind(const lang::Scene& scene, Id actor, std::uint64_t seed);
+
+  Id actor() const { return actor_; }
+
+  // At stage time 0, in two phases so that no actor's `starts with` reaches a mind that has not
+  // started: first every mind starts the first script of each of its groups, then every mind
+  // runs its actor's `starts with`.
+  void start_groups(World& world);
+  void start_with(World& world);
+
+  // One update cycle: timers that fall due, then every group's script advances.
+  void step(World& world);
+
+  // Runs `what` (an action or a script) as though this actor's script had named it, with `it`
+  // as its target; `by` is the actor that cued it (kNoId for a directive or this mind).
+  void run(World& world, ObjectRef what, ObjectRef it, Id by, double seconds = -1);
+
+  // Runs the commands of `clause` (a user's directive) as this actor, now. Holds are ignored.
+  void run_directive(World& world, const lang::Clause& clause);
+
+ private:
+  struct Hold {
+    double until = 0;      // stage time the hold ends (time holds)
+    Id condition = kNoId;  // else: holds while this condition is less than half true
+    Id speech = kNoId;     // say: also holds until this script's "completed" is committed true
+  };
+  struct Runner {
+    Id group = kNoId;
+    Id script = kNoId;  // kNoId: the group is idle
+    std::uint32_t clause = 0;
+    bool entered = false;
+    bool repeat = false;
+    ObjectRef it;
+    std::vector<Hold> holds;
+  };
+  struct Timer {
+    enum class Kind : std::uint8_t { rest_action, stop_script, said } kind;
+    double time;
+    Id group;  // rest_action, stop_script: the group
+    Id what;   // the action or script it was set for
+  };
+
+  Runner* runner_for(Id group);
+  void start_script(World& world, Runner& runner, Id script, ObjectRef it, Id by);
+  void stop_script(World& world, Runner& runner, bool replaced);
+  void advance(World& world, Runner& runner);
+  bool holding(World& world, Runner& runner);
+  void execute(World& world, const lang::Command& command, Runner* runner, bool directive);
+  void select_action(World& world, Id action, ObjectRef it, double seconds);
+  double duration(World& world, const lang::DurationSpec& spec, ObjectRef it);
+  void warn(World& world, std::string text);
+
+  const lang::Scene& scene_;
+  Id actor_;
+  Random random_;
+  std::vector<Runner> runners_;  // one per script group the actor plays, in scene order
+  std::vector<Id> selected_;     // per scene group: the action this mind selected last
+  std::vector<Timer> timers_;
+  bool warned_loop_ = false;
+  Symbol completed_;  // "completed", if the scene ever names it
+};
+
+}  // namespace improv::mind

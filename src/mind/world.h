@@ -1,0 +1,120 @@
+#pragma once
+// What a mind may read and do. The stage implements this over its blackboard (world/): a mind
+// never sees a body, only what bodies published (locations, done actions), and every effect it
+// has goes through here so that one step's changes are committed at once.
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "lang/scene.h"
+
+namespace improv::mind {
+
+using lang::Id;
+using lang::kNoId;
+using lang::ObjectRef;
+
+// A value at run time: a number, a text, an object (actor, place, action, script) or a
+// position. "Nothing" is what an unset property reads as; as a number it is 0.
+struct Value {
+  enum class Kind : std::uint8_t { nothing, number, text, object, position } kind = Kind::nothing;
+  double number = 0;
+  Symbol text;
+  ObjectRef object;
+  lang::Vec3 position;
+
+  static Value of(double n) { return Value{Kind::number, n, {}, {}, {}}; }
+  static Value of(Symbol s) { return Value{Kind::text, 0, s, {}, {}}; }
+  static Value of(ObjectRef o) { return Value{Kind::object, 0, {}, o, {}}; }
+  static Value at(lang::Vec3 p) { return Value{Kind::position, 0, {}, {}, p}; }
+  // As a number: numbers themselves, 0 for nothing, 1 for any text or object.
+  double as_number() const { return kind == Kind::number ? number : kind == Kind::nothing ? 0 : 1; }
+  friend bool operator==(const Value&, const Value&) = default;
+};
+
+// Whose property, which, and about whom (my "sympathy toward" player).
+struct PropertyKey {
+  ObjectRef owner;
+  Symbol name;
+  ObjectRef argument;
+  friend bool operator==(const PropertyKey&, const PropertyKey&) = default;
+};
+
+// Something a mind did that observers (the trace) may want to know. Names are given as scene
+// ids; the stage turns them into text.
+struct Event {
+  enum class Kind : std::uint8_t {
+    script_start,
+    script_stop,
+    action_select,
+    action_done,
+    choice,
+    property_set,
+    cue,
+    say,
+    warning,
+    widget_show,
+    widget_hide,
+  } kind = Kind::warning;
+  Id actor = kNoId;
+  Id group = kNoId;
+  ObjectRef what;                     // the script, action or cued script
+  Id by = kNoId;                      // script_start: the actor that cued it (kNoId: its own mind)
+  bool replaced = false;              // script_stop: replaced (else finished)
+  double seconds = -1;                // action_select: `for`; say: how long the words take
+  Id rule = kNoId;                    // choice
+  std::vector<ObjectRef> candidates;  // choice
+  std::vector<double> weights;        // choice
+  ObjectRef picked;                   // choice
+  PropertyKey property;               // property_set
+  Value value;                        // property_set
+  std::vector<Id> recipients;         // cue
+  std::string text;                   // say, warning, widget label
+  const lang::Command* widget = nullptr;  // widget_show
+};
+
+class World {
+ public:
+  virtual ~World() = default;
+
+  virtual const lang::Scene& scene() const = 0;
+  // Stage seconds now.
+  virtual double time() const = 0;
+  // The actor the user controls, or kNoId.
+  virtual Id player() const = 0;
+  // Every actor and prop of the cast, in scene order.
+  virtual std::span<const Id> cast() const = 0;
+
+  // Committed behaviour state.
+  virtual Value property(const PropertyKey& key) const = 0;
+  virtual std::optional<lang::Vec3> location(ObjectRef object) const = 0;
+  virtual bool done(Id actor, ObjectRef action_or_script) const = 0;
+  virtual Id running_script(Id actor, Id group) const = 0;
+
+  // Effects: visible to every mind when the step commits.
+  virtual void set_property(const PropertyKey& key, const Value& value, Id by) = 0;
+  virtual void select_action(Id actor, Id action, std::optional<ObjectRef> target) = 0;
+  virtual void publish_script(Id actor, Id group, Id script) = 0;
+  virtual void finish_script(Id actor, Id script) = 0;
+  // Selects `what` (a script or action) in `actor` now, with `it` as its target; from another
+  // actor's cue or a user's directive.
+  virtual void cue(Id actor, ObjectRef what, ObjectRef it, Id by) = 0;
+
+  virtual void emit(const Event& event) = 0;
+};
+
+}  // namespace improv::mind
+
+template <>
+struct std::hash<improv::mind::PropertyKey> {
+  std::size_t operator()(const improv::mind::PropertyKey& k) const {
+    std::size_t h = (std::size_t{static_cast<std::uint8_t>(k.owner.kind)} << 56) ^ k.owner.id;
+    h = h * 1000003u ^ k.name.id;
+    h = h * 1000003u ^
+        ((std::size_t{static_cast<std::uint8_t>(k.argument.kind)} << 40) ^ k.argument.id);
+    return h;
+  }
+};

@@ -1,0 +1,104 @@
+#include "world/directives.h"
+
+#include <fmt/format.h>
+
+#include "lang/lexer.h"
+#include "lang/parser.h"
+#include "lang/resolver.h"
+
+namespace improv::world {
+namespace {
+
+// Compiles one line's tokens after the time: the actor's name, then commands.
+std::optional<Directive> compile_line(std::vector<lang::Token> tokens, double time,
+                                      lang::Scene& scene, SourcePos line_start,
+                                      Diagnostics& diagnostics) {
+  using lang::TokenKind;
+  if (tokens.empty()) {
+    diagnostics.error(line_start, "expected the actor's name and a command");
+    return std::nullopt;
+  }
+  const lang::Token& who = tokens.front();
+  if (who.kind != TokenKind::string &&
+      !(who.kind == TokenKind::word && who.keyword == lang::Keyword::none)) {
+    diagnostics.error(who.pos, "expected the name of the actor to direct");
+    return std::nullopt;
+  }
+  std::string name =
+      who.kind == TokenKind::string ? lang::string_value(who) : std::string(who.text);
+  Symbol symbol = scene.names.find(name);
+  Id actor = kNoId;
+  std::vector<std::string_view> known;
+  for (Id a = 0; a < scene.actors.size(); ++a) {
+    known.push_back(scene.names.text(scene.actors[a].name));
+    if (scene.actors[a].name == symbol) actor = a;
+  }
+  if (actor == kNoId) {
+    std::string suggestion = lang::closest_name(name, known);
+    diagnostics.error(
+        who.pos, suggestion.empty()
+                     ? fmt::format("unknown actor \"{}\"", name)
+                     : fmt::format("unknown actor \"{}\"; did you mean \"{}\"?", name, suggestion));
+    return std::nullopt;
+  }
+  tokens.erase(tokens.begin());
+  if (tokens.empty()) {
+    diagnostics.error(who.pos, "expected a command after the actor's name");
+    return std::nullopt;
+  }
+  lang::Token end;
+  end.kind = TokenKind::end;
+  end.pos = tokens.back().pos;
+  end.pos.column += static_cast<std::uint32_t>(tokens.back().text.size());
+  tokens.push_back(end);
+  int errors = diagnostics.error_count();
+  auto commands = lang::parse_commands(tokens, diagnostics);
+  if (diagnostics.error_count() != errors) return std::nullopt;
+  auto clause = lang::resolve_commands(scene, commands, diagnostics);
+  if (!clause) return std::nullopt;
+  return Directive{time, actor, *clause};
+}
+
+}  // namespace
+
+std::optional<std::vector<Directive>> parse_directives(const std::string& path, std::string text,
+                                                       lang::Scene& scene, SourceSet& sources,
+                                                       Diagnostics& diagnostics) {
+  std::uint32_t id = sources.add(path, std::move(text));
+  int errors = diagnostics.error_count();
+  std::vector<lang::Token> tokens = lang::lex(sources.file(id), id, diagnostics);
+  std::vector<Directive> directives;
+  std::size_t i = 0;
+  while (tokens[i].kind != lang::TokenKind::end) {
+    std::uint32_t line = tokens[i].pos.line;
+    std::size_t end = i;
+    while (tokens[end].kind != lang::TokenKind::end && tokens[end].pos.line == line) ++end;
+    std::vector<lang::Token> line_tokens(tokens.begin() + static_cast<std::ptrdiff_t>(i),
+                                         tokens.begin() + static_cast<std::ptrdiff_t>(end));
+    i = end;
+    const lang::Token& first = line_tokens.front();
+    if (first.kind != lang::TokenKind::number) {
+      diagnostics.error(
+          first.pos, "a directive starts with its time in seconds, as in: 2.5 Otto \"Wave_left\"");
+      continue;
+    }
+    double time = first.number;
+    line_tokens.erase(line_tokens.begin());
+    if (auto directive =
+            compile_line(std::move(line_tokens), time, scene, first.pos, diagnostics)) {
+      directives.push_back(*directive);
+    }
+  }
+  if (diagnostics.error_count() != errors) return std::nullopt;
+  return directives;
+}
+
+std::optional<Directive> parse_directive_line(std::string line, double time, lang::Scene& scene,
+                                              SourceSet& sources, Diagnostics& diagnostics) {
+  std::uint32_t id = sources.add("<directive>", std::move(line));
+  std::vector<lang::Token> tokens = lang::lex(sources.file(id), id, diagnostics);
+  tokens.pop_back();  // the end token; compile_line adds its own
+  return compile_line(std::move(tokens), time, scene, SourcePos{id, 1, 1}, diagnostics);
+}
+
+}  // namespace improv::world

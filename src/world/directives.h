@@ -1,0 +1,31 @@
+#pragma once
+// Directives: what a user or an outside program tells actors, as lines `TIME ACTOR COMMAND`
+// where COMMAND is any clause command of the language run as that actor:
+//   2.5 Otto "Wave_left"
+//   3 Otto set my "mood" to .3
+//   4 Izzy do "Tell Joke"
+// The paper's outside programs send the same thing without a time ("Gregor Sit").
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "base/diagnostics.h"
+#include "lang/scene.h"
+#include "world/stage.h"
+
+namespace improv::world {
+
+// Parses a directives file's text (registered in `sources` as `path`) and compiles its commands
+// against `scene` (appending them to scene.commands). Every line's errors are reported with its
+// line and column; nothing is returned when there was one.
+std::optional<std::vector<Directive>> parse_directives(const std::string& path, std::string text,
+                                                       lang::Scene& scene, SourceSet& sources,
+                                                       Diagnostics& diagnostics);
+
+// One directive without a time (`Otto "Wave_left"`, `"Otto" set my "mood" to .3`), as the web
+// page and outside programs send it; `time` is when it applies.
+std::optional<Directive> parse_directive_line(std::string line, double time, lang::Scene& scene,
+                                              SourceSet& sources, Diagnostics& diagnostics);
+
+}  // namespace improv::world

@@ -1,0 +1,210 @@
+#include "world/stage.h"
+
+#include <algorithm>
+
+#include "base/random.h"
+
+namespace improv::world {
+namespace {
+
+constexpr double kTimeEpsilon = 1e-9;
+// Cues may cue again; past this depth in one step they stop, so no scene can recurse forever.
+constexpr int kMaxCueDepth = 16;
+
+struct PropertyContext {
+  const Stage* stage;
+  Id actor;
+};
+
+double read_property(void* context, const lang::PropertyRef& ref) {
+  auto* c = static_cast<PropertyContext*>(context);
+  lang::ObjectRef owner;
+  switch (ref.owner.kind) {
+    case lang::SubjectKind::me:
+      owner = {lang::ObjectKind::actor, c->actor};
+      break;
+    case lang::SubjectKind::player:
+      if (c->stage->player() != kNoId) owner = {lang::ObjectKind::actor, c->stage->player()};
+      break;
+    case lang::SubjectKind::object:
+      owner = ref.owner.object;
+      break;
+    default:
+      break;
+  }
+  if (owner.kind == lang::ObjectKind::none) return 0;
+  return c->stage->property({owner, ref.name, {}}).as_number();
+}
+
+}  // namespace
+
+std::uint64_t actor_seed(std::uint64_t stage_seed, std::string_view actor_name) {
+  return mix_seed(mix_seed(stage_seed) ^ hash_name(actor_name));
+}
+
+Stage::Stage(const lang::Scene& scene, StageOptions options)
+    : scene_(scene),
+      rate_(options.rate > 0 ? options.rate : 60),
+      blackboard_(scene),
+      bodies_(scene.actors.size()),
+      done_(scene.actors.size() * scene.actions.size(), false) {
+  minds_.reserve(scene.actors.size());
+  for (Id a = 0; a < scene.actors.size(); ++a) {
+    cast_.push_back(a);
+    std::uint64_t seed = actor_seed(options.seed, scene.names.text(scene.actors[a].name));
+    minds_.emplace_back(scene, a, seed);
+    locations_.push_back(scene.actors[a].position);
+    if (options.bodies && scene.actors[a].model != kNoId) {
+      bodies_[a] = std::make_unique<anim::Body>(scene, a, seed);
+    }
+  }
+}
+
+Stage::~Stage() = default;
+
+void Stage::direct(Directive directive) {
+  auto at = std::upper_bound(directives_.begin() + static_cast<std::ptrdiff_t>(next_directive_),
+                             directives_.end(), directive.time,
+                             [](double t, const Directive& d) { return t < d.time; });
+  directives_.insert(at, std::move(directive));
+}
+
+void Stage::start() {
+  started_ = true;
+  time_ = 0;
+  // Every body starts in the rest action of each of its groups.
+  for (Id a = 0; a < scene_.actors.size(); ++a) {
+    if (!bodies_[a]) continue;
+    for (Id g : scene_.actors[a].groups) {
+      const anim::SelectionEvent& rest = blackboard_.selection(a, g);
+      if (scene_.groups[g].kind == lang::GroupKind::actions && rest.action != kNoId) {
+        bodies_[a]->apply(rest);
+      }
+    }
+  }
+  for (mind::Mind& m : minds_) m.start_groups(*this);
+  for (mind::Mind& m : minds_) m.start_with(*this);
+  apply_directives();
+  step_bodies();
+}
+
+void Stage::step() {
+  if (!started_) start();
+  ++steps_;
+  time_ = static_cast<double>(steps_) / rate_;
+  apply_directives();
+  for (mind::Mind& m : minds_) m.step(*this);
+  step_bodies();
+}
+
+void Stage::apply_directives() {
+  while (next_directive_ < directives_.size() &&
+         directives_[next_directive_].time <= time_ + kTimeEpsilon) {
+    const Directive& d = directives_[next_directive_++];
+    minds_[d.actor].run_directive(*this, d.clause);
+  }
+}
+
+void Stage::step_bodies() {
+  for (const Change& change : blackboard_.commit()) {
+    if (change.kind != Change::Kind::action) continue;
+    done_[change.actor * scene_.actions.size() + change.selection.action] = false;
+    if (bodies_[change.actor]) bodies_[change.actor]->apply(change.selection);
+  }
+  for (Id a = 0; a < scene_.actors.size(); ++a) {
+    anim::Body* body = bodies_[a].get();
+    if (!body) continue;
+    PropertyContext context{this, a};
+    body->step(time_, {&context, &read_property});
+    locations_[a] = body->location();
+    for (Id g : scene_.actors[a].groups) {
+      if (scene_.groups[g].kind != lang::GroupKind::actions) continue;
+      Id action = blackboard_.selection(a, g).action;
+      if (action == kNoId) continue;
+      std::size_t index = a * scene_.actions.size() + action;
+      if (!done_[index] && body->done(action)) {
+        done_[index] = true;
+        mind::Event event;
+        event.kind = mind::Event::Kind::action_done;
+        event.actor = a;
+        event.group = g;
+        event.what = {lang::ObjectKind::action, action};
+        emit(event);
+      }
+    }
+  }
+  for (Observer* observer : observers_) observer->on_step(*this);
+}
+
+std::optional<lang::Vec3> Stage::location(lang::ObjectRef object) const {
+  if (object.kind == lang::ObjectKind::actor) return locations_[object.id];
+  if (object.kind == lang::ObjectKind::place) return scene_.places[object.id].at;
+  return std::nullopt;
+}
+
+bool Stage::done(Id actor, lang::ObjectRef what) const {
+  if (what.kind == lang::ObjectKind::action) return done_[actor * scene_.actions.size() + what.id];
+  if (what.kind == lang::ObjectKind::script) return blackboard_.finished(actor, what.id);
+  return false;
+}
+
+void Stage::set_property(const PropertyKey& key, const Value& value, Id) {
+  Change change;
+  change.kind = Change::Kind::property;
+  change.key = key;
+  change.value = value;
+  blackboard_.stage(change);
+}
+
+void Stage::select_action(Id actor, Id action, std::optional<lang::ObjectRef> target) {
+  Change change;
+  change.kind = Change::Kind::action;
+  change.actor = actor;
+  change.group = scene_.actions[action].group;
+  change.selection.action = action;
+  change.selection.time = time_;
+  if (target) {
+    if (auto where = location(*target)) {
+      change.selection.has_target = true;
+      change.selection.target = *where;
+    }
+  }
+  blackboard_.stage(change);
+}
+
+void Stage::publish_script(Id actor, Id group, Id script) {
+  Change change;
+  change.kind = Change::Kind::script;
+  change.actor = actor;
+  change.group = group;
+  change.script = script;
+  blackboard_.stage(change);
+}
+
+void Stage::finish_script(Id actor, Id script) {
+  Change change;
+  change.kind = Change::Kind::finished;
+  change.actor = actor;
+  change.script = script;
+  blackboard_.stage(change);
+}
+
+void Stage::cue(Id actor, lang::ObjectRef what, lang::ObjectRef it, Id by) {
+  if (cue_depth_ >= kMaxCueDepth) {
+    mind::Event warning;
+    warning.kind = mind::Event::Kind::warning;
+    warning.actor = by;
+    warning.text = "cues cue each other too deeply in one step; this one is dropped";
+    emit(warning);
+    return;
+  }
+  ++cue_depth_;
+  minds_[actor].run(*this, what, it, by);
+  --cue_depth_;
+}
+
+void Stage::emit(const mind::Event& event) {
+  for (Observer* observer : observers_) observer->on_event(*this, event);
+}
+
+}  // namespace improv::world

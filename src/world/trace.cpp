@@ -1,0 +1,285 @@
+#include "world/trace.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace improv::world {
+namespace {
+
+void quote(std::string& out, std::string_view text) {
+  out += '"';
+  for (char c : text) {
+    switch (c) {
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20)
+          out += fmt::format("\\u{:04x}", c);
+        else
+          out += c;
+    }
+  }
+  out += '"';
+}
+
+void number(std::string& out, double value) {
+  if (!std::isfinite(value)) {
+    out += "null";
+    return;
+  }
+  if (value == 0) value = 0;  // no -0
+  fmt::format_to(std::back_inserter(out), "{}", value);
+}
+
+std::string_view name_of(const lang::Scene& scene, lang::ObjectRef ref) {
+  switch (ref.kind) {
+    case lang::ObjectKind::action:
+      return scene.names.text(scene.actions[ref.id].name);
+    case lang::ObjectKind::script:
+      return scene.names.text(scene.scripts[ref.id].name);
+    case lang::ObjectKind::group:
+      return scene.names.text(scene.groups[ref.id].name);
+    case lang::ObjectKind::rule:
+      return scene.names.text(scene.rules[ref.id].name);
+    case lang::ObjectKind::subset:
+      return scene.names.text(scene.subsets[ref.id].name);
+    case lang::ObjectKind::actor:
+      return scene.names.text(scene.actors[ref.id].name);
+    case lang::ObjectKind::place:
+      return scene.names.text(scene.places[ref.id].name);
+    case lang::ObjectKind::model:
+      return scene.names.text(scene.models[ref.id].name);
+    case lang::ObjectKind::none:
+      return "";
+  }
+  return "";
+}
+
+void value(std::string& out, const lang::Scene& scene, const mind::Value& v) {
+  switch (v.kind) {
+    case mind::Value::Kind::nothing:
+      out += "null";
+      break;
+    case mind::Value::Kind::number:
+      number(out, v.number);
+      break;
+    case mind::Value::Kind::text:
+      quote(out, scene.names.text(v.text));
+      break;
+    case mind::Value::Kind::object:
+      quote(out, name_of(scene, v.object));
+      break;
+    case mind::Value::Kind::position:
+      out += '[';
+      number(out, v.position.x);
+      out += ',';
+      number(out, v.position.y);
+      out += ',';
+      number(out, v.position.z);
+      out += ']';
+      break;
+  }
+}
+
+void begin(std::string& out, const Stage& stage, lang::Id actor, std::string_view event) {
+  const lang::Scene& scene = stage.scene();
+  out += "{\"t\":";
+  number(out, stage.time());
+  out += ",\"actor\":";
+  quote(out, actor == lang::kNoId ? "" : scene.names.text(scene.actors[actor].name));
+  out += ",\"event\":";
+  quote(out, event);
+}
+
+void field(std::string& out, std::string_view name) {
+  out += ",\"";
+  out += name;
+  out += "\":";
+}
+
+}  // namespace
+
+std::string Trace::line(const Stage& stage, const mind::Event& e) {
+  const lang::Scene& scene = stage.scene();
+  std::string out;
+  using K = mind::Event::Kind;
+  lang::ObjectRef group{lang::ObjectKind::group, e.group};
+  switch (e.kind) {
+    case K::script_start:
+      begin(out, stage, e.actor, "script.start");
+      field(out, "group");
+      quote(out, name_of(scene, group));
+      field(out, "script");
+      quote(out, name_of(scene, e.what));
+      if (e.by != lang::kNoId) {
+        field(out, "by");
+        quote(out, name_of(scene, {lang::ObjectKind::actor, e.by}));
+      }
+      break;
+    case K::script_stop:
+      begin(out, stage, e.actor, "script.stop");
+      field(out, "group");
+      quote(out, name_of(scene, group));
+      field(out, "script");
+      quote(out, name_of(scene, e.what));
+      field(out, "reason");
+      quote(out, e.replaced ? "replaced" : "finished");
+      break;
+    case K::action_select:
+      begin(out, stage, e.actor, "action.select");
+      field(out, "group");
+      quote(out, name_of(scene, group));
+      field(out, "action");
+      quote(out, name_of(scene, e.what));
+      if (e.seconds >= 0) {
+        field(out, "for");
+        number(out, e.seconds);
+      }
+      break;
+    case K::action_done:
+      begin(out, stage, e.actor, "action.done");
+      field(out, "action");
+      quote(out, name_of(scene, e.what));
+      break;
+    case K::choice:
+      begin(out, stage, e.actor, "choice");
+      if (e.rule != lang::kNoId) {
+        field(out, "rule");
+        quote(out, name_of(scene, {lang::ObjectKind::rule, e.rule}));
+      }
+      field(out, "candidates");
+      out += '[';
+      for (std::size_t i = 0; i < e.candidates.size(); ++i) {
+        if (i) out += ',';
+        quote(out, name_of(scene, e.candidates[i]));
+      }
+      out += ']';
+      field(out, "weights");
+      out += '[';
+      for (std::size_t i = 0; i < e.weights.size(); ++i) {
+        if (i) out += ',';
+        number(out, e.weights[i]);
+      }
+      out += ']';
+      field(out, "picked");
+      quote(out, name_of(scene, e.picked));
+      break;
+    case K::property_set:
+      begin(out, stage, e.actor, "property.set");
+      field(out, "owner");
+      quote(out, name_of(scene, e.property.owner));
+      field(out, "property");
+      quote(out, scene.names.text(e.property.name));
+      if (e.property.argument.kind != lang::ObjectKind::none) {
+        field(out, "argument");
+        quote(out, name_of(scene, e.property.argument));
+      }
+      field(out, "value");
+      value(out, scene, e.value);
+      break;
+    case K::cue:
+      begin(out, stage, e.actor, "cue");
+      field(out, "to");
+      out += '[';
+      for (std::size_t i = 0; i < e.recipients.size(); ++i) {
+        if (i) out += ',';
+        quote(out, name_of(scene, {lang::ObjectKind::actor, e.recipients[i]}));
+      }
+      out += ']';
+      field(out, "script");
+      quote(out, name_of(scene, e.what));
+      break;
+    case K::say:
+      begin(out, stage, e.actor, "say");
+      field(out, "text");
+      quote(out, e.text);
+      field(out, "seconds");
+      number(out, e.seconds);
+      break;
+    case K::warning:
+      begin(out, stage, e.actor, "warning");
+      field(out, "message");
+      quote(out, e.text);
+      break;
+    case K::widget_show:
+    case K::widget_hide:
+      begin(out, stage, e.actor, e.kind == K::widget_show ? "widget.show" : "widget.hide");
+      field(out, "label");
+      quote(out, e.text);
+      if (e.kind == K::widget_show && e.widget) {
+        static constexpr const char* kKinds[] = {"button", "slider", "choice"};
+        field(out, "widget");
+        quote(out, kKinds[static_cast<int>(e.widget->widget)]);
+      }
+      break;
+  }
+  out += '}';
+  return out;
+}
+
+void Trace::on_event(const Stage& stage, const mind::Event& event) {
+  std::string text = line(stage, event);
+  text += '\n';
+  std::fwrite(text.data(), 1, text.size(), out_);
+}
+
+void Trace::on_step(const Stage& stage) {
+  if (!poses_) return;
+  const lang::Scene& scene = stage.scene();
+  for (lang::Id a = 0; a < scene.actors.size(); ++a) {
+    const anim::Body* body = stage.body(a);
+    if (!body) continue;
+    buffer_.clear();
+    begin(buffer_, stage, a, "pose");
+    field(buffer_, "dofs");
+    buffer_ += '{';
+    bool first = true;
+    for (std::size_t i = 0; i < body->dof_count(); ++i) {
+      if (!body->dof_driven(i)) continue;
+      if (!first) buffer_ += ',';
+      first = false;
+      quote(buffer_, body->dof_name(i));
+      buffer_ += ':';
+      number(buffer_, std::round(static_cast<double>(body->dof(i)) * 1e4) / 1e4);
+    }
+    buffer_ += '}';
+    field(buffer_, "weights");
+    buffer_ += '{';
+    bool first_group = true;
+    for (lang::Id g : scene.actors[a].groups) {
+      const lang::Group& group = scene.groups[g];
+      if (group.kind != lang::GroupKind::actions) continue;
+      if (!first_group) buffer_ += ',';
+      first_group = false;
+      quote(buffer_, scene.names.text(group.name));
+      buffer_ += ":{";
+      bool first_member = true;
+      for (lang::Id member : group.members) {
+        if (!first_member) buffer_ += ',';
+        first_member = false;
+        quote(buffer_, scene.names.text(scene.actions[member].name));
+        buffer_ += ':';
+        number(buffer_, std::round(static_cast<double>(body->weight(member)) * 1e4) / 1e4);
+      }
+      buffer_ += '}';
+    }
+    buffer_ += "}}\n";
+    std::fwrite(buffer_.data(), 1, buffer_.size(), out_);
+  }
+}
+
+}  // namespace improv::world

@@ -1,0 +1,310 @@
+// The stage running the paper's scenes: each test checks the trace for what the paper says
+// happens ("Layered Behavior", "Non-Deterministic Behavior", "Decision Rules", the Extended
+// Example).
+
+#include "world/stage.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "lang/loader.h"
+#include "world/directives.h"
+#include "world/trace.h"
+
+namespace improv::world {
+namespace {
+
+namespace fs = std::filesystem;
+
+class Lines final : public Observer {
+ public:
+  std::vector<std::string> lines;
+  void on_event(const Stage& stage, const mind::Event& event) override {
+    lines.push_back(Trace::line(stage, event));
+  }
+};
+
+struct Ran {
+  SourceSet sources;
+  Diagnostics diagnostics;
+  std::optional<lang::Scene> scene;
+  std::vector<std::string> lines;
+  std::string errors() const { return diagnostics.render(sources); }
+  // The lines that contain every one of `parts`.
+  std::vector<std::string> find(std::initializer_list<std::string_view> parts) const {
+    std::vector<std::string> out;
+    for (const std::string& line : lines) {
+      bool all = true;
+      for (std::string_view p : parts) all = all && line.find(p) != std::string::npos;
+      if (all) out.push_back(line);
+    }
+    return out;
+  }
+};
+
+double time_of(const std::string& line) { return std::stod(line.substr(5)); }
+
+std::unique_ptr<Ran> run_files(std::vector<std::string> files, double seconds,
+                               std::uint64_t seed = 0, std::string directives = "",
+                               double rate = 60) {
+  auto r = std::make_unique<Ran>();
+  r->scene = lang::load_scene(files, r->sources, r->diagnostics);
+  if (!r->scene) return r;
+  std::vector<Directive> parsed;
+  if (!directives.empty()) {
+    auto d = parse_directives("directives.txt", directives, *r->scene, r->sources, r->diagnostics);
+    if (!d) return r;
+    parsed = *d;
+  }
+  Stage stage(*r->scene, {rate, seed, true});
+  Lines lines;
+  stage.observe(&lines);
+  for (auto& d : parsed) stage.direct(d);
+  stage.start();
+  for (int i = 0; i < static_cast<int>(std::llround(seconds * rate)); ++i) stage.step();
+  r->lines = std::move(lines.lines);
+  return r;
+}
+
+std::unique_ptr<Ran> run_text(const std::string& text, double seconds, std::uint64_t seed = 0,
+                              std::string directives = "", double rate = 60) {
+  fs::path dir = fs::temp_directory_path() / "improv-stage-test";
+  fs::create_directories(dir);
+  fs::path file = dir / ("scene-" + std::to_string(std::hash<std::string>{}(text)) + ".improv");
+  std::ofstream(file) << text;
+  return run_files({file.string()}, seconds, seed, directives, rate);
+}
+
+std::string example(const char* name) {
+  return (fs::path(IMPROV_SOURCE_DIR) / "examples" / name).string();
+}
+
+TEST(Stage, GreetingRunsAtThePapersTimes) {
+  auto r = run_files({example("greeting.improv")}, 20);
+  ASSERT_TRUE(r->scene) << r->errors();
+  auto at = [&](std::initializer_list<std::string_view> parts) {
+    auto found = r->find(parts);
+    EXPECT_FALSE(found.empty()) << *parts.begin();
+    return found.empty() ? -1.0 : time_of(found.front());
+  };
+  EXPECT_DOUBLE_EQ(at({"script.start", "\"script\":\"enter\""}), 0);
+  EXPECT_DOUBLE_EQ(at({"script.start", "\"script\":\"turn to camera\""}), 4);
+  EXPECT_DOUBLE_EQ(at({"action.select", "\"action\":\"wave\"", "\"for\":2"}), 5);
+  EXPECT_DOUBLE_EQ(at({"action.select", "\"action\":\"talk\"", "\"for\":6"}), 5);
+  // The wave ends during the wait: its group goes back to its rest action.
+  EXPECT_NEAR(at({"action.select", "\"action\":\"No Hand Gesture\""}), 7, 1e-9);
+  EXPECT_DOUBLE_EQ(at({"action.select", "\"action\":\"sit\""}), 8);
+  // The talk goes on for three seconds after the actor sits.
+  EXPECT_NEAR(at({"action.select", "\"action\":\"quiet\""}), 11, 1e-9);
+  EXPECT_DOUBLE_EQ(at({"action.select", "\"action\":\"bow\""}), 13);
+  EXPECT_DOUBLE_EQ(at({"action.select", "\"action\":\"leave\""}), 15);
+}
+
+TEST(Stage, WeightedChoicesFollowTheNormalisedWeights) {
+  auto r = run_text(
+      "define GROUP \"Hand\" of actions { \"Fist\" \"Rock\" \"Paper\" \"Scissors\" }\n"
+      "define ACTION \"Fist\" { } define ACTION \"Rock\" { } define ACTION \"Paper\" { } define "
+      "ACTION \"Scissors\" { }\n"
+      "define SCRIPT \"Rock Paper Scissors2\" { choose from { \"Rock\" .5 \"Paper\" .3 "
+      "\"Scissors\" .1 } }\n"
+      "define SCRIPT \"Play\" { { \"Rock Paper Scissors2\" } { wait 1 second } { repeat } }\n"
+      "define PROP \"Rocky\" { starts with { \"Play\" } }",
+      1800, 11, "", 10);
+  ASSERT_TRUE(r->scene) << r->errors();
+  std::map<std::string, int> counts;
+  for (const std::string& line : r->find({"\"event\":\"choice\""})) {
+    auto at = line.find("\"picked\":\"");
+    counts[line.substr(at + 10, line.find('"', at + 10) - at - 10)]++;
+  }
+  int n = counts["Rock"] + counts["Paper"] + counts["Scissors"];
+  ASSERT_GT(n, 1500);
+  double expected[] = {5.0 / 9, 3.0 / 9, 1.0 / 9};
+  int observed[] = {counts["Rock"], counts["Paper"], counts["Scissors"]};
+  double chi2 = 0;
+  for (int i = 0; i < 3; ++i)
+    chi2 += std::pow(observed[i] - n * expected[i], 2) / (n * expected[i]);
+  EXPECT_LT(chi2, 13.8) << "chi-square with 2 degrees of freedom, p = 0.001";
+  // The trace gives the author's weights.
+  EXPECT_FALSE(r->find({"\"weights\":[0.5,0.3,0.1]"}).empty());
+}
+
+TEST(Stage, WhosInteresting2JudgesEachSubsetByItsOwnFactors) {
+  auto r = run_files({example("whos-interesting.improv")}, 5);
+  ASSERT_TRUE(r->scene) << r->errors();
+  auto choices = r->find({"\"rule\":\"who's interesting2\""});
+  ASSERT_FALSE(choices.empty());
+  // Steph: attracted, Intelligence .6 vs Confidence .7 within .4: w(.25); Bob: not attracted,
+  // scale .8, Intelligence .8 vs .75: .8 w(.125); Sarah: attracted, .9 vs .7: w(.5) = .5.
+  auto w = [](double x) { return (1 + std::cos(M_PI * x)) / 2; };
+  const std::string& line = choices.front();
+  auto at = line.find("\"weights\":[") + 11;
+  std::istringstream in(line.substr(at));
+  double steph, bob, sarah;
+  char comma;
+  in >> steph >> comma >> bob >> comma >> sarah;
+  EXPECT_NEAR(steph, w(0.25), 1e-9);
+  EXPECT_NEAR(bob, 0.8 * w(0.125), 1e-9);
+  EXPECT_NEAR(sarah, 0.5, 1e-9);
+  // "who's interesting": .8 Charisma + .2 Intelligence.
+  auto first = r->find({"\"rule\":\"who's interesting\"", "\"weights\""});
+  ASSERT_FALSE(first.empty());
+  std::istringstream plain(first.front().substr(first.front().find("\"weights\":[") + 11));
+  plain >> steph >> comma >> bob >> comma >> sarah;
+  EXPECT_NEAR(steph, 0.8 * 0.9 + 0.2 * 0.6, 1e-12);
+  EXPECT_NEAR(bob, 0.8 * 0.4 + 0.2 * 0.8, 1e-12);
+  EXPECT_NEAR(sarah, 0.8 * 0.6 + 0.2 * 0.9, 1e-12);
+  // Only Max looks around: the others run the group's first script, which does nothing.
+  EXPECT_EQ(r->find({"\"event\":\"choice\"", "\"actor\":\"Steph\""}).size(), 0u);
+}
+
+TEST(Stage, AsCourageMovesTheChoiceTilts) {
+  std::string scene = example("courage.improv");
+  auto brave = run_files({scene}, 60, 3);
+  auto timid = run_files({scene}, 60, 3, "0.5 Hero set my \"Courage\" to .2\n");
+  ASSERT_TRUE(brave->scene) << brave->errors();
+  ASSERT_TRUE(timid->scene) << timid->errors();
+  auto count = [](const Ran& r, const char* what) {
+    std::size_t n = 0;
+    for (const std::string& line : r.find({"\"event\":\"script.start\"", what}))
+      n += time_of(line) >= 1;
+    return n;
+  };
+  EXPECT_GT(count(*brave, "\"Fight\""), 10u);
+  EXPECT_EQ(count(*brave, "\"Flee\""), 0u);
+  EXPECT_GT(count(*timid, "\"Flee\""), 10u);
+  EXPECT_EQ(count(*timid, "\"Fight\""), 0u);
+}
+
+TEST(Stage, EatDinnerLowersTheAppetiteAfterEating) {
+  auto r = run_files({example("eat-dinner.improv")}, 6);
+  ASSERT_TRUE(r->scene) << r->errors();
+  auto set = r->find({"property.set", "\"property\":\"Appetite\"", "\"value\":0"});
+  ASSERT_EQ(set.size(), 1u);
+  auto belch = r->find({"action.select", "\"action\":\"Belch\""});
+  ASSERT_EQ(belch.size(), 1u);
+  auto eaten = r->find({"action.done", "\"action\":\"Eat\""});
+  ASSERT_EQ(eaten.size(), 1u);
+  EXPECT_NEAR(time_of(eaten.front()), 3, 0.02);
+  EXPECT_GE(time_of(set.front()), time_of(eaten.front()));
+  EXPECT_GE(time_of(belch.front()), time_of(set.front()));
+}
+
+TEST(Stage, IzzyTellsOttoAndElliAJoke) {
+  auto r = run_files({example("joke.improv")}, 20, 1);
+  ASSERT_TRUE(r->scene) << r->errors();
+  // Izzy turns to one of the actors the user does not control: Elli.
+  auto turn = r->find({"\"actor\":\"Izzy\"", "choice", "\"candidates\":[\"Elli\"]"});
+  EXPECT_FALSE(turn.empty());
+  // The listeners (not the player) are cued to listen, by Izzy.
+  EXPECT_FALSE(
+      r->find({"\"actor\":\"Izzy\"", "\"event\":\"cue\"", "\"to\":[\"Elli\"]", "Listen To Joke"})
+          .empty());
+  EXPECT_FALSE(
+      r->find({"\"actor\":\"Elli\"", "script.start", "Listen To Joke", "\"by\":\"Izzy\""}).empty());
+  EXPECT_TRUE(r->find({"\"actor\":\"Otto\"", "Listen To Joke"}).empty());
+  // Elli chooses her listening gestures by the rule.
+  EXPECT_FALSE(
+      r->find({"\"actor\":\"Elli\"", "\"rule\":\"appropriate listening gestures\""}).empty());
+  // Izzy tells the joke, and laughs only once it is said.
+  auto say = r->find({"\"actor\":\"Izzy\"", "\"event\":\"say\""});
+  ASSERT_EQ(say.size(), 1u);
+  auto laugh =
+      r->find({"\"actor\":\"Izzy\"", "action.select", "\"action\":\"Laugh\"", "\"for\":3"});
+  ASSERT_FALSE(laugh.empty());
+  double seconds = std::stod(say.front().substr(say.front().find("\"seconds\":") + 10));
+  EXPECT_NEAR(time_of(laugh.front()), time_of(say.front()) + seconds, 0.05);
+  // Then the listeners react by their feelings toward the player.
+  auto react = r->find({"\"actor\":\"Elli\"", "\"rule\":\"feelings toward player\""});
+  ASSERT_EQ(react.size(), 1u);
+  EXPECT_NEAR(time_of(react.front()), time_of(laugh.front()), 1e-9);
+  // Elli's sympathy toward Otto is .2: she is amused (Laugh and Giggle weigh 1, Get Upset little).
+  EXPECT_NE(react.front().find("\"candidates\":[\"Laugh\",\"Giggle\",\"Ignore\",\"Get Upset\"]"),
+            std::string::npos);
+  EXPECT_NE(react.front().find("\"weights\":[1,1,0.5,"), std::string::npos) << react.front();
+}
+
+TEST(Stage, TheSameSeedGivesTheSameTraceAndAnotherSeedAnother) {
+  auto a = run_files({example("joke.improv")}, 30, 5);
+  auto b = run_files({example("joke.improv")}, 30, 5);
+  auto c = run_files({example("joke.improv")}, 30, 6);
+  ASSERT_TRUE(a->scene && b->scene && c->scene);
+  EXPECT_EQ(a->lines, b->lines);
+  EXPECT_NE(a->lines, c->lines);
+}
+
+TEST(Stage, DirectivesDirectAnActorAtAnyLevel) {
+  auto r = run_files({example("joke.improv")}, 5, 0,
+                     "-- the user's directions\n2.5 Otto \"Shrug\"\n3 Otto set my \"mood\" to "
+                     ".3\n4 Elli do \"Idle\"\n");
+  ASSERT_TRUE(r->scene) << r->errors();
+  auto shrug = r->find({"\"actor\":\"Otto\"", "action.select", "\"action\":\"Shrug\""});
+  ASSERT_EQ(shrug.size(), 1u);
+  EXPECT_DOUBLE_EQ(time_of(shrug.front()), 2.5);
+  auto mood = r->find({"\"actor\":\"Otto\"", "property.set", "\"mood\"", "\"value\":0.3"});
+  ASSERT_EQ(mood.size(), 1u);
+  EXPECT_DOUBLE_EQ(time_of(mood.front()), 3);
+}
+
+TEST(Stage, ABadDirectiveIsAnErrorThatPointsAtItsLine) {
+  auto r = run_files({example("joke.improv")}, 1, 0,
+                     "1 Otto \"Shrug\"\n2 Oto \"Shrug\"\n3 Otto \"Shrugg\"\nOtto \"Shrug\"\n");
+  std::string errors = r->errors();
+  EXPECT_NE(errors.find("directives.txt:2:3: error: unknown actor \"Oto\"; did you mean \"Otto\"?"),
+            std::string::npos)
+      << errors;
+  EXPECT_NE(
+      errors.find("directives.txt:3:8: error: unknown action \"Shrugg\"; did you mean \"Shrug\"?"),
+      std::string::npos)
+      << errors;
+  EXPECT_NE(errors.find("directives.txt:4:1: error: a directive starts with its time"),
+            std::string::npos)
+      << errors;
+}
+
+TEST(Stage, WhenEveryWeightIsZeroTheChoiceIsUniformWithAWarning) {
+  auto r = run_text(
+      "define ACTION \"A\" { \"x\" is 0 } define ACTION \"B\" { \"x\" is 0 }\n"
+      "define GROUP \"G\" of actions { \"A\" \"B\" }\n"
+      "define DECISION_RULE \"nothing\" { factor { its \"x\" } }\n"
+      "define SCRIPT \"s\" { { choose from { \"A\" \"B\" } based on \"nothing\" } }\n"
+      "define ACTOR \"Z\" { starts with { \"s\" } }",
+      1);
+  ASSERT_TRUE(r->scene) << r->errors();
+  EXPECT_EQ(r->find({"warning", "choosing uniformly"}).size(), 1u);
+  EXPECT_EQ(r->find({"\"event\":\"choice\"", "\"weights\":[0,0]"}).size(), 1u);
+}
+
+TEST(Stage, AScriptThatRepeatsWithoutWaitingCannotHangTheStage) {
+  auto r = run_text(
+      "define SCRIPT \"spin\" { { repeat } } define ACTOR \"Z\" { starts with { \"spin\" } }", 1);
+  ASSERT_TRUE(r->scene) << r->errors();
+  EXPECT_FALSE(r->find({"warning", "repeats without waiting"}).empty());
+}
+
+TEST(Stage, SelectingAScriptStopsTheOneRunningInItsGroupAtOnce) {
+  auto r = run_text(
+      "define GROUP \"B\" of scripts { \"rest\" \"a\" \"b\" }\n"
+      "define SCRIPT \"rest\" { } define SCRIPT \"a\" { { wait 10 seconds } } define SCRIPT \"b\" "
+      "{ { wait 1 second } }\n"
+      "define ACTOR \"Z\" { starts with { \"a\" } }",
+      3, 0, "1 Z \"b\"\n");
+  ASSERT_TRUE(r->scene) << r->errors();
+  auto stop = r->find({"script.stop", "\"script\":\"a\"", "replaced"});
+  ASSERT_EQ(stop.size(), 1u);
+  EXPECT_DOUBLE_EQ(time_of(stop.front()), 1);
+  auto finished = r->find({"script.stop", "\"script\":\"b\"", "finished"});
+  ASSERT_EQ(finished.size(), 1u);
+  EXPECT_DOUBLE_EQ(time_of(finished.front()), 2);
+  // After it finishes, the group's first member runs again.
+  auto rest = r->find({"script.start", "\"script\":\"rest\""});
+  ASSERT_GE(rest.size(), 2u);
+  EXPECT_DOUBLE_EQ(time_of(rest.back()), 2);
+}
+
+}  // namespace
+}  // namespace improv::world
