@@ -50,7 +50,7 @@ void expand_candidates(const std::vector<lang::Candidate>& candidates, const Con
 }
 
 double rule_weight(const lang::Rule& rule, ObjectRef candidate, Context& context) {
-  Context judged{context.world, context.me, candidate, context.random};
+  Context judged{context.world, context.me, candidate, context.random, context.scratch};
   const lang::Scene& scene = context.world.scene();
   auto sum = [&](const lang::RuleSection& section) {
     double total = 0;
@@ -78,58 +78,70 @@ double rule_weight(const lang::Rule& rule, ObjectRef candidate, Context& context
 }
 
 std::optional<ObjectRef> choose(Id id, Context& context) {
+  Scratch& scratch = context.scratch;
+  if (scratch.depth == scratch.frames.size()) scratch.frames.emplace_back();
+  Scratch::Frame& frame = scratch.frames[scratch.depth++];
+  frame.candidates.clear();
+  frame.weights.clear();
+  struct Pop {
+    Scratch& s;
+    ~Pop() { --s.depth; }
+  } pop{scratch};
+
   const lang::Scene& scene = context.world.scene();
   const lang::Choice& choice = scene.choices[id];
-  Event event;
-  event.kind = Event::Kind::choice;
-  event.actor = context.me;
-  event.rule = choice.rule;
-  expand_candidates(choice.candidates, context, event.candidates, event.weights);
-  if (event.candidates.empty()) {
+  expand_candidates(choice.candidates, context, frame.candidates, frame.weights);
+  auto warn = [&](std::string_view text) {
     Event warning;
     warning.kind = Event::Kind::warning;
     warning.actor = context.me;
-    warning.text = "'choose from' found no candidate";
+    warning.text = text;
     context.world.emit(warning);
+  };
+  if (frame.candidates.empty()) {
+    warn("'choose from' found no candidate");
     return std::nullopt;
   }
+  std::vector<double>& weights = frame.weights;
   if (choice.rule != kNoId) {
-    for (std::size_t i = 0; i < event.candidates.size(); ++i) {
-      event.weights[i] = rule_weight(scene.rules[choice.rule], event.candidates[i], context);
+    for (std::size_t i = 0; i < frame.candidates.size(); ++i) {
+      weights[i] = rule_weight(scene.rules[choice.rule], frame.candidates[i], context);
     }
   } else if (!choice.weighted) {
-    std::fill(event.weights.begin(), event.weights.end(), 1.0);
+    std::fill(weights.begin(), weights.end(), 1.0);
   }
   double total = 0;
-  for (double& w : event.weights) {
+  for (double& w : weights) {
     if (!std::isfinite(w) || w < 0) w = 0;
     total += w;
   }
   bool uniform = !(total > 0);
   if (uniform) {
-    Event warning;
-    warning.kind = Event::Kind::warning;
-    warning.actor = context.me;
-    warning.text = choice.rule != kNoId ? "every candidate weighs 0 under \"" +
-                                              scene.names.text(scene.rules[choice.rule].name) +
-                                              "\"; choosing uniformly"
-                                        : "every candidate weighs 0; choosing uniformly";
-    context.world.emit(warning);
+    warn(choice.rule != kNoId
+             ? "every candidate weighs 0 under \"" +
+                   scene.names.text(scene.rules[choice.rule].name) + "\"; choosing uniformly"
+             : std::string("every candidate weighs 0; choosing uniformly"));
   }
-  double draw = context.random.uniform() * (uniform ? event.candidates.size() : total);
-  std::size_t picked = event.candidates.size() - 1;
+  std::size_t n = frame.candidates.size();
+  double draw = context.random.uniform() * (uniform ? static_cast<double>(n) : total);
+  std::size_t picked = n - 1;
   double running = 0;
-  for (std::size_t i = 0; i < event.candidates.size(); ++i) {
-    running += uniform ? 1 : event.weights[i];
+  for (std::size_t i = 0; i < n; ++i) {
+    running += uniform ? 1 : weights[i];
     if (draw < running) {
       picked = i;
       break;
     }
   }
-  event.picked = event.candidates[picked];
-  ObjectRef result = event.picked;
+  Event event;
+  event.kind = Event::Kind::choice;
+  event.actor = context.me;
+  event.rule = choice.rule;
+  event.candidates = frame.candidates;
+  event.weights = weights;
+  event.picked = frame.candidates[picked];
   context.world.emit(event);
-  return result;
+  return frame.candidates[picked];
 }
 
 }  // namespace improv::mind

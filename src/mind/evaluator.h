@@ -2,17 +2,32 @@
 // Evaluating what scripts and decision rules say: value programs, fuzzy conditions (Appendix B)
 // and the subjects they are about.
 
+#include <deque>
+#include <vector>
+
 #include "base/random.h"
 #include "mind/world.h"
 
 namespace improv::mind {
 
+// Buffers a mind reuses for the candidates of its choices, so that choosing allocates nothing
+// once they have grown; one frame per nested choice.
+struct Scratch {
+  struct Frame {
+    std::vector<ObjectRef> candidates;
+    std::vector<double> weights;
+  };
+  std::deque<Frame> frames;  // a deque: growing it keeps outer frames where they are
+  std::size_t depth = 0;
+};
+
 // Who `my`, `it` and `his/her` mean while something is evaluated.
 struct Context {
   World& world;
-  Id me = kNoId;   // the actor running the script or making the decision
-  ObjectRef it;    // the script's target, or the candidate being judged
-  Random& random;  // the actor's own generator, for choices made inside expressions
+  Id me = kNoId;     // the actor running the script or making the decision
+  ObjectRef it;      // the script's target, or the candidate being judged
+  Random& random;    // the actor's own generator, for choices made inside expressions
+  Scratch& scratch;  // the actor's buffers for choices
 };
 
 // The object a subject names now (nothing when, say, there is no player).

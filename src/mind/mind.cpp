@@ -137,7 +137,7 @@ void Mind::stop_script(World& world, Runner& runner, bool replaced) {
 }
 
 bool Mind::holding(World& world, Runner& runner) {
-  Context context{world, actor_, runner.it, random_};
+  Context context{world, actor_, runner.it, random_, scratch_};
   for (const Hold& hold : runner.holds) {
     if (hold.speech != kNoId) {
       if (world.time() + kTimeEpsilon < hold.until) return true;
@@ -195,7 +195,7 @@ void Mind::advance(World& world, Runner& runner) {
 
 double Mind::duration(World& world, const lang::DurationSpec& spec, ObjectRef it) {
   if (spec.seconds.empty()) return -1;
-  Context context{world, actor_, it, random_};
+  Context context{world, actor_, it, random_, scratch_};
   double low = evaluate(spec.seconds, context).as_number();
   double seconds = low;
   if (!spec.seconds_high.empty()) {
@@ -262,7 +262,7 @@ void Mind::run_directive(World& world, const lang::Clause& clause) {
 
 void Mind::execute(World& world, const lang::Command& c, Runner* runner, bool directive) {
   ObjectRef it = runner ? runner->it : ObjectRef{};
-  Context context{world, actor_, it, random_};
+  Context context{world, actor_, it, random_, scratch_};
   auto target = [&]() -> ObjectRef {
     if (c.target.empty()) return {};
     Value v = evaluate(c.target, context);
@@ -322,19 +322,25 @@ void Mind::execute(World& world, const lang::Command& c, Runner* runner, bool di
       return;
     }
     case lang::CommandKind::cue: {
+      // The recipients live in a scratch frame: a cue can come back to this mind before the
+      // loop below ends (A cues B, whose script cues A).
+      if (scratch_.depth == scratch_.frames.size()) scratch_.frames.emplace_back();
+      Scratch::Frame& frame = scratch_.frames[scratch_.depth++];
+      frame.candidates.clear();
+      frame.weights.clear();
+      expand_candidates(c.recipients, context, frame.candidates, frame.weights);
+      std::erase_if(frame.candidates,
+                    [](ObjectRef r) { return r.kind != lang::ObjectKind::actor; });
+      ObjectRef their_it = c.target.empty() ? ObjectRef{lang::ObjectKind::actor, actor_} : target();
       Event event;
       event.kind = Event::Kind::cue;
       event.actor = actor_;
       event.what = c.what;
-      std::vector<ObjectRef> recipients;
-      std::vector<double> unused;
-      expand_candidates(c.recipients, context, recipients, unused);
-      ObjectRef their_it = c.target.empty() ? ObjectRef{lang::ObjectKind::actor, actor_} : target();
-      for (ObjectRef r : recipients) {
-        if (r.kind == lang::ObjectKind::actor) event.recipients.push_back(r.id);
-      }
+      event.recipients = frame.candidates;
       world.emit(event);
-      for (Id recipient : event.recipients) world.cue(recipient, c.what, their_it, actor_);
+      for (ObjectRef recipient : frame.candidates)
+        world.cue(recipient.id, c.what, their_it, actor_);
+      --scratch_.depth;
       return;
     }
     case lang::CommandKind::say: {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "base/random.h"
+#include "mind/evaluator.h"
 #include "mind/world.h"
 
 namespace improv::mind {
@@ -73,7 +74,8 @@ class Mind {
   std::vector<Id> selected_;     // per scene group: the action this mind selected last
   std::vector<Timer> timers_;
   bool warned_loop_ = false;
-  Symbol completed_;  // "completed", if the scene ever names it
+  Symbol completed_;
+  Scratch scratch_;  // "completed", if the scene ever names it
 };
 
 }  // namespace improv::mind

@@ -7,6 +7,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "lang/scene.h"
@@ -44,7 +45,7 @@ struct PropertyKey {
 };
 
 // Something a mind did that observers (the trace) may want to know. Names are given as scene
-// ids; the stage turns them into text.
+// ids; the stage turns them into text. The spans and text are valid only during World::emit.
 struct Event {
   enum class Kind : std::uint8_t {
     script_start,
@@ -61,18 +62,18 @@ struct Event {
   } kind = Kind::warning;
   Id actor = kNoId;
   Id group = kNoId;
-  ObjectRef what;                     // the script, action or cued script
-  Id by = kNoId;                      // script_start: the actor that cued it (kNoId: its own mind)
-  bool replaced = false;              // script_stop: replaced (else finished)
-  double seconds = -1;                // action_select: `for`; say: how long the words take
-  Id rule = kNoId;                    // choice
-  std::vector<ObjectRef> candidates;  // choice
-  std::vector<double> weights;        // choice
-  ObjectRef picked;                   // choice
-  PropertyKey property;               // property_set
-  Value value;                        // property_set
-  std::vector<Id> recipients;         // cue
-  std::string text;                   // say, warning, widget label
+  ObjectRef what;         // the script, action or cued script
+  Id by = kNoId;          // script_start: the actor that cued it (kNoId: its own mind)
+  bool replaced = false;  // script_stop: replaced (else finished)
+  double seconds = -1;    // action_select: `for`; say: how long the words take
+  Id rule = kNoId;        // choice
+  std::span<const ObjectRef> candidates;  // choice
+  std::span<const double> weights;        // choice
+  ObjectRef picked;                       // choice
+  PropertyKey property;                   // property_set
+  Value value;                            // property_set
+  std::span<const ObjectRef> recipients;  // cue (actors)
+  std::string_view text;                  // say, warning, widget label
   const lang::Command* widget = nullptr;  // widget_show
 };
 

@@ -197,7 +197,7 @@ std::string Trace::line(const Stage& stage, const mind::Event& e) {
       out += '[';
       for (std::size_t i = 0; i < e.recipients.size(); ++i) {
         if (i) out += ',';
-        quote(out, name_of(scene, {lang::ObjectKind::actor, e.recipients[i]}));
+        quote(out, name_of(scene, e.recipients[i]));
       }
       out += ']';
       field(out, "script");
