@@ -57,6 +57,18 @@ class Resolver {
   using Table = std::unordered_map<Symbol, Id>;
 
   Symbol intern(const ast::Name& name) { return scene_.names.intern(name.text); }
+
+  // A name used as a property: interned, and given a slot of the blackboard's tables.
+  Symbol property_name(const ast::Name& name) {
+    Symbol symbol = intern(name);
+    if (scene_.property_slot.size() <= symbol.id) {
+      scene_.property_slot.resize(symbol.id + 1, Scene::kNoSlot);
+    }
+    if (scene_.property_slot[symbol.id] == Scene::kNoSlot) {
+      scene_.property_slot[symbol.id] = scene_.property_slots++;
+    }
+    return symbol;
+  }
   std::string_view text(Symbol s) const { return scene_.names.text(s); }
 
   // --- pass 1: every name ------------------------------------------------------------------
@@ -478,7 +490,7 @@ class Resolver {
     std::vector<PropertyInit> out;
     for (const auto& decl : decls) {
       PropertyInit init;
-      init.name = intern(decl.name);
+      init.name = property_name(decl.name);
       init.pos = decl.pos;
       if (decl.argument) {
         ObjectRef argument = find_object(*decl.argument);
@@ -525,7 +537,7 @@ class Resolver {
     for (const auto& decl : tags) {
       for (const ast::Name& tag : decl.tags) {
         PropertyInit init;
-        init.name = intern(tag);
+        init.name = property_name(tag);
         init.pos = tag.pos;
         init.value.kind = Value::Kind::truth;
         init.value.number = 1;
@@ -619,7 +631,8 @@ class Resolver {
       case ExprKind::property: {
         auto owner = subject_of(e.subject, e.owner);
         if (!owner) return;
-        PropertyRef ref{*owner, intern(e.name), std::nullopt};
+        PropertyRef ref{*owner, property_name(e.name), std::nullopt, 0};
+        ref.slot = scene_.slot_of(ref.name);
         if (!e.operands.empty()) {
           auto argument = subject_expr(*e.operands[0]);
           if (!argument) return;
@@ -699,6 +712,7 @@ class Resolver {
   Program compile_value(const ast::Expr& e) {
     Program program;
     compile_expr(e, program, Context::value);
+    program.max_stack = stack_depth(program);
     return program;
   }
 
@@ -709,6 +723,7 @@ class Resolver {
     } else if (auto subject = subject_expr(e)) {
       program.code.push_back({Op::subject, push(program.subjects, *subject)});
     }
+    program.max_stack = stack_depth(program);
     return program;
   }
 
@@ -808,7 +823,8 @@ class Resolver {
       case ast::ConditionKind::is_tag:
         out.kind = ConditionKind::is_tag;
         out.left = compile_value(*c.left);
-        out.tag = intern(c.tag);
+        out.tag = property_name(c.tag);
+        out.tag_slot = scene_.slot_of(out.tag);
         break;
       case ast::ConditionKind::is_done: {
         out.kind = ConditionKind::is_done;

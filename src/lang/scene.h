@@ -88,6 +88,7 @@ struct PropertyRef {
   Subject owner;
   Symbol name;
   std::optional<Subject> argument;  // my "sympathy toward" player
+  std::uint32_t slot = 0xffffffffu;   // Scene::slot_of(name), resolved once
 };
 
 struct Program {
@@ -148,6 +149,7 @@ struct Condition {
   Program spread_below;  // empty: the default of Appendix B for this comparison
   Program spread_above;
   Symbol tag;               // is_tag
+  std::uint32_t tag_slot = 0xffffffffu;  // Scene::slot_of(tag)
   ObjectRef done;           // is_done: an action or script
   Id a = kNoId, b = kNoId;  // both, either, negation: operands in Scene::conditions
 };
@@ -328,6 +330,15 @@ struct Scene {
   std::vector<Condition> conditions;
   std::vector<Choice> choices;
   Id player = kNoId;  // the actor controlled by the user, if any
+
+  // Every name used as a property gets a slot, so that the blackboard can keep properties in
+  // dense tables: property_slot[symbol.id] is the slot of that name, or kNoSlot.
+  static constexpr std::uint32_t kNoSlot = 0xffffffffu;
+  std::vector<std::uint32_t> property_slot;
+  std::uint32_t property_slots = 0;
+  std::uint32_t slot_of(Symbol name) const {
+    return name.id < property_slot.size() ? property_slot[name.id] : kNoSlot;
+  }
 
   // One line saying what the scene holds, as `improv check` prints it.
   std::string summary() const;

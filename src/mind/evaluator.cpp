@@ -30,8 +30,6 @@ ObjectRef resolve(const lang::Subject& subject, const Context& context) {
 
 namespace {
 
-constexpr int kStack = 32;
-
 PropertyKey key_of(const lang::PropertyRef& ref, const Context& context) {
   PropertyKey key{resolve(ref.owner, context), ref.name, {}};
   if (ref.argument) key.argument = resolve(*ref.argument, context);
@@ -59,39 +57,47 @@ double arithmetic(lang::Op op, double a, double b) {
 
 }  // namespace
 
-Value evaluate(const lang::Program& program, Context& context) {
+namespace {
+
+// The value an instruction pushes, for the instructions that push one.
+inline __attribute__((always_inline)) Value push(const lang::Program& program,
+                                                 const lang::Instruction& in, Context& context) {
   using lang::Op;
-  Value stack[kStack];
+  switch (in.op) {
+    case Op::number:
+      return Value::of(program.constants[in.index]);
+    case Op::text:
+      return Value::of(program.texts[in.index]);
+    case Op::subject:
+      return Value::of(resolve(program.subjects[in.index], context));
+    case Op::property: {
+      const lang::PropertyRef& ref = program.properties[in.index];
+      if (!ref.argument) {
+        ObjectRef owner = resolve(ref.owner, context);
+        if (const Value* v = context.world.table().find(owner, ref.slot)) return *v;
+      }
+      return context.world.property(key_of(ref, context));
+    }
+    case Op::location: {
+      auto where = context.world.location(resolve(program.subjects[in.index], context));
+      return where ? Value::at(*where) : Value{};
+    }
+    case Op::choose: {
+      auto picked = choose(program.choices[in.index], context);
+      return picked ? Value::of(*picked) : Value{};
+    }
+    default:
+      return Value::of(0.0);  // signals (noise, t) live in actions only
+  }
+}
+
+template <int kDepth>
+Value run(const lang::Program& program, Context& context) {
+  using lang::Op;
+  Value stack[kDepth];
   int top = -1;
   for (const lang::Instruction& in : program.code) {
-    if (top >= kStack - 1) return {};  // deeper than any program the resolver makes
     switch (in.op) {
-      case Op::number:
-        stack[++top] = Value::of(program.constants[in.index]);
-        break;
-      case Op::text:
-        stack[++top] = Value::of(program.texts[in.index]);
-        break;
-      case Op::subject:
-        stack[++top] = Value::of(resolve(program.subjects[in.index], context));
-        break;
-      case Op::property:
-        stack[++top] = context.world.property(key_of(program.properties[in.index], context));
-        break;
-      case Op::location: {
-        auto where = context.world.location(resolve(program.subjects[in.index], context));
-        stack[++top] = where ? Value::at(*where) : Value{};
-        break;
-      }
-      case Op::noise:
-      case Op::time:
-        stack[++top] = Value::of(0.0);
-        break;  // signals live in actions only
-      case Op::choose: {
-        auto picked = choose(program.choices[in.index], context);
-        stack[++top] = picked ? Value::of(*picked) : Value{};
-        break;
-      }
       case Op::negate:
         stack[top] = Value::of(-stack[top].as_number());
         break;
@@ -111,15 +117,37 @@ Value evaluate(const lang::Program& program, Context& context) {
             Value::of(std::clamp(stack[top].as_number(), std::min(lo, hi), std::max(lo, hi)));
         break;
       }
-      default:
+      case Op::add:
+      case Op::subtract:
+      case Op::multiply:
+      case Op::divide:
+      case Op::min:
+      case Op::max:
         --top;
         stack[top] =
             Value::of(arithmetic(in.op, stack[top].as_number(), stack[top + 1].as_number()));
         break;
+      default:
+        stack[++top] = push(program, in, context);
+        break;
     }
   }
-  if (top < 0) return {};
-  Value result = stack[top];
+  return top < 0 ? Value{} : stack[top];
+}
+
+}  // namespace
+
+Value evaluate(const lang::Program& program, Context& context) {
+  // Most conditions read one property or one number: no stack for those.
+  if (program.code.size() == 1) return push(program, program.code[0], context);
+  Value result;
+  if (program.max_stack <= 4) {
+    result = run<4>(program, context);
+  } else if (program.max_stack <= lang::kMaxInterpolantStack) {
+    result = run<lang::kMaxInterpolantStack>(program, context);
+  } else {
+    return {};  // deeper than any program the resolver makes
+  }
   if (result.kind == Value::Kind::number && !std::isfinite(result.number)) result.number = 0;
   return result;
 }
@@ -128,8 +156,8 @@ namespace {
 
 // A position for a value that names a place or an actor, or is one.
 std::optional<lang::Vec3> position_of(const Value& v, const Context& context) {
-  if (v.kind == Value::Kind::position) return v.position;
-  if (v.kind == Value::Kind::object) return context.world.location(v.object);
+  if (v.kind == Value::Kind::position) return v.where();
+  if (v.kind == Value::Kind::object) return context.world.location(v.object());
   return std::nullopt;
 }
 
@@ -138,14 +166,41 @@ double spread_or(const lang::Program& program, Context& context, double otherwis
   return std::max(0.0, evaluate(program, context).as_number());
 }
 
+// The number a one-instruction program gives, read straight from the constants or the dense
+// property table without building a Value: the hot path of decision rules. False when the
+// program is anything else, or its value is not a number.
+bool fast_number(const lang::Program& program, const Context& context, double& out) {
+  if (program.code.size() != 1) return false;
+  const lang::Instruction& in = program.code[0];
+  if (in.op == lang::Op::number) {
+    out = program.constants[in.index];
+    return true;
+  }
+  if (in.op != lang::Op::property) return false;
+  const lang::PropertyRef& ref = program.properties[in.index];
+  if (ref.argument) return false;
+  const Value* v = context.world.table().find(resolve(ref.owner, context), ref.slot);
+  if (!v || v->kind != Value::Kind::number) return false;
+  out = v->number;
+  return true;
+}
+
 double compare(const lang::Condition& c, Context& context) {
-  Value left = evaluate(c.left, context);
-  Value right = evaluate(c.right, context);
-  double below = spread_or(c.spread_below, context, 0);
-  double above = spread_or(c.spread_above, context, 0);
   FuzzyComparison comparison = FuzzyComparison::equals;
   if (c.kind == lang::ConditionKind::greater_than) comparison = FuzzyComparison::greater_than;
   if (c.kind == lang::ConditionKind::less_than) comparison = FuzzyComparison::less_than;
+  double a, b, below = 0, above = 0;
+  if (c.kind != lang::ConditionKind::between && fast_number(c.left, context, a) &&
+      fast_number(c.right, context, b) &&
+      (c.spread_below.empty() || fast_number(c.spread_below, context, below)) &&
+      (c.spread_above.empty() || fast_number(c.spread_above, context, above))) {
+    return fuzzy_compare(comparison, c.negated, a,
+                         {b, b, std::max(0.0, below), std::max(0.0, above)});
+  }
+  Value left = evaluate(c.left, context);
+  Value right = evaluate(c.right, context);
+  below = spread_or(c.spread_below, context, 0);
+  above = spread_or(c.spread_above, context, 0);
 
   // Locations compare by distance: `my location equals center`.
   if (left.kind == Value::Kind::position || right.kind == Value::Kind::position) {
@@ -188,7 +243,8 @@ double truth(Id id, Context& context) {
       Value subject = evaluate(c.left, context);
       double y = 0;
       if (subject.kind == Value::Kind::object) {
-        Value tag = context.world.property({subject.object, c.tag, {}});
+        const Value* cell = context.world.table().find(subject.object(), c.tag_slot);
+        Value tag = cell ? *cell : context.world.property({subject.object(), c.tag, {}});
         y = std::clamp(tag.as_number(), 0.0, 1.0);
       }
       return c.negated ? 1 - y : y;

@@ -266,7 +266,7 @@ void Mind::execute(World& world, const lang::Command& c, Runner* runner, bool di
   auto target = [&]() -> ObjectRef {
     if (c.target.empty()) return {};
     Value v = evaluate(c.target, context);
-    return v.kind == Value::Kind::object ? v.object : ObjectRef{};
+    return v.kind == Value::Kind::object ? v.object() : ObjectRef{};
   };
   switch (c.kind) {
     case lang::CommandKind::run: {

@@ -19,21 +19,67 @@ using lang::kNoId;
 using lang::ObjectRef;
 
 // A value at run time: a number, a text, an object (actor, place, action, script) or a
-// position. "Nothing" is what an unset property reads as; as a number it is 0.
+// position. "Nothing" is what an unset property reads as; as a number it is 0. Sixteen bytes:
+// minds copy values all the time.
 struct Value {
-  enum class Kind : std::uint8_t { nothing, number, text, object, position } kind = Kind::nothing;
-  double number = 0;
-  Symbol text;
-  ObjectRef object;
-  lang::Vec3 position;
+  enum class Kind : std::uint8_t { nothing, number, text, object, position };
+  Kind kind = Kind::nothing;
+  union {
+    double number = 0;
+    std::uint32_t text_id;
+    struct {
+      lang::ObjectKind kind;
+      Id id;
+    } ref;
+    struct {
+      float x, y, z;  // metres
+    } position;
+  };
 
-  static Value of(double n) { return Value{Kind::number, n, {}, {}, {}}; }
-  static Value of(Symbol s) { return Value{Kind::text, 0, s, {}, {}}; }
-  static Value of(ObjectRef o) { return Value{Kind::object, 0, {}, o, {}}; }
-  static Value at(lang::Vec3 p) { return Value{Kind::position, 0, {}, {}, p}; }
+  static Value of(double n) {
+    Value v;
+    v.kind = Kind::number;
+    v.number = n;
+    return v;
+  }
+  static Value of(Symbol s) {
+    Value v;
+    v.kind = Kind::text;
+    v.text_id = s.id;
+    return v;
+  }
+  static Value of(ObjectRef o) {
+    Value v;
+    v.kind = Kind::object;
+    v.ref = {o.kind, o.id};
+    return v;
+  }
+  static Value at(lang::Vec3 p) {
+    Value v;
+    v.kind = Kind::position;
+    v.position = {static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)};
+    return v;
+  }
+  Symbol text() const { return Symbol{text_id}; }
+  ObjectRef object() const { return {ref.kind, ref.id}; }
+  lang::Vec3 where() const { return {position.x, position.y, position.z}; }
   // As a number: numbers themselves, 0 for nothing, 1 for any text or object.
-  double as_number() const { return kind == Kind::number ? number : kind == Kind::nothing ? 0 : 1; }
-  friend bool operator==(const Value&, const Value&) = default;
+  double as_number() const {
+    return kind == Kind::number ? number : kind == Kind::nothing ? 0 : 1;
+  }
+  friend bool operator==(const Value& a, const Value& b) {
+    if (a.kind != b.kind) return false;
+    switch (a.kind) {
+      case Kind::nothing: return true;
+      case Kind::number: return a.number == b.number;
+      case Kind::text: return a.text_id == b.text_id;
+      case Kind::object: return a.object() == b.object();
+      case Kind::position:
+        return a.position.x == b.position.x && a.position.y == b.position.y &&
+               a.position.z == b.position.z;
+    }
+    return false;
+  }
 };
 
 // Whose property, which, and about whom (my "sympathy toward" player).
@@ -77,11 +123,38 @@ struct Event {
   const lang::Command* widget = nullptr;  // widget_show
 };
 
+// The dense part of the blackboard's properties, which minds read directly on their hot path
+// (decision rules judge many candidates): one row of `slots` values per actor, action, script
+// and place. The blackboard (world/) owns the storage; this is a view of it.
+struct PropertyTable {
+  const Value* cells = nullptr;
+  std::uint32_t slots = 0;
+  std::size_t row_base[4] = {0, 0, 0, 0};  // first row of actors, actions, scripts, places
+
+  // The committed value, or nullptr when the property is not in the table (it then lives in
+  // the blackboard's other map).
+  const Value* find(ObjectRef owner, std::uint32_t slot) const {
+    if (slot >= slots) return nullptr;
+    std::size_t row;
+    switch (owner.kind) {
+      case lang::ObjectKind::actor: row = row_base[0]; break;
+      case lang::ObjectKind::action: row = row_base[1]; break;
+      case lang::ObjectKind::script: row = row_base[2]; break;
+      case lang::ObjectKind::place: row = row_base[3]; break;
+      default: return nullptr;
+    }
+    return &cells[(row + owner.id) * slots + slot];
+  }
+};
+
 class World {
  public:
+  explicit World(const lang::Scene& scene) : scene_(scene) {}
   virtual ~World() = default;
 
-  virtual const lang::Scene& scene() const = 0;
+  const lang::Scene& scene() const { return scene_; }
+  // The dense properties; an empty table (the default) sends every read through property().
+  const PropertyTable& table() const { return table_; }
   // Stage seconds now.
   virtual double time() const = 0;
   // The actor the user controls, or kNoId.
@@ -105,6 +178,12 @@ class World {
   virtual void cue(Id actor, ObjectRef what, ObjectRef it, Id by) = 0;
 
   virtual void emit(const Event& event) = 0;
+
+ protected:
+  PropertyTable table_;
+
+ private:
+  const lang::Scene& scene_;
 };
 
 }  // namespace improv::mind

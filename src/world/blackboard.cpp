@@ -19,15 +19,25 @@ Value initial(const lang::PropertyInit& init) {
 }  // namespace
 
 Blackboard::Blackboard(const lang::Scene& scene)
-    : groups_(scene.groups.size()),
+    : scene_(scene),
+      groups_(scene.groups.size()),
       scripts_(scene.scripts.size()),
       running_(scene.actors.size() * scene.groups.size(), kNoId),
       selections_(scene.actors.size() * scene.groups.size()),
       finished_(scene.actors.size() * scene.scripts.size(), false) {
+  slots_ = scene.property_slots;
+  row_base_[0] = 0;
+  row_base_[1] = row_base_[0] + scene.actors.size();
+  row_base_[2] = row_base_[1] + scene.actions.size();
+  row_base_[3] = row_base_[2] + scene.scripts.size();
+  dense_.resize((row_base_[3] + scene.places.size()) * slots_);
   auto load = [&](lang::ObjectKind kind, Id id, const std::vector<lang::PropertyInit>& inits) {
     for (const lang::PropertyInit& init : inits) {
       PropertyKey key{{kind, id}, init.name, init.argument.value_or(lang::ObjectRef{})};
-      properties_[key] = initial(init);
+      if (Value* v = cell(key))
+        *v = initial(init);
+      else
+        others_[key] = initial(init);
     }
   };
   for (Id i = 0; i < scene.actors.size(); ++i)
@@ -47,9 +57,46 @@ Blackboard::Blackboard(const lang::Scene& scene)
   }
 }
 
+const Value* Blackboard::cell(const PropertyKey& key) const {
+  if (key.argument.kind != lang::ObjectKind::none) return nullptr;
+  std::uint32_t slot = scene_.slot_of(key.name);
+  if (slot >= slots_) return nullptr;
+  std::size_t row;
+  switch (key.owner.kind) {
+    case lang::ObjectKind::actor:
+      row = row_base_[0];
+      break;
+    case lang::ObjectKind::action:
+      row = row_base_[1];
+      break;
+    case lang::ObjectKind::script:
+      row = row_base_[2];
+      break;
+    case lang::ObjectKind::place:
+      row = row_base_[3];
+      break;
+    default:
+      return nullptr;
+  }
+  return &dense_[(row + key.owner.id) * slots_ + slot];
+}
+
+Value* Blackboard::cell(const PropertyKey& key) {
+  return const_cast<Value*>(static_cast<const Blackboard&>(*this).cell(key));
+}
+
+mind::PropertyTable Blackboard::table() const {
+  mind::PropertyTable t;
+  t.cells = dense_.data();
+  t.slots = slots_;
+  for (int i = 0; i < 4; ++i) t.row_base[i] = row_base_[i];
+  return t;
+}
+
 Value Blackboard::property(const PropertyKey& key) const {
-  auto found = properties_.find(key);
-  return found == properties_.end() ? Value{} : found->second;
+  if (const Value* v = cell(key)) return *v;
+  auto found = others_.find(key);
+  return found == others_.end() ? Value{} : found->second;
 }
 
 const std::vector<Change>& Blackboard::commit() {
@@ -58,7 +105,11 @@ const std::vector<Change>& Blackboard::commit() {
   for (const Change& change : committed_) {
     switch (change.kind) {
       case Change::Kind::property:
-        properties_[change.key] = change.value;
+        if (Value* v = cell(change.key)) {
+          *v = change.value;
+        } else {
+          others_[change.key] = change.value;
+        }
         break;
       case Change::Kind::script:
         running_[change.actor * groups_ + change.group] = change.script;

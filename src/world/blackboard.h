@@ -35,6 +35,8 @@ class Blackboard {
 
   // --- committed state ---------------------------------------------------------------------
   Value property(const PropertyKey& key) const;
+  // The dense table of properties, for minds to read directly.
+  mind::PropertyTable table() const;
   Id running_script(Id actor, Id group) const { return running_[actor * groups_ + group]; }
   const anim::SelectionEvent& selection(Id actor, Id group) const {
     return selections_[actor * groups_ + group];
@@ -48,8 +50,17 @@ class Blackboard {
   const std::vector<Change>& commit();
 
  private:
+  // The cell of a property without an argument in the dense table, or nullptr when it has an
+  // argument or a name that got no slot at load (those live in `others_`).
+  Value* cell(const PropertyKey& key);
+  const Value* cell(const PropertyKey& key) const;
+
+  const lang::Scene& scene_;
   std::size_t groups_, scripts_;
-  std::unordered_map<PropertyKey, Value> properties_;
+  std::uint32_t slots_;       // slots per row, fixed at construction
+  std::size_t row_base_[4];   // first row of actors, actions, scripts, places
+  std::vector<Value> dense_;  // [row][slot]
+  std::unordered_map<PropertyKey, Value> others_;
   std::vector<Id> running_;                       // [actor][group]
   std::vector<anim::SelectionEvent> selections_;  // [actor][group]
   std::vector<bool> finished_;                    // [actor][script]

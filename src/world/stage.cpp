@@ -43,11 +43,13 @@ std::uint64_t actor_seed(std::uint64_t stage_seed, std::string_view actor_name) 
 }
 
 Stage::Stage(const lang::Scene& scene, StageOptions options)
-    : scene_(scene),
+    : World(scene),
+      scene_(scene),
       rate_(options.rate > 0 ? options.rate : 60),
       blackboard_(scene),
       bodies_(scene.actors.size()),
       done_(scene.actors.size() * scene.actions.size(), false) {
+  table_ = blackboard_.table();
   minds_.reserve(scene.actors.size());
   for (Id a = 0; a < scene.actors.size(); ++a) {
     cast_.push_back(a);

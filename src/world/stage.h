@@ -57,7 +57,6 @@ class Stage final : public mind::World {
   const Blackboard& blackboard() const { return blackboard_; }
 
   // --- mind::World ---------------------------------------------------------------------------
-  const lang::Scene& scene() const override { return scene_; }
   double time() const override { return time_; }
   Id player() const override { return scene_.player; }
   std::span<const Id> cast() const override { return cast_; }

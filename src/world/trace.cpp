@@ -78,10 +78,10 @@ void value(std::string& out, const lang::Scene& scene, const mind::Value& v) {
       number(out, v.number);
       break;
     case mind::Value::Kind::text:
-      quote(out, scene.names.text(v.text));
+      quote(out, scene.names.text(v.text()));
       break;
     case mind::Value::Kind::object:
-      quote(out, name_of(scene, v.object));
+      quote(out, name_of(scene, v.object()));
       break;
     case mind::Value::Kind::position:
       out += '[';
