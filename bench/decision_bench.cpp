@@ -17,15 +17,21 @@ constexpr int kActions = 50;
 
 std::string listening_scene() {
   std::string text =
-      "define DECISION_RULE \"appropriate listening gestures\"\n{\n  subset \"Listening?\" scale 1\n"
-      "  factor { my \"confidence\" is greater than its \"confidence\" to within 0.3 } influence .5\n"
-      "  factor { my \"self control\" is less than its \"self control\" to within 0.3 } influence .5\n}\n"
+      "define DECISION_RULE \"appropriate listening gestures\"\n{\n  subset \"Listening?\" scale "
+      "1\n"
+      "  factor { my \"confidence\" is greater than its \"confidence\" to within 0.3 } influence "
+      ".5\n"
+      "  factor { my \"self control\" is less than its \"self control\" to within 0.3 } influence "
+      ".5\n}\n"
       "define SUBSET \"Listening?\" { it is \"reactive\" and \"conversational\" or \"generic\" }\n"
       "define ACTOR \"Elli\" { \"confidence\" is .6 \"self control\" is .5 }\n";
   for (int i = 0; i < kActions; ++i) {
-    const char* tags = i % 3 == 0 ? "is \"generic\"" : i % 3 == 1 ? "is \"reactive\" and \"conversational\"" : "is \"reactive\"";
-    text += fmt::format("define ACTION \"Gesture {}\" {{ {} \"confidence\" is .{} \"self control\" is .{} }}\n", i,
-                        tags, (i * 7) % 10, (i * 3) % 10);
+    const char* tags = i % 3 == 0   ? "is \"generic\""
+                       : i % 3 == 1 ? "is \"reactive\" and \"conversational\""
+                                    : "is \"reactive\"";
+    text += fmt::format(
+        "define ACTION \"Gesture {}\" {{ {} \"confidence\" is .{} \"self control\" is .{} }}\n", i,
+        tags, (i * 7) % 10, (i * 3) % 10);
   }
   return text;
 }
@@ -33,7 +39,8 @@ std::string listening_scene() {
 void BM_RuleImprov(benchmark::State& state) {
   improv::SourceSet sources;
   improv::Diagnostics diagnostics;
-  auto scene = improv::lang::load_scene_text({{"bench.improv", listening_scene()}}, sources, diagnostics);
+  auto scene =
+      improv::lang::load_scene_text({{"bench.improv", listening_scene()}}, sources, diagnostics);
   if (!scene) {
     state.SkipWithError("scene did not load");
     return;
@@ -92,8 +99,11 @@ void BM_RuleLua(benchmark::State& state) {
   }
   std::string setup = "me = { confidence = .6, [\"self control\"] = .5 }\ncandidates = {\n";
   for (int i = 0; i < kActions; ++i) {
-    const char* tags = i % 3 == 0 ? "generic = true" : i % 3 == 1 ? "reactive = true, conversational = true" : "reactive = true";
-    setup += fmt::format("  {{ {}, confidence = .{}, [\"self control\"] = .{} }},\n", tags, (i * 7) % 10, (i * 3) % 10);
+    const char* tags = i % 3 == 0   ? "generic = true"
+                       : i % 3 == 1 ? "reactive = true, conversational = true"
+                                    : "reactive = true";
+    setup += fmt::format("  {{ {}, confidence = .{}, [\"self control\"] = .{} }},\n", tags,
+                         (i * 7) % 10, (i * 3) % 10);
   }
   setup += "}\n";
   luaL_dostring(L, setup.c_str());

@@ -3,6 +3,7 @@
 add_library(improv_base
   base/diagnostics.cpp
   base/names.cpp
+  base/random.cpp
   base/source.cpp
 )
 target_include_directories(improv_base PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -20,7 +21,10 @@ add_library(improv_lang
 target_link_libraries(improv_lang PUBLIC improv_base)
 
 add_library(improv_mind
+  mind/decision.cpp
+  mind/evaluator.cpp
   mind/fuzzy.cpp
+  mind/mind.cpp
 )
 target_link_libraries(improv_mind PUBLIC improv_lang)
 
@@ -29,3 +33,15 @@ add_library(improv_signal
   signal/interpolant.cpp
 )
 target_link_libraries(improv_signal PUBLIC improv_lang)
+
+# The body and animation layers live in their own folders' CMakeLists.
+add_subdirectory(body)
+add_subdirectory(anim)
+
+add_library(improv_world
+  world/blackboard.cpp
+  world/directives.cpp
+  world/stage.cpp
+  world/trace.cpp
+)
+target_link_libraries(improv_world PUBLIC improv_mind improv_anim)

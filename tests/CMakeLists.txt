@@ -9,15 +9,19 @@ add_executable(improv_tests
   lang/malformed_test.cpp
   apps/check_test.cpp
   mind/fuzzy_test.cpp
+  world/stage_test.cpp
   signal/interpolant_test.cpp
   signal/noise_test.cpp
 )
-target_link_libraries(improv_tests PRIVATE improv_lang improv_mind improv_signal GTest::gtest_main)
+target_link_libraries(improv_tests PRIVATE improv_world GTest::gtest_main)
 target_compile_definitions(improv_tests PRIVATE
   IMPROV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   IMPROV_BINARY="$<TARGET_FILE:improv>")
 add_dependencies(improv_tests improv)
 gtest_discover_tests(improv_tests DISCOVERY_TIMEOUT 60)
+
+# The animation engine's tests are one executable of their own (tests/anim/CMakeLists.txt).
+add_subdirectory(anim)
 
 # Style is never a review topic: every C++ file must be as clang-format (.clang-format) writes it.
 find_program(CLANG_FORMAT clang-format REQUIRED)

@@ -87,8 +87,8 @@ struct Instruction {
 struct PropertyRef {
   Subject owner;
   Symbol name;
-  std::optional<Subject> argument;  // my "sympathy toward" player
-  std::uint32_t slot = 0xffffffffu;   // Scene::slot_of(name), resolved once
+  std::optional<Subject> argument;   // my "sympathy toward" player
+  std::uint32_t slot = 0xffffffffu;  // Scene::slot_of(name), resolved once
 };
 
 struct Program {
@@ -148,10 +148,10 @@ struct Condition {
   Program right_high;    // between: range high
   Program spread_below;  // empty: the default of Appendix B for this comparison
   Program spread_above;
-  Symbol tag;               // is_tag
+  Symbol tag;                            // is_tag
   std::uint32_t tag_slot = 0xffffffffu;  // Scene::slot_of(tag)
-  ObjectRef done;           // is_done: an action or script
-  Id a = kNoId, b = kNoId;  // both, either, negation: operands in Scene::conditions
+  ObjectRef done;                        // is_done: an action or script
+  Id a = kNoId, b = kNoId;               // both, either, negation: operands in Scene::conditions
 };
 
 // --- choices -------------------------------------------------------------------------------

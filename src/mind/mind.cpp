@@ -206,10 +206,21 @@ double Mind::duration(World& world, const lang::DurationSpec& spec, ObjectRef it
 }
 
 void Mind::select_action(World& world, Id action, ObjectRef it, double seconds) {
-  Id group = scene_.actions[action].group;
+  const lang::Action& definition = scene_.actions[action];
+  Id group = definition.group;
   selected_[group] = action;
+  // An action that walks or turns toward something names it in its definition (`moves to
+  // center`, `turns toward it`); `it` there is the target the command gave.
+  const std::optional<lang::Program>& toward =
+      definition.moves_to ? definition.moves_to : definition.turns_toward;
+  ObjectRef target = it;
+  if (toward) {
+    Context context{world, actor_, it, random_, scratch_};
+    Value v = evaluate(*toward, context);
+    target = v.kind == Value::Kind::object ? v.object() : ObjectRef{};
+  }
   world.select_action(actor_, action,
-                      it.kind == lang::ObjectKind::none ? std::nullopt : std::optional(it));
+                      target.kind == lang::ObjectKind::none ? std::nullopt : std::optional(target));
   Event event;
   event.kind = Event::Kind::action_select;
   event.actor = actor_;

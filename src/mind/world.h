@@ -64,16 +64,18 @@ struct Value {
   ObjectRef object() const { return {ref.kind, ref.id}; }
   lang::Vec3 where() const { return {position.x, position.y, position.z}; }
   // As a number: numbers themselves, 0 for nothing, 1 for any text or object.
-  double as_number() const {
-    return kind == Kind::number ? number : kind == Kind::nothing ? 0 : 1;
-  }
+  double as_number() const { return kind == Kind::number ? number : kind == Kind::nothing ? 0 : 1; }
   friend bool operator==(const Value& a, const Value& b) {
     if (a.kind != b.kind) return false;
     switch (a.kind) {
-      case Kind::nothing: return true;
-      case Kind::number: return a.number == b.number;
-      case Kind::text: return a.text_id == b.text_id;
-      case Kind::object: return a.object() == b.object();
+      case Kind::nothing:
+        return true;
+      case Kind::number:
+        return a.number == b.number;
+      case Kind::text:
+        return a.text_id == b.text_id;
+      case Kind::object:
+        return a.object() == b.object();
       case Kind::position:
         return a.position.x == b.position.x && a.position.y == b.position.y &&
                a.position.z == b.position.z;
@@ -137,11 +139,20 @@ struct PropertyTable {
     if (slot >= slots) return nullptr;
     std::size_t row;
     switch (owner.kind) {
-      case lang::ObjectKind::actor: row = row_base[0]; break;
-      case lang::ObjectKind::action: row = row_base[1]; break;
-      case lang::ObjectKind::script: row = row_base[2]; break;
-      case lang::ObjectKind::place: row = row_base[3]; break;
-      default: return nullptr;
+      case lang::ObjectKind::actor:
+        row = row_base[0];
+        break;
+      case lang::ObjectKind::action:
+        row = row_base[1];
+        break;
+      case lang::ObjectKind::script:
+        row = row_base[2];
+        break;
+      case lang::ObjectKind::place:
+        row = row_base[3];
+        break;
+      default:
+        return nullptr;
     }
     return &cells[(row + owner.id) * slots + slot];
   }

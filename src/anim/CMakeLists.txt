@@ -1,0 +1,9 @@
+add_library(improv_anim
+  body.cpp
+  compositor.cpp
+  ease.cpp
+  locomotion.cpp
+  noise_gather.cpp
+  tempo.cpp
+)
+target_link_libraries(improv_anim PUBLIC improv_body improv_signal)

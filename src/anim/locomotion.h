@@ -1,0 +1,52 @@
+#pragma once
+// Locomotion (paper, "Actions that end" in the issue; LANGUAGE.md §4.4 `moves to`, `turns
+// toward`): walking the actor's root to a place and turning it to face a target. Both are
+// closed-form functions of stage time from the selection that started them, so replicated
+// bodies agree wherever they are stepped.
+
+#include "lang/scene.h"
+
+namespace improv::anim {
+
+// The natural turning rate when a turn gives no `lasts`: half a turn a second, and never less
+// than kMinTurnSeconds for a small turn.
+inline constexpr double kTurnRadiansPerSecond = 3.14159265358979323846;
+inline constexpr double kMinTurnSeconds = 0.4;
+// Arrival: within this distance of the target a walk is done (metres).
+inline constexpr double kArrivalDistance = 0.05;
+
+// Heading from `from` to the nearer equivalent of `to`, eased (smoothstep) over `duration`.
+// Headings are radians about +y, 0 facing +z.
+struct Turn {
+  double start = 0;
+  double duration = 0;
+  double from = 0;
+  double to = 0;  // unwrapped: |to − from| <= π
+
+  double heading(double t) const;
+  double end() const { return start + duration; }
+};
+
+// A turn from heading `from` at time t to face `target` from `position` (ground plane), taking
+// `seconds` when >= 0, else the natural time for its angle.
+Turn turn_toward(double t, double from, lang::Vec3 position, lang::Vec3 target, double seconds);
+
+// The heading that faces `target` from `position`; `fallback` when they coincide.
+double bearing(lang::Vec3 position, lang::Vec3 target, double fallback);
+
+// A straight walk on the ground plane from `from` to `to` at `speed` m/s, its speed easing up
+// from 0 over `ramp` seconds (the walk's fade-in), then constant until it arrives.
+struct Travel {
+  double start = 0;
+  double speed = 1.2;
+  double ramp = 0;
+  lang::Vec3 from, to;
+  double distance = 0;
+  double arrival = 0;  // stage seconds at which it reaches `to`
+
+  lang::Vec3 position(double t) const;
+};
+
+Travel travel_to(double t, lang::Vec3 from, lang::Vec3 to, double speed, double ramp);
+
+}  // namespace improv::anim

@@ -1,0 +1,143 @@
+#pragma once
+// The articulated body of a model (paper, "Geometry" and "Degrees Of Freedom"): parts joined by
+// rotational joints, the flat DOF layout every action channel is resolved to once, and forward
+// kinematics from DOF values to transforms.
+//
+// Axes (as the prelude and docs/LANGUAGE.md §7 state): y up, the actor faces +z, its left is +x.
+// Lengths are metres, angles degrees in DOFs and radians nowhere else but in heading.
+//
+// Rotation order. A part line's three angles are Pitch, Roll and Yaw, applied in that order:
+// the part's rotation relative to its parent is
+//     R = Rx(pitch) · Rz(roll) · Ry(yaw)
+// with every elementary rotation right-handed (counter-clockwise looking down its axis towards
+// the origin). Read intrinsically: first pitch about the joint's x axis, then roll about the
+// pitched z axis, then yaw about the resulting y axis, which for a hanging limb is a twist
+// about the bone itself. With these signs a positive pitch tips an upright part (CHEST, HEAD)
+// forward (a bow, a nod) and swings a hanging part (a leg, a shin) backward, as a knee bends; a
+// positive roll swings a hanging part towards +x (the actor's left).
+//
+// DOF layout. Every part has six DOFs, in part order, then the model's deformations:
+//     part p: 6p + 0 pitch, +1 roll, +2 yaw, +3 x, +4 y, +5 z;   deformation d: 6·parts + d.
+// Positional DOFs (x, y, z) are the part's joint position in the actor's frame (the actor's
+// ground position, turned by its heading): the frame a part's `at` is written in for the root.
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "lang/scene.h"
+
+namespace improv::body {
+
+inline constexpr std::uint32_t kNoIndex = 0xffffffffu;
+inline constexpr std::uint32_t kDofsPerPart = 6;
+
+struct Vec3f {
+  float x = 0, y = 0, z = 0;
+};
+
+inline Vec3f operator+(Vec3f a, Vec3f b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+inline Vec3f operator-(Vec3f a, Vec3f b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+inline Vec3f operator*(Vec3f a, float s) { return {a.x * s, a.y * s, a.z * s}; }
+inline float dot(Vec3f a, Vec3f b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+inline Vec3f cross(Vec3f a, Vec3f b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+float length(Vec3f a);
+Vec3f normalize(Vec3f a);  // the zero vector stays zero
+
+// A rotation matrix, row-major: m[3 * row + column]. Applied to column vectors (R · v).
+// Inline: forward kinematics multiplies a few dozen of these a step.
+struct Mat3 {
+  std::array<float, 9> m{1, 0, 0, 0, 1, 0, 0, 0, 1};
+  Vec3f operator*(Vec3f v) const {
+    return {m[0] * v.x + m[1] * v.y + m[2] * v.z, m[3] * v.x + m[4] * v.y + m[5] * v.z,
+            m[6] * v.x + m[7] * v.y + m[8] * v.z};
+  }
+  Mat3 operator*(const Mat3& b) const {
+    Mat3 r;
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) {
+        r.m[3 * i + j] = m[3 * i] * b.m[j] + m[3 * i + 1] * b.m[3 + j] + m[3 * i + 2] * b.m[6 + j];
+      }
+    }
+    return r;
+  }
+  Mat3 transposed() const;
+};
+
+// Rx(pitch) · Rz(roll) · Ry(yaw), angles in degrees (see the rotation order above). A zero angle
+// costs no sine or cosine.
+Mat3 rotation_from_angles(float pitch, float roll, float yaw);
+// The inverse: angles in degrees with roll in [-90, 90], pitch and yaw in (-180, 180].
+std::array<float, 3> angles_from_rotation(const Mat3& rotation);
+// The rotation by `radians` about the unit vector `axis` (right-handed).
+Mat3 axis_angle(Vec3f axis, float radians);
+// The smallest rotation taking unit vector `from` to unit vector `to`.
+Mat3 rotation_between(Vec3f from, Vec3f to);
+
+// A rigid transform: x' = rotation · x + translation.
+struct Transform {
+  Mat3 rotation;
+  Vec3f translation;
+  Transform operator*(const Transform& b) const {
+    return {rotation * b.rotation, rotation * b.translation + translation};
+  }
+  Vec3f apply(Vec3f point) const { return rotation * point + translation; }
+  // As a 4x4 column-major matrix.
+  void write_matrix(float* out16) const;
+};
+
+// One model's static structure, resolved from names to indices once (lang::Model → Skeleton).
+class Skeleton {
+ public:
+  Skeleton() = default;
+  Skeleton(const lang::Scene& scene, const lang::Model& model);
+
+  std::size_t part_count() const { return parents_.size(); }
+  std::size_t dof_count() const { return dof_names_.size(); }
+  std::size_t deform_count() const { return dof_count() - kDofsPerPart * part_count(); }
+  // Parent of `part`, kNoIndex for the root (part 0). Parents come before their children.
+  std::uint32_t parent(std::size_t part) const { return parents_[part]; }
+  std::uint32_t child_count(std::size_t part) const { return child_counts_[part]; }
+  // One past the last part of `part`'s subtree when the subtree is the contiguous run
+  // part, part + 1, ... (as every model written parents-first, limb by limb, has); otherwise
+  // part_count(). Lets IK recompute only the parts a joint moves.
+  std::uint32_t subtree_end(std::size_t part) const { return subtree_ends_[part]; }
+  // The joint position in the parent's frame (for the root: in the actor's frame).
+  Vec3f rest_offset(std::size_t part) const { return offsets_[part]; }
+  const std::string& dof_name(std::size_t dof) const { return dof_names_[dof]; }
+
+  // The DOF `kind` of the part (or deformation) named `name`, kNoIndex when the model has none.
+  std::uint32_t find_dof(Symbol name, lang::DofKind kind) const;
+  std::uint32_t find_part(Symbol name) const;
+
+  static bool is_rotation(std::size_t dof_in_part) { return dof_in_part < 3; }
+
+ private:
+  std::vector<Symbol> part_names_;
+  std::vector<Symbol> deform_names_;
+  std::vector<std::uint32_t> parents_;
+  std::vector<std::uint32_t> child_counts_;
+  std::vector<std::uint32_t> subtree_ends_;
+  std::vector<Vec3f> offsets_;
+  std::vector<std::string> dof_names_;
+};
+
+// Forward kinematics: `local[p]` is each part's rotation relative to its parent, `root_offset`
+// the root's joint position in the actor's frame. Writes each part's transform in the actor's
+// frame (`model_space`). No allocation.
+void forward_kinematics(const Skeleton& skeleton, std::span<const Mat3> local, Vec3f root_offset,
+                        std::span<Transform> model_space);
+
+// Recomputes the transforms of parts first, first + 1, ..., end - 1 from their parents' (which
+// come before them or are placed already). The root is never recomputed.
+void forward_kinematics_from(const Skeleton& skeleton, std::span<const Mat3> local,
+                             std::size_t first, std::span<Transform> model_space,
+                             std::size_t end = ~std::size_t{0});
+
+}  // namespace improv::body
