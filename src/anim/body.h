@@ -19,7 +19,7 @@ namespace improv::anim {
 
 // One selection, as the blackboard carries it: `action` was selected in its group at `time`.
 struct SelectionEvent {
-  lang::Id action = lang::kNoId;  // an action of the scene (its group is scene.actions[action].group)
+  lang::Id action = lang::kNoId;  // an action of the scene, selected in its group
   double time = 0;                // stage seconds at which it was selected
   bool has_target = false;        // the action's `it` (do "X" to T, "X" toward T)
   lang::Vec3 target;              // world position of the target at selection time, metres
