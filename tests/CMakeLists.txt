@@ -30,3 +30,9 @@ file(GLOB_RECURSE IMPROV_CXX_FILES CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/apps/*.cpp ${PROJECT_SOURCE_DIR}/tests/*.cpp
   ${PROJECT_SOURCE_DIR}/bench/*.cpp ${PROJECT_SOURCE_DIR}/fuzz/*.cpp)
 add_test(NAME Style.ClangFormat COMMAND ${CLANG_FORMAT} --dry-run -Werror ${IMPROV_CXX_FILES})
+
+# The stage's allocation test replaces the global allocator, so it is an executable of its own.
+add_executable(improv_stage_alloc_tests world/alloc_test.cpp)
+target_link_libraries(improv_stage_alloc_tests PRIVATE improv_world GTest::gtest_main)
+target_compile_definitions(improv_stage_alloc_tests PRIVATE IMPROV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(improv_stage_alloc_tests DISCOVERY_TIMEOUT 60)

@@ -308,3 +308,28 @@ TEST(Stage, SelectingAScriptStopsTheOneRunningInItsGroupAtOnce) {
 
 }  // namespace
 }  // namespace improv::world
+
+namespace improv::world {
+namespace {
+
+TEST(Stage, CurtainCallWalksOnTurnsBowsAndWalksOff) {
+  auto r = run_files({example("curtain-call.improv")}, 20);
+  ASSERT_TRUE(r->scene) << r->errors();
+  auto turn = r->find({"action.select", "\"action\":\"turn to camera\""});
+  auto bow = r->find({"action.select", "\"action\":\"bow\""});
+  auto turned = r->find({"action.done", "\"action\":\"turn to camera\""});
+  auto off = r->find({"action.select", "\"action\":\"walk offstage\""});
+  ASSERT_EQ(turn.size(), 1u);
+  ASSERT_EQ(turned.size(), 1u);
+  ASSERT_EQ(bow.size(), 1u);
+  ASSERT_EQ(off.size(), 1u);
+  // Six metres at 1.2 m/s: the body carries the actor to center in about five seconds, and only
+  // then does `continue until { my location equals center }` let the script go on.
+  EXPECT_GT(time_of(turn.front()), 4.5);
+  EXPECT_LT(time_of(turn.front()), 7);
+  EXPECT_GE(time_of(bow.front()), time_of(turned.front()));
+  EXPECT_NEAR(time_of(off.front()), time_of(bow.front()) + 3, 0.05);
+}
+
+}  // namespace
+}  // namespace improv::world
