@@ -30,6 +30,7 @@ endif()
 
 find_package(CLI11 REQUIRED)
 add_subdirectory(apps)
+add_subdirectory(examples/extending)
 
 if(IMPROV_TESTS)
   enable_testing()

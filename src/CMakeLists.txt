@@ -41,7 +41,9 @@ add_subdirectory(anim)
 add_library(improv_world
   world/blackboard.cpp
   world/directives.cpp
+  world/extensions.cpp
   world/stage.cpp
   world/trace.cpp
 )
 target_link_libraries(improv_world PUBLIC improv_mind improv_anim)
+target_include_directories(improv_world PUBLIC ${PROJECT_SOURCE_DIR}/include)

@@ -8,6 +8,7 @@ add_executable(improv_tests
   lang/resolver_test.cpp
   lang/malformed_test.cpp
   apps/check_test.cpp
+  apps/extension_test.cpp
   mind/fuzzy_test.cpp
   world/stage_test.cpp
   signal/interpolant_test.cpp
@@ -16,8 +17,9 @@ add_executable(improv_tests
 target_link_libraries(improv_tests PRIVATE improv_world GTest::gtest_main)
 target_compile_definitions(improv_tests PRIVATE
   IMPROV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  IMPROV_BINARY="$<TARGET_FILE:improv>")
-add_dependencies(improv_tests improv)
+  IMPROV_BINARY="$<TARGET_FILE:improv>"
+  IMPROV_EXTENSION_EXAMPLE="$<TARGET_FILE:improv_extension_example>")
+add_dependencies(improv_tests improv improv_extension_example)
 gtest_discover_tests(improv_tests DISCOVERY_TIMEOUT 60)
 
 # The animation engine's tests are one executable of their own (tests/anim/CMakeLists.txt).

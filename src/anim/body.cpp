@@ -1,5 +1,20 @@
 // The body of one actor: selection events → weights, clocks, channels, compositing, locomotion,
 // FK and IK (paper, "ANIMATION ENGINE"). Everything a step touches is sized in the constructor.
+//
+// Where the paper and the issue are silent, this is what the body does:
+// - An action's interpolants see t as seconds since its instance began; an action with a tempo
+//   sees the group's master clock instead (phase / tempo, tempo.h), which starts at phase 0 when
+//   a rhythmic action is selected while no other one shows.
+// - Selecting the leader again restarts it (a fresh instance and seed); selecting an action that
+//   is still fading out takes it back without a jump (same instance), its `lasts` anew.
+// - An action that ends (`lasts`, a walk that arrives, a turn that faces its target) is done at
+//   that moment, and its group returns to its rest action (an implicit group, having none, fades
+//   it out). One replaced before it ends is done too: it will not end any more.
+// - A buffered transition goes on from the buffer once the buffer is fully in (after its own
+//   transition time). Internal events like these happen at their own stage times, not at the
+//   next step, so the pose never depends on the step rate.
+// - dof() of a positional DOF is where the part is (actor's frame), driven or not; of a joint IK
+//   turned, the angles IK gave it.
 
 #include "anim/body.h"
 
@@ -76,6 +91,7 @@ struct GroupSlot {
   double pending_time = kNever;
   bool pending_has_target = false;
   lang::Vec3 pending_target;
+  std::uint32_t hops = 0;  // buffers passed since the last outside selection
   TempoClock clock;
 };
 
@@ -317,7 +333,9 @@ void Body::State::select(std::uint32_t g, std::uint32_t a, double t, bool has_ta
   GroupSlot& group = groups[g];
   group.pending = kNone;
   group.pending_time = kNever;
-  std::uint32_t next = route(group.leader, a);
+  // Buffers that buffer each other could route for ever; past as many hops as the group has
+  // members, go straight to the target.
+  std::uint32_t next = group.hops > group.member_count ? a : route(group.leader, a);
   if (next != a) {
     group.pending = a;
     group.pending_has_target = has_target;
@@ -412,6 +430,7 @@ void Body::State::finish(std::uint32_t g, double t) {
   }
   if (turner == group.leader) turner = kNone;  // the turn has reached its heading
   if (group.rest != kNone && group.rest != group.leader) {
+    group.hops = 0;
     select(g, group.rest, t, false, {});
   } else if (group.rest == kNone) {
     action.curve = retarget(action.curve, t, 0.0, action.transition);
@@ -442,6 +461,7 @@ void Body::State::advance_internal(double t) {
       std::uint32_t next = group.pending;
       group.pending = kNone;
       group.pending_time = kNever;
+      ++group.hops;
       select(which, next, when, group.pending_has_target, group.pending_target);
     }
   }
@@ -453,6 +473,7 @@ void Body::apply(const SelectionEvent& event) {
   std::uint32_t a = s.slot_of_action[event.action];
   if (a == kNone) return;  // an action of a group this actor does not use
   s.advance_internal(event.time);
+  s.groups[s.actions[a].group].hops = 0;
   s.select(s.actions[a].group, a, event.time, event.has_target, event.target);
 }
 
@@ -566,7 +587,12 @@ void Body::step(double t, PropertyReader properties) {
     const bool fixed[3] = {cover[0] > 0, cover[1] > 0, cover[2] > 0};
     target = body::reachable_target(entry.chain, s.model_space, target, fixed);
     body::solve_ik(s.skeleton, entry.chain, target, s.local, s.model_space);
-    for (std::uint32_t j = 0; j < entry.chain.joint_count; ++j) s.solved[entry.chain.joints[j]] = 1;
+    for (std::uint32_t j = 0; j < entry.chain.joint_count; ++j) {
+      const std::uint32_t joint = entry.chain.joints[j];
+      s.solved[joint] = 1;
+      // IK turned these joints: their angles are part of the pose now (the trace shows them).
+      for (std::uint32_t k = 0; k < 3; ++k) s.driven[body::kDofsPerPart * joint + k] = 1;
+    }
   }
 
   // What the body shows: angles (from IK where it turned a joint), positions, deformations.

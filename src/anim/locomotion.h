@@ -1,8 +1,13 @@
 #pragma once
-// Locomotion (paper, "Actions that end" in the issue; LANGUAGE.md §4.4 `moves to`, `turns
-// toward`): walking the actor's root to a place and turning it to face a target. Both are
-// closed-form functions of stage time from the selection that started them, so replicated
+// Locomotion (issue 3, "Actions that end ... Locomotion"; docs/LANGUAGE.md §4.4 `moves to`,
+// `turns toward`): walking the actor's root to a place and turning it to face a target. Both
+// are closed-form functions of stage time from the selection that started them, so replicated
 // bodies agree wherever they are stepped.
+//
+// A walk goes straight to the target on the ground plane, its speed easing in over the walk's
+// transition time, while the heading turns to face the way it goes; it is done on arrival (and
+// the group returns to its rest action). A turn eases the heading to face the target, at half a
+// turn a second unless the action `lasts`, and is done when it faces it.
 
 #include "lang/scene.h"
 

@@ -52,8 +52,8 @@ struct FabrikOptions {
 };
 
 // Places chain.effector at `target` (or as near as the chain reaches), rewriting the local
-// rotations of the chain's joints and the model-space transforms of every part after the chain's
-// top joint. `model_space` must be the forward kinematics of `local`.
+// rotations of the chain's joints and the model-space transforms of the parts below them.
+// `model_space` must be the forward kinematics of `local`.
 void solve_ik(const Skeleton& skeleton, const IkChain& chain, Vec3f target, std::span<Mat3> local,
               std::span<Transform> model_space, const FabrikOptions& options = {});
 

@@ -145,13 +145,14 @@ void forward_kinematics(const Skeleton& skeleton, std::span<const Mat3> local, V
 
 void forward_kinematics_from(const Skeleton& skeleton, std::span<const Mat3> local,
                              std::size_t first, std::span<Transform> model_space, std::size_t end) {
-  static const Mat3 kIdentity;
   end = std::min(end, skeleton.part_count());
   for (std::size_t p = first < 1 ? 1 : first; p < end; ++p) {
     const Transform& parent = model_space[skeleton.parent(p)];
-    // Most parts of a pose are not turned at all; they take their parent's rotation as it is.
-    model_space[p].rotation =
-        local[p].m == kIdentity.m ? parent.rotation : parent.rotation * local[p];
+    // Many parts of a pose are not turned at all; they take their parent's rotation as it is. (A
+    // rotation whose diagonal is all ones is the identity.)
+    const auto& m = local[p].m;
+    const bool turned = m[0] != 1 || m[4] != 1 || m[8] != 1;
+    model_space[p].rotation = turned ? parent.rotation * local[p] : parent.rotation;
     model_space[p].translation = parent.apply(skeleton.rest_offset(p));
   }
 }

@@ -4,7 +4,8 @@
 // kinematics from DOF values to transforms.
 //
 // Axes (as the prelude and docs/LANGUAGE.md §7 state): y up, the actor faces +z, its left is +x.
-// Lengths are metres, angles degrees in DOFs and radians nowhere else but in heading.
+// Lengths are metres. Angles are degrees in DOFs and in this interface; radians only in
+// axis_angle and for the actor's heading (anim/body.h).
 //
 // Rotation order. A part line's three angles are Pitch, Roll and Yaw, applied in that order:
 // the part's rotation relative to its parent is
@@ -14,7 +15,8 @@
 // pitched z axis, then yaw about the resulting y axis, which for a hanging limb is a twist
 // about the bone itself. With these signs a positive pitch tips an upright part (CHEST, HEAD)
 // forward (a bow, a nod) and swings a hanging part (a leg, a shin) backward, as a knee bends; a
-// positive roll swings a hanging part towards +x (the actor's left).
+// positive roll swings a hanging part towards +x (the actor's left). (So an elbow, which hangs
+// like a knee, bends forward with a negative pitch.)
 //
 // DOF layout. Every part has six DOFs, in part order, then the model's deformations:
 //     part p: 6p + 0 pitch, +1 roll, +2 yaw, +3 x, +4 y, +5 z;   deformation d: 6·parts + d.

@@ -110,17 +110,18 @@ LoadedFiles parse_texts(const std::vector<std::pair<std::string, std::string>>& 
 }
 
 std::optional<Scene> load_scene(const std::vector<std::string>& paths, SourceSet& sources,
-                                Diagnostics& diagnostics) {
+                                Diagnostics& diagnostics, const Natives* natives) {
   LoadedFiles loaded = parse_files(paths, sources, diagnostics);
-  Scene scene = resolve(loaded.files, diagnostics);
+  Scene scene = resolve(loaded.files, diagnostics, natives);
   if (diagnostics.has_errors()) return std::nullopt;
   return scene;
 }
 
 std::optional<Scene> load_scene_text(const std::vector<std::pair<std::string, std::string>>& texts,
-                                     SourceSet& sources, Diagnostics& diagnostics) {
+                                     SourceSet& sources, Diagnostics& diagnostics,
+                                     const Natives* natives) {
   LoadedFiles loaded = parse_texts(texts, sources, diagnostics);
-  Scene scene = resolve(loaded.files, diagnostics);
+  Scene scene = resolve(loaded.files, diagnostics, natives);
   if (diagnostics.has_errors()) return std::nullopt;
   return scene;
 }

@@ -29,9 +29,11 @@ LoadedFiles parse_texts(const std::vector<std::pair<std::string, std::string>>& 
                         SourceSet& sources, Diagnostics& diagnostics);
 
 // parse_files + resolve: the scene, or nothing when an error was reported.
+// `natives` (optional): the commands, conditions and signals a C++ program added.
 std::optional<Scene> load_scene(const std::vector<std::string>& paths, SourceSet& sources,
-                                Diagnostics& diagnostics);
+                                Diagnostics& diagnostics, const Natives* natives = nullptr);
 std::optional<Scene> load_scene_text(const std::vector<std::pair<std::string, std::string>>& texts,
-                                     SourceSet& sources, Diagnostics& diagnostics);
+                                     SourceSet& sources, Diagnostics& diagnostics,
+                                     const Natives* natives = nullptr);
 
 }  // namespace improv::lang

@@ -39,11 +39,6 @@ bool is_noise_word(std::string_view word) {
   return word.size() == 2 && (word[0] == 'N' || word[0] == 'n') && word[1] >= '0' && word[1] <= '9';
 }
 
-bool is_function_word(std::string_view word) {
-  return word == "sin" || word == "cos" || word == "min" || word == "max" || word == "clamp" ||
-         word == "abs";
-}
-
 class Parser {
  public:
   Parser(const std::vector<Token>& tokens, std::uint32_t file_id, Diagnostics& diagnostics)
@@ -1355,7 +1350,7 @@ class Parser {
       expr->name = ast::Name{"pi", token.pos, false};
       return expr;
     }
-    if (is_function_word(word) && at(T::lparen) && !peek().space_before) {
+    if (at(T::lparen) && !peek().space_before) {  // a call: sin(t), or a native signal
       auto expr = make_expr(ExprKind::call, token.pos);
       expr->name = ast::Name{std::string(word), token.pos, false};
       advance();

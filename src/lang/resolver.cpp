@@ -21,7 +21,8 @@ enum class Context {
 
 class Resolver {
  public:
-  Resolver(Scene& scene, Diagnostics& diagnostics) : scene_(scene), d_(diagnostics) {}
+  Resolver(Scene& scene, Diagnostics& diagnostics, const Natives* natives)
+      : scene_(scene), d_(diagnostics), natives_(natives) {}
 
   void run(const std::vector<ast::File>& files) {
     for (const ast::File& file : files) declare(file);
@@ -184,6 +185,14 @@ class Resolver {
     if (!symbol.valid()) return kNoId;
     auto found = table.find(symbol);
     return found == table.end() ? kNoId : found->second;
+  }
+
+  // A native command of this name that no action or script hides, or kNoId.
+  Id native_command(const ast::Name& name) const {
+    if (!natives_ || find(actions_, name) != kNoId || find(scripts_, name) != kNoId) return kNoId;
+    const auto& names = natives_->commands;
+    auto found = std::find(names.begin(), names.end(), name.text);
+    return found == names.end() ? kNoId : static_cast<Id>(found - names.begin());
   }
 
   // An action or a script, the things a quoted command runs.
@@ -696,6 +705,26 @@ class Resolver {
           emit(f.op);
           return;
         }
+        if (natives_) {
+          for (const NativeSignal& signal : natives_->signals) {
+            if (signal.name != e.name.text) continue;
+            if (!interpolant) {
+              d_.error(e.pos,
+                       fmt::format("{} is a signal of actions; use it in an action's interpolants",
+                                   e.name.text));
+              return;
+            }
+            if (e.operands.size() != signal.arity) {
+              d_.error(e.pos,
+                       fmt::format("{} takes {} argument{}, not {}", signal.name, signal.arity,
+                                   signal.arity == 1 ? "" : "s", e.operands.size()));
+              return;
+            }
+            for (const auto& operand : e.operands) compile_expr(*operand, program, context);
+            emit(Op::native, push(program.natives, signal));
+            return;
+          }
+        }
         d_.error(e.pos, fmt::format("unknown function {}", e.name.text));
         return;
       }
@@ -817,6 +846,15 @@ class Resolver {
         out.a = compile_condition(*c.operands[0]);
         break;
       case ast::ConditionKind::value:
+        if (c.left->kind == ast::ExprKind::text && natives_) {
+          const auto& names = natives_->conditions;
+          auto found = std::find(names.begin(), names.end(), c.left->name.text);
+          if (found != names.end()) {
+            out.kind = ConditionKind::native;
+            out.a = static_cast<Id>(found - names.begin());
+            break;
+          }
+        }
         out.kind = ConditionKind::value;
         out.left = compile_value(*c.left);
         break;
@@ -946,6 +984,11 @@ class Resolver {
     out.pos = c.pos;
     switch (c.kind) {
       case ast::CommandKind::run:
+        if (Id native = native_command(c.name); native != kNoId) {
+          out.kind = CommandKind::native;
+          out.native = native;
+          break;
+        }
         out.kind = CommandKind::run;
         out.what = find_runnable(c.name);
         break;
@@ -1141,6 +1184,7 @@ class Resolver {
 
   Scene& scene_;
   Diagnostics& d_;
+  const Natives* natives_;
   Table actions_, scripts_, groups_, rules_, subsets_, actors_, places_, models_;
 };
 
@@ -1176,15 +1220,16 @@ std::string closest_name(std::string_view name, const std::vector<std::string_vi
   return std::string(best);
 }
 
-Scene resolve(const std::vector<ast::File>& files, Diagnostics& diagnostics) {
+Scene resolve(const std::vector<ast::File>& files, Diagnostics& diagnostics,
+              const Natives* natives) {
   Scene scene;
-  Resolver(scene, diagnostics).run(files);
+  Resolver(scene, diagnostics, natives).run(files);
   return scene;
 }
 
 std::optional<Clause> resolve_commands(Scene& scene, const std::vector<ast::CommandPtr>& commands,
-                                       Diagnostics& diagnostics) {
-  return Resolver(scene, diagnostics).commands(commands);
+                                       Diagnostics& diagnostics, const Natives* natives) {
+  return Resolver(scene, diagnostics, natives).commands(commands);
 }
 
 }  // namespace improv::lang

@@ -14,13 +14,15 @@ namespace improv::lang {
 
 // Compiles `files` (in load order; declarations may refer to each other across files) into a
 // scene. Errors go to `diagnostics`; the scene is complete only when none were reported.
-Scene resolve(const std::vector<ast::File>& files, Diagnostics& diagnostics);
+// `natives` (optional) names the commands, conditions and signals a C++ program added.
+Scene resolve(const std::vector<ast::File>& files, Diagnostics& diagnostics,
+              const Natives* natives = nullptr);
 
 // Compiles directive commands against a resolved scene, as they would run for `actor`. Their
 // commands are appended to scene.commands; returns the clause that holds them, or nothing when
 // an error was reported.
 std::optional<Clause> resolve_commands(Scene& scene, const std::vector<ast::CommandPtr>& commands,
-                                       Diagnostics& diagnostics);
+                                       Diagnostics& diagnostics, const Natives* natives = nullptr);
 
 // The closest of `candidates` to `name` (case-insensitive edit distance), or "" when none is
 // close enough to be a likely typo.

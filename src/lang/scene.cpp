@@ -26,6 +26,9 @@ std::uint32_t stack_depth(const Program& program) {
       case Op::clamp:
         depth -= 2;
         break;
+      case Op::native:
+        depth += 1 - static_cast<std::int64_t>(program.natives[instruction.index].arity);
+        break;
       default:
         ++depth;
         break;

@@ -10,6 +10,7 @@
 
 #include "base/names.h"
 #include "base/source.h"
+#include "lang/natives.h"
 
 namespace improv::lang {
 
@@ -77,6 +78,7 @@ enum class Op : std::uint8_t {
   max,
   clamp,
   choose,  // push what choices[index] picks (an object reference)
+  native,  // pop natives[index].arity values, push the native signal's value
 };
 
 struct Instruction {
@@ -97,8 +99,9 @@ struct Program {
   std::vector<Symbol> texts;
   std::vector<Subject> subjects;
   std::vector<PropertyRef> properties;
-  std::vector<Id> choices;      // into Scene::choices
-  std::uint32_t max_stack = 0;  // the deepest the value stack gets while it runs
+  std::vector<Id> choices;            // into Scene::choices
+  std::vector<NativeSignal> natives;  // native signals this program calls
+  std::uint32_t max_stack = 0;        // the deepest the value stack gets while it runs
   bool empty() const { return code.empty(); }
 };
 
@@ -137,7 +140,8 @@ enum class ConditionKind : std::uint8_t {
   value,
   both,
   either,
-  negation
+  negation,
+  native,  // a native condition: Condition::a is its index in Natives::conditions
 };
 
 struct Condition {
@@ -175,7 +179,18 @@ struct Choice {
 
 // --- scripts -------------------------------------------------------------------------------
 
-enum class CommandKind : std::uint8_t { run, choose, hold, repeat, set, cue, say, show, hide };
+enum class CommandKind : std::uint8_t {
+  run,
+  choose,
+  hold,
+  repeat,
+  set,
+  cue,
+  say,
+  show,
+  hide,
+  native,  // a native command: Command::native is its index in Natives::commands
+};
 enum class WidgetKind : std::uint8_t { button, slider, choice };
 
 struct DurationSpec {
@@ -200,6 +215,7 @@ struct Command {
   std::uint32_t body_first = 0, body_count = 0;  // show button: commands in Scene::commands
   Program low, high;                             // slider range
   std::vector<ObjectRef> options;                // show choice
+  Id native = kNoId;                             // native: the index in Natives::commands
 };
 
 struct Clause {

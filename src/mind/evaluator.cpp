@@ -249,6 +249,8 @@ double truth(Id id, Context& context) {
       }
       return c.negated ? 1 - y : y;
     }
+    case lang::ConditionKind::native:
+      return context.world.native_condition(c.a, context.me, context.it);
     case lang::ConditionKind::is_done: {
       double y = context.world.done(context.me, c.done) ? 1 : 0;
       return c.negated ? 1 - y : y;

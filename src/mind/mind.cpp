@@ -384,6 +384,10 @@ void Mind::execute(World& world, const lang::Command& c, Runner* runner, bool di
       }
       return;
     }
+    case lang::CommandKind::native:
+      world.native_command(c.native, actor_,
+                           target().kind != lang::ObjectKind::none ? target() : it);
+      return;
     case lang::CommandKind::show:
     case lang::CommandKind::hide: {
       Event event;

@@ -190,6 +190,16 @@ class World {
 
   virtual void emit(const Event& event) = 0;
 
+  // Natives a C++ program added (lang::Natives): a command runs for `actor`, a condition says
+  // how true it is for `actor`, with `it` as the target. Without natives they do nothing / 0.
+  virtual void native_command(Id index, Id actor, ObjectRef it) {
+    (void)index, (void)actor, (void)it;
+  }
+  virtual double native_condition(Id index, Id actor, ObjectRef it) {
+    (void)index, (void)actor, (void)it;
+    return 0;
+  }
+
  protected:
   PropertyTable table_;
 

@@ -66,6 +66,13 @@ double evaluate_interpolant(const lang::Program& program, const InterpolantInput
         stack[top] = std::clamp(stack[top], std::min(stack[top + 1], stack[top + 2]),
                                 std::max(stack[top + 1], stack[top + 2]));
         break;
+      case Op::native: {
+        const lang::NativeSignal& signal = program.natives[instruction.index];
+        top -= static_cast<int>(signal.arity);
+        double value = signal.call ? signal.call(signal.context, &stack[top + 1], signal.arity) : 0;
+        stack[++top] = std::isfinite(value) ? value : 0;
+        break;
+      }
       case Op::text:
       case Op::subject:
       case Op::location:

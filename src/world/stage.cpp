@@ -1,5 +1,7 @@
 #include "world/stage.h"
 
+#include <improv/extensions.h>
+
 #include <algorithm>
 
 #include "base/random.h"
@@ -46,6 +48,7 @@ Stage::Stage(const lang::Scene& scene, StageOptions options)
     : World(scene),
       scene_(scene),
       rate_(options.rate > 0 ? options.rate : 60),
+      extensions_(options.extensions),
       blackboard_(scene),
       bodies_(scene.actors.size()),
       done_(scene.actors.size() * scene.actions.size(), false) {
@@ -207,6 +210,18 @@ void Stage::cue(Id actor, lang::ObjectRef what, lang::ObjectRef it, Id by) {
 
 void Stage::emit(const mind::Event& event) {
   for (Observer* observer : observers_) observer->on_event(*this, event);
+}
+
+void Stage::native_command(Id index, Id actor, lang::ObjectRef it) {
+  if (!extensions_) return;
+  Actor facade(*this, actor, it);
+  extensions_->run_command(index, facade);
+}
+
+double Stage::native_condition(Id index, Id actor, lang::ObjectRef it) {
+  if (!extensions_) return 0;
+  Actor facade(*this, actor, it);
+  return extensions_->condition(index, facade);
 }
 
 }  // namespace improv::world

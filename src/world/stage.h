@@ -10,12 +10,17 @@
 #include "mind/mind.h"
 #include "world/blackboard.h"
 
+namespace improv::world {}  // namespace improv::world
+namespace improv {
+class Extensions;
+}
 namespace improv::world {
 
 struct StageOptions {
   double rate = 60;        // steps per second (Hz); values <= 0 are taken as 60
   std::uint64_t seed = 0;  // with the actor's name, seeds each actor's random generator and noise
   bool bodies = true;      // step the bodies (the animation engine)
+  const Extensions* extensions = nullptr;  // the natives the scene was loaded with (not owned)
 };
 
 // A command a user (or an outside program) gives an actor: `2.5 Otto "Wave_left"`.
@@ -72,6 +77,8 @@ class Stage final : public mind::World {
   void finish_script(Id actor, Id script) override;
   void cue(Id actor, lang::ObjectRef what, lang::ObjectRef it, Id by) override;
   void emit(const mind::Event& event) override;
+  void native_command(Id index, Id actor, lang::ObjectRef it) override;
+  double native_condition(Id index, Id actor, lang::ObjectRef it) override;
 
  private:
   void apply_directives();
@@ -79,6 +86,7 @@ class Stage final : public mind::World {
 
   const lang::Scene& scene_;
   double rate_;
+  const Extensions* extensions_;
   Blackboard blackboard_;
   std::vector<Id> cast_;
   std::vector<mind::Mind> minds_;                    // [actor]

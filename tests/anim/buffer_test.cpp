@@ -67,5 +67,25 @@ TEST(Buffering, OtherTransitionsAreDirect) {
   EXPECT_FLOAT_EQ(body.weight(clap), 1);
 }
 
+TEST(Buffering, ActionsThatBufferEachOtherStillArrive) {
+  auto scene = load(R"(
+define GROUP "G" of actions transition 0 seconds { "Rest" "A" "B" "C" }
+define ACTION "Rest" { }
+define ACTION "A" { HEAD 10 0 0 { 0 0 0 } }
+define ACTION "B" { HEAD 20 0 0 { 0 0 0 } }
+define ACTION "C" { HEAD 30 0 0 { 0 0 0 } }
+define BUFFER "A" for "B"
+define BUFFER "B" for "A"
+define ACTOR "Otto" { }
+)");
+  ASSERT_TRUE(scene->scene);
+  Body body = scene->body();
+  body.apply(select(scene->action("A"), 1));
+  body.apply(select(scene->action("C"), 2));
+  body.step(3, {});
+  EXPECT_FLOAT_EQ(body.weight(scene->action("C")), 1);
+  EXPECT_NEAR(dof(body, "HEAD.pitch"), 30, 1e-4);
+}
+
 }  // namespace
 }  // namespace improv::anim
