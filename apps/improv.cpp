@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "lang/loader.h"
+#include "plot.h"
 #include "world/directives.h"
 #include "world/stage.h"
 #include "world/trace.h"
@@ -107,7 +108,27 @@ int main(int argc, char** argv) {
   run_command->add_option("--directives", run_options.directives,
                           "A file of lines TIME ACTOR COMMAND to direct actors");
 
+  improv::apps::PlotOptions plot_options;
+  auto* plot_command =
+      app.add_subcommand("plot", "Draw an actor's DOFs and group weights over time as an SVG");
+  plot_command->add_option("files", plot_options.files, "Scene files (.improv)")->required();
+  plot_command->add_option("--actor", plot_options.actor,
+                           "The actor (default: the first with a body)");
+  plot_command->add_option("--dof", plot_options.dofs,
+                           "A DOF to draw, like R_UP_ARM.pitch (repeatable)");
+  plot_command->add_option("--group", plot_options.groups,
+                           "An action group whose weights to draw (repeatable)");
+  plot_command->add_option("--seconds", plot_options.seconds, "Stage seconds (default 10)")
+      ->check(CLI::NonNegativeNumber);
+  plot_command->add_option("--rate", plot_options.rate, "Steps per second (default 60)")
+      ->check(CLI::PositiveNumber);
+  plot_command->add_option("--seed", plot_options.seed, "Seed (default 0)");
+  plot_command->add_option("--directives", plot_options.directives,
+                           "A file of lines TIME ACTOR COMMAND");
+  plot_command->add_option("--out", plot_options.out, "The SVG file to write (default curves.svg)");
+
   CLI11_PARSE(app, argc, argv);
+  if (plot_command->parsed()) return improv::apps::plot(plot_options);
   if (check_command->parsed()) return check(check_files);
   if (run_command->parsed()) return run(run_options);
   return 0;

@@ -91,3 +91,50 @@ TEST(Check, NoArgumentsIsAUsageError) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Plot, DrawsTheChosenDofsAndGroupWeightsAsAnSvg) {
+  fs::path out = fs::temp_directory_path() / "improv-plot-test.svg";
+  fs::remove(out);
+  Result r = run("plot " + (fs::path(IMPROV_SOURCE_DIR) / "examples/joke.improv").string() +
+                 " --actor Elli --dof HEAD.pitch --dof SMILE --group Stances --seconds 4 --out " +
+                 out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  std::ifstream in(out);
+  std::string svg((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_TRUE(svg.starts_with("<svg"));
+  // One line for each DOF and each action of the group (Stand, Lean back, Lean in, Walk).
+  std::size_t lines = 0;
+  for (std::size_t at = svg.find("<polyline"); at != std::string::npos;
+       at = svg.find("<polyline", at + 1))
+    ++lines;
+  EXPECT_EQ(lines, 6u);
+  EXPECT_NE(svg.find(">HEAD.pitch<"), std::string::npos);
+  EXPECT_NE(svg.find(">Lean back<"), std::string::npos);
+}
+
+TEST(Plot, AnUnknownDofIsAnError) {
+  Result r = run("plot " + (fs::path(IMPROV_SOURCE_DIR) / "examples/joke.improv").string() +
+                 " --dof NOSE.pitch");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.out.find("no DOF \"NOSE.pitch\""), std::string::npos) << r.out;
+}
+
+TEST(Run, WritesTheTraceAndExitsZero) {
+  Result r = run("run " + (fs::path(IMPROV_SOURCE_DIR) / "examples/joke.improv").string() +
+                 " --seconds 1 --seed 3");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_TRUE(r.out.starts_with("{\"t\":0,\"actor\":\"Izzy\",\"event\":\"script.start\""))
+      << r.out.substr(0, 200);
+}
+
+TEST(Run, ABrokenSceneExitsOneWithTheDiagnostics) {
+  fs::path scene = write("broken-run.improv", "define SCRIPT \"s\" { { \"nope\" } }");
+  Result r = run("run " + scene.string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.out.find(":1:23: error: unknown action or script \"nope\""), std::string::npos)
+      << r.out;
+}
+
+}  // namespace
