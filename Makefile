@@ -13,9 +13,12 @@ build: setup
 	@cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo > $(BUILD).configure.log 2>&1 || { cat $(BUILD).configure.log; exit 1; }
 	@cmake --build $(BUILD) -j $(JOBS)
 
-# Until the engines run scenes, the demo checks each bundled example and says what it holds.
+# The demo: checks each bundled scene, then runs the paper's Extended Example (Izzy tells Otto
+# and Elli a joke) headless for 20 stage seconds and prints its trace (docs/TRACE.md).
 run: build
 	@for scene in examples/*.improv; do printf '%s: ' "$$scene"; $(BUILD)/improv check "$$scene" || exit 1; done
+	@echo
+	@$(BUILD)/improv run examples/joke.improv --seconds 20
 
 test: build fuzz
 	@ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)

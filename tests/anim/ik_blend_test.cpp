@@ -54,7 +54,7 @@ TEST(PositionalDofs, AtFullWeightTheHandMeetsItsTarget) {
               1e-5);
 }
 
-TEST(PositionalDofs, AnAxisNoActionSetsKeepsWhereTheRotationsPutIt) {
+TEST(PositionalDofs, AxesNoActionSetsGiveWaySoTheSetOneIsReached) {
   auto scene = load(kScene);
   ASSERT_TRUE(scene->scene);
   Body body = scene->body();
