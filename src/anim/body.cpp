@@ -562,7 +562,8 @@ void Body::step(double t, PropertyReader properties) {
   const std::size_t parts = s.skeleton.part_count();
   for (std::size_t p = 0; p < parts; ++p) {
     const float* angles = &s.value[body::kDofsPerPart * p];
-    s.local[p] = body::rotation_from_angles(angles[0], angles[1], angles[2]);
+    s.local[p] =
+        body::rotation_from_angles(s.skeleton.pitch_sign(p) * angles[0], angles[1], angles[2]);
     s.solved[p] = 0;
   }
   if (parts > 0) {
@@ -601,7 +602,7 @@ void Body::step(double t, PropertyReader properties) {
     const float* in = &s.value[body::kDofsPerPart * p];
     if (s.solved[p]) {
       auto angles = body::angles_from_rotation(s.local[p]);
-      out[0] = angles[0], out[1] = angles[1], out[2] = angles[2];
+      out[0] = s.skeleton.pitch_sign(p) * angles[0], out[1] = angles[1], out[2] = angles[2];
     } else {
       out[0] = in[0], out[1] = in[1], out[2] = in[2];
     }

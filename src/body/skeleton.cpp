@@ -81,6 +81,7 @@ Skeleton::Skeleton(const lang::Scene& scene, const lang::Model& model) {
                                                           ".x",     ".y",    ".z"};
   const std::size_t n = model.parts.size();
   parents_.resize(n);
+  pitch_signs_.resize(n);
   child_counts_.assign(n, 0);
   offsets_.resize(n);
   part_names_.resize(n);
@@ -89,6 +90,7 @@ Skeleton::Skeleton(const lang::Scene& scene, const lang::Model& model) {
     // The resolver only lets a part hang on an earlier one; forward kinematics relies on it.
     assert(part.parent == lang::kNoId || part.parent < p);
     parents_[p] = part.parent == lang::kNoId ? kNoIndex : part.parent;
+    pitch_signs_[p] = part.flip_pitch ? -1.0f : 1.0f;
     if (parents_[p] != kNoIndex) ++child_counts_[parents_[p]];
     offsets_[p] = {static_cast<float>(part.at.x), static_cast<float>(part.at.y),
                    static_cast<float>(part.at.z)};

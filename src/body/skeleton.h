@@ -112,6 +112,9 @@ class Skeleton {
   std::uint32_t subtree_end(std::size_t part) const { return subtree_ends_[part]; }
   // The joint position in the parent's frame (for the root: in the actor's frame).
   Vec3f rest_offset(std::size_t part) const { return offsets_[part]; }
+  // +1, or -1 for a part declared with `flip pitch` (the humanoid's arms, so that the paper's
+  // positive arm pitches swing forward): the sign its pitch DOF is applied with.
+  float pitch_sign(std::size_t part) const { return pitch_signs_[part]; }
   const std::string& dof_name(std::size_t dof) const { return dof_names_[dof]; }
 
   // The DOF `kind` of the part (or deformation) named `name`, kNoIndex when the model has none.
@@ -124,6 +127,7 @@ class Skeleton {
   std::vector<Symbol> part_names_;
   std::vector<Symbol> deform_names_;
   std::vector<std::uint32_t> parents_;
+  std::vector<float> pitch_signs_;
   std::vector<std::uint32_t> child_counts_;
   std::vector<std::uint32_t> subtree_ends_;
   std::vector<Vec3f> offsets_;

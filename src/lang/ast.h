@@ -327,6 +327,7 @@ struct PartDecl {
   Vec3 at;                     // joint position in the parent's frame, metres
   std::optional<Vec3> size;    // box extents, metres
   std::optional<Vec3> center;  // the shape's centre relative to the joint, metres
+  bool flip_pitch = false;     // `flip pitch`: a positive pitch turns this part the other way
   std::optional<Name> shape;   // box (default), sphere, cylinder, face
   std::optional<Name> color;   // "#c08040" or a colour name
 };

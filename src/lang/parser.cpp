@@ -647,7 +647,10 @@ class Parser {
             part.size = parse_vec3("a size (x y z in metres)");
           else if (accept_word("center"))
             part.center = parse_vec3("the shape's centre (x y z in metres)");
-          else if (accept(K::shape))
+          else if (accept_word("flip")) {
+            if (!accept_word("pitch")) fail_expected("'pitch' after 'flip'");
+            part.flip_pitch = true;
+          } else if (accept(K::shape))
             part.shape = parse_name("a shape (box, sphere, cylinder)");
           else if (accept(K::color))
             part.color = parse_name("a colour such as \"#c08040\"");

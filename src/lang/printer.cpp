@@ -699,6 +699,7 @@ class Printer {
         out += " center ";
         vec3(*p.center);
       }
+      if (p.flip_pitch) out += " flip pitch";
       if (p.shape) {
         out += " shape ";
         name(*p.shape);

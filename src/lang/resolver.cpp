@@ -264,6 +264,7 @@ class Resolver {
       }
       part.at = to_vec(part_decl.at);
       if (part_decl.center) part.center = to_vec(*part_decl.center);
+      part.flip_pitch = part_decl.flip_pitch;
       if (part_decl.size) {
         part.size = to_vec(*part_decl.size);
         if (part.size.x < 0 || part.size.y < 0 || part.size.z < 0) {

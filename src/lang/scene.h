@@ -295,6 +295,7 @@ struct Part {
   Vec3 at;                   // joint position in the parent's frame, metres
   Vec3 size{0.1, 0.1, 0.1};  // extents of its shape, metres
   Vec3 center;               // the shape's centre relative to the joint, metres
+  bool flip_pitch = false;   // a positive pitch turns this part the other way (arms: forward)
   Symbol shape;
   Symbol color;
 };

@@ -11,6 +11,7 @@ add_executable(improv_anim_tests
   buffer_test.cpp
   locomotion_test.cpp
   ik_blend_test.cpp
+  humanoid_test.cpp
   noise_gather_test.cpp
   examples_test.cpp
 )

@@ -18,9 +18,9 @@ constexpr const char* kScene = R"(
 define GROUP "Arms" of actions { "Hang" "Raise" "Reach" }
 define GROUP "Momentary" of actions { "No scratching" "Scratch" }
 define ACTION "No scratching" { }
-define ACTION "Scratch" { R_UP_ARM -150 0 0 { 0 0 0 } R_LO_ARM -110 0 0 { 0 0 0 } }
+define ACTION "Scratch" { R_UP_ARM 150 0 0 { 0 0 0 } R_LO_ARM 110 0 0 { 0 0 0 } }
 define ACTION "Hang" { }
-define ACTION "Raise" { R_UP_ARM -70 -30 0 { 0 0 0 } R_LO_ARM -40 0 0 { 0 0 0 } }
+define ACTION "Raise" { R_UP_ARM 70 -30 0 { 0 0 0 } R_LO_ARM 40 0 0 { 0 0 0 } }
 define ACTION "Reach" { R_HAND.x -.35 { 0 } R_HAND.y 1.2 { 0 } R_HAND.z .35 { 0 } }
 define ACTION "Reach sideways" { R_HAND.x -.6 { 0 } }
 define ACTOR "Otto" { }
@@ -105,7 +105,7 @@ TEST(PositionalDofs, TheHandMovesContinuouslyAcrossARotationalToPositionalTransi
     previous = here;
   }
   EXPECT_LT(largest, 0.02);
-  EXPECT_NEAR(dof(body, "R_UP_ARM.pitch"), -70, 1e-3);
+  EXPECT_NEAR(dof(body, "R_UP_ARM.pitch"), 70, 1e-3);
 }
 
 TEST(PositionalDofs, ARotationalActionInAFrontGroupObscuresAReachBehindIt) {
@@ -132,7 +132,7 @@ TEST(PositionalDofs, ARotationalActionInAFrontGroupObscuresAReachBehindIt) {
   EXPECT_LT(largest, 0.01);
   // At full weight the scratch alone places the arm, as if the reach were not behind it.
   EXPECT_LT(distance(part_position(body, kRightHand), scratch_hand), 1e-4);
-  EXPECT_NEAR(dof(body, "R_UP_ARM.pitch"), -150, 1e-3);
+  EXPECT_NEAR(dof(body, "R_UP_ARM.pitch"), 150, 1e-3);
 }
 
 }  // namespace
