@@ -1,7 +1,7 @@
 # The two commands of the README. Each installs what is missing, builds, then runs.
 BUILD ?= build
 FUZZ_BUILD ?= build-fuzz
-FUZZ_SECONDS ?= 60
+FUZZ_SECONDS ?= 40
 JOBS ?= $(shell nproc)
 
 .PHONY: run test build setup fuzz bench clean
@@ -23,16 +23,21 @@ run: build
 test: build fuzz
 	@ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
-# The front end under libFuzzer with AddressSanitizer and UndefinedBehaviorSanitizer, for a
-# bounded time, starting from the paper's examples.
+# The parsers and the engines under libFuzzer with AddressSanitizer and UndefinedBehaviorSanitizer,
+# for a bounded time each, starting from the paper's examples and the bundled scenes: the front
+# end (any bytes as a scene; whatever parses must round-trip through the printer), then the
+# stage (whatever loads runs for a second, directed by the same bytes as directives).
 fuzz: setup
 	@CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -G Ninja -DIMPROV_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo > $(FUZZ_BUILD).configure.log 2>&1 || { cat $(FUZZ_BUILD).configure.log; exit 1; }
 	@cmake --build $(FUZZ_BUILD) -j $(JOBS)
-	@mkdir -p $(FUZZ_BUILD)/corpus
-	@$(FUZZ_BUILD)/fuzz/front_end_fuzzer $(FUZZ_BUILD)/corpus tests/lang/paper examples \
-	  -max_total_time=$(FUZZ_SECONDS) -max_len=4096 -timeout=10 -print_final_stats=1 \
-	  > $(FUZZ_BUILD)/fuzz.log 2>&1 || { tail -80 $(FUZZ_BUILD)/fuzz.log; exit 1; }
-	@grep -E '^stat::number_of_executed_units' $(FUZZ_BUILD)/fuzz.log | sed 's/^/fuzz: /'
+	@for target in front_end_fuzzer stage_fuzzer; do \
+	  mkdir -p $(FUZZ_BUILD)/corpus-$$target; \
+	  $(FUZZ_BUILD)/fuzz/$$target $(FUZZ_BUILD)/corpus-$$target tests/lang/paper examples \
+	    -max_total_time=$(FUZZ_SECONDS) -max_len=4096 -timeout=10 -print_final_stats=1 \
+	    -artifact_prefix=$(FUZZ_BUILD)/$$target- > $(FUZZ_BUILD)/$$target.log 2>&1 \
+	    || { tail -80 $(FUZZ_BUILD)/$$target.log; exit 1; }; \
+	  grep -E '^stat::number_of_executed_units' $(FUZZ_BUILD)/$$target.log | sed "s/^/fuzz $$target: /"; \
+	done
 
 bench: build
 	@$(BUILD)/bench/improv_bench

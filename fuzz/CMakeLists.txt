@@ -3,3 +3,7 @@
 add_executable(front_end_fuzzer front_end_fuzzer.cpp)
 target_link_libraries(front_end_fuzzer PRIVATE improv_lang)
 target_link_options(front_end_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+
+add_executable(stage_fuzzer stage_fuzzer.cpp)
+target_link_libraries(stage_fuzzer PRIVATE improv_world)
+target_link_options(stage_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)

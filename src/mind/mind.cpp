@@ -12,6 +12,9 @@ namespace {
 // A script whose clauses all pass at once and repeat would loop forever inside one step; past
 // this many clause entries in one step the script waits for the next step.
 constexpr int kMaxClausesPerStep = 256;
+// Scripts that start scripts that start scripts, all in one step, nest no deeper than this:
+// bounded work, and a bounded stack.
+constexpr int kMaxStartDepth = 32;
 // Stage times are multiples of the step; compare them with room for rounding.
 constexpr double kTimeEpsilon = 1e-9;
 // Headless speech: about 150 words a minute.
@@ -104,6 +107,22 @@ void Mind::step(World& world) {
 }
 
 void Mind::start_script(World& world, Runner& runner, Id script, ObjectRef it, Id by) {
+  // Scripts that start each other at once (a group's first script running another of its
+  // group, which finishes at once and so brings the first back) would recurse without end in
+  // one step; past a depth, the start waits: the group idles until the next selection.
+  if (start_depth_ >= kMaxStartDepth) {
+    if (!warned_loop_) {
+      warn(world, "scripts start each other without waiting; \"" +
+                      scene_.names.text(scene_.scripts[script].name) + "\" is not started");
+      warned_loop_ = true;
+    }
+    return;
+  }
+  struct Depth {
+    int& depth;
+    explicit Depth(int& d) : depth(++d) {}
+    ~Depth() { --depth; }
+  } depth(start_depth_);
   if (runner.script != kNoId) stop_script(world, runner, true);
   runner.script = script;
   runner.clause = 0;

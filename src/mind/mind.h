@@ -74,6 +74,7 @@ class Mind {
   std::vector<Id> selected_;     // per scene group: the action this mind selected last
   std::vector<Timer> timers_;
   bool warned_loop_ = false;
+  int start_depth_ = 0;
   Symbol completed_;
   Scratch scratch_;  // "completed", if the scene ever names it
 };

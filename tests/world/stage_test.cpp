@@ -333,3 +333,29 @@ TEST(Stage, CurtainCallWalksOnTurnsBowsAndWalksOff) {
 
 }  // namespace
 }  // namespace improv::world
+
+namespace improv::world {
+namespace {
+
+TEST(Stage, ScriptsThatStartEachOtherAtOnceCannotOverflowTheStack) {
+  // "Play" is its group's first script and runs another of its group, which finishes at once,
+  // which brings "Play" back, which runs it again... all in one step.
+  auto r = run_text(
+      "define GROUP \"Game\" of scripts { \"Play\" \"Throw\" }\n"
+      "define SCRIPT \"Play\" { { \"Throw\" } } define SCRIPT \"Throw\" { { set my \"n\" to my "
+      "\"n\" + 1 } }\n"
+      "define ACTOR \"Rocky\" { }",
+      1);
+  ASSERT_TRUE(r->scene) << r->errors();
+  EXPECT_FALSE(r->find({"warning", "start each other without waiting"}).empty());
+}
+
+TEST(Stage, RockPaperScissorsPlaysEveryTwoSeconds) {
+  auto r = run_files({example("rock-paper-scissors.improv")}, 9);
+  ASSERT_TRUE(r->scene) << r->errors();
+  EXPECT_TRUE(r->find({"warning"}).empty());
+  EXPECT_EQ(r->find({"\"event\":\"choice\""}).size(), 5u);  // at 0, 2, 4, 6 and 8 s
+}
+
+}  // namespace
+}  // namespace improv::world
