@@ -11,6 +11,7 @@ add_executable(improv_tests
   apps/extension_test.cpp
   mind/fuzzy_test.cpp
   world/stage_test.cpp
+  signal/interpolant_gather_test.cpp
   signal/interpolant_test.cpp
   signal/noise_test.cpp
 )

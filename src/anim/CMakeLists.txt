@@ -3,7 +3,6 @@ add_library(improv_anim
   compositor.cpp
   ease.cpp
   locomotion.cpp
-  noise_gather.cpp
   tempo.cpp
 )
 target_link_libraries(improv_anim PUBLIC improv_body improv_signal)

@@ -27,7 +27,6 @@
 #include "anim/compositor.h"
 #include "anim/ease.h"
 #include "anim/locomotion.h"
-#include "anim/noise_gather.h"
 #include "anim/tempo.h"
 #include "body/ik.h"
 #include "body/skeleton.h"
@@ -122,7 +121,7 @@ struct Body::State {
   std::vector<IkEntry> ik;
   std::vector<ChainCover> chain_covers;  // by group, then by entry
   std::vector<double> property_values;   // scratch: one program's properties
-  // Scratch: the step's noise points (noise_gather.h).
+  // Scratch: the step's noise points (signal::interpolant_gather).
   std::vector<std::uint8_t> gather_octaves;
   std::vector<double> gather_times;
   std::vector<signal::NoiseSeed> gather_seeds;
@@ -149,6 +148,8 @@ struct Body::State {
   double heading_at(double t) const { return turn.heading(t); }
 
   void advance_internal(double t);
+  void world_matrices();      // fills `matrices` for `time`
+  double matrices_time = -1;  // the time `matrices` are for
   void select(std::uint32_t group, std::uint32_t action, double t, bool has_target,
               lang::Vec3 target);
   void lead(std::uint32_t group, std::uint32_t action, double t, bool has_target,
@@ -505,8 +506,9 @@ void Body::step(double t, PropertyReader properties) {
       }
     }
   }
-  interpolant_gather(points, s.gather_octaves.data(), s.gather_times.data(), s.gather_seeds.data(),
-                     s.gather_x.data(), s.gather_y.data(), s.gather_z.data(), s.gather_out.data());
+  signal::interpolant_gather(points, s.gather_octaves.data(), s.gather_times.data(),
+                             s.gather_seeds.data(), s.gather_x.data(), s.gather_y.data(),
+                             s.gather_z.data(), s.gather_out.data());
 
   // 2. Channels, each group's weighted sum, composited back to front.
   float noise[signal::kOctaveCount] = {};
@@ -611,6 +613,14 @@ void Body::step(double t, PropertyReader properties) {
   }
   for (std::size_t d = body::kDofsPerPart * parts; d < s.dofs.size(); ++d) s.dofs[d] = s.value[d];
 
+  // World matrices are for viewers: computed when asked for (part_matrices), not every step.
+  s.matrices_time = -1;
+}
+
+void Body::State::world_matrices() {
+  State& s = *this;
+  const double t = s.time;
+  const std::size_t parts = s.skeleton.part_count();
   // The actor's frame in the world: its ground position, turned by its heading about +y. Ry
   // has four non-trivial entries, so each part costs 16 multiplications, not 36.
   lang::Vec3 where = s.location_at(t);
@@ -635,6 +645,7 @@ void Body::step(double t, PropertyReader properties) {
     out[14] = ch * x.z - sh * x.x + wz;
     out[15] = 1;
   }
+  s.matrices_time = t;
 }
 
 // --- what the body shows -----------------------------------------------------------------------
@@ -661,6 +672,11 @@ bool Body::done(lang::Id action) const {
 lang::Vec3 Body::location() const { return state_->location_at(state_->time); }
 double Body::heading() const { return state_->heading_at(state_->time); }
 
-std::span<const float> Body::part_matrices() const { return state_->matrices; }
+std::span<const float> Body::part_matrices() const {
+  // Computed lazily, once per step: so part_matrices() may write the state's cache, and a Body
+  // read from two threads at once must be read through one.
+  if (state_->matrices_time != state_->time) state_->world_matrices();
+  return state_->matrices;
+}
 
 }  // namespace improv::anim

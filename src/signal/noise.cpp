@@ -575,6 +575,19 @@ void interpolant_octaves(double t_seconds, NoiseSeed seed, std::span<float, kOct
   }
 }
 
+void interpolant_gather(std::size_t count, const std::uint8_t* octaves, const double* times,
+                        const NoiseSeed* seeds, float* x, float* y, float* z, float* out) {
+  for (std::size_t i = 0; i < count; ++i) {
+    const LatticePoint path = interpolant_path(clamp_octave(octaves[i]), times[i]);
+    x[i] = wrap_to_period(seeds[i].x, reduce_to_period(path.x));
+    y[i] = wrap_to_period(seeds[i].y, reduce_to_period(path.y));
+    z[i] = wrap_to_period(seeds[i].z, reduce_to_period(path.z));
+  }
+  noise_batch(std::span<const float>(x, count), std::span<const float>(y, count),
+              std::span<const float>(z, count), std::span<float>(out, count));
+  for (std::size_t i = 0; i < count; ++i) out[i] = to_unit(out[i]);
+}
+
 void interpolant_batch(int octave, double t_seconds, std::span<const NoiseSeed> seeds,
                        std::span<float> out) {
   const std::size_t n = std::min(seeds.size(), out.size());

@@ -121,4 +121,11 @@ void interpolant_octaves(double t_seconds, NoiseSeed seed, std::span<float, kOct
 void interpolant_batch(int octave, double t_seconds, std::span<const NoiseSeed> seeds,
                        std::span<float> out);
 
+// Many interpolants at once, each its own (octave, time, seed), in one noise_batch call: what a
+// body step needs (only the octaves its active actions read, each instance at its own clock).
+// x, y, z are scratch of at least `count` floats; out receives N in [0, 1]. Same path, reduction
+// and clamps as interpolant_batch, so within 1e-4 of interpolant(). No allocation.
+void interpolant_gather(std::size_t count, const std::uint8_t* octaves, const double* times,
+                        const NoiseSeed* seeds, float* x, float* y, float* z, float* out);
+
 }  // namespace improv::signal

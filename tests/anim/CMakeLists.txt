@@ -12,7 +12,6 @@ add_executable(improv_anim_tests
   locomotion_test.cpp
   ik_blend_test.cpp
   humanoid_test.cpp
-  noise_gather_test.cpp
   examples_test.cpp
 )
 target_link_libraries(improv_anim_tests PRIVATE improv_anim GTest::gtest_main)
