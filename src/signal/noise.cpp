@@ -476,7 +476,16 @@ float to_unit(float n) {
 }
 
 // c modulo the noise period 256, exactly (every step is exact in double).
-double reduce_to_period(double c) { return c - 256.0 * std::floor(c * (1.0 / 256.0)); }
+// Truncation through int64 instead of std::floor, which is a library call on the x86-64
+// baseline: exact for |c| < 2^60, which every finite time times a frequency here is; anything
+// else (too large, infinite, NaN) takes the floor.
+double reduce_to_period(double c) {
+  const double q = c * (1.0 / 256.0);
+  if (!(std::abs(q) < 0x1p52)) return c - 256.0 * std::floor(q);
+  double whole = static_cast<double>(static_cast<std::int64_t>(q));
+  if (whole > q) whole -= 1;  // truncation went up for a negative c
+  return c - 256.0 * whole;
+}
 
 // seed_offset + path_part (already reduced) modulo 256, as a float. The sum of a seed in
 // [0, 256) and a reduced part needs at most one subtraction; other seeds take the general way.
