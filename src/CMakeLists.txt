@@ -23,7 +23,6 @@ target_link_libraries(improv_lang PUBLIC improv_base)
 add_library(improv_mind
   mind/decision.cpp
   mind/evaluator.cpp
-  mind/fuzzy.cpp
   mind/mind.cpp
 )
 target_link_libraries(improv_mind PUBLIC improv_lang)

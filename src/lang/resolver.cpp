@@ -899,6 +899,10 @@ class Resolver {
         if (c.spread.above) out.spread_above = compile_value(*c.spread.above);
         break;
     }
+    out.fast_left = operand_of(out.left);
+    out.fast_right = operand_of(out.right);
+    out.fast_below = operand_of(out.spread_below);
+    out.fast_above = operand_of(out.spread_above);
     return push(scene_.conditions, std::move(out));
   }
 

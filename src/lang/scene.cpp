@@ -6,6 +6,26 @@
 
 namespace improv::lang {
 
+Operand operand_of(const Program& program) {
+  Operand out;
+  if (program.code.size() != 1) return out;
+  const Instruction& in = program.code[0];
+  if (in.op == Op::number) {
+    out.kind = Operand::Kind::number;
+    out.number = program.constants[in.index];
+  } else if (in.op == Op::subject) {
+    out.kind = Operand::Kind::subject;
+    out.owner = program.subjects[in.index];
+  } else if (in.op == Op::property && !program.properties[in.index].argument) {
+    const PropertyRef& ref = program.properties[in.index];
+    out.kind = Operand::Kind::property;
+    out.owner = ref.owner;
+    out.slot = ref.slot;
+    out.name = ref.name;
+  }
+  return out;
+}
+
 std::uint32_t stack_depth(const Program& program) {
   std::int64_t depth = 0, deepest = 0;
   for (const Instruction& instruction : program.code) {

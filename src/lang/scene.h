@@ -144,9 +144,23 @@ enum class ConditionKind : std::uint8_t {
   native,  // a native condition: Condition::a is its index in Natives::conditions
 };
 
+// A program that is a single number or a single read of a property without an argument, kept
+// flat so decision rules can judge a candidate without running a program (the hot path).
+struct Operand {
+  enum class Kind : std::uint8_t { other, number, property, subject } kind = Kind::other;
+  double number = 0;
+  Subject owner;                     // property; subject: the subject itself
+  std::uint32_t slot = 0xffffffffu;  // property: Scene::slot_of its name
+  Symbol name;                       // property
+};
+
+// The operand form of `program` (Kind::other when it is anything else).
+Operand operand_of(const Program& program);
+
 struct Condition {
   ConditionKind kind = ConditionKind::value;
-  bool negated = false;  // not equals, is not greater than, ...
+  Operand fast_left, fast_right, fast_below, fast_above;  // left, right, spreads as operands
+  bool negated = false;                                   // not equals, is not greater than, ...
   Program left;          // compare: input; is_tag: subject; value: the value
   Program right;         // target value (between: range low)
   Program right_high;    // between: range high

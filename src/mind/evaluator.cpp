@@ -166,20 +166,16 @@ double spread_or(const lang::Program& program, Context& context, double otherwis
   return std::max(0.0, evaluate(program, context).as_number());
 }
 
-// The number a one-instruction program gives, read straight from the constants or the dense
-// property table without building a Value: the hot path of decision rules. False when the
-// program is anything else, or its value is not a number.
-bool fast_number(const lang::Program& program, const Context& context, double& out) {
-  if (program.code.size() != 1) return false;
-  const lang::Instruction& in = program.code[0];
-  if (in.op == lang::Op::number) {
-    out = program.constants[in.index];
+// The number an operand gives, read straight from the condition and the dense property table
+// without building a Value: the hot path of decision rules. False when the operand is anything
+// else, or its value is not a number.
+inline bool fast_number(const lang::Operand& operand, const Context& context, double& out) {
+  if (operand.kind == lang::Operand::Kind::number) {
+    out = operand.number;
     return true;
   }
-  if (in.op != lang::Op::property) return false;
-  const lang::PropertyRef& ref = program.properties[in.index];
-  if (ref.argument) return false;
-  const Value* v = context.world.table().find(resolve(ref.owner, context), ref.slot);
+  if (operand.kind != lang::Operand::Kind::property) return false;
+  const Value* v = context.world.table().find(resolve(operand.owner, context), operand.slot);
   if (!v || v->kind != Value::Kind::number) return false;
   out = v->number;
   return true;
@@ -190,10 +186,10 @@ double compare(const lang::Condition& c, Context& context) {
   if (c.kind == lang::ConditionKind::greater_than) comparison = FuzzyComparison::greater_than;
   if (c.kind == lang::ConditionKind::less_than) comparison = FuzzyComparison::less_than;
   double a, b, below = 0, above = 0;
-  if (c.kind != lang::ConditionKind::between && fast_number(c.left, context, a) &&
-      fast_number(c.right, context, b) &&
-      (c.spread_below.empty() || fast_number(c.spread_below, context, below)) &&
-      (c.spread_above.empty() || fast_number(c.spread_above, context, above))) {
+  if (c.kind != lang::ConditionKind::between && fast_number(c.fast_left, context, a) &&
+      fast_number(c.fast_right, context, b) &&
+      (c.spread_below.empty() || fast_number(c.fast_below, context, below)) &&
+      (c.spread_above.empty() || fast_number(c.fast_above, context, above))) {
     return fuzzy_compare(comparison, c.negated, a,
                          {b, b, std::max(0.0, below), std::max(0.0, above)});
   }
@@ -240,6 +236,13 @@ double truth(Id id, Context& context) {
       return v.kind == Value::Kind::number ? v.number : v.kind == Value::Kind::nothing ? 0 : 1;
     }
     case lang::ConditionKind::is_tag: {
+      if (c.fast_left.kind == lang::Operand::Kind::subject) {
+        ObjectRef owner = resolve(c.fast_left.owner, context);
+        if (const Value* cell = context.world.table().find(owner, c.tag_slot)) {
+          double y = std::clamp(cell->as_number(), 0.0, 1.0);
+          return c.negated ? 1 - y : y;
+        }
+      }
       Value subject = evaluate(c.left, context);
       double y = 0;
       if (subject.kind == Value::Kind::object) {
