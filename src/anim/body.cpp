@@ -474,6 +474,21 @@ void Body::apply(const SelectionEvent& event) {
   std::uint32_t a = s.slot_of_action[event.action];
   if (a == kNone) return;  // an action of a group this actor does not use
   s.advance_internal(event.time);
+  if (event.release) {
+    GroupSlot& group = s.groups[s.actions[a].group];
+    if (group.rest != kNone || group.leader != a) return;
+    ActionSlot& action = s.actions[a];
+    if (s.traveller == a) {
+      s.location = s.location_at(event.time);
+      s.travelling = false;
+      s.traveller = kNone;
+    }
+    if (s.turner == a) s.turner = kNone;
+    group.end_time = kNever;
+    action.curve = retarget(action.curve, event.time, 0.0, action.transition);
+    group.leader = kNone;
+    return;
+  }
   s.groups[s.actions[a].group].hops = 0;
   s.select(s.actions[a].group, a, event.time, event.has_target, event.target);
 }

@@ -23,6 +23,10 @@ struct SelectionEvent {
   double time = 0;                // stage seconds at which it was selected
   bool has_target = false;        // the action's `it` (do "X" to T, "X" toward T)
   lang::Vec3 target;              // world position of the target at selection time, metres
+  // Not a selection but a release: `action`'s group lets it go. In a group without a rest
+  // action (one made for an ungrouped action) it fades out, as at the end of `for N seconds`;
+  // elsewhere the mind selects the rest action instead, and a release changes nothing.
+  bool release = false;
 };
 
 // How interpolants read the actor's properties (`my "energy"`): a plain function pointer with a

@@ -80,8 +80,18 @@ void Mind::step(World& world) {
     switch (timer.kind) {
       case Timer::Kind::rest_action: {
         const lang::Group& group = scene_.groups[timer.group];
-        if (selected_[timer.group] == timer.what && !group.implicit && !group.members.empty()) {
+        if (selected_[timer.group] != timer.what) break;  // something else was selected since
+        if (!group.implicit && !group.members.empty()) {
           select_action(world, group.members.front(), {}, -1);
+        } else {
+          selected_[timer.group] = kNoId;
+          world.release_action(actor_, timer.what);
+          Event event;
+          event.kind = Event::Kind::action_release;
+          event.actor = actor_;
+          event.group = timer.group;
+          event.what = {lang::ObjectKind::action, timer.what};
+          world.emit(event);
         }
         break;
       }

@@ -99,6 +99,7 @@ struct Event {
     script_start,
     script_stop,
     action_select,
+    action_release,
     action_done,
     choice,
     property_set,
@@ -182,6 +183,8 @@ class World {
   // Effects: visible to every mind when the step commits.
   virtual void set_property(const PropertyKey& key, const Value& value, Id by) = 0;
   virtual void select_action(Id actor, Id action, std::optional<ObjectRef> target) = 0;
+  // The group of `action`, which has no rest action, lets it go (it fades out).
+  virtual void release_action(Id actor, Id action) = 0;
   virtual void publish_script(Id actor, Id group, Id script) = 0;
   virtual void finish_script(Id actor, Id script) = 0;
   // Selects `what` (a script or action) in `actor` now, with `it` as its target; from another

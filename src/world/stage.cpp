@@ -113,7 +113,9 @@ void Stage::apply_directives() {
 void Stage::step_bodies() {
   for (const Change& change : blackboard_.commit()) {
     if (change.kind != Change::Kind::action) continue;
-    done_[change.actor * scene_.actions.size() + change.selection.action] = false;
+    if (!change.selection.release) {
+      done_[change.actor * scene_.actions.size() + change.selection.action] = false;
+    }
     if (bodies_[change.actor]) bodies_[change.actor]->apply(change.selection);
   }
   for (Id a = 0; a < scene_.actors.size(); ++a) {
@@ -174,6 +176,17 @@ void Stage::select_action(Id actor, Id action, std::optional<lang::ObjectRef> ta
       change.selection.target = *where;
     }
   }
+  blackboard_.stage(change);
+}
+
+void Stage::release_action(Id actor, Id action) {
+  Change change;
+  change.kind = Change::Kind::action;
+  change.actor = actor;
+  change.group = scene_.actions[action].group;
+  change.selection.action = action;
+  change.selection.time = time_;
+  change.selection.release = true;
   blackboard_.stage(change);
 }
 

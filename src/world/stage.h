@@ -73,6 +73,7 @@ class Stage final : public mind::World {
   }
   void set_property(const PropertyKey& key, const Value& value, Id by) override;
   void select_action(Id actor, Id action, std::optional<lang::ObjectRef> target) override;
+  void release_action(Id actor, Id action) override;
   void publish_script(Id actor, Id group, Id script) override;
   void finish_script(Id actor, Id script) override;
   void cue(Id actor, lang::ObjectRef what, lang::ObjectRef it, Id by) override;

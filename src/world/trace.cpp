@@ -150,6 +150,13 @@ std::string Trace::line(const Stage& stage, const mind::Event& e) {
         number(out, e.seconds);
       }
       break;
+    case K::action_release:
+      begin(out, stage, e.actor, "action.release");
+      field(out, "group");
+      quote(out, name_of(scene, group));
+      field(out, "action");
+      quote(out, name_of(scene, e.what));
+      break;
     case K::action_done:
       begin(out, stage, e.actor, "action.done");
       field(out, "action");

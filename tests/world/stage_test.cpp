@@ -359,3 +359,36 @@ TEST(Stage, RockPaperScissorsPlaysEveryTwoSeconds) {
 
 }  // namespace
 }  // namespace improv::world
+
+namespace improv::world {
+namespace {
+
+TEST(Stage, AnUngroupedActionForSomeSecondsFadesOutAfterThem) {
+  SourceSet sources;
+  Diagnostics diagnostics;
+  auto scene = lang::load_scene_text({{"t.improv",
+                                       "define ACTION \"wave\" { R_UP_ARM 60:90 0 0 { N0 0 0 } }\n"
+                                       "define SCRIPT \"s\" { { \"wave\" for 1 second } }\n"
+                                       "define ACTOR \"Sam\" { starts with { \"s\" } }"}},
+                                     sources, diagnostics);
+  ASSERT_TRUE(scene) << diagnostics.render(sources);
+  Stage stage(*scene, {60, 0, true});
+  Lines lines;
+  stage.observe(&lines);
+  stage.start();
+  for (int i = 0; i < 60; ++i) stage.step();  // t = 1: the wave is fully in
+  EXPECT_NEAR(stage.body(0)->weight(0), 1, 1e-6);
+  for (int i = 0; i < 60; ++i) stage.step();  // t = 2: it faded out over its half-second
+  EXPECT_NEAR(stage.body(0)->weight(0), 0, 1e-6);
+  bool released = false;
+  for (const std::string& line : lines.lines) {
+    if (line.find("\"event\":\"action.release\"") != std::string::npos) {
+      released = true;
+      EXPECT_DOUBLE_EQ(time_of(line), 1);
+    }
+  }
+  EXPECT_TRUE(released);
+}
+
+}  // namespace
+}  // namespace improv::world
