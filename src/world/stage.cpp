@@ -53,6 +53,10 @@ Stage::Stage(const lang::Scene& scene, StageOptions options)
       bodies_(scene.actors.size()),
       done_(scene.actors.size() * scene.actions.size(), false) {
   table_ = blackboard_.table();
+  for (const lang::Action& action : scene.actions) {
+    can_end_.push_back(action.lasts >= 0 || action.moves_to.has_value() ||
+                       action.turns_toward.has_value());
+  }
   minds_.reserve(scene.actors.size());
   for (Id a = 0; a < scene.actors.size(); ++a) {
     cast_.push_back(a);
@@ -127,7 +131,7 @@ void Stage::step_bodies() {
     for (Id g : scene_.actors[a].groups) {
       if (scene_.groups[g].kind != lang::GroupKind::actions) continue;
       Id action = blackboard_.selection(a, g).action;
-      if (action == kNoId) continue;
+      if (action == kNoId || !can_end_[action]) continue;
       std::size_t index = a * scene_.actions.size() + action;
       if (!done_[index] && body->done(action)) {
         done_[index] = true;

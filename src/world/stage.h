@@ -94,6 +94,7 @@ class Stage final : public mind::World {
   std::vector<std::unique_ptr<anim::Body>> bodies_;  // [actor]
   std::vector<lang::Vec3> locations_;                // [actor], published by the bodies
   std::vector<bool> done_;                           // [actor][action], published by the bodies
+  std::vector<bool> can_end_;                        // [action]: it lasts, walks or turns
   std::vector<Directive> directives_;                // sorted by time
   std::size_t next_directive_ = 0;
   std::vector<Observer*> observers_;
