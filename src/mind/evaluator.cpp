@@ -8,7 +8,7 @@
 
 namespace improv::mind {
 
-ObjectRef resolve(const lang::Subject& subject, const Context& context) {
+ObjectRef resolve_slow(const lang::Subject& subject, const Context& context) {
   switch (subject.kind) {
     case lang::SubjectKind::me:
       return {lang::ObjectKind::actor, context.me};
@@ -181,18 +181,29 @@ inline bool fast_number(const lang::Operand& operand, const Context& context, do
   return true;
 }
 
-double compare(const lang::Condition& c, Context& context) {
-  FuzzyComparison comparison = FuzzyComparison::equals;
-  if (c.kind == lang::ConditionKind::greater_than) comparison = FuzzyComparison::greater_than;
-  if (c.kind == lang::ConditionKind::less_than) comparison = FuzzyComparison::less_than;
+FuzzyComparison comparison_of(lang::ConditionKind kind) {
+  if (kind == lang::ConditionKind::greater_than) return FuzzyComparison::greater_than;
+  if (kind == lang::ConditionKind::less_than) return FuzzyComparison::less_than;
+  return FuzzyComparison::equals;
+}
+
+// A comparison of numbers that are all flat operands, or false (the hot path of rules).
+inline bool fast_compare(const lang::Condition& c, const Context& context, double& y) {
   double a, b, below = 0, above = 0;
-  if (c.kind != lang::ConditionKind::between && fast_number(c.fast_left, context, a) &&
-      fast_number(c.fast_right, context, b) &&
-      (c.spread_below.empty() || fast_number(c.fast_below, context, below)) &&
-      (c.spread_above.empty() || fast_number(c.fast_above, context, above))) {
-    return fuzzy_compare(comparison, c.negated, a,
-                         {b, b, std::max(0.0, below), std::max(0.0, above)});
+  if (c.kind == lang::ConditionKind::between || !fast_number(c.fast_left, context, a) ||
+      !fast_number(c.fast_right, context, b) ||
+      (!c.spread_below.empty() && !fast_number(c.fast_below, context, below)) ||
+      (!c.spread_above.empty() && !fast_number(c.fast_above, context, above))) {
+    return false;
   }
+  y = fuzzy_compare(comparison_of(c.kind), c.negated, a,
+                    {b, b, std::max(0.0, below), std::max(0.0, above)});
+  return true;
+}
+
+double compare(const lang::Condition& c, Context& context) {
+  FuzzyComparison comparison = comparison_of(c.kind);
+  double below = 0, above = 0;
   Value left = evaluate(c.left, context);
   Value right = evaluate(c.right, context);
   below = spread_or(c.spread_below, context, 0);
@@ -258,8 +269,11 @@ double truth(Id id, Context& context) {
       double y = context.world.done(context.me, c.done) ? 1 : 0;
       return c.negated ? 1 - y : y;
     }
-    default:
+    default: {
+      double y;
+      if (fast_compare(c, context, y)) return y;
       return compare(c, context);
+    }
   }
 }
 

@@ -30,8 +30,14 @@ struct Context {
   Scratch& scratch;  // the actor's buffers for choices
 };
 
-// The object a subject names now (nothing when, say, there is no player).
-ObjectRef resolve(const lang::Subject& subject, const Context& context);
+// The object a subject names now (nothing when, say, there is no player). Inline for the two
+// subjects decision rules read per candidate.
+ObjectRef resolve_slow(const lang::Subject& subject, const Context& context);
+inline ObjectRef resolve(const lang::Subject& subject, const Context& context) {
+  if (subject.kind == lang::SubjectKind::it) return context.it;
+  if (subject.kind == lang::SubjectKind::me) return {lang::ObjectKind::actor, context.me};
+  return resolve_slow(subject, context);
+}
 
 // The value of a program compiled in value context.
 Value evaluate(const lang::Program& program, Context& context);
