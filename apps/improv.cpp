@@ -1,15 +1,19 @@
 // The improv command: check, run and serve scenes.
 
 #include <fmt/format.h>
+#include <pthread.h>
 
 #include <CLI/CLI.hpp>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "lang/loader.h"
 #include "plot.h"
+#include "server/viewer_server.h"
 #include "world/directives.h"
 #include "world/stage.h"
 #include "world/trace.h"
@@ -83,6 +87,57 @@ int run(const RunOptions& options) {
   return 0;
 }
 
+struct ServeCommand {
+  std::vector<std::string> files;
+  std::uint16_t port = 8080;
+  std::uint64_t seed = 0;
+  double rate = 60;
+};
+
+int serve(const ServeCommand& options) {
+  improv::SourceSet sources;
+  improv::Diagnostics diagnostics;
+  auto scene = improv::lang::load_scene(options.files, sources, diagnostics);
+  std::fputs(diagnostics.render(sources).c_str(), stderr);
+  if (!scene) {
+    fmt::print(stderr, "{} error{}\n", diagnostics.error_count(),
+               diagnostics.error_count() == 1 ? "" : "s");
+    return 1;
+  }
+  // Ctrl-C and SIGTERM stop the server cleanly: a thread waits for them (a signal handler may
+  // not touch the server itself).
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  improv::server::ServeOptions serve_options;
+  serve_options.port = options.port;
+  serve_options.seed = options.seed;
+  serve_options.rate = options.rate;
+  serve_options.web_root = IMPROV_WEB_ROOT;
+  std::unique_ptr<improv::server::ViewerServer> server;
+  try {
+    server = std::make_unique<improv::server::ViewerServer>(*scene, serve_options);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: cannot serve on 127.0.0.1:{}: {}\n", options.port, e.what());
+    return 1;
+  }
+  fmt::print("Improv is serving {} at http://127.0.0.1:{}/ (Ctrl-C stops it)\n",
+             options.files.front(), server->port());
+  std::fflush(stdout);
+  std::thread waiter([&] {
+    int signal = 0;
+    sigwait(&signals, &signal);
+    server->stop();
+  });
+  server->run();
+  pthread_kill(waiter.native_handle(), SIGTERM);  // if run() ended otherwise, end the waiter
+  waiter.join();
+  fmt::print("stopped\n");
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -127,7 +182,18 @@ int main(int argc, char** argv) {
                            "A file of lines TIME ACTOR COMMAND");
   plot_command->add_option("--out", plot_options.out, "The SVG file to write (default curves.svg)");
 
+  ServeCommand serve_options;
+  auto* serve_command =
+      app.add_subcommand("serve", "Run a scene in real time and serve it to browsers");
+  serve_command->add_option("files", serve_options.files, "Scene files (.improv)")->required();
+  serve_command->add_option("--port", serve_options.port,
+                            "Port on 127.0.0.1 (default 8080; 0: any free port)");
+  serve_command->add_option("--seed", serve_options.seed, "Seed (default 0)");
+  serve_command->add_option("--rate", serve_options.rate, "Steps per second (default 60)")
+      ->check(CLI::PositiveNumber);
+
   CLI11_PARSE(app, argc, argv);
+  if (serve_command->parsed()) return serve(serve_options);
   if (plot_command->parsed()) return improv::apps::plot(plot_options);
   if (check_command->parsed()) return check(check_files);
   if (run_command->parsed()) return run(run_options);

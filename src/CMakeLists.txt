@@ -46,3 +46,10 @@ add_library(improv_world
 )
 target_link_libraries(improv_world PUBLIC improv_mind improv_anim)
 target_include_directories(improv_world PUBLIC ${PROJECT_SOURCE_DIR}/include)
+
+# The viewer server (HTTP + WebSocket with Boost.Beast); not part of the fuzz build.
+if(NOT IMPROV_FUZZ)
+  add_library(improv_server server/viewer_server.cpp)
+  target_link_libraries(improv_server PUBLIC improv_world
+                        PRIVATE Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
+endif()

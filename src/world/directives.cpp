@@ -54,6 +54,15 @@ std::optional<Directive> compile_line(std::vector<lang::Token> tokens, double ti
   int errors = diagnostics.error_count();
   auto commands = lang::parse_commands(tokens, diagnostics);
   if (diagnostics.error_count() != errors) return std::nullopt;
+  for (const auto& command : commands) {
+    if (command->kind == lang::ast::CommandKind::hold ||
+        command->kind == lang::ast::CommandKind::repeat) {
+      diagnostics.error(
+          command->pos,
+          "wait, continue and repeat belong inside a script; a directive runs at once");
+    }
+  }
+  if (diagnostics.error_count() != errors) return std::nullopt;
   auto clause = lang::resolve_commands(scene, commands, diagnostics);
   if (!clause) return std::nullopt;
   return Directive{time, actor, *clause};

@@ -252,7 +252,8 @@ TEST(Stage, DirectivesDirectAnActorAtAnyLevel) {
 
 TEST(Stage, ABadDirectiveIsAnErrorThatPointsAtItsLine) {
   auto r = run_files({example("joke.improv")}, 1, 0,
-                     "1 Otto \"Shrug\"\n2 Oto \"Shrug\"\n3 Otto \"Shrugg\"\nOtto \"Shrug\"\n");
+                     "1 Otto \"Shrug\"\n2 Oto \"Shrug\"\n3 Otto \"Shrugg\"\nOtto \"Shrug\"\n5 Otto "
+                     "wait 2 seconds\n");
   std::string errors = r->errors();
   EXPECT_NE(errors.find("directives.txt:2:3: error: unknown actor \"Oto\"; did you mean \"Otto\"?"),
             std::string::npos)
@@ -263,6 +264,10 @@ TEST(Stage, ABadDirectiveIsAnErrorThatPointsAtItsLine) {
       << errors;
   EXPECT_NE(errors.find("directives.txt:4:1: error: a directive starts with its time"),
             std::string::npos)
+      << errors;
+  EXPECT_NE(
+      errors.find("directives.txt:5:8: error: wait, continue and repeat belong inside a script"),
+      std::string::npos)
       << errors;
 }
 

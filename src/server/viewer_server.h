@@ -1,0 +1,45 @@
+#pragma once
+// The viewer server (`improv serve`): runs a stage in real time and serves it on 127.0.0.1 over
+// HTTP (the page in web/) and a WebSocket (`/ws`): poses as compact binary frames, behaviour as
+// JSON messages, and directives back from any number of browsers. docs/PROTOCOL.md is the
+// protocol. Nothing a client sends may crash, hang or corrupt the stage: a malformed message
+// gets an error message back and changes nothing.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "base/source.h"
+#include "lang/scene.h"
+
+namespace improv::server {
+
+struct ServeOptions {
+  std::string host = "127.0.0.1";  // loopback only
+  std::uint16_t port = 8080;       // 0: any free port (see ViewerServer::port)
+  std::string web_root;            // the folder of the page (web/)
+  double rate = 60;                // stage steps per second
+  std::uint64_t seed = 0;
+  std::size_t max_message = 16 * 1024;  // bytes; a longer client message is refused
+};
+
+class ViewerServer {
+ public:
+  // Binds the port and builds the stage of `scene` (which must outlive the server; directives
+  // from clients append their commands to it). Throws std::runtime_error when the port cannot
+  // be bound: a program cannot go on without it.
+  ViewerServer(lang::Scene& scene, ServeOptions options);
+  ~ViewerServer();
+
+  std::uint16_t port() const;
+  // Serves and steps the stage in real time until stop(); returns then.
+  void run();
+  // From any thread (a signal handler's thread, a test): closes every connection, stops run().
+  void stop();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace improv::server
