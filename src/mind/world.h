@@ -24,16 +24,18 @@ using lang::ObjectRef;
 struct Value {
   enum class Kind : std::uint8_t { nothing, number, text, object, position };
   Kind kind = Kind::nothing;
+  struct Ref {
+    lang::ObjectKind kind;
+    Id id;
+  };
+  struct Position {
+    float x, y, z;  // metres
+  };
   union {
     double number = 0;
     std::uint32_t text_id;
-    struct {
-      lang::ObjectKind kind;
-      Id id;
-    } ref;
-    struct {
-      float x, y, z;  // metres
-    } position;
+    Ref ref;
+    Position position;
   };
 
   static Value of(double n) {

@@ -155,8 +155,12 @@ TEST_P(Malformed, IsAnErrorThatPointsIntoTheFile) {
   EXPECT_NE(first.message.find(c.message), std::string::npos)
       << "expected \"" << c.message << "\" in: " << diagnostics.render(sources);
   ASSERT_EQ(sources.file(first.pos.file).path(), "bad.improv") << diagnostics.render(sources);
-  if (c.line != 0) EXPECT_EQ(first.pos.line, c.line) << diagnostics.render(sources);
-  if (c.column != 0) EXPECT_EQ(first.pos.column, c.column) << diagnostics.render(sources);
+  if (c.line != 0) {
+    EXPECT_EQ(first.pos.line, c.line) << diagnostics.render(sources);
+  }
+  if (c.column != 0) {
+    EXPECT_EQ(first.pos.column, c.column) << diagnostics.render(sources);
+  }
   std::string rendered = diagnostics.render(sources);
   EXPECT_NE(rendered.find("bad.improv:"), std::string::npos);
   EXPECT_NE(rendered.find("^"), std::string::npos);
