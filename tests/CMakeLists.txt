@@ -40,3 +40,9 @@ add_executable(improv_stage_alloc_tests world/alloc_test.cpp)
 target_link_libraries(improv_stage_alloc_tests PRIVATE improv_world GTest::gtest_main)
 target_compile_definitions(improv_stage_alloc_tests PRIVATE IMPROV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(improv_stage_alloc_tests DISCOVERY_TIMEOUT 60)
+
+# The page in a real browser (tests/browser): Debian's chromium driven by playwright-core.
+find_program(NODE node REQUIRED)
+add_test(NAME Browser.Page COMMAND ${NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/browser/page.test.mjs)
+set_tests_properties(Browser.Page PROPERTIES TIMEOUT 180 ENVIRONMENT
+  "IMPROV_SOURCE_DIR=${PROJECT_SOURCE_DIR};IMPROV_BINARY=$<TARGET_FILE:improv>;IMPROV_BINARY_DIR=${PROJECT_BINARY_DIR}")
