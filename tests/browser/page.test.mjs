@@ -35,7 +35,8 @@ before(async () => {
   browser = await chromium.launch({
     executablePath: '/usr/bin/chromium',
     args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-           '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+           '--disable-background-networking', '--disable-component-update', '--disable-sync',
+           '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],  // WebGL without a GPU
   });
 });
 
@@ -59,6 +60,36 @@ test('the page loads without console errors and builds its panel from the scene'
   await page.getByText(/stage time/).waitFor();
   await page.screenshot({ path: join(shots, 'page.png') });
   assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('the canvas shows the actors standing on the floor', async () => {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+  await page.goto(url);
+  await page.getByText(/stage time/).waitFor();
+  await page.waitForFunction(() => window.improvViewer && window.improvViewer.frames() > 10);
+  // The actors stand around the middle of the view; the floor alone fills the bottom edge. The
+  // middle must hold colours the floor row does not: the bodies.
+  const { middle, floor } = await page.evaluate(() => {
+    const source = window.improvViewer.canvas;
+    const copy = document.createElement('canvas');
+    copy.width = source.width;
+    copy.height = source.height;
+    const g = copy.getContext('2d');
+    g.drawImage(source, 0, 0);
+    const colours = (y0, y1) => {
+      const set = new Set();
+      const data = g.getImageData(0, Math.floor(copy.height * y0), copy.width, Math.max(1, Math.floor(copy.height * (y1 - y0)))).data;
+      for (let i = 0; i < data.length; i += 4) set.add(((data[i] >> 4) << 8) | ((data[i + 1] >> 4) << 4) | (data[i + 2] >> 4));
+      return set;
+    };
+    const floorColours = colours(0.95, 1.0);
+    let novel = 0;
+    for (const c of colours(0.35, 0.65)) if (!floorColours.has(c)) novel++;
+    return { middle: novel, floor: floorColours.size };
+  });
+  await page.screenshot({ path: join(shots, 'stage.png') });
+  assert.ok(middle > 20, `the bodies add colours the floor has not (${middle} new, floor ${floor})`);
   await page.close();
 });
 
