@@ -3,6 +3,7 @@ BUILD ?= build
 FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 40
 JOBS ?= $(shell nproc)
+PORT ?= 8080
 
 .PHONY: run test build setup fuzz bench clean
 
@@ -13,12 +14,13 @@ build: setup
 	@cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo > $(BUILD).configure.log 2>&1 || { cat $(BUILD).configure.log; exit 1; }
 	@cmake --build $(BUILD) -j $(JOBS)
 
-# The demo: checks each bundled scene, then runs the paper's Extended Example (Izzy tells Otto
-# and Elli a joke) headless for 20 stage seconds and prints its trace (docs/TRACE.md).
+# The demo: checks each bundled scene, then serves the paper's Extended Example — Izzy tells
+# Otto and Elli a joke — in real time: open the URL it prints. Ctrl-C stops it. (For the same
+# scene headless, as a trace: build/improv run examples/joke.improv.)
 run: build
 	@for scene in examples/*.improv; do printf '%s: ' "$$scene"; $(BUILD)/improv check "$$scene" || exit 1; done
 	@echo
-	@$(BUILD)/improv run examples/joke.improv --seconds 20
+	@$(BUILD)/improv serve examples/joke.improv --port $(PORT)
 
 test: build fuzz
 	@ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
