@@ -7,6 +7,7 @@
 #include <unordered_set>
 
 #include "lang/prelude.h"
+#include "lang/printer.h"
 
 namespace improv::lang {
 namespace {
@@ -1028,6 +1029,10 @@ class Resolver {
         switch (c.widget) {
           case ast::WidgetKind::button: {
             out.widget = WidgetKind::button;
+            for (const auto& command : c.body) {
+              if (!out.widget_text.empty()) out.widget_text += ' ';
+              out.widget_text += print(*command);
+            }
             auto [first, count] = compile_commands(c.body);
             out.body_first = first;
             out.body_count = count;
@@ -1036,6 +1041,7 @@ class Resolver {
           case ast::WidgetKind::slider:
             out.widget = WidgetKind::slider;
             out.property = property_ref(*c.property);
+            out.widget_text = print(*c.property);
             if (c.low) {
               out.low = compile_value(*c.low);
               out.high = compile_value(*c.high);

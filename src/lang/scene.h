@@ -226,6 +226,9 @@ struct Command {
   std::vector<Candidate> recipients;    // cue
   Symbol text;                          // say: the text; show/hide: the label
   WidgetKind widget = WidgetKind::button;
+  // show: what the widget sends back, as directive text for its actor (the viewer sends it as
+  // `"Actor" TEXT`): a button's commands, or a slider's property (`my "mood"`).
+  std::string widget_text;
   std::uint32_t body_first = 0, body_count = 0;  // show button: commands in Scene::commands
   Program low, high;                             // slider range
   std::vector<ObjectRef> options;                // show choice

@@ -11,6 +11,7 @@
 #include <deque>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -129,6 +130,7 @@ struct ViewerServer::Impl : world::Observer {
         if (error) return;
         self->server_.sessions.insert(self);
         self->send(std::make_shared<const std::string>(self->server_.hello), false);
+        for (const auto& [key, widget] : self->server_.widgets) self->send(widget, false);
         self->read();
       });
     }
@@ -305,7 +307,17 @@ struct ViewerServer::Impl : world::Observer {
 
   void on_event(const world::Stage& on, const mind::Event& event) override {
     std::string line = world::Trace::line(on, event);
-    broadcast(std::make_shared<const std::string>("{\"type\":\"event\"," + line.substr(1)), false);
+    auto message = std::make_shared<const std::string>("{\"type\":\"event\"," + line.substr(1));
+    // The widgets showing now, so that a page that connects later sees them too.
+    if (event.kind == mind::Event::Kind::widget_show ||
+        event.kind == mind::Event::Kind::widget_hide) {
+      std::string key = std::to_string(event.actor) + '\n' + std::string(event.text);
+      if (event.kind == mind::Event::Kind::widget_show)
+        widgets[key] = message;
+      else
+        widgets.erase(key);
+    }
+    broadcast(message, false);
   }
 
   // --- what clients send ---------------------------------------------------------------------
@@ -377,6 +389,8 @@ struct ViewerServer::Impl : world::Observer {
   asio::steady_timer timer;
   std::set<std::shared_ptr<Session>> sessions;
   std::string hello;
+  std::map<std::string, std::shared_ptr<const std::string>>
+      widgets;  // showing now, by actor and label
   std::string frame;
   Clock::time_point started;
   std::uint64_t skipped = 0;  // steps let slip when the stage fell too far behind

@@ -229,8 +229,33 @@ std::string Trace::line(const Stage& stage, const mind::Event& e) {
       quote(out, e.text);
       if (e.kind == K::widget_show && e.widget) {
         static constexpr const char* kKinds[] = {"button", "slider", "choice"};
+        const lang::Command& w = *e.widget;
         field(out, "widget");
-        quote(out, kKinds[static_cast<int>(e.widget->widget)]);
+        quote(out, kKinds[static_cast<int>(w.widget)]);
+        if (w.widget == lang::WidgetKind::button) {
+          field(out, "command");
+          quote(out, w.widget_text);
+        } else if (w.widget == lang::WidgetKind::slider) {
+          field(out, "property");
+          quote(out, w.widget_text);
+          auto constant = [](const lang::Program& p, double otherwise) {
+            return p.code.size() == 1 && p.code[0].op == lang::Op::number
+                       ? p.constants[p.code[0].index]
+                       : otherwise;
+          };
+          field(out, "low");
+          number(out, constant(w.low, 0));
+          field(out, "high");
+          number(out, constant(w.high, 1));
+        } else {
+          field(out, "options");
+          out += '[';
+          for (std::size_t i = 0; i < w.options.size(); ++i) {
+            if (i) out += ',';
+            quote(out, name_of(scene, w.options[i]));
+          }
+          out += ']';
+        }
       }
       break;
   }

@@ -120,3 +120,21 @@ test('a malformed directive gets an error and the stage goes on', async () => {
   await page.screenshot({ path: join(shots, 'error.png') });
   await page.close();
 });
+
+test('a widget a script shows appears, works, and goes when hidden; a slider sets a property', async () => {
+  const page = await browser.newPage();
+  await page.goto(url);
+  // "Offer the player a say" shows them at 4 s and hides the button at 16 s.
+  const button = page.getByRole('button', { name: 'Laugh at the joke' });
+  await button.waitFor({ timeout: 15000 });
+  await button.click();
+  await page.getByText(/Otto\s+action\.select\s+Laugh/).waitFor({ timeout: 10000 });
+  const slider = page.getByRole('slider', { name: "Otto's mood" });
+  await slider.fill('0.8');
+  await slider.dispatchEvent('change');
+  await page.getByText(/Otto\s+property\.set/).waitFor({ timeout: 10000 });
+  await page.screenshot({ path: join(shots, 'widgets.png') });
+  await button.waitFor({ state: 'detached', timeout: 20000 });
+  assert.equal(await slider.count(), 1, 'the slider stays');
+  await page.close();
+});
