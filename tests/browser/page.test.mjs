@@ -121,20 +121,40 @@ test('a malformed directive gets an error and the stage goes on', async () => {
   await page.close();
 });
 
+// A second server, for a scene whose widgets come and go on a loop.
+async function serve(scene) {
+  const process = spawn(binary, ['serve', scene, '--port', '0'], { stdio: ['ignore', 'pipe', 'inherit'] });
+  const address = await new Promise((resolve, reject) => {
+    let out = '';
+    process.stdout.on('data', (chunk) => {
+      out += chunk;
+      const found = out.match(/http:\/\/127\.0\.0\.1:\d+\//);
+      if (found) resolve(found[0]);
+    });
+    process.on('exit', (code) => reject(new Error(`improv serve exited with ${code}`)));
+  });
+  return { address, stop: () => new Promise((resolve) => { process.on('exit', resolve); process.kill('SIGINT'); }) };
+}
+
 test('a widget a script shows appears, works, and goes when hidden; a slider sets a property', async () => {
-  const page = await browser.newPage();
-  await page.goto(url);
-  // "Offer the player a say" shows them at 4 s and hides the button at 16 s.
-  const button = page.getByRole('button', { name: 'Laugh at the joke' });
-  await button.waitFor({ timeout: 15000 });
-  await button.click();
-  await page.getByText(/Otto\s+action\.select\s+Laugh/).waitFor({ timeout: 10000 });
-  const slider = page.getByRole('slider', { name: "Otto's mood" });
-  await slider.fill('0.8');
-  await slider.dispatchEvent('change');
-  await page.getByText(/Otto\s+property\.set/).waitFor({ timeout: 10000 });
-  await page.screenshot({ path: join(shots, 'widgets.png') });
-  await button.waitFor({ state: 'detached', timeout: 20000 });
-  assert.equal(await slider.count(), 1, 'the slider stays');
-  await page.close();
+  const widgets = await serve(join(source, 'tests', 'browser', 'widgets.improv'));
+  try {
+    const page = await browser.newPage();
+    await page.goto(widgets.address);
+    const button = page.getByRole('button', { name: 'Wave now' });
+    await button.waitFor({ timeout: 15000 });
+    await button.click();
+    await page.getByText(/Sam\s+action\.select\s+Wave/).waitFor({ timeout: 10000 });
+    const slider = page.getByRole('slider', { name: 'Mood' });
+    await slider.fill('0.8');
+    await slider.dispatchEvent('change');
+    await page.getByText(/Sam\s+property\.set/).waitFor({ timeout: 10000 });
+    await page.screenshot({ path: join(shots, 'widgets.png') });
+    await button.waitFor({ state: 'detached', timeout: 15000 });  // hidden by its script
+    assert.equal(await slider.count(), 1, 'the slider stays');
+    await button.waitFor({ timeout: 15000 });  // and shown again
+    await page.close();
+  } finally {
+    await widgets.stop();
+  }
 });
