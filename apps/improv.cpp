@@ -116,6 +116,7 @@ int serve(const ServeCommand& options) {
   serve_options.seed = options.seed;
   serve_options.rate = options.rate;
   serve_options.web_root = IMPROV_WEB_ROOT;
+  serve_options.sources = &sources;
   std::unique_ptr<improv::server::ViewerServer> server;
   try {
     server = std::make_unique<improv::server::ViewerServer>(*scene, serve_options);

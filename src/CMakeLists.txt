@@ -42,6 +42,7 @@ add_library(improv_world
   world/directives.cpp
   world/extensions.cpp
   world/stage.cpp
+  world/json.cpp
   world/trace.cpp
 )
 target_link_libraries(improv_world PUBLIC improv_mind improv_anim)
@@ -49,7 +50,7 @@ target_include_directories(improv_world PUBLIC ${PROJECT_SOURCE_DIR}/include)
 
 # The viewer server (HTTP + WebSocket with Boost.Beast); not part of the fuzz build.
 if(NOT IMPROV_FUZZ)
-  add_library(improv_server server/viewer_server.cpp)
+  add_library(improv_server server/inspector.cpp server/viewer_server.cpp)
   target_link_libraries(improv_server PUBLIC improv_world
                         PRIVATE Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
 endif()

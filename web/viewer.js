@@ -36,7 +36,9 @@ export function createViewer(container) {
   grid.position.y = 0.001;
   scene.add(grid);
 
-  let actors = [];  // [{ parts: [Object3D], faces: [{ mouth, eyes }] }] by actor index
+  let actors = [];  // [{ name, parts: [Object3D], names: [part names], faces }] by actor index
+  const pickable = [];  // meshes, each with userData.actor (its actor's name)
+  let picked = () => {};
 
   function label(text, at) {
     const canvas = document.createElement('canvas');
@@ -64,6 +66,7 @@ export function createViewer(container) {
   function setScene(hello) {
     for (const place of hello.places) if (place.name !== 'Camera') label(place.name, place.at);
     actors = [];
+    pickable.length = 0;
     for (const actor of hello.actors) {
       const parts = [], faces = [];
       for (const part of actor.parts) {
@@ -74,6 +77,8 @@ export function createViewer(container) {
         mesh.scale.set(...part.size);
         mesh.position.set(...part.center);
         mesh.castShadow = true;
+        mesh.userData.actor = actor.name;
+        pickable.push(mesh);
         joint.add(mesh);
         if (part.shape === 'face') {
           const dark = new THREE.MeshStandardMaterial({ color: '#302020' });
@@ -92,7 +97,7 @@ export function createViewer(container) {
         scene.add(joint);
         parts.push(joint);
       }
-      actors[actor.index] = { parts, faces };
+      actors[actor.index] = { name: actor.name, parts, names: actor.parts.map((p) => p.name), faces };
     }
   }
 
@@ -127,6 +132,35 @@ export function createViewer(container) {
     }
   }
 
+  // A click (not a drag of the camera) on an actor's body picks that actor.
+  const raycaster = new THREE.Raycaster();
+  let down = null;
+  renderer.domElement.addEventListener('pointerdown', (e) => { down = [e.clientX, e.clientY]; });
+  renderer.domElement.addEventListener('pointerup', (e) => {
+    if (!down || Math.hypot(e.clientX - down[0], e.clientY - down[1]) > 4) return;
+    const box = renderer.domElement.getBoundingClientRect();
+    const at = new THREE.Vector2(((e.clientX - box.left) / box.width) * 2 - 1,
+                                 -((e.clientY - box.top) / box.height) * 2 + 1);
+    raycaster.setFromCamera(at, camera);
+    const hit = raycaster.intersectObjects(pickable, false)[0];
+    if (hit) picked(hit.object.userData.actor);
+  });
+
+  // Where a part of an actor is on the canvas, in canvas pixels (for tests and tools).
+  function project(actorName, partName) {
+    const actor = actors.find((a) => a?.name === actorName);
+    const p = actor?.names.indexOf(partName);
+    if (p === undefined || p < 0) return null;
+    const v = new THREE.Vector3().setFromMatrixPosition(actor.parts[p].matrix).project(camera);
+    const { width, height } = renderer.domElement;
+    return { x: (v.x + 1) / 2 * width, y: (1 - v.y) / 2 * height };
+  }
+  function partMatrix(actorName, partName) {
+    const actor = actors.find((a) => a?.name === actorName);
+    const p = actor?.names.indexOf(partName);
+    return p === undefined || p < 0 ? null : [...actor.parts[p].matrix.elements];
+  }
+
   let frames = 0;
   function resize() {
     const { clientWidth: w, clientHeight: h } = container;
@@ -142,5 +176,6 @@ export function createViewer(container) {
     renderer.render(scene, camera);
     frames++;
   });
-  return { setScene, setPose, frames: () => frames, canvas: renderer.domElement };
+  return { setScene, setPose, frames: () => frames, canvas: renderer.domElement, project,
+           partMatrix, onPick(callback) { picked = callback; } };
 }

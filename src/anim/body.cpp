@@ -143,9 +143,24 @@ struct Body::State {
   std::uint32_t traveller = kNone;
   Turn turn;
   std::uint32_t turner = kNone;
+  Steered steered;  // the user's steering, while it moves
 
-  lang::Vec3 location_at(double t) const { return travelling ? travel.position(t) : location; }
-  double heading_at(double t) const { return turn.heading(t); }
+  lang::Vec3 location_at(double t) const {
+    return travelling ? travel.position(t) : steered.moving() ? steered.position(t) : location;
+  }
+  double heading_at(double t) const {
+    return steered.moving() ? steered.heading_at(t) : turn.heading(t);
+  }
+  // Ends steering and any walk or turn at time t, leaving the actor where it is then.
+  void settle(double t) {
+    location = location_at(t);
+    double h = heading_at(t);
+    turn = Turn{t, 0, h, h};
+    steered = Steered{};
+    travelling = false;
+    traveller = kNone;
+    turner = kNone;
+  }
 
   void advance_internal(double t);
   void world_matrices();      // fills `matrices` for `time`
@@ -393,6 +408,7 @@ void Body::State::lead(std::uint32_t g, std::uint32_t a, double t, bool has_targ
   group.leader = a;
   action.done = false;
   group.end_time = action.lasts >= 0 ? t + action.lasts : kNever;
+  if ((action.moves || action.turns) && has_target && steered.moving()) settle(t);
   if (action.moves) {
     if (has_target) {
       lang::Vec3 here = location_at(t);
@@ -466,6 +482,13 @@ void Body::State::advance_internal(double t) {
       select(which, next, when, group.pending_has_target, group.pending_target);
     }
   }
+}
+
+void Body::apply(const SteeringEvent& event) {
+  State& s = *state_;
+  s.advance_internal(event.time);
+  s.settle(event.time);
+  s.steered = Steered{event.time, s.location, s.turn.to, event.speed, event.turning};
 }
 
 void Body::apply(const SelectionEvent& event) {

@@ -29,6 +29,16 @@ struct SelectionEvent {
   bool release = false;
 };
 
+// The user's steering (`steer`), as the blackboard carries it: from `time` on, the actor walks
+// at `speed` m/s along its heading (negative: backwards) and turns at `turning` rad/s (positive:
+// to its left). Zero for both stops it where it is. Walking and turning actions (`moves to`,
+// `turns toward`) take over from steering when they start.
+struct SteeringEvent {
+  double time = 0;
+  double speed = 0;
+  double turning = 0;
+};
+
 // How interpolants read the actor's properties (`my "energy"`): a plain function pointer with a
 // context, so a step costs no allocation. Returns the property's numeric value (0 when unset).
 struct PropertyReader {
@@ -48,6 +58,7 @@ class Body {
   // Selections, in stage-time order (time >= the last step's time). Selecting the action that
   // already leads its group again restarts it (a fresh instance, its `lasts` counting anew).
   void apply(const SelectionEvent& event);
+  void apply(const SteeringEvent& event);
 
   // Advances the body to stage time `t` (>= the previous t): group weights and the tempo clock,
   // every active action's DOF expressions, compositing back to front, locomotion, IK, FK.

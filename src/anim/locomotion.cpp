@@ -40,6 +40,21 @@ lang::Vec3 Travel::position(double t) const {
   return {from.x + (to.x - from.x) * f, from.y + (to.y - from.y) * f, from.z + (to.z - from.z) * f};
 }
 
+lang::Vec3 Steered::position(double t) const {
+  double elapsed = std::max(0.0, t - start);
+  double h = heading_at(start + elapsed);
+  double dx, dz;
+  if (std::abs(turning) < 1e-9) {
+    dx = speed * elapsed * std::sin(heading);
+    dz = speed * elapsed * std::cos(heading);
+  } else {  // d/dt of these is speed · (sin h, cos h)
+    double r = speed / turning;
+    dx = r * (std::cos(heading) - std::cos(h));
+    dz = r * (std::sin(h) - std::sin(heading));
+  }
+  return {from.x + dx, from.y, from.z + dz};
+}
+
 Travel travel_to(double t, lang::Vec3 from, lang::Vec3 to, double speed, double ramp) {
   Travel travel;
   travel.start = t;

@@ -54,4 +54,24 @@ struct Travel {
 
 Travel travel_to(double t, lang::Vec3 from, lang::Vec3 to, double speed, double ramp);
 
+// The user's steering (`steer`, docs/LANGUAGE.md): walking speeds and the turning rate.
+inline constexpr double kSteerForwardSpeed = 1.2;                     // m/s
+inline constexpr double kSteerBackSpeed = 0.6;                        // m/s
+inline constexpr double kSteerTurnRate = 3.14159265358979323846 / 2;  // rad/s: a quarter turn
+
+// A steered path from `start`: walking at `speed` m/s along the heading (negative: backwards)
+// while the heading turns at `turning` rad/s (positive: to the actor's left, toward +x when it
+// faces +z). An arc of a circle, in closed form.
+struct Steered {
+  double start = 0;
+  lang::Vec3 from;
+  double heading = 0;  // at `start`
+  double speed = 0;
+  double turning = 0;
+
+  bool moving() const { return speed != 0 || turning != 0; }
+  double heading_at(double t) const { return heading + turning * (t - start); }
+  lang::Vec3 position(double t) const;
+};
+
 }  // namespace improv::anim

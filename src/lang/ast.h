@@ -158,10 +158,14 @@ enum class CommandKind {
   say,     // say "text"
   show,    // show button "Label" to COMMAND; show slider "Label" for my "mood" [from A to B]
   hide,    // hide "Label"
+  steer,   // steer forward | back | stop | left | right | straight
 };
 
 enum class HoldWord { wait, continue_ };
 enum class WidgetKind { button, slider, choice };
+// How `steer` sets the user's steering: walking (forward, back, stop) or turning (left, right,
+// straight).
+enum class Steer { forward, back, stop, left, right, straight };
 
 struct Command;
 using CommandPtr = std::unique_ptr<Command>;
@@ -185,6 +189,7 @@ struct Command {
   std::vector<CommandPtr> body;            // show button/choice: the command(s) it runs
   ExprPtr low, high;                       // slider range
   std::vector<Name> options;               // choice list options
+  Steer steer = Steer::stop;               // steer
 };
 
 struct Clause {

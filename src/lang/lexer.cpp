@@ -110,6 +110,7 @@ constexpr KeywordEntry kKeywords[] = {
     {"uses", Keyword::uses},
     {"show", Keyword::show},
     {"hide", Keyword::hide},
+    {"steer", Keyword::steer},
     {"button", Keyword::button},
     {"slider", Keyword::slider},
     {"choice", Keyword::choice},

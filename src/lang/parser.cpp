@@ -757,6 +757,11 @@ class Parser {
           command->kind = ast::CommandKind::hide;
           command->name = parse_name("the label of the widget to hide");
           return command;
+        case K::steer:
+          advance();
+          command->kind = ast::CommandKind::steer;
+          command->steer = parse_steer();
+          return command;
         default:
           break;
       }
@@ -764,11 +769,27 @@ class Parser {
     if (!at_name()) {
       fail_expected(
           "a command (an action or script name, do, choose, wait, continue, repeat, "
-          "set, cue, say, show or hide)");
+          "set, cue, say, show, hide or steer)");
     }
     command->name = parse_name("an action or script name");
     parse_run_modifiers(*command);
     return command;
+  }
+
+  ast::Steer parse_steer() {
+    static constexpr std::pair<std::string_view, ast::Steer> kWords[] = {
+        {"forward", ast::Steer::forward}, {"back", ast::Steer::back},
+        {"stop", ast::Steer::stop},       {"left", ast::Steer::left},
+        {"right", ast::Steer::right},     {"straight", ast::Steer::straight}};
+    if (at(T::word)) {
+      for (const auto& [word, steer] : kWords) {
+        if (peek().text == word) {
+          advance();
+          return steer;
+        }
+      }
+    }
+    fail_expected("forward, back, stop, left, right or straight after 'steer'");
   }
 
   void parse_run_modifiers(ast::Command& command) {

@@ -433,6 +433,13 @@ class Printer {
         out += "hide ";
         name(c.name);
         return;
+      case CommandKind::steer: {
+        static constexpr std::string_view kWords[] = {"forward", "back",  "stop",
+                                                      "left",    "right", "straight"};
+        out += "steer ";
+        out += kWords[static_cast<int>(c.steer)];
+        return;
+      }
     }
   }
 

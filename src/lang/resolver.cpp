@@ -1058,6 +1058,10 @@ class Resolver {
         out.kind = CommandKind::hide;
         out.text = intern(c.name);
         break;
+      case ast::CommandKind::steer:
+        out.kind = CommandKind::steer;
+        out.steer = static_cast<Steer>(c.steer);
+        break;
     }
     if (c.target) out.target = compile_target(*c.target);
     if (c.duration) out.duration = compile_duration(*c.duration);

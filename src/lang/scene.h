@@ -204,8 +204,12 @@ enum class CommandKind : std::uint8_t {
   show,
   hide,
   native,  // a native command: Command::native is its index in Natives::commands
+  steer,   // the user's steering: Command::steer
 };
 enum class WidgetKind : std::uint8_t { button, slider, choice };
+// `steer`: forward, back and stop set how the actor walks; left, right and straight how it
+// turns (docs/LANGUAGE.md, "Steering").
+enum class Steer : std::uint8_t { forward, back, stop, left, right, straight };
 
 struct DurationSpec {
   Program seconds;       // empty: no duration
@@ -233,6 +237,7 @@ struct Command {
   Program low, high;                             // slider range
   std::vector<ObjectRef> options;                // show choice
   Id native = kNoId;                             // native: the index in Natives::commands
+  Steer steer = Steer::stop;                     // steer
 };
 
 struct Clause {

@@ -125,6 +125,7 @@ enum class Keyword : std::uint8_t {
   uses,
   show,
   hide,
+  steer,
   button,
   slider,
   choice,

@@ -417,6 +417,9 @@ void Mind::execute(World& world, const lang::Command& c, Runner* runner, bool di
       world.native_command(c.native, actor_,
                            target().kind != lang::ObjectKind::none ? target() : it);
       return;
+    case lang::CommandKind::steer:
+      world.steer(actor_, c.steer);
+      return;
     case lang::CommandKind::show:
     case lang::CommandKind::hide: {
       Event event;

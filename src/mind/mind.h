@@ -35,6 +35,19 @@ class Mind {
   // Runs the commands of `clause` (a user's directive) as this actor, now. Holds are ignored.
   void run_directive(World& world, const lang::Clause& clause);
 
+  // What runs in each of the actor's script groups, in scene order (an inspector shows it):
+  // the script (kNoId while the group is idle) and the index of its current clause.
+  struct Running {
+    Id group = kNoId;
+    Id script = kNoId;
+    std::uint32_t clause = 0;
+  };
+  std::size_t running_count() const { return runners_.size(); }
+  Running running(std::size_t index) const {
+    const Runner& r = runners_[index];
+    return {r.group, r.script, r.clause};
+  }
+
  private:
   struct Hold {
     double until = 0;      // stage time the hold ends (time holds)

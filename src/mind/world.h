@@ -110,6 +110,7 @@ struct Event {
     warning,
     widget_show,
     widget_hide,
+    steer,
   } kind = Kind::warning;
   Id actor = kNoId;
   Id group = kNoId;
@@ -126,6 +127,7 @@ struct Event {
   std::span<const ObjectRef> recipients;  // cue (actors)
   std::string_view text;                  // say, warning, widget label
   const lang::Command* widget = nullptr;  // widget_show
+  double speed = 0, turning = 0;          // steer: m/s and degrees/s (positive: to the left)
 };
 
 // The dense part of the blackboard's properties, which minds read directly on their hot path
@@ -192,6 +194,9 @@ class World {
   // Selects `what` (a script or action) in `actor` now, with `it` as its target; from another
   // actor's cue or a user's directive.
   virtual void cue(Id actor, ObjectRef what, ObjectRef it, Id by) = 0;
+  // The user's steering of `actor` (`steer forward`, `steer left`, ...): one of its two axes,
+  // walking or turning, changes; the other stays.
+  virtual void steer(Id actor, lang::Steer how) = 0;
 
   virtual void emit(const Event& event) = 0;
 

@@ -16,6 +16,7 @@
 #include <set>
 #include <sstream>
 
+#include "server/inspector.h"
 #include "world/directives.h"
 #include "world/stage.h"
 #include "world/trace.h"
@@ -158,7 +159,30 @@ struct ViewerServer::Impl : world::Observer {
       beast::get_lowest_layer(ws_).socket().close(ignored);
     }
 
+    // The actor this client inspects, or kNoId.
+    lang::Id inspected() const { return inspected_; }
+
    private:
+    // A request of the protocol (a JSON object), not a directive: `inspect` for now.
+    void request(const std::string& text) {
+      auto m = nlohmann::json::parse(text, nullptr, false);
+      if (!m.is_object() || m.value("type", "") != "inspect") {
+        return send(server_.error_message("not a request: send {\"type\":\"inspect\",...}"), false);
+      }
+      auto actor = m.find("actor");
+      if (actor == m.end() || actor->is_null()) {
+        inspected_ = lang::kNoId;
+        return;
+      }
+      lang::Id found =
+          actor->is_string() ? server_.actor_named(actor->get<std::string>()) : lang::kNoId;
+      if (found == lang::kNoId) return send(server_.error_message("no such actor"), false);
+      inspected_ = found;
+      send(std::make_shared<const std::string>(
+               inspect_message(server_.stage, found, server_.options.sources)),
+           false);
+    }
+
     void write() {
       const Message& m = queue_.front();
       ws_.binary(m.binary);
@@ -182,6 +206,8 @@ struct ViewerServer::Impl : world::Observer {
         self->buffer_.consume(self->buffer_.size());
         if (!self->ws_.got_text()) {
           self->send(self->server_.error_message("send directives as text messages"), false);
+        } else if (!text.empty() && text.front() == '{') {
+          self->request(text);
         } else {
           self->send(self->server_.direct(text), false);
         }
@@ -194,6 +220,7 @@ struct ViewerServer::Impl : world::Observer {
     beast::flat_buffer buffer_;
     std::deque<Message> queue_;
     bool closed_ = false;
+    lang::Id inspected_ = lang::kNoId;
   };
 
   class HttpSession : public std::enable_shared_from_this<HttpSession> {
@@ -258,6 +285,10 @@ struct ViewerServer::Impl : world::Observer {
     }
     if (stage.steps() + skipped < due) skipped = due - stage.steps();  // let time slip
     if (steps > 0) broadcast(pose_frame(), true);
+    if (steps > 0 && stage.time() >= next_inspect) {
+      next_inspect = stage.time() + 1 / std::max(1e-3, options.inspect_rate);
+      send_inspections();
+    }
     timer.expires_at(started +
                      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
                          static_cast<double>(stage.steps() + skipped + 1) / stage.rate())));
@@ -297,6 +328,30 @@ struct ViewerServer::Impl : world::Observer {
       }
     }
     return std::make_shared<const std::string>(frame);
+  }
+
+  // Each inspecting client gets its actor's inspect message (made once per actor).
+  void send_inspections() {
+    std::map<lang::Id, std::shared_ptr<const std::string>> made;
+    std::vector<std::shared_ptr<Session>> all(sessions.begin(), sessions.end());
+    for (auto& session : all) {
+      lang::Id actor = session->inspected();
+      if (actor == lang::kNoId) continue;
+      auto& message = made[actor];
+      if (!message) {
+        message =
+            std::make_shared<const std::string>(inspect_message(stage, actor, options.sources));
+      }
+      session->send(message, false);
+    }
+  }
+
+  lang::Id actor_named(const std::string& name) const {
+    Symbol symbol = scene.names.find(name);
+    for (lang::Id a = 0; symbol.valid() && a < scene.actors.size(); ++a) {
+      if (scene.actors[a].name == symbol) return a;
+    }
+    return lang::kNoId;
   }
 
   void broadcast(std::shared_ptr<const std::string> bytes, bool binary) {
@@ -394,6 +449,7 @@ struct ViewerServer::Impl : world::Observer {
   std::string frame;
   Clock::time_point started;
   std::uint64_t skipped = 0;  // steps let slip when the stage fell too far behind
+  double next_inspect = 0;    // stage time of the next inspect messages
 };
 
 ViewerServer::ViewerServer(lang::Scene& scene, ServeOptions options)

@@ -21,6 +21,8 @@ struct ServeOptions {
   double rate = 60;                // stage steps per second
   std::uint64_t seed = 0;
   std::size_t max_message = 16 * 1024;  // bytes; a longer client message is refused
+  const SourceSet* sources = nullptr;   // the scene's files, for the inspector (may be null)
+  double inspect_rate = 20;             // inspect messages per second to an inspecting client
 };
 
 class ViewerServer {

@@ -24,7 +24,8 @@ Blackboard::Blackboard(const lang::Scene& scene)
       scripts_(scene.scripts.size()),
       running_(scene.actors.size() * scene.groups.size(), kNoId),
       selections_(scene.actors.size() * scene.groups.size()),
-      finished_(scene.actors.size() * scene.scripts.size(), false) {
+      finished_(scene.actors.size() * scene.scripts.size(), false),
+      steering_(scene.actors.size()) {
   slots_ = scene.property_slots;
   row_base_[0] = 0;
   row_base_[1] = row_base_[0] + scene.actors.size();
@@ -120,6 +121,9 @@ const std::vector<Change>& Blackboard::commit() {
         break;
       case Change::Kind::finished:
         finished_[change.actor * scripts_ + change.script] = true;
+        break;
+      case Change::Kind::steer:
+        steering_[change.actor] = change.steering;
         break;
     }
   }

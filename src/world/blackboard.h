@@ -19,13 +19,20 @@ using mind::Value;
 
 // One change of behaviour state.
 struct Change {
-  enum class Kind : std::uint8_t { property, script, action, finished } kind = Kind::property;
+  enum class Kind : std::uint8_t {
+    property,
+    script,
+    action,
+    finished,
+    steer
+  } kind = Kind::property;
   Id actor = kNoId;
   Id group = kNoId;                // script, action
   Id script = kNoId;               // script (kNoId: the group idles), finished
   PropertyKey key;                 // property
   Value value;                     // property
   anim::SelectionEvent selection;  // action
+  anim::SteeringEvent steering;    // steer: the actor's whole steering from now on
 };
 
 class Blackboard {
@@ -42,6 +49,7 @@ class Blackboard {
     return selections_[actor * groups_ + group];
   }
   bool finished(Id actor, Id script) const { return finished_[actor * scripts_ + script]; }
+  const anim::SteeringEvent& steering(Id actor) const { return steering_[actor]; }
 
   // --- staging ------------------------------------------------------------------------------
   void stage(Change change) { pending_.push_back(std::move(change)); }
@@ -64,6 +72,7 @@ class Blackboard {
   std::vector<Id> running_;                       // [actor][group]
   std::vector<anim::SelectionEvent> selections_;  // [actor][group]
   std::vector<bool> finished_;                    // [actor][script]
+  std::vector<anim::SteeringEvent> steering_;     // [actor]
   std::vector<Change> pending_, committed_;
 };
 

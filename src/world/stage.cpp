@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "anim/locomotion.h"
 #include "base/random.h"
 
 namespace improv::world {
@@ -51,7 +52,8 @@ Stage::Stage(const lang::Scene& scene, StageOptions options)
       extensions_(options.extensions),
       blackboard_(scene),
       bodies_(scene.actors.size()),
-      done_(scene.actors.size() * scene.actions.size(), false) {
+      done_(scene.actors.size() * scene.actions.size(), false),
+      steering_(scene.actors.size()) {
   table_ = blackboard_.table();
   for (const lang::Action& action : scene.actions) {
     can_end_.push_back(action.lasts >= 0 || action.moves_to.has_value() ||
@@ -116,6 +118,9 @@ void Stage::apply_directives() {
 
 void Stage::step_bodies() {
   for (const Change& change : blackboard_.commit()) {
+    if (change.kind == Change::Kind::steer && bodies_[change.actor]) {
+      bodies_[change.actor]->apply(change.steering);
+    }
     if (change.kind != Change::Kind::action) continue;
     if (!change.selection.release) {
       done_[change.actor * scene_.actions.size() + change.selection.action] = false;
@@ -178,6 +183,9 @@ void Stage::select_action(Id actor, Id action, std::optional<lang::ObjectRef> ta
     if (auto where = location(*target)) {
       change.selection.has_target = true;
       change.selection.target = *where;
+      // A walk or a turn takes over from the user's steering (the body settles it).
+      const lang::Action& a = scene_.actions[action];
+      if (a.moves_to || a.turns_toward) steering_[actor] = {};
     }
   }
   blackboard_.stage(change);
@@ -223,6 +231,42 @@ void Stage::cue(Id actor, lang::ObjectRef what, lang::ObjectRef it, Id by) {
   ++cue_depth_;
   minds_[actor].run(*this, what, it, by);
   --cue_depth_;
+}
+
+void Stage::steer(Id actor, lang::Steer how) {
+  anim::SteeringEvent& s = steering_[actor];
+  switch (how) {
+    case lang::Steer::forward:
+      s.speed = anim::kSteerForwardSpeed;
+      break;
+    case lang::Steer::back:
+      s.speed = -anim::kSteerBackSpeed;
+      break;
+    case lang::Steer::stop:
+      s.speed = 0;
+      break;
+    case lang::Steer::left:
+      s.turning = anim::kSteerTurnRate;
+      break;
+    case lang::Steer::right:
+      s.turning = -anim::kSteerTurnRate;
+      break;
+    case lang::Steer::straight:
+      s.turning = 0;
+      break;
+  }
+  s.time = time_;
+  Change change;
+  change.kind = Change::Kind::steer;
+  change.actor = actor;
+  change.steering = s;
+  blackboard_.stage(change);
+  mind::Event event;
+  event.kind = mind::Event::Kind::steer;
+  event.actor = actor;
+  event.speed = s.speed;
+  event.turning = s.turning * 180 / 3.14159265358979323846;
+  emit(event);
 }
 
 void Stage::emit(const mind::Event& event) {

@@ -10,7 +10,6 @@
 #include "mind/mind.h"
 #include "world/blackboard.h"
 
-namespace improv::world {}  // namespace improv::world
 namespace improv {
 class Extensions;
 }
@@ -60,6 +59,7 @@ class Stage final : public mind::World {
   // The body of an actor, or nullptr (a prop without a model, or bodies off).
   const anim::Body* body(Id actor) const { return bodies_[actor].get(); }
   const Blackboard& blackboard() const { return blackboard_; }
+  const mind::Mind& mind(Id actor) const { return minds_[actor]; }
 
   // --- mind::World ---------------------------------------------------------------------------
   double time() const override { return time_; }
@@ -77,6 +77,7 @@ class Stage final : public mind::World {
   void publish_script(Id actor, Id group, Id script) override;
   void finish_script(Id actor, Id script) override;
   void cue(Id actor, lang::ObjectRef what, lang::ObjectRef it, Id by) override;
+  void steer(Id actor, lang::Steer how) override;
   void emit(const mind::Event& event) override;
   void native_command(Id index, Id actor, lang::ObjectRef it) override;
   double native_condition(Id index, Id actor, lang::ObjectRef it) override;
@@ -95,6 +96,7 @@ class Stage final : public mind::World {
   std::vector<lang::Vec3> locations_;                // [actor], published by the bodies
   std::vector<bool> done_;                           // [actor][action], published by the bodies
   std::vector<bool> can_end_;                        // [action]: it lasts, walks or turns
+  std::vector<anim::SteeringEvent> steering_;        // [actor], as staged this step
   std::vector<Directive> directives_;                // sorted by time
   std::size_t next_directive_ = 0;
   std::vector<Observer*> observers_;

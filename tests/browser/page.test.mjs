@@ -1,7 +1,9 @@
 // The page in a real browser (Debian's chromium, driven by playwright-core) against a real
 // `improv serve` on a free loopback port: it loads without console errors, builds its directing
-// panel from the scene, a click directs an actor (the server's event comes back), and a
-// malformed directive gets an error while the stage goes on. Screenshots go to build/screenshots.
+// panel from the scene, a click directs an actor (the server's event comes back) and its arm
+// moves, a malformed directive gets an error while the stage goes on, script widgets and
+// property sliders work, the keyboard steers the user's actor, and the inspector shows why an
+// actor does what it does. Screenshots go to build/screenshots.
 
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
@@ -106,6 +108,48 @@ test('clicking an action directs the actor, and the server says so', async () =>
   await page.close();
 });
 
+test('clicking Wave_left shows up as that selection, and the arm moves between two screenshots', async () => {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+  await page.goto(url);
+  await page.getByText(/stage time/).waitFor();
+  await page.waitForFunction(() => window.improvViewer.partMatrix('Otto', 'L_HAND') !== null);
+  const hand = () => page.evaluate(() => window.improvViewer.partMatrix('Otto', 'L_HAND'));
+  const before = await hand();
+  const box = await page.evaluate(() => {
+    const at = window.improvViewer.project('Otto', 'L_UP_ARM');
+    return { x: Math.max(0, at.x - 120), y: Math.max(0, at.y - 160), width: 240, height: 260 };
+  });
+  const canvas = await page.locator('#stage canvas').boundingBox();
+  const clip = { x: canvas.x + box.x / 1, y: canvas.y + box.y, width: box.width, height: box.height };
+  const first = await page.screenshot({ path: join(shots, 'wave-before.png'), clip });
+  // The Waving group's buttons: Izzy's, Otto's, Elli's, in scene order.
+  await page.getByRole('button', { name: 'Wave_left' }).nth(1).click();
+  await page.getByText(/Otto\s+action\.select\s+Wave_left/).waitFor({ timeout: 10000 });
+  await page.waitForTimeout(1200);  // past the action's fade-in
+  const second = await page.screenshot({ path: join(shots, 'wave-after.png'), clip });
+  const after = await hand();
+  // Column-major: the translation is elements 12, 13, 14. The hand goes up over the head.
+  assert.ok(after[13] - before[13] > 0.3, `the left hand rises (${before[13]} to ${after[13]} m)`);
+  const differing = await page.evaluate(async ([a, b]) => {
+    const load = async (bytes) => createImageBitmap(new Blob([new Uint8Array(bytes)], { type: 'image/png' }));
+    const [x, y] = await Promise.all([load(a), load(b)]);
+    const pixels = (image) => {
+      const c = new OffscreenCanvas(image.width, image.height);
+      const g = c.getContext('2d');
+      g.drawImage(image, 0, 0);
+      return g.getImageData(0, 0, image.width, image.height).data;
+    };
+    const p = pixels(x), q = pixels(y);
+    let n = 0;
+    for (let i = 0; i < p.length; i += 4) {
+      if (Math.abs(p[i] - q[i]) + Math.abs(p[i + 1] - q[i + 1]) + Math.abs(p[i + 2] - q[i + 2]) > 60) n++;
+    }
+    return n;
+  }, [[...first], [...second]]);
+  assert.ok(differing > 300, `the screenshots around Otto's arm differ (${differing} pixels)`);
+  await page.close();
+});
+
 test('a malformed directive gets an error and the stage goes on', async () => {
   const page = await browser.newPage();
   await page.goto(url);
@@ -145,7 +189,7 @@ test('a widget a script shows appears, works, and goes when hidden; a slider set
     await button.waitFor({ timeout: 15000 });
     await button.click();
     await page.getByText(/Sam\s+action\.select\s+Wave/).waitFor({ timeout: 10000 });
-    const slider = page.getByRole('slider', { name: 'Mood' });
+    const slider = page.getByRole('slider', { name: 'Mood', exact: true });
     await slider.fill('0.8');
     await slider.dispatchEvent('change');
     await page.getByText(/Sam\s+property\.set/).waitFor({ timeout: 10000 });
@@ -156,5 +200,89 @@ test('a widget a script shows appears, works, and goes when hidden; a slider set
     await page.close();
   } finally {
     await widgets.stop();
+  }
+});
+
+test('sliders for numeric properties set them and follow the scripts', async () => {
+  const page = await browser.newPage();
+  await page.goto(url);
+  const slider = page.getByRole('slider', { name: 'Otto mood', exact: true });
+  await slider.waitFor();
+  assert.equal(Number(await slider.inputValue()), 0.3, "the slider starts at Otto's mood");
+  await slider.fill('0.9');
+  await slider.dispatchEvent('change');
+  await page.getByText(/Otto\s+property\.set/).waitFor({ timeout: 10000 });
+  // Another page's directive (a user typing) moves this slider too.
+  await page.fill('#directive', '"Otto" set my "mood" to .25');
+  await page.press('#directive', 'Enter');
+  await page.waitForFunction(() =>
+    document.querySelector('input[aria-label="Otto mood"]').value === '0.25', null, { timeout: 10000 });
+  await page.close();
+});
+
+test('the keyboard steers the actor the user controls', async () => {
+  const widgets = await serve(join(source, 'tests', 'browser', 'widgets.improv'));
+  try {
+    const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+    await page.goto(widgets.address);
+    await page.getByText(/steer Sam with the arrow keys/).waitFor();
+    const where = () => page.evaluate(() => {
+      const h = window.improvInspector.history();
+      return h.length ? h[h.length - 1] : null;
+    });
+    await page.waitForFunction(() => window.improvInspector.history().length > 2);
+    const start = await page.evaluate(() => document.querySelector('#inspector').textContent);
+    assert.match(start, /Inspector: Sam/);
+    await page.locator('#stage canvas').click({ position: { x: 5, y: 5 } });
+    await page.keyboard.down('ArrowUp');
+    await page.getByText(/Sam\s+steer/).first().waitFor({ timeout: 10000 });
+    await page.waitForTimeout(1500);
+    await page.keyboard.up('ArrowUp');
+    await page.keyboard.down('ArrowLeft');
+    await page.waitForTimeout(1000);
+    await page.keyboard.up('ArrowLeft');
+    await page.waitForTimeout(500);
+    const location = await page.evaluate(() => [...document.querySelectorAll('#inspector tr.where td')].map((td) => td.textContent));
+    await page.screenshot({ path: join(shots, 'steering.png') });
+    const [x, , z] = location[1].split(' ').map(Number);
+    const heading = parseFloat(location[3]);
+    assert.ok(z > 1.2, `walking forward from the origin goes toward +z (${location[1]})`);
+    assert.ok(Math.abs(x) < 0.2, `and straight (${location[1]})`);
+    assert.ok(heading > 45, `turning left turns the heading up (${location[3]})`);
+    await page.close();
+  } finally {
+    await widgets.stop();
+  }
+});
+
+test('the inspector shows scripts and clauses, weights, properties, decisions and a plot', async () => {
+  const joke = await serve(join(source, 'examples', 'joke.improv'));  // the joke from its start
+  try {
+  const page = await browser.newPage({ viewport: { width: 1400, height: 900 } });
+  await page.goto(joke.address);
+  await page.getByRole('heading', { name: 'Elli' }).click();
+  const inspector = page.locator('#inspector');
+  await inspector.getByText('Inspector: Elli').waitFor();
+  // The joke: Izzy cues Elli to listen; Elli's BEHAVIOR group runs "Listen To Joke".
+  await inspector.locator('table.scripts td', { hasText: 'Listen To Joke' }).waitFor({ timeout: 20000 });
+  assert.match(await inspector.locator('table.scripts').textContent(), /\d+ of \d+/);
+  assert.ok(await inspector.locator('.weight .bar').count() > 10, 'a bar for every action');
+  assert.match(await inspector.locator('table.properties').textContent(), /mood\s*0\.8/);
+  // Listeners choose gestures by a rule: the table shows its candidates, weights and the pick.
+  const decision = inspector.locator('table.decisions tr', { hasText: 'appropriate listening gestures' }).first();
+  await decision.waitFor({ timeout: 20000 });
+  assert.equal(await decision.locator('.picked').count(), 1, 'the pick is marked');
+  const inked = await page.evaluate(() => {
+    const c = document.querySelector('#inspector canvas.plot');
+    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    let n = 0;
+    for (let i = 3; i < d.length; i += 4) if (d[i] > 0) n++;
+    return n;
+  });
+  assert.ok(inked > 500, `the plot draws (${inked} pixels)`);
+  await page.screenshot({ path: join(shots, 'inspector.png') });
+  await page.close();
+  } finally {
+    await joke.stop();
   }
 });

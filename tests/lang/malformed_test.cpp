@@ -19,6 +19,9 @@ const Case kCases[] = {
     // Lexical
     {"define ACTION \"a\" { R_UP_ARM 1.2.3 0 0 { N0 0 0 } }", "malformed number '1.2.3'", 1, 30},
     {"define PLACE \"p\" at 5abc 0 0", "malformed number '5abc'", 1, 21},
+    {"define SCRIPT \"s\" { { steer sideways } }", "forward, back, stop, left, right or straight",
+     1, 29},
+    {"define SCRIPT \"s\" { { steer } }", "forward, back, stop, left, right or straight", 1, 29},
     {"define ACTION \"never closed { }", "unterminated name", 1, 15},
     {"define ACTION \"a\" { } @", "unexpected character '@'", 1, 23},
     {"define ACTION \"a\" { R_UP_ARM . 0 0 { 0 0 0 } }", "decimal point", 1, 30},

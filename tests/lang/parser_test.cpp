@@ -294,6 +294,13 @@ TEST(Parser, ReadsWidgetCommands) {
   EXPECT_EQ(clause("hide \"Tell a joke\""), "hide \"Tell a joke\"");
 }
 
+TEST(Parser, ReadsSteering) {
+  for (const char* word : {"forward", "back", "stop", "left", "right", "straight"}) {
+    EXPECT_EQ(clause(std::string("steer ") + word), std::string("steer ") + word);
+  }
+  EXPECT_EQ(clause("steer forward steer left"), "steer forward | steer left");
+}
+
 TEST(Parser, ReportsEveryBrokenDeclarationInOnePass) {
   auto p = parse(
       "define ACTION \"a\" { R_UP_ARM 1 2 { N0 } }\n"

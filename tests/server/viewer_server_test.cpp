@@ -38,6 +38,7 @@ class Served : public ::testing::Test {
     ServeOptions options;
     options.port = 0;
     options.web_root = (fs::path(IMPROV_SOURCE_DIR) / "web").string();
+    options.sources = &sources_;
     server_ = std::make_unique<ViewerServer>(*scene_, options);
     thread_ = std::thread([this] { server_->run(); });
   }
@@ -167,6 +168,43 @@ TEST_F(Served, AMalformedMessageGetsAnErrorAndTheStageGoesOn) {
   client.ws.binary(false);
   client.ws.write(asio::buffer(std::string("\"Elli\" \"Nod\"")));
   EXPECT_FALSE(client.until({"\"type\":\"ok\""}).empty());
+}
+
+TEST_F(Served, AnInspectingClientGetsItsActorsScriptsWeightsPropertiesAndDofs) {
+  Client client(server_->port());
+  client.ws.write(asio::buffer(std::string(R"({"type":"inspect","actor":"Izzy"})")));
+  // Izzy tells the joke from the start: the BEHAVIOR group runs "Tell Joke", at a clause of the
+  // joke's file.
+  auto m = nlohmann::json::parse(client.until({"\"type\":\"inspect\"", "\"dofs\":{\""}));
+  EXPECT_EQ(m["actor"], "Izzy");
+  ASSERT_FALSE(m["scripts"].empty());
+  EXPECT_EQ(m["scripts"][0]["group"], "BEHAVIOR");
+  EXPECT_EQ(m["scripts"][0]["script"], "Tell Joke");
+  EXPECT_LT(m["scripts"][0]["clause"].get<int>(), m["scripts"][0]["clauses"].get<int>());
+  EXPECT_NE(m["scripts"][0]["file"].get<std::string>().find("joke.improv"), std::string::npos);
+  EXPECT_EQ(m["scripts"][0]["text"].get<std::string>().front(), '{');
+  double stand = -1;
+  for (const auto& group : m["actions"]) {
+    if (group["group"] == "Stances") stand = group["weights"]["Stand"].get<double>();
+  }
+  EXPECT_GE(stand, 0);
+  EXPECT_DOUBLE_EQ(m["properties"]["mood"].get<double>(), 0.7);
+  EXPECT_TRUE(m["dofs"].contains("HEAD.pitch"));  // "Stand" moves the head
+  EXPECT_EQ(m["location"][2], -1);
+  // Others are not sent inspections unless they ask, and a bad request is an error.
+  Client other(server_->port());
+  EXPECT_TRUE(other.until({"\"type\":\"inspect\""}, 200).empty());
+  other.ws.write(asio::buffer(std::string(R"({"type":"inspect","actor":"Nobody"})")));
+  EXPECT_NE(other.until({"\"type\":\"error\""}).find("no such actor"), std::string::npos);
+  other.ws.write(asio::buffer(std::string(R"({"type":"explode"})")));
+  EXPECT_FALSE(other.until({"\"type\":\"error\""}).empty());
+  other.ws.write(asio::buffer(std::string(R"({"type":"inspect","actor":7})")));
+  EXPECT_FALSE(other.until({"\"type\":\"error\""}).empty());
+  // And null stops them.
+  client.ws.write(asio::buffer(std::string(R"({"type":"inspect","actor":null})")));
+  client.ws.write(asio::buffer(std::string("\"Izzy\" \"Nod\"")));
+  EXPECT_FALSE(client.until({"\"type\":\"ok\""}).empty());  // after this, nothing is queued
+  EXPECT_TRUE(client.until({"\"type\":\"inspect\""}, 200).empty());
 }
 
 TEST_F(Served, TextThatIsNotUtf8ClosesThatClientOnly) {

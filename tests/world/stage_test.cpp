@@ -395,5 +395,70 @@ TEST(Stage, AnUngroupedActionForSomeSecondsFadesOutAfterThem) {
   EXPECT_TRUE(released);
 }
 
+// The user's steering (`steer`): walking along the heading, turning about +y, and an arc when
+// both; closed-form, so two step rates put the actor in the same place at the same time.
+struct Steered {
+  lang::Vec3 at;
+  double heading;
+  std::vector<std::string> lines;
+};
+
+Steered steer(const std::string& directives, double seconds, double rate) {
+  SourceSet sources;
+  Diagnostics diagnostics;
+  auto scene = lang::load_scene_text({{"t.improv",
+                                       "define ACTION \"go\" { moves to \"door\" }\n"
+                                       "define PLACE \"door\" at 0 0 -3\n"
+                                       "define ACTOR \"Otto\" { controlled by user at 1 0 2 }"}},
+                                     sources, diagnostics);
+  EXPECT_TRUE(scene) << diagnostics.render(sources);
+  auto parsed = parse_directives("d.txt", directives, *scene, sources, diagnostics);
+  EXPECT_TRUE(parsed) << diagnostics.render(sources);
+  Stage stage(*scene, {rate, 0, true});
+  Lines lines;
+  stage.observe(&lines);
+  for (auto& d : *parsed) stage.direct(d);
+  stage.start();
+  for (int i = 0; i < static_cast<int>(std::llround(seconds * rate)); ++i) stage.step();
+  return {stage.body(0)->location(), stage.body(0)->heading(), std::move(lines.lines)};
+}
+
+TEST(Stage, SteeringForwardWalksAlongTheHeadingAndStops) {
+  Steered s = steer("1 Otto steer forward\n3 Otto steer stop\n", 4, 60);
+  EXPECT_NEAR(s.at.x, 1, 1e-9);
+  EXPECT_NEAR(s.at.z, 2 + 2 * 1.2, 1e-9);  // two seconds at 1.2 m/s toward +z (heading 0)
+  EXPECT_NEAR(s.heading, 0, 1e-12);
+  ASSERT_EQ(s.lines.size(), 2u);
+  EXPECT_EQ(s.lines[0], R"({"t":1,"actor":"Otto","event":"steer","speed":1.2,"turning":0})");
+  EXPECT_EQ(s.lines[1], R"({"t":3,"actor":"Otto","event":"steer","speed":0,"turning":0})");
+}
+
+TEST(Stage, SteeringLeftTurnsAQuarterTurnASecondAndBackWalksBackwards) {
+  Steered turned = steer("0 Otto steer left\n1 Otto steer straight\n", 2, 60);
+  EXPECT_NEAR(turned.heading, 3.14159265358979 / 2, 1e-9);  // facing +x, the actor's left
+  EXPECT_NEAR(turned.at.x, 1, 1e-9);
+  Steered back = steer("0 Otto steer right steer straight steer back\n", 2, 60);
+  EXPECT_NEAR(back.heading, 0, 1e-12);  // the last word of each axis wins
+  EXPECT_NEAR(back.at.z, 2 - 2 * 0.6, 1e-9);
+}
+
+TEST(Stage, SteeringAndTurningAtOnceWalksAnArcTheSameAtAnyStepRate) {
+  // A quarter turn while walking: an arc of radius 1.2 / (π/2) m, ending a radius to the left
+  // (+x) and a radius ahead (+z).
+  const std::string d = "0 Otto steer forward steer left\n1 Otto steer straight steer stop\n";
+  Steered a = steer(d, 2, 60), b = steer(d, 2, 48);
+  const double r = 1.2 / (3.14159265358979323846 / 2);
+  EXPECT_NEAR(a.at.x, 1 + r, 1e-9);
+  EXPECT_NEAR(a.at.z, 2 + r, 1e-9);
+  EXPECT_DOUBLE_EQ(a.at.x, b.at.x);
+  EXPECT_DOUBLE_EQ(a.at.z, b.at.z);
+}
+
+TEST(Stage, AWalkTakesOverFromSteering) {
+  Steered s = steer("0 Otto steer forward steer left\n0.5 Otto do \"go\"\n", 12, 60);
+  EXPECT_NEAR(s.at.x, 0, 0.06);  // arrived at the door, not still circling
+  EXPECT_NEAR(s.at.z, -3, 0.06);
+}
+
 }  // namespace
 }  // namespace improv::world

@@ -1,0 +1,108 @@
+// The directing panel, made from the scene's hello (docs/PROTOCOL.md): for each actor its
+// action and script groups with their members as buttons and its numeric properties as
+// sliders; and the widgets that scripts show and hide. Every control sends a directive.
+
+export function quote(name) {
+  return '"' + name.replaceAll('\\', '\\\\').replaceAll('"', '\\"') + '"';
+}
+
+function element(tag, properties = {}, ...children) {
+  const e = Object.assign(document.createElement(tag), properties);
+  e.append(...children);
+  return e;
+}
+
+// A slider's range for a property that starts at `value`: 0 to 1 for the usual weights and
+// moods, else wide enough to halve or double it either way.
+function range(value) {
+  if (value >= 0 && value <= 1) return [0, 1];
+  const reach = Math.max(1, Math.abs(value) * 2);
+  return [value < 0 ? -reach : Math.min(0, -reach / 2), reach];
+}
+
+export function createPanel({ cast, widgets, send, onInspect }) {
+  const sliders = new Map();  // "actor\nproperty" -> the slider showing it
+
+  function propertySlider(actor, name, value) {
+    const [low, high] = range(value);
+    const input = element('input', { type: 'range', min: low, max: high, step: (high - low) / 100,
+                                     value });
+    input.setAttribute('aria-label', `${actor} ${name}`);
+    const shown = element('span', { className: 'value', textContent: value.toFixed(2) });
+    input.oninput = () => { shown.textContent = Number(input.value).toFixed(2); };
+    input.onchange = () => send(`${quote(actor)} set my ${quote(name)} to ${input.value}`);
+    sliders.set(actor + '\n' + name, { input, shown });
+    return element('label', { className: 'property' }, element('span', { textContent: name }),
+                   input, shown);
+  }
+
+  function setScene(hello) {
+    cast.textContent = '';
+    sliders.clear();
+    for (const actor of hello.actors) {
+      const heading = element('h2', { textContent: actor.name + (actor.player ? ' (you)' : ''),
+                                      title: 'inspect ' + actor.name });
+      heading.onclick = () => onInspect(actor.name);
+      cast.append(heading);
+      for (const group of actor.groups) {
+        if (group.implicit) continue;
+        const div = element('div', { className: 'group' },
+                            element('b', { textContent: group.name }));
+        for (const member of group.members) {
+          const button = element('button', { textContent: member });
+          button.onclick = () => send(`${quote(actor.name)} ${quote(member)}`);
+          div.append(button);
+        }
+        cast.append(div);
+      }
+      const numbers = Object.entries(actor.properties);
+      if (numbers.length) {
+        const div = element('div', { className: 'group' }, element('b', { textContent: 'properties' }));
+        for (const [name, value] of numbers) div.append(propertySlider(actor.name, name, value));
+        cast.append(div);
+      }
+    }
+  }
+
+  // A property.set event: the slider follows what the scripts (or another page) set.
+  function propertySet(m) {
+    const slider = sliders.get(m.owner + '\n' + m.property);
+    if (!slider || m.argument !== undefined || typeof m.value !== 'number') return;
+    const input = slider.input;
+    if (m.value < Number(input.min)) input.min = m.value;
+    if (m.value > Number(input.max)) input.max = m.value;
+    input.value = m.value;
+    slider.shown.textContent = m.value.toFixed(2);
+  }
+
+  // Author-defined widgets: what a script shows, bound to a directive for its actor.
+  const widgetId = (actor, label) => 'widget-' + encodeURIComponent(actor + '\n' + label);
+
+  function showWidget(m) {
+    const id = widgetId(m.actor, m.label);
+    document.getElementById(id)?.remove();
+    const div = element('div', { className: 'widget', id });
+    if (m.widget === 'button') {
+      const button = element('button', { textContent: m.label });
+      button.onclick = () => send(`${quote(m.actor)} ${m.command}`);
+      div.append(button);
+    } else if (m.widget === 'slider') {
+      const input = element('input', { type: 'range', min: m.low, max: m.high,
+                                       step: (m.high - m.low) / 100 });
+      input.setAttribute('aria-label', m.label);
+      input.onchange = () => send(`${quote(m.actor)} set ${m.property} to ${input.value}`);
+      div.append(element('label', { textContent: m.label }, input));
+    } else if (m.widget === 'choice') {
+      const select = element('select');
+      select.setAttribute('aria-label', m.label);
+      for (const option of ['', ...m.options]) select.append(new Option(option, option));
+      select.onchange = () => { if (select.value) send(`${quote(m.actor)} ${quote(select.value)}`); };
+      div.append(element('label', { textContent: m.label }, select));
+    }
+    widgets.append(div);
+  }
+
+  function hideWidget(m) { document.getElementById(widgetId(m.actor, m.label))?.remove(); }
+
+  return { setScene, propertySet, showWidget, hideWidget };
+}
