@@ -166,6 +166,7 @@ export function createInspector(root, { request }) {
       const v = h.dofs[d];
       if (v !== undefined) { low = Math.min(low, v); high = Math.max(high, v); }
     }
+    if (!Number.isFinite(low)) { low = 0; high = 0; }  // no DOF to plot yet
     if (!(high > low)) { low -= 1; high += 1; }
     const lines = (top, h, names, value, lo, hi) => names.forEach((name, i) => {
       g.strokeStyle = colours[i % colours.length];

@@ -23,7 +23,7 @@ export function createViewer(container) {
   const sun = new THREE.DirectionalLight('#ffffff', 2.2);
   sun.position.set(4, 8, 5);
   sun.castShadow = true;
-  sun.shadow.mapSize.set(2048, 2048);
+  sun.shadow.mapSize.set(1024, 1024);
   sun.shadow.radius = 4;
   Object.assign(sun.shadow.camera, { left: -8, right: 8, top: 8, bottom: -8 });
   scene.add(sun);
@@ -36,8 +36,8 @@ export function createViewer(container) {
   grid.position.y = 0.001;
   scene.add(grid);
 
-  let actors = [];  // [{ name, parts: [Object3D], names: [part names], faces }] by actor index
-  const pickable = [];  // meshes, each with userData.actor (its actor's name)
+  let actors = [];  // by actor index: { name, joints: [Matrix4], shapes, faces, names }
+  const pickable = [];  // the instanced meshes
   let picked = () => {};
 
   function label(text, at) {
@@ -57,48 +57,80 @@ export function createViewer(container) {
 
   function geometry(shape) {
     switch (shape) {
-      case 'sphere': case 'face': return new THREE.SphereGeometry(0.5, 24, 16);
-      case 'cylinder': return new THREE.CylinderGeometry(0.5, 0.5, 1, 20);
+      case 'sphere': case 'face': return new THREE.SphereGeometry(0.5, 16, 12);
+      case 'cylinder': return new THREE.CylinderGeometry(0.5, 0.5, 1, 14);
       default: return new THREE.BoxGeometry(1, 1, 1);
     }
   }
 
+  // Every part of every actor is one instance of a mesh shared by all parts of its shape and
+  // colour, so a crowd costs a few draw calls, not one a part. An instance's matrix is its
+  // part's joint frame (from the pose frames) times the part's own centre and size.
+  const batches = new Map();  // "shape colour" -> { parts: [{ actor, local }], mesh }
+  const dark = new THREE.MeshStandardMaterial({ color: '#302020' });
+  const face = {
+    mouth: new THREE.BoxGeometry(0.08, 0.012, 0.01),
+    eye: new THREE.SphereGeometry(0.016, 12, 8),
+  };
+
+  function batch(key, make) {
+    if (!batches.has(key)) batches.set(key, { make, parts: [], mesh: null });
+    return batches.get(key);
+  }
+
+  // One instance: which batch, its index there, and its matrix in the joint's frame.
+  function instance(key, make, actorName, local) {
+    const b = batch(key, make);
+    b.parts.push({ actor: actorName, local });
+    return { batch: b, index: b.parts.length - 1, local };
+  }
+
   function setScene(hello) {
     for (const place of hello.places) if (place.name !== 'Camera') label(place.name, place.at);
-    actors = [];
+    for (const b of batches.values()) scene.remove(b.mesh);
+    batches.clear();
     pickable.length = 0;
+    actors = [];
     for (const actor of hello.actors) {
-      const parts = [], faces = [];
+      const joints = [], shapes = [], faces = [];
       for (const part of actor.parts) {
-        const joint = new THREE.Object3D();
-        joint.matrixAutoUpdate = false;
-        const material = new THREE.MeshStandardMaterial({ color: part.color, roughness: 0.6 });
-        const mesh = new THREE.Mesh(geometry(part.shape), material);
-        mesh.scale.set(...part.size);
-        mesh.position.set(...part.center);
-        mesh.castShadow = true;
-        mesh.userData.actor = actor.name;
-        pickable.push(mesh);
-        joint.add(mesh);
+        const local = new THREE.Matrix4().compose(new THREE.Vector3(...part.center),
+                                                  new THREE.Quaternion(),
+                                                  new THREE.Vector3(...part.size));
+        const shape = part.shape === 'face' ? 'sphere' : part.shape;
+        shapes.push(instance(`${shape} ${part.color}`, () => [
+          geometry(shape), new THREE.MeshStandardMaterial({ color: part.color, roughness: 0.6 })],
+          actor.name, local));
+        joints.push(new THREE.Matrix4());
         if (part.shape === 'face') {
-          const dark = new THREE.MeshStandardMaterial({ color: '#302020' });
-          const mouth = new THREE.Mesh(new THREE.BoxGeometry(0.08, 0.012, 0.01), dark);
-          mouth.position.set(part.center[0], part.center[1] - part.size[1] * 0.22, part.center[2] + part.size[2] * 0.5);
-          const eyes = [-1, 1].map((side) => {
-            const eye = new THREE.Mesh(new THREE.SphereGeometry(0.016, 12, 8), dark);
-            eye.position.set(part.center[0] + side * part.size[0] * 0.2, part.center[1] + part.size[1] * 0.08,
-                             part.center[2] + part.size[2] * 0.46);
-            joint.add(eye);
-            return eye;
-          });
-          joint.add(mouth);
-          faces.push({ mouth, eyes, y: mouth.position.y });
+          const [cx, cy, cz] = part.center, [sx, sy, sz] = part.size;
+          const mouthAt = new THREE.Vector3(cx, cy - sy * 0.22, cz + sz * 0.5);
+          const mouth = instance('mouth', () => [face.mouth, dark], actor.name, new THREE.Matrix4());
+          const eyes = [-1, 1].map((side) => instance('eye', () => [face.eye, dark], actor.name,
+            new THREE.Matrix4().makeTranslation(cx + side * sx * 0.2, cy + sy * 0.08, cz + sz * 0.46)));
+          faces.push({ part: joints.length - 1, mouth, mouthAt, eyes });
         }
-        scene.add(joint);
-        parts.push(joint);
       }
-      actors[actor.index] = { name: actor.name, parts, names: actor.parts.map((p) => p.name), faces };
+      actors[actor.index] = { name: actor.name, joints, shapes, faces,
+                              names: actor.parts.map((p) => p.name) };
     }
+    for (const b of batches.values()) {
+      const [shape, material] = b.make();
+      b.mesh = new THREE.InstancedMesh(shape, material, b.parts.length);
+      b.mesh.castShadow = true;
+      b.mesh.frustumCulled = false;  // instances move anywhere; the bounds are not kept
+      b.mesh.instanceMatrix.setUsage(THREE.DynamicDrawUsage);
+      const hidden = new THREE.Matrix4().makeScale(0, 0, 0);  // until the first pose
+      for (let i = 0; i < b.parts.length; i++) b.mesh.setMatrixAt(i, hidden);
+      scene.add(b.mesh);
+      pickable.push(b.mesh);
+    }
+  }
+
+  const m = new THREE.Matrix4(), scaled = new THREE.Matrix4();
+  function place(inst, joint, local) {
+    inst.batch.mesh.setMatrixAt(inst.index, m.multiplyMatrices(joint, local));
+    inst.batch.mesh.instanceMatrix.needsUpdate = true;
   }
 
   // A pose frame: "IMPV", version, time, then every actor with a body (docs/PROTOCOL.md).
@@ -111,23 +143,28 @@ export function createViewer(container) {
     for (let a = 0; a < count; a++) {
       const index = view.getUint32(at, true), parts = view.getUint32(at + 4, true);
       at += 8;
-      const matrices = new Float32Array(buffer.slice(at, at + parts * 64));
+      const matrices = new Float32Array(buffer, at, parts * 16);
       at += parts * 64;
       const deforms = view.getUint32(at, true);
       at += 4;
-      const weights = new Float32Array(buffer.slice(at, at + deforms * 4));
+      const weights = new Float32Array(buffer, at, deforms);
       at += deforms * 4;
       const actor = actors[index];
       if (!actor) continue;
-      for (let p = 0; p < parts && p < actor.parts.length; p++) {
-        actor.parts[p].matrix.fromArray(matrices, p * 16);
-        actor.parts[p].matrixWorldNeedsUpdate = true;
+      for (let p = 0; p < parts && p < actor.joints.length; p++) {
+        actor.joints[p].fromArray(matrices, p * 16);
+        place(actor.shapes[p], actor.joints[p], actor.shapes[p].local);
       }
-      for (const face of actor.faces) {
+      for (const f of actor.faces) {
         const smile = weights[0] ?? 0, blink = weights[1] ?? 0;
-        face.mouth.scale.set(1 + 0.35 * smile, 1 + 2 * Math.abs(smile), 1);
-        face.mouth.position.y = face.y + 0.012 * smile;
-        for (const eye of face.eyes) eye.scale.y = Math.max(0.1, 1 - blink);
+        const joint = actor.joints[f.part];
+        scaled.makeScale(1 + 0.35 * smile, 1 + 2 * Math.abs(smile), 1)
+          .setPosition(f.mouthAt.x, f.mouthAt.y + 0.012 * smile, f.mouthAt.z);
+        place(f.mouth, joint, scaled);
+        for (const eye of f.eyes) {
+          scaled.makeScale(1, Math.max(0.1, 1 - blink), 1).premultiply(eye.local);
+          place(eye, joint, scaled);
+        }
       }
     }
   }
@@ -143,7 +180,9 @@ export function createViewer(container) {
                                  -((e.clientY - box.top) / box.height) * 2 + 1);
     raycaster.setFromCamera(at, camera);
     const hit = raycaster.intersectObjects(pickable, false)[0];
-    if (hit) picked(hit.object.userData.actor);
+    if (!hit) return;
+    const b = [...batches.values()].find((x) => x.mesh === hit.object);
+    if (b && hit.instanceId !== undefined) picked(b.parts[hit.instanceId].actor);
   });
 
   // Where a part of an actor is on the canvas, in canvas pixels (for tests and tools).
@@ -151,14 +190,14 @@ export function createViewer(container) {
     const actor = actors.find((a) => a?.name === actorName);
     const p = actor?.names.indexOf(partName);
     if (p === undefined || p < 0) return null;
-    const v = new THREE.Vector3().setFromMatrixPosition(actor.parts[p].matrix).project(camera);
+    const v = new THREE.Vector3().setFromMatrixPosition(actor.joints[p]).project(camera);
     const { width, height } = renderer.domElement;
     return { x: (v.x + 1) / 2 * width, y: (1 - v.y) / 2 * height };
   }
   function partMatrix(actorName, partName) {
     const actor = actors.find((a) => a?.name === actorName);
     const p = actor?.names.indexOf(partName);
-    return p === undefined || p < 0 ? null : [...actor.parts[p].matrix.elements];
+    return p === undefined || p < 0 ? null : [...actor.joints[p].elements];
   }
 
   let frames = 0;
@@ -176,6 +215,8 @@ export function createViewer(container) {
     renderer.render(scene, camera);
     frames++;
   });
-  return { setScene, setPose, frames: () => frames, canvas: renderer.domElement, project,
+  // What a frame costs the GPU: draw calls and triangles of the last frame.
+  const stats = () => ({ calls: renderer.info.render.calls, triangles: renderer.info.render.triangles });
+  return { setScene, setPose, frames: () => frames, stats, canvas: renderer.domElement, project,
            partMatrix, onPick(callback) { picked = callback; } };
 }

@@ -13,12 +13,34 @@ using world::json::quote;
 // Weights and DOFs to four places: enough to see, and short.
 void rounded(std::string& out, float value) { number(out, std::round(value * 1e4) / 1e4); }
 
-std::string_view trim(std::string_view text) {
-  while (!text.empty() && (text.front() == ' ' || text.front() == '\t')) text.remove_prefix(1);
-  while (!text.empty() && (text.back() == ' ' || text.back() == '\t' || text.back() == '\r')) {
-    text.remove_suffix(1);
+// The text of the clause that starts at `pos`: its braces and what they hold (to the end of the
+// line for an unbraced clause), on one line, at most kClauseText bytes.
+constexpr std::size_t kClauseText = 160;
+
+std::string clause_text(const SourceFile& file, const SourcePos& pos) {
+  std::string_view text = file.text();
+  std::string_view line = file.line(pos.line);
+  std::size_t at = static_cast<std::size_t>(line.data() - text.data()) + pos.column - 1;
+  std::string out;
+  int depth = 0;
+  bool quoted = false, braced = at < text.size() && text[at] == '{';
+  for (std::size_t i = at; i < text.size() && out.size() < kClauseText; ++i) {
+    char c = text[i];
+    if (!braced && c == '\n') break;
+    if (c == '\n' || c == '\r' || c == '\t') c = ' ';
+    if (c == ' ' && !out.empty() && out.back() == ' ') continue;
+    out += c;
+    if (c == '"') quoted = !quoted;
+    if (quoted) continue;
+    if (c == '{') ++depth;
+    if (c == '}' && --depth == 0) break;
   }
-  return text;
+  if (out.size() >= kClauseText) {  // cut on a character's first byte: the text stays UTF-8
+    while (!out.empty() && (static_cast<unsigned char>(out.back()) & 0xC0) == 0x80) out.pop_back();
+    if (!out.empty() && static_cast<unsigned char>(out.back()) >= 0xC0) out.pop_back();
+    out += "…";
+  }
+  return out;
 }
 
 void scripts(std::string& out, const world::Stage& stage, lang::Id actor,
@@ -48,7 +70,7 @@ void scripts(std::string& out, const world::Stage& stage, lang::Id actor,
         quote(out, file.path());
         out += ",\"line\":" + std::to_string(pos.line);
         out += ",\"text\":";
-        quote(out, trim(file.line(pos.line)));
+        quote(out, clause_text(file, pos));
       }
     }
     out += '}';
