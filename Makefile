@@ -43,6 +43,7 @@ fuzz: setup
 
 bench: build
 	@$(BUILD)/bench/improv_bench
+	@node bench/page/frame_rate.mjs $(BUILD)/improv
 
 clean:
 	rm -rf $(BUILD) $(FUZZ_BUILD) $(BUILD).configure.log $(FUZZ_BUILD).configure.log
