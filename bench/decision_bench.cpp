@@ -36,7 +36,9 @@ std::string listening_scene() {
   return text;
 }
 
-void BM_RuleImprov(benchmark::State& state) {
+// Improv judges a choice's candidates together (mind::rule_weights, as mind::choose does);
+// `one_by_one` calls mind::rule_weight for each candidate instead.
+void rule_improv(benchmark::State& state, bool one_by_one) {
   improv::SourceSet sources;
   improv::Diagnostics diagnostics;
   auto scene =
@@ -50,16 +52,31 @@ void BM_RuleImprov(benchmark::State& state) {
   improv::mind::Scratch scratch;
   improv::mind::Context context{stage, 0, {}, random, scratch};
   const improv::lang::Rule& rule = scene->rules[0];
+  std::vector<improv::lang::ObjectRef> candidates;
+  for (improv::lang::Id a = 0; a < kActions; ++a) {
+    candidates.push_back({improv::lang::ObjectKind::action, a});
+  }
+  std::vector<double> weights(kActions);
   double total = 0;
   for (auto _ : state) {
-    for (improv::lang::Id a = 0; a < kActions; ++a) {
-      total += improv::mind::rule_weight(rule, {improv::lang::ObjectKind::action, a}, context);
+    if (one_by_one) {
+      for (const improv::lang::ObjectRef& candidate : candidates) {
+        total += improv::mind::rule_weight(rule, candidate, context);
+      }
+    } else {
+      improv::mind::rule_weights(rule, candidates, weights, context);
+      for (double w : weights) total += w;
     }
   }
   benchmark::DoNotOptimize(total);
   state.SetItemsProcessed(state.iterations() * kActions);
 }
+
+void BM_RuleImprov(benchmark::State& state) { rule_improv(state, false); }
 BENCHMARK(BM_RuleImprov);
+
+void BM_RuleImprovOneByOne(benchmark::State& state) { rule_improv(state, true); }
+BENCHMARK(BM_RuleImprovOneByOne);
 
 // The same rule as a Lua author would write it: properties in tables, looked up by name.
 constexpr const char* kLuaRule = R"lua(

@@ -9,6 +9,7 @@ add_executable(improv_tests
   lang/malformed_test.cpp
   apps/check_test.cpp
   apps/extension_test.cpp
+  mind/decision_test.cpp
   mind/fuzzy_test.cpp
   world/stage_test.cpp
   signal/interpolant_gather_test.cpp

@@ -45,6 +45,8 @@ class Resolver {
       for (const auto& decl : file.actors) define_actor(decl);
     }
     check_parts();
+    // Last, when every subset a rule names has its condition, whichever file defined it.
+    for (Rule& rule : scene_.rules) rule.code = compile_rule(scene_, rule);
   }
 
   std::optional<Clause> commands(const std::vector<ast::CommandPtr>& list) {

@@ -298,11 +298,72 @@ struct RuleSection {
   std::vector<std::pair<Id, double>> factors;  // (condition, influence)
 };
 
+// What a flat node of a compiled rule reads: a number, or the property in `slot` of `me` (the
+// judge), `it` (the candidate) or a named object, owners resolved at load so that judging a
+// candidate reads the dense property table straight away.
+struct RuleOperand {
+  enum class Kind : std::uint8_t { number, mine, its, object } kind = Kind::number;
+  ObjectRef object;                  // object
+  std::uint32_t slot = 0xffffffffu;  // mine, its, object: Scene::slot_of the property's name
+  double number = 0;                 // number
+};
+
+// One node of a compiled rule: the conditions of a factor or a subset in postfix order, run on
+// a small stack of truths. A leaf that finds a value it cannot judge flat (a property that is
+// not a number, or not in the table) judges `condition` the general way instead, so the result
+// is always that of truth(condition).
+struct RuleNode {
+  enum class Kind : std::uint8_t {
+    compare,    // equals, greater_than or less_than of four flat operands: left, right, spreads
+    is_tag,     // left (mine, its, object) names the owner and the tag's slot
+    condition,  // any other condition: judged by truth(condition), with whatever it reads
+    both,       // the lesser of the two truths on top of the stack
+    either,     // the greater of the two
+    negation,   // 1 - the truth on top, clamped to [0, 1] first
+  };
+  Kind kind = Kind::condition;
+  ConditionKind comparison = ConditionKind::equals;  // compare
+  bool negated = false;                              // compare, is_tag
+  Id condition = kNoId;                              // the condition this node judges
+  RuleOperand left, right, below, above;             // compare; is_tag: left. Absent spreads are 0
+};
+
+// The stack of truths a compiled condition needs at most; deeper conditions are one
+// Kind::condition node.
+inline constexpr std::uint32_t kMaxRuleStack = 8;
+
+// A decision rule compiled flat at load (compile_rule), for the behavior engine's hot path:
+// every factor's and subset's condition as a run of RuleNodes. Conditions whose parts have
+// effects (a `choose` inside, a native condition) stay whole, one Kind::condition node, so that
+// they run exactly as truth() runs them.
+struct RuleCode {
+  struct Run {
+    std::uint32_t first = 0, count = 0;  // in nodes; count 0: none
+  };
+  struct Factor {
+    Run condition;
+    double influence = 1;
+  };
+  struct Section {
+    bool shared = true;  // RuleSection::subset is kNoId
+    Run subset;          // the subset's condition (none: the subset has no condition)
+    double scale = 1;
+    std::uint32_t factors_first = 0, factors_count = 0;  // in factors
+  };
+  std::vector<RuleNode> nodes;
+  std::vector<Factor> factors;
+  std::vector<Section> sections;  // as Rule::sections
+  std::uint32_t slots = 0;        // 1 + the highest slot a node reads of `me` or `it`; 0: none
+  bool effects = false;           // some condition has effects: judge candidates one by one
+  bool compiled = false;          // false: judge by Rule::sections (a rule built by hand)
+};
+
 struct Rule {
   Symbol name;
   SourcePos pos;
   std::vector<RuleSection> sections;
   bool has_subsets = false;
+  RuleCode code;  // the same rule compiled flat, once every condition of the scene is resolved
 };
 
 struct SubsetDef {
@@ -382,5 +443,8 @@ struct Scene {
   // One line saying what the scene holds, as `improv check` prints it.
   std::string summary() const;
 };
+
+// `rule` compiled flat (RuleCode), from the scene's conditions and subsets.
+RuleCode compile_rule(const Scene& scene, const Rule& rule);
 
 }  // namespace improv::lang
