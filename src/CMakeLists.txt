@@ -15,6 +15,7 @@ add_library(improv_lang
   lang/printer.cpp
   lang/prelude.cpp
   lang/resolver.cpp
+  lang/rule_code.cpp
   lang/scene.cpp
   lang/loader.cpp
 )
