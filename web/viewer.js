@@ -135,6 +135,11 @@ export function createViewer(container) {
 
   // A pose frame: "IMPV", version, time, then every actor with a body (docs/PROTOCOL.md).
   function setPose(buffer) {
+    const t0 = performance.now();
+    pose(buffer);
+    scriptMs += performance.now() - t0;
+  }
+  function pose(buffer) {
     const view = new DataView(buffer);
     if (view.getUint32(0, true) !== 0x56504d49) return;
     let at = 16;
@@ -211,12 +216,16 @@ export function createViewer(container) {
   }
   new ResizeObserver(resize).observe(container);
   resize();
+  let scriptMs = 0;  // main-thread time spent in setPose and render, summed
   renderer.setAnimationLoop(() => {
+    const t0 = performance.now();
     renderer.render(scene, camera);
+    scriptMs += performance.now() - t0;
     frames++;
   });
-  // What a frame costs the GPU: draw calls and triangles of the last frame.
-  const stats = () => ({ calls: renderer.info.render.calls, triangles: renderer.info.render.triangles });
+  // What frames cost: draw calls and triangles of the last one, and the main thread's time.
+  const stats = () => ({ calls: renderer.info.render.calls, triangles: renderer.info.render.triangles,
+                         scriptMs });
   return { setScene, setPose, frames: () => frames, stats, canvas: renderer.domElement, project,
            partMatrix, onPick(callback) { picked = callback; } };
 }

@@ -65,14 +65,17 @@ try {
                                null, { timeout: 60000 });
     await page.waitForTimeout(2000);  // warm up
     const f0 = await page.evaluate(() => window.improvViewer.frames());
+    const s0 = await page.evaluate(() => window.improvViewer.stats().scriptMs);
     const t0 = Date.now();
     await page.waitForTimeout(seconds * 1000);
     const f1 = await page.evaluate(() => window.improvViewer.frames());
     const fps = (f1 - f0) / ((Date.now() - t0) / 1000);
-    const { calls, triangles } = await page.evaluate(() => window.improvViewer.stats());
+    const { calls, triangles, scriptMs } = await page.evaluate(() => window.improvViewer.stats());
+    const busy = (scriptMs - s0) / (Date.now() - t0);  // share of the window
     const size = await page.evaluate(() => [window.improvViewer.canvas.width, window.improvViewer.canvas.height]);
     console.log(`${n} actors: ${fps.toFixed(1)} frames per second, ${calls} draw calls and ` +
-                `${triangles} triangles a frame, canvas ${size[0]}×${size[1]}`);
+                `${triangles} triangles a frame, canvas ${size[0]}×${size[1]}, ` +
+                `the page's script (poses and render calls) ${(busy * 100).toFixed(1)} % of the time`);
     await page.close();
     await served.stop();
   }
