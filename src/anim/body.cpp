@@ -22,6 +22,8 @@
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <memory_resource>
 #include <vector>
 
 #include "anim/compositor.h"
@@ -38,6 +40,9 @@ namespace improv::anim {
 namespace {
 
 constexpr std::uint32_t kNone = 0xffffffffu;
+// A body's arena (Body::State::arena) starts this large: a humanoid playing a few dozen actions
+// fits in it.
+constexpr std::size_t kArenaBytes = 24 * 1024;
 constexpr double kNever = std::numeric_limits<double>::infinity();
 
 // One channel, resolved: value = low + span · interpolant.
@@ -85,6 +90,14 @@ struct GroupSlot {
 
   // --- state
   std::uint32_t leader = kNone;
+  // From this time on every member's weight is where its curve ends: the leader's 1, the
+  // others' 0. Once a step has seen that (`settled`), steps visit the leader only.
+  double settles = 0;
+  bool settled = false;
+  void retargeted(const WeightCurve& curve) {
+    settles = std::max(settles, curve.start + curve.duration);
+    settled = false;
+  }
   double end_time = kNever;       // when the leader ends by itself (lasts, arrival, turn)
   std::uint32_t pending = kNone;  // where a buffered transition goes on to
   double pending_time = kNever;
@@ -111,31 +124,42 @@ struct Body::State {
   const lang::Scene* scene = nullptr;
   std::uint64_t seed = 0;
   std::uint64_t instances = 0;
-  body::Skeleton skeleton;
-  std::vector<std::uint32_t> slot_of_action;  // scene action id → slot, kNone
-  std::vector<ActionSlot> actions;
-  std::vector<GroupSlot> groups;  // back to front
-  std::vector<std::uint32_t> members;
-  std::vector<std::uint32_t> touched;
-  std::vector<CompiledChannel> channels;
-  std::vector<IkEntry> ik;
-  std::vector<ChainCover> chain_covers;  // by group, then by entry
-  std::vector<double> property_values;   // scratch: one program's properties
+  lang::Id model = lang::kNoId;
+  // The model's skeleton, read-only: shared by the bodies of one model (Body's `like`).
+  std::shared_ptr<const body::Skeleton> skeleton;
+  // Everything a step reads and writes of this body lies in one arena, allocated once: a crowd's
+  // steps then walk each body's memory in a few runs instead of chasing dozens of allocations.
+  std::pmr::monotonic_buffer_resource arena{kArenaBytes};
+  template <typename T>
+  using Array = std::pmr::vector<T>;
+  Array<std::uint32_t> slot_of_action{&arena};  // scene action id → slot, kNone
+  Array<ActionSlot> actions{&arena};
+  Array<GroupSlot> groups{&arena};  // back to front
+  Array<std::uint32_t> members{&arena};
+  Array<std::uint32_t> touched{&arena};
+  // The channels of every action the body plays, read-only after construction: bodies of one
+  // model playing the same groups share one copy (Body's `like`), so a crowd's steps find them
+  // in the cache.
+  std::shared_ptr<const std::vector<CompiledChannel>> channels;
+  Array<IkEntry> ik{&arena};
+  Array<ChainCover> chain_covers{&arena};  // by group, then by entry
+  Array<double> property_values{&arena};   // scratch: one program's properties
   // Scratch: the step's noise points (signal::interpolant_gather).
-  std::vector<std::uint8_t> gather_octaves;
-  std::vector<double> gather_times;
-  std::vector<signal::NoiseSeed> gather_seeds;
-  std::vector<float> gather_x, gather_y, gather_z, gather_out;
+  Array<std::uint8_t> gather_octaves{&arena};
+  Array<double> gather_times{&arena};
+  Array<signal::NoiseSeed> gather_seeds{&arena};
+  Array<float> gather_x{&arena}, gather_y{&arena}, gather_z{&arena}, gather_out{&arena};
 
   // Per DOF.
-  std::vector<float> value, coverage, sum, weight_sum, dofs;
-  std::vector<std::uint8_t> driven;
+  Array<float> value{&arena}, coverage{&arena}, sum{&arena}, weight_sum{&arena}, dofs{&arena};
+  Array<std::uint8_t> driven{&arena};
   // Per part.
-  std::vector<body::Mat3> local;
-  std::vector<body::Transform> model_space;
-  std::vector<std::uint8_t> solved;  // its rotation came from IK this step
-  std::vector<float> matrices;
+  Array<body::Mat3> local{&arena};
+  Array<body::Transform> model_space{&arena};
+  Array<std::uint8_t> solved{&arena};  // its rotation came from IK this step
+  Array<float> matrices{&arena};
 
+  std::uint32_t done_count = 0;  // how often an action has become done
   double time = 0;
   lang::Vec3 location;  // where the actor stands when no travel moves it
   Travel travel;
@@ -173,15 +197,31 @@ struct Body::State {
   std::uint32_t route(std::uint32_t from, std::uint32_t to) const;
 };
 
-Body::Body(const lang::Scene& scene, lang::Id actor, std::uint64_t seed)
+namespace {
+bool same(const std::vector<CompiledChannel>& a, const std::vector<CompiledChannel>& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(),
+                    [](const CompiledChannel& x, const CompiledChannel& y) {
+                      return x.dof == y.dof && x.low == y.low && x.span == y.span &&
+                             x.source == y.source && x.octave == y.octave &&
+                             x.constant == y.constant && x.program == y.program;
+                    });
+}
+}  // namespace
+
+Body::Body(const lang::Scene& scene, lang::Id actor, std::uint64_t seed, const Body* like)
     : state_(std::make_unique<State>()) {
   State& s = *state_;
   s.scene = &scene;
   s.seed = seed;
   const lang::Actor& who = scene.actors.at(actor);
-  s.skeleton = body::Skeleton(scene, scene.models.at(who.model));
+  s.model = who.model;
+  if (like && like->state_->model == who.model) {
+    s.skeleton = like->state_->skeleton;
+  } else {
+    s.skeleton = std::make_shared<const body::Skeleton>(scene, scene.models.at(who.model));
+  }
   s.location = who.position;
-  const std::size_t dof_count = s.skeleton.dof_count(), part_count = s.skeleton.part_count();
+  const std::size_t dof_count = s.skeleton->dof_count(), part_count = s.skeleton->part_count();
 
   s.slot_of_action.assign(scene.actions.size(), kNone);
   std::vector<lang::Id> group_ids;
@@ -191,10 +231,19 @@ Body::Body(const lang::Scene& scene, lang::Id actor, std::uint64_t seed)
     }
   }
   std::sort(group_ids.begin(), group_ids.end());  // scene order is back to front
+  // Sized once, so that the arena holds each array in one piece.
+  std::size_t members_at_most = 0;
+  for (lang::Id g : group_ids) members_at_most += scene.groups[g].members.size();
+  s.actions.reserve(members_at_most);
+  s.members.reserve(members_at_most);
+  s.groups.reserve(group_ids.size());
+  s.touched.reserve(dof_count * group_ids.size());
+  s.ik.reserve(part_count);
   std::vector<std::uint8_t> marked(dof_count, 0);
   std::vector<std::uint8_t> positional_part(part_count, 0);
   std::size_t max_properties = 0;
   std::size_t noise_points = 0;
+  std::vector<CompiledChannel> channels;
   for (lang::Id g : group_ids) {
     const lang::Group& group = scene.groups[g];
     GroupSlot slot;
@@ -213,10 +262,10 @@ Body::Body(const lang::Scene& scene, lang::Id actor, std::uint64_t seed)
       as.speed = action.speed;
       as.moves = action.moves_to.has_value();
       as.turns = action.turns_toward.has_value();
-      as.channel_first = static_cast<std::uint32_t>(s.channels.size());
+      as.channel_first = static_cast<std::uint32_t>(channels.size());
       for (const lang::Channel& channel : action.channels) {
         CompiledChannel c;
-        c.dof = s.skeleton.find_dof(channel.part, channel.dof);
+        c.dof = s.skeleton->find_dof(channel.part, channel.dof);
         if (c.dof == body::kNoIndex) continue;  // a part this model lacks: the resolver warns
         c.low = static_cast<float>(channel.low);
         c.span = static_cast<float>(channel.high - channel.low);
@@ -252,9 +301,9 @@ Body::Body(const lang::Scene& scene, lang::Id actor, std::uint64_t seed)
         if (c.dof < body::kDofsPerPart * part_count && kind >= 3) {
           positional_part[c.dof / body::kDofsPerPart] = 1;
         }
-        s.channels.push_back(c);
+        channels.push_back(c);
       }
-      as.channel_count = static_cast<std::uint32_t>(s.channels.size()) - as.channel_first;
+      as.channel_count = static_cast<std::uint32_t>(channels.size()) - as.channel_first;
       noise_points += static_cast<std::size_t>(std::popcount(as.octaves));
       if (as.tempo > 0) slot.rhythmic = true;
       s.slot_of_action[a] = static_cast<std::uint32_t>(s.actions.size());
@@ -266,6 +315,11 @@ Body::Body(const lang::Scene& scene, lang::Id actor, std::uint64_t seed)
     slot.dof_count = static_cast<std::uint32_t>(s.touched.size()) - slot.dof_first;
     if (!group.implicit && slot.member_count > 0) slot.rest = s.members[slot.member_first];
     s.groups.push_back(slot);
+  }
+  if (like && like->state_->channels && same(*like->state_->channels, channels)) {
+    s.channels = like->state_->channels;
+  } else {
+    s.channels = std::make_shared<const std::vector<CompiledChannel>>(std::move(channels));
   }
   for (ActionSlot& as : s.actions) {
     lang::Id buffer = scene.actions[as.action].buffer;
@@ -284,8 +338,9 @@ Body::Body(const lang::Scene& scene, lang::Id actor, std::uint64_t seed)
     rest.seed = signal::seed_for(seed, s.instances++);
     if (rest.tempo > 0) group.clock.restart(0, rest.tempo);
   }
+
   for (std::uint32_t p = 1; p < part_count; ++p) {
-    if (positional_part[p]) s.ik.push_back({p, body::make_chain(s.skeleton, p)});
+    if (positional_part[p]) s.ik.push_back({p, body::make_chain(*s.skeleton, p)});
   }
   for (GroupSlot& group : s.groups) {
     group.cover_first = static_cast<std::uint32_t>(s.chain_covers.size());
@@ -372,7 +427,10 @@ void Body::State::lead(std::uint32_t g, std::uint32_t a, double t, bool has_targ
   std::uint32_t previous = group.leader;
   if (previous != kNone && previous != a) {
     ActionSlot& old = actions[previous];
-    if (old.ends()) old.done = true;  // replaced before it finished: it has stopped
+    if (old.ends()) {
+      old.done = true;  // replaced before it finished: it has stopped
+      ++done_count;
+    }
   }
   if (traveller != kNone && actions[traveller].group == g) {
     location = location_at(t);
@@ -404,6 +462,7 @@ void Body::State::lead(std::uint32_t g, std::uint32_t a, double t, bool has_targ
   for (std::uint32_t i = 0; i < group.member_count; ++i) {
     ActionSlot& member = actions[members[group.member_first + i]];
     member.curve = retarget(member.curve, t, &member == &action ? 1.0 : 0.0, seconds);
+    group.retargeted(member.curve);
   }
   group.leader = a;
   action.done = false;
@@ -440,6 +499,7 @@ void Body::State::finish(std::uint32_t g, double t) {
   if (group.leader == kNone) return;
   ActionSlot& action = actions[group.leader];
   action.done = true;
+  ++done_count;
   if (traveller == group.leader) {
     location = location_at(t);
     travelling = false;
@@ -451,6 +511,7 @@ void Body::State::finish(std::uint32_t g, double t) {
     select(g, group.rest, t, false, {});
   } else if (group.rest == kNone) {
     action.curve = retarget(action.curve, t, 0.0, action.transition);
+    group.retargeted(action.curve);
     group.leader = kNone;
   }
 }
@@ -509,6 +570,7 @@ void Body::apply(const SelectionEvent& event) {
     if (s.turner == a) s.turner = kNone;
     group.end_time = kNever;
     action.curve = retarget(action.curve, event.time, 0.0, action.transition);
+    group.retargeted(action.curve);
     group.leader = kNone;
     return;
   }
@@ -518,6 +580,24 @@ void Body::apply(const SelectionEvent& event) {
 
 // --- the step ----------------------------------------------------------------------------------
 
+void Body::prefetch(int stage) const {
+  const State& s = *state_;
+  auto lines = [](const void* data, std::size_t bytes) {
+    const char* p = static_cast<const char*>(data);
+    for (std::size_t at = 0; at < bytes; at += 64) __builtin_prefetch(p + at);
+  };
+  if (stage >= 2) {
+    lines(&s, sizeof(State));
+  } else if (stage == 1) {
+    lines(s.groups.data(), s.groups.size() * sizeof(GroupSlot));
+    lines(s.members.data(), s.members.size() * sizeof(std::uint32_t));
+  } else {
+    for (const GroupSlot& group : s.groups) {
+      if (group.leader != kNone) lines(&s.actions[group.leader], sizeof(ActionSlot));
+    }
+  }
+}
+
 void Body::step(double t, PropertyReader properties) {
   State& s = *state_;
   s.advance_internal(t);
@@ -526,10 +606,14 @@ void Body::step(double t, PropertyReader properties) {
   std::fill(s.coverage.begin(), s.coverage.end(), 0.0f);
   // 1. Weights and clocks of every action, and the noise points the showing ones read.
   std::size_t points = 0;
-  for (const GroupSlot& group : s.groups) {
+  for (GroupSlot& group : s.groups) {
     double phase = group.rhythmic ? group.clock.phase(t) : 0;
+    const bool settled = group.settled;
+    group.settled = t >= group.settles;  // this step sets every weight to its end
     for (std::uint32_t i = 0; i < group.member_count; ++i) {
-      ActionSlot& action = s.actions[s.members[group.member_first + i]];
+      const std::uint32_t m = s.members[group.member_first + i];
+      if (settled && m != group.leader) continue;  // its weight stays 0
+      ActionSlot& action = s.actions[m];
       action.weight = static_cast<float>(action.curve.at(t));
       if (action.weight <= 0 || action.channel_count == 0) continue;
       // The action's clock: seconds since its instance began, or its share of the master
@@ -550,11 +634,14 @@ void Body::step(double t, PropertyReader properties) {
 
   // 2. Channels, each group's weighted sum, composited back to front.
   float noise[signal::kOctaveCount] = {};
+  const CompiledChannel* channel_table = s.channels->data();
   for (const GroupSlot& group : s.groups) {
     std::span<const std::uint32_t> dofs(s.touched.data() + group.dof_first, group.dof_count);
     for (std::uint32_t d : dofs) s.sum[d] = s.weight_sum[d] = 0;
     for (std::uint32_t i = 0; i < group.member_count; ++i) {
-      const ActionSlot& action = s.actions[s.members[group.member_first + i]];
+      const std::uint32_t m = s.members[group.member_first + i];
+      if (group.settled && m != group.leader) continue;  // weighs 0
+      const ActionSlot& action = s.actions[m];
       const float w = action.weight;
       if (w <= 0 || action.channel_count == 0) continue;
       std::uint32_t next = action.noise_first;
@@ -563,7 +650,7 @@ void Body::step(double t, PropertyReader properties) {
       }
       signal::InterpolantInputs inputs{action.local_time, noise, s.property_values.data()};
       for (std::uint32_t c = 0; c < action.channel_count; ++c) {
-        const CompiledChannel& channel = s.channels[action.channel_first + c];
+        const CompiledChannel& channel = channel_table[action.channel_first + c];
         float v = channel.constant;
         if (channel.source == CompiledChannel::Source::noise) {
           v = noise[channel.octave];
@@ -599,20 +686,20 @@ void Body::step(double t, PropertyReader properties) {
   }
 
   // Rotations, then the root's position, then forward kinematics of the rotational pose.
-  const std::size_t parts = s.skeleton.part_count();
+  const std::size_t parts = s.skeleton->part_count();
   for (std::size_t p = 0; p < parts; ++p) {
     const float* angles = &s.value[body::kDofsPerPart * p];
     s.local[p] =
-        body::rotation_from_angles(s.skeleton.pitch_sign(p) * angles[0], angles[1], angles[2]);
+        body::rotation_from_angles(s.skeleton->pitch_sign(p) * angles[0], angles[1], angles[2]);
     s.solved[p] = 0;
   }
   if (parts > 0) {
-    body::Vec3f rest = s.skeleton.rest_offset(0);
+    body::Vec3f rest = s.skeleton->rest_offset(0);
     float* root = &s.value[3];
     const float* cover = &s.coverage[3];
     body::Vec3f root_offset{root[0] + (1 - cover[0]) * rest.x, root[1] + (1 - cover[1]) * rest.y,
                             root[2] + (1 - cover[2]) * rest.z};
-    body::forward_kinematics(s.skeleton, s.local, root_offset, s.model_space);
+    body::forward_kinematics(*s.skeleton, s.local, root_offset, s.model_space);
   }
   // Positional DOFs over rotational ones: what is behind a positional DOF is where the
   // rotations put the part, so at coverage 0 IK has nothing to do and at coverage 1 it reaches
@@ -627,7 +714,7 @@ void Body::step(double t, PropertyReader properties) {
                        v[2] + (1 - cover[2]) * now.z};
     const bool fixed[3] = {cover[0] > 0, cover[1] > 0, cover[2] > 0};
     target = body::reachable_target(entry.chain, s.model_space, target, fixed);
-    body::solve_ik(s.skeleton, entry.chain, target, s.local, s.model_space);
+    body::solve_ik(*s.skeleton, entry.chain, target, s.local, s.model_space);
     for (std::uint32_t j = 0; j < entry.chain.joint_count; ++j) {
       const std::uint32_t joint = entry.chain.joints[j];
       s.solved[joint] = 1;
@@ -642,7 +729,7 @@ void Body::step(double t, PropertyReader properties) {
     const float* in = &s.value[body::kDofsPerPart * p];
     if (s.solved[p]) {
       auto angles = body::angles_from_rotation(s.local[p]);
-      out[0] = s.skeleton.pitch_sign(p) * angles[0], out[1] = angles[1], out[2] = angles[2];
+      out[0] = s.skeleton->pitch_sign(p) * angles[0], out[1] = angles[1], out[2] = angles[2];
     } else {
       out[0] = in[0], out[1] = in[1], out[2] = in[2];
     }
@@ -658,7 +745,7 @@ void Body::step(double t, PropertyReader properties) {
 void Body::State::world_matrices() {
   State& s = *this;
   const double t = s.time;
-  const std::size_t parts = s.skeleton.part_count();
+  const std::size_t parts = s.skeleton->part_count();
   // The actor's frame in the world: its ground position, turned by its heading about +y. Ry
   // has four non-trivial entries, so each part costs 16 multiplications, not 36.
   lang::Vec3 where = s.location_at(t);
@@ -690,7 +777,7 @@ void Body::State::world_matrices() {
 
 std::size_t Body::dof_count() const { return state_->dofs.size(); }
 std::string_view Body::dof_name(std::size_t index) const {
-  return state_->skeleton.dof_name(index);
+  return state_->skeleton->dof_name(index);
 }
 float Body::dof(std::size_t index) const { return state_->dofs[index]; }
 bool Body::dof_driven(std::size_t index) const { return state_->driven[index] != 0; }
@@ -700,6 +787,8 @@ float Body::weight(lang::Id action) const {
   if (action >= s.slot_of_action.size() || s.slot_of_action[action] == kNone) return 0;
   return s.actions[s.slot_of_action[action]].weight;
 }
+
+std::uint32_t Body::done_count() const { return state_->done_count; }
 
 bool Body::done(lang::Id action) const {
   const State& s = *state_;

@@ -50,7 +50,10 @@ class Body {
  public:
   // The body of scene.actors[actor], which must have a model. `seed` decorrelates this actor's
   // noise from every other actor's (the stage derives it from its seed and the actor's name).
-  Body(const lang::Scene& scene, lang::Id actor, std::uint64_t seed);
+  // `like`, another body of the scene, shares what the two have the same and never changes
+  // (the compiled channels of a model playing the same actions), so that a crowd's bodies fit
+  // the caches; it need not outlive this body.
+  Body(const lang::Scene& scene, lang::Id actor, std::uint64_t seed, const Body* like = nullptr);
   ~Body();
   Body(Body&&) noexcept;
   Body& operator=(Body&&) noexcept;
@@ -63,6 +66,11 @@ class Body {
   // Advances the body to stage time `t` (>= the previous t): group weights and the tempo clock,
   // every active action's DOF expressions, compositing back to front, locomotion, IK, FK.
   void step(double t, PropertyReader properties);
+  // Hints that step() comes soon, for a stage that steps thousands of bodies in turn, each too
+  // far from the last for the caches to have it: `stage` 2 starts loading the body's own
+  // record, 1 its arrays (which need the record), 0 the actions its groups lead (which need
+  // the arrays). Issue them a few bodies apart, 2 first.
+  void prefetch(int stage) const;
 
   // --- what the body shows --------------------------------------------------------------------
   // Every DOF of the model in a fixed order: "R_UP_ARM.pitch" (degrees), "R_HAND.x" (metres,
@@ -79,6 +87,9 @@ class Body {
   // A non-looping action (one with `lasts`, or a turn that has reached its heading, or a
   // locomotion that has arrived) has finished since it was last selected.
   bool done(lang::Id action) const;
+  // Counts the times an action has become done: while it stays the same, done() has turned
+  // true for no action (so a stage need not ask about each).
+  std::uint32_t done_count() const;
 
   // Where the actor stands (the root's ground position, metres) and which way it faces
   // (radians about +y; 0 faces +z).

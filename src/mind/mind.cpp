@@ -139,7 +139,7 @@ void Mind::start_script(World& world, Runner& runner, Id script, ObjectRef it, I
   runner.entered = false;
   runner.repeat = false;
   runner.it = it;
-  runner.holds.clear();
+  runner.clear_holds();
   world.publish_script(actor_, runner.group, script);
   Event event;
   event.kind = Event::Kind::script_start;
@@ -161,11 +161,12 @@ void Mind::stop_script(World& world, Runner& runner, bool replaced) {
   world.emit(event);
   if (!replaced) world.finish_script(actor_, runner.script);
   runner.script = kNoId;
-  runner.holds.clear();
+  runner.clear_holds();
   world.publish_script(actor_, runner.group, kNoId);
 }
 
 bool Mind::holding(World& world, Runner& runner) {
+  if (!runner.untimed) return world.time() + kTimeEpsilon < runner.until;
   Context context{world, actor_, runner.it, random_, scratch_};
   for (const Hold& hold : runner.holds) {
     if (hold.speech != kNoId) {
@@ -207,7 +208,7 @@ void Mind::advance(World& world, Runner& runner) {
         return;
       }
       runner.entered = true;
-      runner.holds.clear();
+      runner.clear_holds();
       runner.repeat = false;
       const lang::Clause& clause = script.clauses[runner.clause];
       Id running = runner.script;
@@ -337,7 +338,7 @@ void Mind::execute(World& world, const lang::Command& c, Runner* runner, bool di
       } else {
         hold.until = world.time() + duration(world, c.duration, it);
       }
-      runner->holds.push_back(hold);
+      runner->add_hold(hold);
       return;
     }
     case lang::CommandKind::repeat:
@@ -409,7 +410,7 @@ void Mind::execute(World& world, const lang::Command& c, Runner* runner, bool di
                              Value::of(0.0), actor_);
           timers_.push_back({Timer::Kind::said, hold.until, runner->group, runner->script});
         }
-        runner->holds.push_back(hold);
+        runner->add_hold(hold);
       }
       return;
     }

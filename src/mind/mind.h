@@ -62,6 +62,20 @@ class Mind {
     bool repeat = false;
     ObjectRef it;
     std::vector<Hold> holds;
+    // While every hold is a time hold, the clause holds until the latest of them: holding()
+    // then needs no look at `holds` (a crowd's minds touch less memory a step).
+    bool untimed = false;  // some hold waits for a condition or for speech
+    double until = 0;      // the latest time hold's end
+    void add_hold(const Hold& hold) {
+      holds.push_back(hold);
+      if (hold.condition != kNoId || hold.speech != kNoId) untimed = true;
+      if (hold.until > until) until = hold.until;
+    }
+    void clear_holds() {
+      holds.clear();
+      untimed = false;
+      until = 0;
+    }
   };
   struct Timer {
     enum class Kind : std::uint8_t { rest_action, stop_script, said } kind;

@@ -3,6 +3,7 @@
 #include <improv/extensions.h>
 
 #include <algorithm>
+#include <map>
 
 #include "anim/locomotion.h"
 #include "base/random.h"
@@ -53,20 +54,25 @@ Stage::Stage(const lang::Scene& scene, StageOptions options)
       blackboard_(scene),
       bodies_(scene.actors.size()),
       done_(scene.actors.size() * scene.actions.size(), false),
-      steering_(scene.actors.size()) {
+      steering_(scene.actors.size()),
+      done_seen_(scene.actors.size(), 0) {
   table_ = blackboard_.table();
   for (const lang::Action& action : scene.actions) {
     can_end_.push_back(action.lasts >= 0 || action.moves_to.has_value() ||
                        action.turns_toward.has_value());
   }
   minds_.reserve(scene.actors.size());
+  std::map<std::pair<Id, std::vector<Id>>, const anim::Body*> likes;  // by model and groups
   for (Id a = 0; a < scene.actors.size(); ++a) {
     cast_.push_back(a);
     std::uint64_t seed = actor_seed(options.seed, scene.names.text(scene.actors[a].name));
     minds_.emplace_back(scene, a, seed);
     locations_.push_back(scene.actors[a].position);
     if (options.bodies && scene.actors[a].model != kNoId) {
-      bodies_[a] = std::make_unique<anim::Body>(scene, a, seed);
+      // The last body of the same model and groups shares its read-only data with this one.
+      const anim::Body*& like = likes[{scene.actors[a].model, scene.actors[a].groups}];
+      bodies_[a] = std::make_unique<anim::Body>(scene, a, seed, like);
+      like = bodies_[a].get();
     }
   }
 }
@@ -127,12 +133,19 @@ void Stage::step_bodies() {
     }
     if (bodies_[change.actor]) bodies_[change.actor]->apply(change.selection);
   }
-  for (Id a = 0; a < scene_.actors.size(); ++a) {
+  const Id actors = static_cast<Id>(scene_.actors.size());
+  for (Id a = 0; a < actors; ++a) {
+    for (int stage = 0; stage < 3; ++stage) {  // the next bodies' memory, in three stages
+      const Id next = a + 1 + stage;
+      if (next < actors && bodies_[next]) bodies_[next]->prefetch(stage);
+    }
     anim::Body* body = bodies_[a].get();
     if (!body) continue;
     PropertyContext context{this, a};
     body->step(time_, {&context, &read_property});
     locations_[a] = body->location();
+    if (body->done_count() == done_seen_[a]) continue;
+    done_seen_[a] = body->done_count();
     for (Id g : scene_.actors[a].groups) {
       if (scene_.groups[g].kind != lang::GroupKind::actions) continue;
       Id action = blackboard_.selection(a, g).action;

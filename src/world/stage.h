@@ -97,6 +97,7 @@ class Stage final : public mind::World {
   std::vector<bool> done_;                           // [actor][action], published by the bodies
   std::vector<bool> can_end_;                        // [action]: it lasts, walks or turns
   std::vector<anim::SteeringEvent> steering_;        // [actor], as staged this step
+  std::vector<std::uint32_t> done_seen_;             // [actor]: its body's done_count, as seen
   std::vector<Directive> directives_;                // sorted by time
   std::size_t next_directive_ = 0;
   std::vector<Observer*> observers_;
