@@ -19,8 +19,8 @@ using lang::kNoId;
 using lang::ObjectRef;
 
 // A value at run time: a number, a text, an object (actor, place, action, script) or a
-// position. "Nothing" is what an unset property reads as; as a number it is 0. Sixteen bytes:
-// minds copy values all the time.
+// position. "Nothing" is what an unset property reads as; as a number it is 0. Small (24 bytes:
+// the kind beside a position's three floats), since minds copy values all the time.
 struct Value {
   enum class Kind : std::uint8_t { nothing, number, text, object, position };
   Kind kind = Kind::nothing;
@@ -85,6 +85,7 @@ struct Value {
     return false;
   }
 };
+static_assert(sizeof(Value) == 24, "docs/ARCHITECTURE.md gives the size of a value");
 
 // Whose property, which, and about whom (my "sympathy toward" player).
 struct PropertyKey {
