@@ -57,6 +57,8 @@ Stage::Stage(const lang::Scene& scene, StageOptions options)
       steering_(scene.actors.size()),
       done_seen_(scene.actors.size(), 0) {
   table_ = blackboard_.table();
+  steering_speed_ = scene.names.find("steering speed");
+  steering_turn_ = scene.names.find("steering turn");
   for (const lang::Action& action : scene.actions) {
     can_end_.push_back(action.lasts >= 0 || action.moves_to.has_value() ||
                        action.turns_toward.has_value());
@@ -274,6 +276,13 @@ void Stage::steer(Id actor, lang::Steer how) {
   change.actor = actor;
   change.steering = s;
   blackboard_.stage(change);
+  // Scripts that ask see the steering as properties of the actor (docs/LANGUAGE.md §8.8).
+  const lang::ObjectRef me{lang::ObjectKind::actor, actor};
+  if (steering_speed_.valid()) set_property({me, steering_speed_, {}}, Value::of(s.speed), actor);
+  if (steering_turn_.valid()) {
+    set_property({me, steering_turn_, {}}, Value::of(s.turning * 180 / 3.14159265358979323846),
+                 actor);
+  }
   mind::Event event;
   event.kind = mind::Event::Kind::steer;
   event.actor = actor;

@@ -98,7 +98,8 @@ class Stage final : public mind::World {
   std::vector<bool> can_end_;                        // [action]: it lasts, walks or turns
   std::vector<anim::SteeringEvent> steering_;        // [actor], as staged this step
   std::vector<std::uint32_t> done_seen_;             // [actor]: its body's done_count, as seen
-  std::vector<Directive> directives_;                // sorted by time
+  Symbol steering_speed_, steering_turn_;  // the properties steer sets, if the scene names them
+  std::vector<Directive> directives_;      // sorted by time
   std::size_t next_directive_ = 0;
   std::vector<Observer*> observers_;
   std::uint64_t steps_ = 0;

@@ -454,6 +454,22 @@ TEST(Stage, SteeringAndTurningAtOnceWalksAnArcTheSameAtAnyStepRate) {
   EXPECT_DOUBLE_EQ(a.at.z, b.at.z);
 }
 
+TEST(Stage, ScriptsSeeTheSteeringAndTheJokesOttoWalksWhileSteered) {
+  auto r = run_files({example("joke.improv")}, 9, 0, "5 Otto steer forward\n7 Otto steer stop\n");
+  ASSERT_TRUE(r->scene) << r->errors();
+  auto walks = r->find({"\"actor\":\"Otto\"", "\"action\":\"Walk\""});
+  ASSERT_EQ(walks.size(), 1u);
+  EXPECT_NEAR(time_of(walks[0]), 5 + 1.0 / 60, 1e-9);  // the step after the steering commits
+  auto stands = r->find({"\"actor\":\"Otto\"", "\"action\":\"Stand\""});
+  bool stood = false;
+  for (const std::string& line : stands)
+    stood = stood || std::abs(time_of(line) - (7 + 1.0 / 60)) < 1e-9;
+  EXPECT_TRUE(stood);
+  for (const std::string& line : stands) {  // Idle lets him walk
+    EXPECT_FALSE(time_of(line) > 5 && time_of(line) < 7) << line;
+  }
+}
+
 TEST(Stage, AWalkTakesOverFromSteering) {
   Steered s = steer("0 Otto steer forward steer left\n0.5 Otto do \"go\"\n", 12, 60);
   EXPECT_NEAR(s.at.x, 0, 0.06);  // arrived at the door, not still circling
