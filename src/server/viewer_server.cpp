@@ -166,7 +166,8 @@ struct ViewerServer::Impl : world::Observer {
     // A request of the protocol (a JSON object), not a directive: `inspect` for now.
     void request(const std::string& text) {
       auto m = nlohmann::json::parse(text, nullptr, false);
-      if (!m.is_object() || m.value("type", "") != "inspect") {
+      auto type = m.is_object() ? m.find("type") : m.end();
+      if (type == m.end() || !type->is_string() || *type != "inspect") {
         return send(server_.error_message("not a request: send {\"type\":\"inspect\",...}"), false);
       }
       auto actor = m.find("actor");

@@ -277,17 +277,15 @@ void Stage::steer(Id actor, lang::Steer how) {
   change.steering = s;
   blackboard_.stage(change);
   // Scripts that ask see the steering as properties of the actor (docs/LANGUAGE.md §8.8).
+  const double degrees = s.turning * 180 / 3.14159265358979323846;
   const lang::ObjectRef me{lang::ObjectKind::actor, actor};
   if (steering_speed_.valid()) set_property({me, steering_speed_, {}}, Value::of(s.speed), actor);
-  if (steering_turn_.valid()) {
-    set_property({me, steering_turn_, {}}, Value::of(s.turning * 180 / 3.14159265358979323846),
-                 actor);
-  }
+  if (steering_turn_.valid()) set_property({me, steering_turn_, {}}, Value::of(degrees), actor);
   mind::Event event;
   event.kind = mind::Event::Kind::steer;
   event.actor = actor;
   event.speed = s.speed;
-  event.turning = s.turning * 180 / 3.14159265358979323846;
+  event.turning = degrees;
   emit(event);
 }
 

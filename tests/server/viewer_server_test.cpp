@@ -196,8 +196,10 @@ TEST_F(Served, AnInspectingClientGetsItsActorsScriptsWeightsPropertiesAndDofs) {
   EXPECT_TRUE(other.until({"\"type\":\"inspect\""}, 200).empty());
   other.ws.write(asio::buffer(std::string(R"({"type":"inspect","actor":"Nobody"})")));
   EXPECT_NE(other.until({"\"type\":\"error\""}).find("no such actor"), std::string::npos);
-  other.ws.write(asio::buffer(std::string(R"({"type":"explode"})")));
-  EXPECT_FALSE(other.until({"\"type\":\"error\""}).empty());
+  for (std::string bad : {R"({"type":"explode"})", R"({"type":5})", R"([1,2])", "{", "{}"}) {
+    other.ws.write(asio::buffer(bad));
+    EXPECT_FALSE(other.until({"\"type\":\"error\""}).empty()) << bad;
+  }
   other.ws.write(asio::buffer(std::string(R"({"type":"inspect","actor":7})")));
   EXPECT_FALSE(other.until({"\"type\":\"error\""}).empty());
   // And null stops them.
