@@ -216,9 +216,64 @@ export function createViewer(container) {
   }
   new ResizeObserver(resize).observe(container);
   resize();
+  // Speech: what an actor says shows in a bubble over its head while the words last.
+  const bubbles = new Map();  // actor name -> { sprite, until (ms), joint }
+  function say(actorName, text, seconds) {
+    const actor = actors.find((a) => a?.name === actorName);
+    if (!actor) return;
+    bubbles.get(actorName)?.sprite.removeFromParent();
+    const canvas = document.createElement('canvas');
+    canvas.width = 512;
+    const g = canvas.getContext('2d');
+    g.font = '26px sans-serif';
+    const lines = [];
+    for (const word of text.split(/\s+/)) {
+      const last = lines.length ? lines[lines.length - 1] : null;
+      if (last !== null && g.measureText(`${last} ${word}`).width < canvas.width - 40) {
+        lines[lines.length - 1] = `${last} ${word}`;
+      } else {
+        lines.push(word);
+      }
+    }
+    canvas.height = 32 * lines.length + 28;
+    g.fillStyle = 'rgba(255, 255, 255, 0.92)';
+    g.strokeStyle = '#8890a0';
+    g.lineWidth = 3;
+    g.beginPath();
+    g.roundRect(2, 2, canvas.width - 4, canvas.height - 4, 18);
+    g.fill();
+    g.stroke();
+    g.font = '26px sans-serif';
+    g.fillStyle = '#223';
+    lines.forEach((line, i) => g.fillText(line, 20, 40 + 32 * i));
+    // The same size on the screen however far the camera is, its bottom over the head.
+    const sprite = new THREE.Sprite(new THREE.SpriteMaterial({ map: new THREE.CanvasTexture(canvas),
+                                                               depthTest: false, sizeAttenuation: false }));
+    sprite.center.set(0.5, 0);
+    sprite.scale.set(0.42, 0.42 * canvas.height / canvas.width, 1);
+    sprite.renderOrder = 1;
+    scene.add(sprite);
+    // Over the highest part (the head), wherever the actor goes.
+    let joint = 0;
+    actor.joints.forEach((m, p) => { if (m.elements[13] > actor.joints[joint].elements[13]) joint = p; });
+    bubbles.set(actorName, { sprite, until: performance.now() + seconds * 1000, actor, joint });
+  }
+  function placeBubbles(now) {
+    for (const [name, b] of bubbles) {
+      if (now > b.until) {
+        b.sprite.removeFromParent();
+        bubbles.delete(name);
+        continue;
+      }
+      const head = b.actor.joints[b.joint].elements;
+      b.sprite.position.set(head[12], head[13] + 0.35, head[14]);
+    }
+  }
+
   let scriptMs = 0;  // main-thread time spent in setPose and render, summed
   renderer.setAnimationLoop(() => {
     const t0 = performance.now();
+    placeBubbles(t0);
     renderer.render(scene, camera);
     scriptMs += performance.now() - t0;
     frames++;
@@ -226,6 +281,7 @@ export function createViewer(container) {
   // What frames cost: draw calls and triangles of the last one, and the main thread's time.
   const stats = () => ({ calls: renderer.info.render.calls, triangles: renderer.info.render.triangles,
                          scriptMs });
-  return { setScene, setPose, frames: () => frames, stats, canvas: renderer.domElement, project,
+  return { setScene, setPose, say, speaking: () => [...bubbles.keys()], frames: () => frames, stats,
+           canvas: renderer.domElement, project,
            partMatrix, onPick(callback) { picked = callback; } };
 }

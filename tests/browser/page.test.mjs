@@ -281,6 +281,13 @@ test('the inspector shows scripts and clauses, weights, properties, decisions an
   });
   assert.ok(inked > 500, `the plot draws (${inked} pixels)`);
   await page.screenshot({ path: join(shots, 'inspector.png') });
+  // Speech shows over the speaker's head while the words last.
+  await page.fill('#directive', '"Izzy" do "Tell Joke"');
+  await page.press('#directive', 'Enter');
+  await page.waitForFunction(() => window.improvViewer.speaking().includes('Izzy'), null,
+                             { timeout: 10000 });
+  await page.waitForTimeout(1500);
+  await page.screenshot({ path: join(shots, 'speech.png') });
   await page.close();
   } finally {
     await joke.stop();
