@@ -200,7 +200,11 @@ void Stage::select_action(Id actor, Id action, std::optional<lang::ObjectRef> ta
       change.selection.target = *where;
       // A walk or a turn takes over from the user's steering (the body settles it).
       const lang::Action& a = scene_.actions[action];
-      if (a.moves_to || a.turns_toward) steering_[actor] = {};
+      const anim::SteeringEvent& s = steering_[actor];
+      if ((a.moves_to || a.turns_toward) && (s.speed != 0 || s.turning != 0)) {
+        steering_[actor] = {time_, 0, 0};
+        report_steering(actor);
+      }
     }
   }
   blackboard_.stage(change);
@@ -276,6 +280,11 @@ void Stage::steer(Id actor, lang::Steer how) {
   change.actor = actor;
   change.steering = s;
   blackboard_.stage(change);
+  report_steering(actor);
+}
+
+void Stage::report_steering(Id actor) {
+  const anim::SteeringEvent& s = steering_[actor];
   // Scripts that ask see the steering as properties of the actor (docs/LANGUAGE.md §8.8).
   const double degrees = s.turning * 180 / 3.14159265358979323846;
   const lang::ObjectRef me{lang::ObjectKind::actor, actor};

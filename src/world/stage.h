@@ -84,6 +84,8 @@ class Stage final : public mind::World {
 
  private:
   void apply_directives();
+  // The actor's steering as it now is: its properties for scripts, and the trace's event.
+  void report_steering(Id actor);
   void step_bodies();
 
   const lang::Scene& scene_;

@@ -470,10 +470,20 @@ TEST(Stage, ScriptsSeeTheSteeringAndTheJokesOttoWalksWhileSteered) {
   }
 }
 
+TEST(Stage, RosaWandersBySteeringFromHerOwnScripts) {
+  auto r = run_files({example("wander.improv")}, 20);
+  ASSERT_TRUE(r->scene) << r->errors();
+  EXPECT_GE(r->find({"\"event\":\"steer\"", "\"speed\":1.2"}).size(), 2u);
+  EXPECT_GE(r->find({"\"event\":\"choice\""}).size(), 3u);
+  EXPECT_FALSE(r->find({"\"action\":\"Walk\""}).empty());  // her legs follow
+}
+
 TEST(Stage, AWalkTakesOverFromSteering) {
   Steered s = steer("0 Otto steer forward steer left\n0.5 Otto do \"go\"\n", 12, 60);
   EXPECT_NEAR(s.at.x, 0, 0.06);  // arrived at the door, not still circling
   EXPECT_NEAR(s.at.z, -3, 0.06);
+  ASSERT_EQ(s.lines.size(), 5u) << "steer ×2, steering's end, the selection, its arrival";
+  EXPECT_EQ(s.lines[2], R"({"t":0.5,"actor":"Otto","event":"steer","speed":0,"turning":0})");
 }
 
 }  // namespace
