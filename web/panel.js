@@ -22,6 +22,8 @@ function range(value) {
 
 export function createPanel({ cast, widgets, send, onInspect }) {
   const sliders = new Map();  // "actor\nproperty" -> the slider showing it
+  const widgetSliders = new Map();  // widget id -> { key, slider } for `my "x"` sliders
+  const current = new Map();  // "actor\nproperty" -> the last value a property.set gave
 
   function propertySlider(actor, name, value) {
     const [low, high] = range(value);
@@ -39,6 +41,7 @@ export function createPanel({ cast, widgets, send, onInspect }) {
   function setScene(hello) {
     cast.textContent = '';
     sliders.clear();
+    current.clear();
     for (const actor of hello.actors) {
       const heading = element('h2', { textContent: actor.name + (actor.player ? ' (you)' : ''),
                                       title: 'inspect ' + actor.name });
@@ -56,6 +59,7 @@ export function createPanel({ cast, widgets, send, onInspect }) {
         cast.append(div);
       }
       const numbers = Object.entries(actor.properties);
+      for (const [name, value] of numbers) current.set(actor.name + '\n' + name, value);
       if (numbers.length) {
         const div = element('div', { className: 'group' }, element('b', { textContent: 'properties' }));
         for (const [name, value] of numbers) div.append(propertySlider(actor.name, name, value));
@@ -64,15 +68,20 @@ export function createPanel({ cast, widgets, send, onInspect }) {
     }
   }
 
-  // A property.set event: the slider follows what the scripts (or another page) set.
+  // A property.set event: the sliders follow what the scripts (or another page) set.
   function propertySet(m) {
-    const slider = sliders.get(m.owner + '\n' + m.property);
-    if (!slider || m.argument !== undefined || typeof m.value !== 'number') return;
-    const input = slider.input;
-    if (m.value < Number(input.min)) input.min = m.value;
-    if (m.value > Number(input.max)) input.max = m.value;
-    input.value = m.value;
-    slider.shown.textContent = m.value.toFixed(2);
+    if (m.argument !== undefined || typeof m.value !== 'number') return;
+    const key = m.owner + '\n' + m.property;
+    current.set(key, m.value);
+    const follow = (slider, widen) => {
+      const input = slider.input;
+      if (widen && m.value < Number(input.min)) input.min = m.value;
+      if (widen && m.value > Number(input.max)) input.max = m.value;
+      input.value = m.value;
+      slider.shown.textContent = m.value.toFixed(2);
+    };
+    if (sliders.has(key)) follow(sliders.get(key), true);
+    for (const w of widgetSliders.values()) if (w.key === key) follow(w.slider, false);
   }
 
   // Author-defined widgets: what a script shows, bound to a directive for its actor.
@@ -92,6 +101,16 @@ export function createPanel({ cast, widgets, send, onInspect }) {
       input.setAttribute('aria-label', m.label);
       input.onchange = () => send(`${quote(m.actor)} set ${m.property} to ${input.value}`);
       div.append(element('label', { textContent: m.label }, input));
+      // A slider for one of its actor's own properties follows it as property sliders do.
+      const own = m.property.match(/^my "((?:[^"\\]|\\.)*)"$/);
+      if (own) {
+        const name = own[1].replace(/\\(.)/g, '$1');
+        const key = m.actor + '\n' + name;
+        const shown = { input, shown: { textContent: '' } };
+        widgetSliders.set(id, { key, slider: shown });
+        const value = current.get(key);
+        if (value !== undefined) input.value = value;
+      }
     } else if (m.widget === 'choice') {
       const select = element('select');
       select.setAttribute('aria-label', m.label);
@@ -102,7 +121,11 @@ export function createPanel({ cast, widgets, send, onInspect }) {
     widgets.append(div);
   }
 
-  function hideWidget(m) { document.getElementById(widgetId(m.actor, m.label))?.remove(); }
+  function hideWidget(m) {
+    const id = widgetId(m.actor, m.label);
+    document.getElementById(id)?.remove();
+    widgetSliders.delete(id);
+  }
 
   return { setScene, propertySet, showWidget, hideWidget };
 }

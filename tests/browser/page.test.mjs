@@ -193,6 +193,13 @@ test('a widget a script shows appears, works, and goes when hidden; a slider set
     await slider.fill('0.8');
     await slider.dispatchEvent('change');
     await page.getByText(/Sam\s+property\.set/).waitFor({ timeout: 10000 });
+    // The panel's own slider for Sam's mood follows; and the widget follows a directive.
+    await page.waitForFunction(() =>
+      document.querySelector('input[aria-label="Sam mood"]').value === '0.8', null, { timeout: 10000 });
+    await page.fill('#directive', '"Sam" set my "mood" to .25');
+    await page.press('#directive', 'Enter');
+    await page.waitForFunction(() =>
+      document.querySelector('input[aria-label="Mood"]').value === '0.25', null, { timeout: 10000 });
     await page.screenshot({ path: join(shots, 'widgets.png') });
     await button.waitFor({ state: 'detached', timeout: 15000 });  // hidden by its script
     assert.equal(await slider.count(), 1, 'the slider stays');
