@@ -78,7 +78,7 @@ export function createPanel({ cast, widgets, send, onInspect }) {
       if (widen && m.value < Number(input.min)) input.min = m.value;
       if (widen && m.value > Number(input.max)) input.max = m.value;
       input.value = m.value;
-      slider.shown.textContent = m.value.toFixed(2);
+      if (slider.shown) slider.shown.textContent = m.value.toFixed(2);
     };
     if (sliders.has(key)) follow(sliders.get(key), true);
     for (const w of widgetSliders.values()) if (w.key === key) follow(w.slider, false);
@@ -106,8 +106,7 @@ export function createPanel({ cast, widgets, send, onInspect }) {
       if (own) {
         const name = own[1].replace(/\\(.)/g, '$1');
         const key = m.actor + '\n' + name;
-        const shown = { input, shown: { textContent: '' } };
-        widgetSliders.set(id, { key, slider: shown });
+        widgetSliders.set(id, { key, slider: { input, shown: null } });
         const value = current.get(key);
         if (value !== undefined) input.value = value;
       }

@@ -9,13 +9,15 @@
 // the group returns to its rest action). A turn eases the heading to face the target, at half a
 // turn a second unless the action `lasts`, and is done when it faces it.
 
+#include <numbers>
+
 #include "lang/scene.h"
 
 namespace improv::anim {
 
 // The natural turning rate when a turn gives no `lasts`: half a turn a second, and never less
 // than kMinTurnSeconds for a small turn.
-inline constexpr double kTurnRadiansPerSecond = 3.14159265358979323846;
+inline constexpr double kTurnRadiansPerSecond = std::numbers::pi;
 inline constexpr double kMinTurnSeconds = 0.4;
 // Arrival: within this distance of the target a walk is done (metres).
 inline constexpr double kArrivalDistance = 0.05;
@@ -55,9 +57,9 @@ struct Travel {
 Travel travel_to(double t, lang::Vec3 from, lang::Vec3 to, double speed, double ramp);
 
 // The user's steering (`steer`, docs/LANGUAGE.md): walking speeds and the turning rate.
-inline constexpr double kSteerForwardSpeed = 1.2;                     // m/s
-inline constexpr double kSteerBackSpeed = 0.6;                        // m/s
-inline constexpr double kSteerTurnRate = 3.14159265358979323846 / 2;  // rad/s: a quarter turn
+inline constexpr double kSteerForwardSpeed = 1.2;               // m/s
+inline constexpr double kSteerBackSpeed = 0.6;                  // m/s
+inline constexpr double kSteerTurnRate = std::numbers::pi / 2;  // rad/s: a quarter turn
 
 // A steered path from `start`: walking at `speed` m/s along the heading (negative: backwards)
 // while the heading turns at `turning` rad/s (positive: to the actor's left, toward +x when it

@@ -1,6 +1,7 @@
 #include "server/inspector.h"
 
 #include <cmath>
+#include <numbers>
 
 #include "world/json.h"
 
@@ -153,7 +154,7 @@ std::string inspect_message(const world::Stage& stage, lang::Id actor, const Sou
     out += ',';
     rounded(out, static_cast<float>(at.z));
     out += "],\"heading\":";
-    rounded(out, static_cast<float>(body->heading() * 180 / 3.14159265358979323846));
+    rounded(out, static_cast<float>(body->heading() * 180 / std::numbers::pi));
   }
   out += ',';
   scripts(out, stage, actor, sources);

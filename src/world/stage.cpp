@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <map>
+#include <numbers>
 
 #include "anim/locomotion.h"
 #include "base/random.h"
@@ -286,7 +287,7 @@ void Stage::steer(Id actor, lang::Steer how) {
 void Stage::report_steering(Id actor) {
   const anim::SteeringEvent& s = steering_[actor];
   // Scripts that ask see the steering as properties of the actor (docs/LANGUAGE.md §8.8).
-  const double degrees = s.turning * 180 / 3.14159265358979323846;
+  const double degrees = s.turning * 180 / std::numbers::pi;
   const lang::ObjectRef me{lang::ObjectKind::actor, actor};
   if (steering_speed_.valid()) set_property({me, steering_speed_, {}}, Value::of(s.speed), actor);
   if (steering_turn_.valid()) set_property({me, steering_turn_, {}}, Value::of(degrees), actor);
