@@ -4,7 +4,9 @@ add_library(improv_base
   base/diagnostics.cpp
   base/names.cpp
   base/random.cpp
+  base/read_file.cpp
   base/source.cpp
+  base/utf8.cpp
 )
 target_include_directories(improv_base PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(improv_base PUBLIC fmt::fmt)

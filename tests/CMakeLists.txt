@@ -2,6 +2,8 @@ include(GoogleTest)
 
 add_executable(improv_tests
   base/diagnostics_test.cpp
+  base/read_file_test.cpp
+  base/utf8_test.cpp
   lang/lexer_test.cpp
   lang/parser_test.cpp
   lang/paper_test.cpp
@@ -12,11 +14,12 @@ add_executable(improv_tests
   mind/decision_test.cpp
   mind/fuzzy_test.cpp
   world/stage_test.cpp
+  world/trace_test.cpp
   signal/interpolant_gather_test.cpp
   signal/interpolant_test.cpp
   signal/noise_test.cpp
 )
-target_link_libraries(improv_tests PRIVATE improv_world GTest::gtest_main)
+target_link_libraries(improv_tests PRIVATE improv_world nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(improv_tests PRIVATE
   IMPROV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   IMPROV_BINARY="$<TARGET_FILE:improv>"

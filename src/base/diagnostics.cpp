@@ -2,7 +2,74 @@
 
 #include <fmt/format.h>
 
+#include "base/utf8.h"
+
 namespace improv {
+namespace {
+
+constexpr std::string_view kEllipsis = "…";
+
+// The length of the character at text[at] as rendering steps over it: a well-formed character,
+// or one byte that is not UTF-8.
+std::size_t step(std::string_view text, std::size_t at) {
+  return std::max<std::size_t>(1, utf8::char_length(text, at));
+}
+
+// Appends the character at text[at] as it is safe to show: itself, a tab, or U+FFFD for a
+// control character or a byte that is not UTF-8.
+std::size_t append_shown(std::string& out, std::string_view text, std::size_t at) {
+  std::size_t length = utf8::char_length(text, at);
+  auto byte = static_cast<unsigned char>(text[at]);
+  if (length == 0 || (byte < 0x20 && byte != '\t') || byte == 0x7f) {
+    out += utf8::kReplacement;
+    return 1;
+  }
+  out.append(text, at, length);
+  return length;
+}
+
+// `text` as it is safe to show, cut at a character with "…" after `max_bytes`.
+void append_bounded(std::string& out, std::string_view text, std::size_t max_bytes) {
+  std::size_t at = 0;
+  while (at < text.size() && at + step(text, at) <= max_bytes) at += append_shown(out, text, at);
+  if (at < text.size()) out += kEllipsis;
+}
+
+// The source line, and under it a caret at byte `caret` (0-based), each after two spaces. A line
+// wider than `columns` characters is shown only around the caret, with "…" where it is cut;
+// tabs stay so that the caret lines up in any editor or terminal.
+void append_excerpt(std::string& out, std::string_view line, std::size_t caret,
+                    std::size_t columns) {
+  std::size_t total = 0, caret_column = 0;
+  for (std::size_t at = 0; at < line.size(); at += step(line, at)) {
+    if (at < caret) ++caret_column;
+    ++total;
+  }
+  std::size_t first = 0, last = total;
+  if (total > columns) {
+    first = caret_column > columns / 2 ? caret_column - columns / 2 : 0;
+    last = std::min(total, first + columns);
+    first = last - columns;
+  }
+  std::string marks = "  ";
+  out += "  ";
+  if (first > 0) {
+    out += kEllipsis;
+    marks += ' ';
+  }
+  std::size_t column = 0;
+  for (std::size_t at = 0; at < line.size() && column < last; at += step(line, at), ++column) {
+    if (column < first) continue;
+    append_shown(out, line, at);
+    if (column < caret_column) marks += line[at] == '\t' ? '\t' : ' ';
+  }
+  if (last < total) out += kEllipsis;
+  out += '\n';
+  out += marks;
+  out += "^\n";
+}
+
+}  // namespace
 
 void Diagnostics::error(SourcePos pos, std::string message) {
   diagnostics_.push_back({Severity::error, pos, std::move(message)});
@@ -20,28 +87,54 @@ void Diagnostics::note(SourcePos pos, std::string message) {
 std::string Diagnostics::render(const Diagnostic& d, const SourceSet& sources) {
   static constexpr const char* kSeverity[] = {"error", "warning", "note"};
   const char* severity = kSeverity[static_cast<int>(d.severity)];
-  if (d.pos.file == SourcePos::kNoFile || d.pos.file >= sources.size()) {
-    return fmt::format("{}: {}\n", severity, d.message);
+  std::string out;
+  bool in_file = d.pos.file != SourcePos::kNoFile && d.pos.file < sources.size();
+  if (in_file) {
+    const SourceFile& file = sources.file(d.pos.file);
+    append_bounded(out, file.path(), file.path().size());
+    out += fmt::format(":{}:{}: ", d.pos.line, d.pos.column);
   }
+  out += severity;
+  out += ": ";
+  append_bounded(out, d.message, kMaxMessageBytes);
+  out += '\n';
+  if (!in_file) return out;
   const SourceFile& file = sources.file(d.pos.file);
-  std::string out =
-      fmt::format("{}:{}:{}: {}: {}\n", file.path(), d.pos.line, d.pos.column, severity, d.message);
   std::string_view line = file.line(d.pos.line);
   if (line.empty() && d.pos.line > file.line_count()) return out;
-  out += "  ";
-  out += line;
-  out += "\n  ";
-  // Keep tabs so the caret lines up under the same column in any editor or terminal.
-  for (std::uint32_t i = 0; i + 1 < d.pos.column && i < line.size(); ++i) {
-    out += line[i] == '\t' ? '\t' : ' ';
-  }
-  out += "^\n";
+  append_excerpt(out, line, d.pos.column - 1, kMaxQuotedColumns);
   return out;
 }
 
-std::string Diagnostics::render(const SourceSet& sources) const {
+std::string Diagnostics::render(const SourceSet& sources, const RenderLimits& limits) const {
+  // Per file id, how many were shown and how many were not; the last slot is for no file.
+  std::vector<int> shown(sources.size() + 1, 0), hidden(sources.size() + 1, 0);
   std::string out;
-  for (const Diagnostic& d : diagnostics_) out += render(d, sources);
+  bool last_shown = true;
+  for (const Diagnostic& d : diagnostics_) {
+    if (d.severity == Severity::note) {
+      if (last_shown) out += render(d, sources);
+      continue;
+    }
+    std::size_t slot = d.pos.file < sources.size() ? d.pos.file : sources.size();
+    last_shown = limits.max_per_file <= 0 || shown[slot] < limits.max_per_file;
+    if (last_shown) {
+      ++shown[slot];
+      out += render(d, sources);
+    } else {
+      ++hidden[slot];
+    }
+  }
+  for (std::size_t slot = 0; slot < hidden.size(); ++slot) {
+    if (hidden[slot] == 0) continue;
+    if (slot < sources.size()) {
+      append_bounded(out, sources.file(slot).path(), sources.file(slot).path().size());
+      out += ": ";
+    }
+    out += fmt::format("too many errors ({} more not shown)", hidden[slot]);
+    append_bounded(out, limits.more_hint, limits.more_hint.size());
+    out += '\n';
+  }
   return out;
 }
 

@@ -6,6 +6,8 @@
 #include <charconv>
 #include <unordered_map>
 
+#include "base/utf8.h"
+
 namespace improv::lang {
 namespace {
 
@@ -241,26 +243,52 @@ class Lexer {
       return lex_number(token);
     }
     if (is_alpha(c)) return lex_word(token);
-    // Skip one whole UTF-8 character so the message shows it intact.
-    std::size_t length = 1;
-    auto lead = static_cast<unsigned char>(c);
-    if (lead >= 0xF0)
-      length = 4;
-    else if (lead >= 0xE0)
-      length = 3;
-    else if (lead >= 0xC0)
-      length = 2;
-    length = std::min(length, text_.size() - at_);
-    std::string_view shown = text_.substr(at_, length);
-    if (c == '.') {
-      diagnostics_.error(token.pos, "a number needs a digit after its decimal point");
-    } else if (lead < 0x20 || lead == 0x7f) {
-      diagnostics_.error(token.pos, fmt::format("unexpected control character (code {})", lead));
-    } else {
-      diagnostics_.error(token.pos, fmt::format("unexpected character '{}'", shown));
-    }
-    at_ += length;
+    bad_characters(token.pos);
     return false;
+  }
+
+  // True when no token can start at at_: a stray character, a control character, a byte that is
+  // not UTF-8, or a point that no digit follows.
+  bool at_bad_character() const {
+    char c = text_[at_];
+    if (c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v') return false;
+    if (std::string_view("{}():,+-*/\"").find(c) != std::string_view::npos) return false;
+    if (is_digit(c) || is_alpha(c) || is_curly_quote(text_, at_)) return false;
+    return !(c == '.' && at_ + 1 < text_.size() && is_digit(text_[at_ + 1]));
+  }
+
+  // Skips a run of bad characters from at_ and reports it once, at its first character, quoting
+  // at most a few of them: a line of 30,000 '@' is one error, not 30,000.
+  void bad_characters(SourcePos pos) {
+    constexpr std::size_t kQuoted = 8;
+    std::size_t begin = at_, count = 0;
+    std::string quoted;
+    while (at_ < text_.size() && at_bad_character()) {
+      std::size_t length = utf8::char_length(text_, at_);
+      auto byte = static_cast<unsigned char>(text_[at_]);
+      if (count < kQuoted) {
+        if (length == 0 || byte < 0x20 || byte == 0x7f)
+          quoted += fmt::format("\\x{:02x}", byte);
+        else
+          quoted += text_.substr(at_, length);
+      }
+      at_ += std::max<std::size_t>(length, 1);
+      ++count;
+    }
+    auto lead = static_cast<unsigned char>(text_[begin]);
+    if (count > 1) {
+      diagnostics_.error(pos, fmt::format("unexpected characters '{}{}' ({} of them)", quoted,
+                                          count > kQuoted ? "…" : "", count));
+    } else if (lead == '.') {
+      diagnostics_.error(pos, "a number needs a digit after its decimal point");
+    } else if (lead < 0x20 || lead == 0x7f) {
+      diagnostics_.error(pos, fmt::format("unexpected control character (code {})", lead));
+    } else if (utf8::char_length(text_, begin) == 0) {
+      diagnostics_.error(pos,
+                         fmt::format("unexpected byte 0x{:02x}: the file is not UTF-8 here", lead));
+    } else {
+      diagnostics_.error(pos, fmt::format("unexpected character '{}'", quoted));
+    }
   }
 
   bool lex_string(Token& token, std::size_t quote_length) {
@@ -292,6 +320,14 @@ class Lexer {
     }
     token.kind = TokenKind::string;
     token.text = text_.substr(begin, at_ - begin);
+    // Names and texts reach the trace, the page and other programs, which all read UTF-8.
+    if (std::size_t bad = utf8::find_invalid(token.text); bad != std::string_view::npos) {
+      SourcePos pos = token.pos;
+      pos.column += static_cast<std::uint32_t>(bad);
+      diagnostics_.error(pos, fmt::format("a quoted name or text must be UTF-8, and byte 0x{:02x} "
+                                          "here is not",
+                                          static_cast<unsigned char>(token.text[bad])));
+    }
     return true;
   }
 

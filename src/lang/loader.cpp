@@ -3,9 +3,8 @@
 #include <fmt/format.h>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
+#include "base/read_file.h"
 #include "lang/lexer.h"
 #include "lang/parser.h"
 #include "lang/prelude.h"
@@ -52,14 +51,9 @@ class FileLoader {
     for (const fs::path& done : done_) {
       if (done == canonical) return;
     }
-    std::string text;
-    if (!read(path, text)) {
-      diagnostics_.error(included_at, fmt::format("cannot read {}: {}", path.string(),
-                                                  fs::is_directory(path, error) ? "it is a folder"
-                                                                                : "no such file"));
-      return;
-    }
-    ast::File file = parse_one(path.string(), std::move(text), sources_, diagnostics_);
+    std::optional<std::string> text = read_file(path.string(), included_at, diagnostics_);
+    if (!text) return;
+    ast::File file = parse_one(path.string(), std::move(*text), sources_, diagnostics_);
     stack_.push_back(canonical);
     for (const ast::IncludeDecl& include : file.includes) {
       fs::path target = path.parent_path() / include.path.text;
@@ -71,17 +65,6 @@ class FileLoader {
   }
 
  private:
-  static bool read(const fs::path& path, std::string& text) {
-    std::error_code error;
-    if (!fs::is_regular_file(path, error)) return false;
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return false;
-    std::ostringstream buffer;
-    buffer << in.rdbuf();
-    text = std::move(buffer).str();
-    return true;
-  }
-
   SourceSet& sources_;
   Diagnostics& diagnostics_;
   LoadedFiles& loaded_;

@@ -4,11 +4,14 @@
 
 #include <cmath>
 
+#include "base/utf8.h"
+
 namespace improv::world::json {
 
 void quote(std::string& out, std::string_view text) {
   out += '"';
-  for (char c : text) {
+  for (std::size_t at = 0; at < text.size();) {
+    char c = text[at];
     switch (c) {
       case '"':
         out += "\\\"";
@@ -26,11 +29,23 @@ void quote(std::string& out, std::string_view text) {
         out += "\\r";
         break;
       default:
-        if (static_cast<unsigned char>(c) < 0x20)
+        if (static_cast<unsigned char>(c) < 0x20) {
           out += fmt::format("\\u{:04x}", c);
-        else
+        } else if (static_cast<unsigned char>(c) >= 0x80) {
+          // Whatever the bytes, the line stays JSON: a byte that is not UTF-8 becomes U+FFFD.
+          std::size_t length = utf8::char_length(text, at);
+          if (length == 0) {
+            out += "\\ufffd";
+          } else {
+            out.append(text, at, length);
+            at += length;
+            continue;
+          }
+        } else {
           out += c;
+        }
     }
+    ++at;
   }
   out += '"';
 }

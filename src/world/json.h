@@ -10,7 +10,8 @@
 
 namespace improv::world::json {
 
-// `text` as a JSON string, quotes included.
+// `text` as a JSON string, quotes included. Whatever the bytes, the result is valid JSON: control
+// characters are escaped and each byte that is not UTF-8 becomes \ufffd (U+FFFD).
 void quote(std::string& out, std::string_view text);
 // The shortest text that reads back as `value`; null when it is not finite; never -0.
 void number(std::string& out, double value);

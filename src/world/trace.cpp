@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cerrno>
+
 #include "world/json.h"
 
 namespace improv::world {
@@ -187,10 +189,26 @@ std::string Trace::line(const Stage& stage, const mind::Event& e) {
   return out;
 }
 
+void Trace::write(std::string_view text) {
+  if (write_error_ != 0) return;
+  errno = 0;
+  if (std::fwrite(text.data(), 1, text.size(), out_) != text.size() || std::ferror(out_)) {
+    write_error_ = errno != 0 ? errno : EIO;
+  }
+}
+
+int Trace::flush() {
+  if (write_error_ == 0) {
+    errno = 0;
+    if (std::fflush(out_) != 0 || std::ferror(out_)) write_error_ = errno != 0 ? errno : EIO;
+  }
+  return write_error_;
+}
+
 void Trace::on_event(const Stage& stage, const mind::Event& event) {
   std::string text = line(stage, event);
   text += '\n';
-  std::fwrite(text.data(), 1, text.size(), out_);
+  write(text);
 }
 
 void Trace::on_step(const Stage& stage) {
@@ -234,7 +252,7 @@ void Trace::on_step(const Stage& stage) {
       buffer_ += '}';
     }
     buffer_ += "}}\n";
-    std::fwrite(buffer_.data(), 1, buffer_.size(), out_);
+    write(buffer_);
   }
 }
 

@@ -21,10 +21,19 @@ class Trace final : public Observer {
   // The JSON line of one event, without its newline (for tests and the viewer).
   static std::string line(const Stage& stage, const mind::Event& event);
 
+  // 0 while every write succeeded; else the errno of the first that failed (a full disk, a
+  // closed pipe). Writes are buffered by `out`: flush it, then ask, to know all went out.
+  int write_error() const { return write_error_; }
+  // Flushes `out` and returns write_error(), which now covers everything written.
+  int flush();
+
  private:
+  void write(std::string_view text);
+
   std::FILE* out_;
   bool poses_;
   std::string buffer_;
+  int write_error_ = 0;
 };
 
 }  // namespace improv::world

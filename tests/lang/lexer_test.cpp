@@ -123,3 +123,51 @@ TEST(Lexer, TheTypographicApostropheWorksInDoesnt) {
 
 }  // namespace
 }  // namespace improv::lang
+
+namespace improv::lang {
+namespace {
+
+TEST(Lexer, ARunOfStrayCharactersIsOneErrorAtItsFirst) {
+  auto l = run("a " + std::string(30000, '@') + " b");
+  ASSERT_EQ(l->diagnostics.error_count(), 1);
+  EXPECT_EQ(l->diagnostics.all()[0].message, "unexpected characters '@@@@@@@@…' (30000 of them)");
+  EXPECT_EQ(l->diagnostics.all()[0].pos.column, 3u);
+  EXPECT_EQ(l->tokens.size(), 3u);  // a, b, end
+}
+
+TEST(Lexer, ARunQuotesControlCharactersAndBytesThatAreNotUtf8AsEscapes) {
+  using namespace std::string_literals;
+  auto l = run("a @\0\xff# b"s);
+  ASSERT_EQ(l->diagnostics.error_count(), 1);
+  EXPECT_EQ(l->diagnostics.all()[0].message, "unexpected characters '@\\x00\\xff#' (4 of them)");
+}
+
+TEST(Lexer, ANulIsABadCharacterAtItsPositionAndTheRestIsStillRead) {
+  using namespace std::string_literals;
+  auto l = run("a\n b \0 c @\n d"s);
+  ASSERT_EQ(l->diagnostics.error_count(), 2);
+  EXPECT_EQ(l->diagnostics.all()[0].message, "unexpected control character (code 0)");
+  EXPECT_EQ(l->diagnostics.all()[0].pos.line, 2u);
+  EXPECT_EQ(l->diagnostics.all()[0].pos.column, 4u);
+  EXPECT_EQ(l->diagnostics.all()[1].message, "unexpected character '@'");
+  EXPECT_EQ(l->tokens.size(), 5u);  // a, b, c, d, end
+}
+
+TEST(Lexer, AByteThatIsNotUtf8IsAnErrorNamingIt) {
+  auto l = run("a \xC3( b");
+  ASSERT_EQ(l->diagnostics.error_count(), 1);
+  EXPECT_EQ(l->diagnostics.all()[0].message, "unexpected byte 0xc3: the file is not UTF-8 here");
+  EXPECT_EQ(l->diagnostics.all()[0].pos.column, 3u);
+}
+
+TEST(Lexer, ANameOrTextMustBeUtf8) {
+  auto l = run("\"Wave\" \"caf\xE9 au lait\" \"café\"");
+  ASSERT_EQ(l->diagnostics.error_count(), 1);
+  EXPECT_EQ(l->diagnostics.all()[0].message,
+            "a quoted name or text must be UTF-8, and byte 0xe9 here is not");
+  EXPECT_EQ(l->diagnostics.all()[0].pos.column, 12u);
+  EXPECT_EQ(l->tokens.size(), 4u);  // the name is still a token
+}
+
+}  // namespace
+}  // namespace improv::lang

@@ -26,6 +26,13 @@ const Case kCases[] = {
     {"define ACTION \"a\" { } @", "unexpected character '@'", 1, 23},
     {"define ACTION \"a\" { R_UP_ARM . 0 0 { 0 0 0 } }", "decimal point", 1, 30},
     {"define ACTION \"a\" { }\x01", "control character", 1, 22},
+    {"define ACTION \"a\" { }\x7f", "control character", 1, 22},
+    {"define ACTION \"a\" { } @@@@@@@@@@ define ACTOR \"b\" { }", "'@@@@@@@@…' (10 of them)", 1,
+     23},
+    {"define ACTION \"a\" { } \xff", "byte 0xff", 1, 23},
+    {"define ACTION \"a\xc3\" { }", "must be UTF-8, and byte 0xc3 here is not", 1, 17},
+    {"define SCRIPT \"s\" { { say \"caf\xe9\" } }", "must be UTF-8", 1, 31},
+    {"define ACTION \"a\" { \"mood\" is \"\xed\xa0\x80\" }", "byte 0xed", 1, 32},
     // Declarations
     {"definе ACTION \"a\" { }", "unexpected character 'е'", 1, 6},
     {"define WIDGET \"a\" { }", "cannot define 'WIDGET'", 1, 8},
@@ -105,6 +112,8 @@ const Case kCases[] = {
     {"define ACTION \"a\" { R_HAND.x 1 { sin(1, 2) } }", "sin takes 1 argument, not 2", 1, 34},
     {"define ACTION \"a\" { R_HAND.x 1 { wobble(1) } }", "", 1, 0},
     {"define ACTION \"a\" { tempo -1 }", "tempo must be greater than 0", 1, 1},
+    {"define ACTION \"a\" { tempo 0 }", "tempo must be greater than 0", 1, 1},
+    {"define ACTION \"a\" { moves to \"Camera\" speed 0 }", "a speed must be greater than 0", 1, 1},
     {"define ACTION \"a\" { transition -1 seconds }", "", 1, 0},
     {"define SCRIPT \"s\" { { wait -2 seconds } }", "a duration cannot be negative", 1, 28},
     {"define SCRIPT \"s\" { { continue for between 5 and 2 seconds } }", "B cannot be less than A",
@@ -136,6 +145,13 @@ const Case kCases[] = {
      47},
     {"define BUFFER \"a\" for \"b\"", "unknown action \"a\"", 1, 15},
     {"define ACTION \"a\" { } define BUFFER \"a\" for \"a\"", "cannot buffer itself", 1, 37},
+    {"define ACTION \"a\" { } define ACTION \"b\" { } define ACTION \"c\" { } "
+     "define GROUP \"G\" of actions { \"a\" \"b\" \"c\" } "
+     "define BUFFER \"b\" for \"a\" define BUFFER \"c\" for \"a\"",
+     "action \"a\" already has a buffering action, \"b\"", 1, 137},
+    {"define ACTION \"a\" { } define ACTION \"b\" { } define GROUP \"G\" of actions { \"a\" } "
+     "define GROUP \"H\" of actions { \"b\" } define BUFFER \"b\" for \"a\"",
+     "must be in the same group as the action it buffers: \"b\" is in \"H\", \"a\" in \"G\"", 1, 0},
     {"define DECISION_RULE \"r\" { subset \"nobody\" factor { my \"x\" } }",
      "unknown subset \"nobody\"", 1, 35},
     {"define ACTION \"A\" { } define SCRIPT \"s\" { { choose from { \"A\" 1 } based on \"r\" } } "

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "base/read_file.h"
 #include "lang/lexer.h"
 #include "lang/loader.h"
 #include "lang/parser.h"
@@ -354,6 +355,53 @@ TEST(Loader, AMissingFileIsAnErrorThatNamesIt) {
   ASSERT_FALSE(scene);
   EXPECT_EQ(diagnostics.all().at(0).message, "cannot read /nonexistent/scene.improv: no such file");
 }
+
+TEST(Loader, AnIncludeReadsOnlyRegularFilesUpToTheLimit) {
+  namespace fs = std::filesystem;
+  fs::path dir = fs::temp_directory_path() / "improv-loader-limits";
+  fs::create_directories(dir / "folder");
+  std::ofstream(dir / "big.improv").close();
+  fs::resize_file(dir / "big.improv", kMaxFileBytes + 1);
+  std::ofstream(dir / "scene.improv") << "include \"/dev/zero\"\ninclude \"folder\"\n"
+                                         "include \"big.improv\"\n";
+  SourceSet sources;
+  Diagnostics diagnostics;
+  auto scene = load_scene({(dir / "scene.improv").string()}, sources, diagnostics);
+  fs::remove(dir / "big.improv");
+  ASSERT_FALSE(scene);
+  ASSERT_EQ(diagnostics.error_count(), 3);
+  EXPECT_EQ(diagnostics.all()[0].message, "cannot read /dev/zero: it is not a regular file");
+  EXPECT_EQ(diagnostics.all()[0].pos.line, 1u);
+  EXPECT_EQ(diagnostics.all()[0].pos.column, 1u);
+  EXPECT_EQ(diagnostics.all()[1].message,
+            "cannot read " + (dir / "folder").string() + ": it is a folder");
+  EXPECT_EQ(diagnostics.all()[2].message,
+            "cannot read " + (dir / "big.improv").string() + ": it is larger than 16 MiB");
+  EXPECT_EQ(diagnostics.all()[2].pos.line, 3u);
+}
+
+}  // namespace
+}  // namespace improv::lang
+
+namespace improv::lang {
+namespace {
+
+TEST(ClosestName, SuggestsUpToAThirdOfTheNameInEditsButAtLeastTwo) {
+  // "Gesture" has 7 letters: 2 edits are close enough, 3 are not.
+  EXPECT_EQ(closest_name("Gesture", {"Gastura"}), "Gastura");
+  EXPECT_EQ(closest_name("Gesture", {"Gastora"}), "");
+  // "Talk Gesture" has 12: 4 edits are close enough, 5 are not.
+  EXPECT_EQ(closest_name("Talk Gesture", {"Walk Gastora"}), "Walk Gastora");
+  EXPECT_EQ(closest_name("Talk Gesture", {"Wolk Gastora"}), "");
+}
+
+TEST(ClosestName, OfTwoEquallyCloseNamesSuggestsTheFirst) {
+  EXPECT_EQ(closest_name("Wave", {"Wive", "Wove"}), "Wive");
+  EXPECT_EQ(closest_name("Wave", {"Wove", "Wive"}), "Wove");
+  EXPECT_EQ(closest_name("Wave", {"Wove", "Wave"}), "Wave");  // a closer one still wins
+}
+
+TEST(ClosestName, IgnoresCase) { EXPECT_EQ(closest_name("WAVE", {"Wind", "wave"}), "wave"); }
 
 }  // namespace
 }  // namespace improv::lang
