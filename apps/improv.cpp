@@ -4,15 +4,19 @@
 #include <pthread.h>
 
 #include <CLI/CLI.hpp>
+#include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
-#include <fstream>
-#include <sstream>
+#include <cstring>
+#include <limits>
 #include <thread>
 
+#include "base/read_file.h"
 #include "lang/loader.h"
 #include "plot.h"
+#include "report.h"
 #include "server/viewer_server.h"
 #include "world/directives.h"
 #include "world/stage.h"
@@ -20,17 +24,48 @@
 
 namespace {
 
-int check(const std::vector<std::string>& files) {
+// Bounds of the numbers the command line takes: a run ends, and a step is not absurdly short.
+constexpr double kMaxSeconds = 1e6;
+constexpr double kMaxRate = 10000;
+
+// A check that an option is a finite number from `low` to `high` (above `low` when `above`),
+// so that "nan", "inf" or "1e300" is an error naming the option, not a run without end.
+CLI::Validator number_from(double low, double high, bool above) {
+  std::string range = above ? fmt::format("above {} and at most {}", low, high)
+                            : fmt::format("from {} to {}", low, high);
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        double value = 0;
+        auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+        bool number = error == std::errc() && end == text.data() + text.size();
+        if (number && std::isfinite(value) && (above ? value > low : value >= low) && value <= high)
+          return "";
+        return fmt::format("must be a number {}, not {}", range, text);
+      },
+      "", "");
+}
+
+// A check that an option is a whole number from 0 to `high`, written in digits only (so that
+// "-1" or a seed past 2^64 is an error, not silently another number).
+template <typename Integer>
+CLI::Validator whole_number(Integer high = std::numeric_limits<Integer>::max()) {
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        Integer value = 0;
+        auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+        bool whole = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+        if (whole && error == std::errc() && end == text.data() + text.size() && value <= high)
+          return "";
+        return fmt::format("must be a whole number from 0 to {}, not {}", high, text);
+      },
+      "", "");
+}
+
+int check(const std::vector<std::string>& files, int max_errors) {
   improv::SourceSet sources;
   improv::Diagnostics diagnostics;
   auto scene = improv::lang::load_scene(files, sources, diagnostics);
-  std::string report = diagnostics.render(sources);
-  std::fputs(report.c_str(), stderr);
-  if (!scene) {
-    fmt::print(stderr, "{} error{}\n", diagnostics.error_count(),
-               diagnostics.error_count() == 1 ? "" : "s");
-    return 1;
-  }
+  if (improv::apps::report(diagnostics, sources, max_errors) || !scene) return 1;
   fmt::print("{}\n", scene->summary());
   return 0;
 }
@@ -43,6 +78,7 @@ struct RunOptions {
   std::string trace = "-";
   bool dofs = false;
   std::string directives;
+  int max_errors = improv::apps::kDefaultMaxErrors;
 };
 
 int run(const RunOptions& options) {
@@ -51,28 +87,20 @@ int run(const RunOptions& options) {
   auto scene = improv::lang::load_scene(options.files, sources, diagnostics);
   std::vector<improv::world::Directive> directives;
   if (scene && !options.directives.empty()) {
-    std::ifstream in(options.directives, std::ios::binary);
-    if (!in) {
-      diagnostics.error({}, fmt::format("cannot read {}: no such file", options.directives));
-    } else {
-      std::ostringstream text;
-      text << in.rdbuf();
-      auto parsed = improv::world::parse_directives(options.directives, std::move(text).str(),
-                                                    *scene, sources, diagnostics);
+    if (auto text = improv::read_file(options.directives, {}, diagnostics)) {
+      auto parsed = improv::world::parse_directives(options.directives, std::move(*text), *scene,
+                                                    sources, diagnostics);
       if (parsed) directives = std::move(*parsed);
     }
   }
-  std::fputs(diagnostics.render(sources).c_str(), stderr);
-  if (!scene || diagnostics.has_errors()) {
-    fmt::print(stderr, "{} error{}\n", diagnostics.error_count(),
-               diagnostics.error_count() == 1 ? "" : "s");
-    return 1;
-  }
+  if (improv::apps::report(diagnostics, sources, options.max_errors) || !scene) return 1;
   std::FILE* out = stdout;
+  std::string where = "standard output";
   if (options.trace != "-") {
     out = std::fopen(options.trace.c_str(), "wb");
+    where = options.trace;
     if (!out) {
-      fmt::print(stderr, "error: cannot write {}\n", options.trace);
+      fmt::print(stderr, "error: cannot write {}: {}\n", where, std::strerror(errno));
       return 1;
     }
   }
@@ -82,8 +110,14 @@ int run(const RunOptions& options) {
   for (auto& d : directives) stage.direct(d);
   stage.start();
   auto steps = static_cast<std::uint64_t>(std::llround(options.seconds * stage.rate()));
-  for (std::uint64_t i = 0; i < steps; ++i) stage.step();
-  if (out != stdout) std::fclose(out);
+  // A trace that cannot be written ends the run: nobody would see the rest.
+  for (std::uint64_t i = 0; i < steps && trace.write_error() == 0; ++i) stage.step();
+  int error = trace.flush();
+  if (out != stdout && std::fclose(out) != 0 && error == 0) error = errno;
+  if (error != 0) {
+    fmt::print(stderr, "error: cannot write the trace to {}: {}\n", where, std::strerror(error));
+    return 1;
+  }
   return 0;
 }
 
@@ -92,13 +126,15 @@ struct ServeCommand {
   std::uint16_t port = 8080;
   std::uint64_t seed = 0;
   double rate = 60;
+  int max_errors = improv::apps::kDefaultMaxErrors;
 };
 
 int serve(const ServeCommand& options) {
   improv::SourceSet sources;
   improv::Diagnostics diagnostics;
   auto scene = improv::lang::load_scene(options.files, sources, diagnostics);
-  std::fputs(diagnostics.render(sources).c_str(), stderr);
+  std::fputs(diagnostics.render(sources, improv::apps::render_limits(options.max_errors)).c_str(),
+             stderr);
   if (!scene) {
     fmt::print(stderr, "{} error{}\n", diagnostics.error_count(),
                diagnostics.error_count() == 1 ? "" : "s");
@@ -144,25 +180,47 @@ int serve(const ServeCommand& options) {
 int main(int argc, char** argv) {
   CLI::App app{"Improv: scripting interactive actors (Perlin & Goldberg, SIGGRAPH 1996)"};
   app.require_subcommand(1);
+  // The options several subcommands share, each with its check.
+  auto add_seconds = [](CLI::App* command, double& seconds) {
+    command->add_option("--seconds", seconds, "Stage seconds to run, 0 to 1000000 (default 10)")
+        ->check(number_from(0, kMaxSeconds, false));
+  };
+  auto add_rate = [](CLI::App* command, double& rate) {
+    command->add_option("--rate", rate, "Steps per second, above 0 and at most 10000 (default 60)")
+        ->check(number_from(0, kMaxRate, true));
+  };
+  auto add_seed = [](CLI::App* command, std::uint64_t& seed) {
+    command
+        ->add_option("--seed", seed,
+                     "Seed of every random choice, 0 to 18446744073709551615 (default 0)")
+        ->check(whole_number<std::uint64_t>());
+  };
+  auto add_max_errors = [](CLI::App* command, int& max_errors) {
+    command
+        ->add_option("--max-errors", max_errors,
+                     "Errors shown per file, then a count of the rest (default 20; 0: all)")
+        ->check(whole_number<int>());
+  };
 
   std::vector<std::string> check_files;
+  int check_max_errors = improv::apps::kDefaultMaxErrors;
   auto* check_command =
       app.add_subcommand("check", "Check scene files and print what the scene holds");
   check_command->add_option("files", check_files, "Scene files (.improv)")->required();
+  add_max_errors(check_command, check_max_errors);
 
   RunOptions run_options;
   auto* run_command = app.add_subcommand("run", "Run a scene headless and write its trace");
   run_command->add_option("files", run_options.files, "Scene files (.improv)")->required();
-  run_command->add_option("--seconds", run_options.seconds, "Stage seconds to run (default 10)")
-      ->check(CLI::NonNegativeNumber);
-  run_command->add_option("--rate", run_options.rate, "Steps per second (default 60)")
-      ->check(CLI::PositiveNumber);
-  run_command->add_option("--seed", run_options.seed, "Seed of every random choice (default 0)");
+  add_seconds(run_command, run_options.seconds);
+  add_rate(run_command, run_options.rate);
+  add_seed(run_command, run_options.seed);
   run_command->add_option("--trace", run_options.trace,
                           "Where the trace goes: a file, or - (default)");
   run_command->add_flag("--dofs", run_options.dofs, "Also trace every actor's pose every step");
   run_command->add_option("--directives", run_options.directives,
-                          "A file of lines TIME ACTOR COMMAND to direct actors");
+                          "A file of lines TIME ACTOR COMMAND to direct actors (at most 16 MiB)");
+  add_max_errors(run_command, run_options.max_errors);
 
   improv::apps::PlotOptions plot_options;
   auto* plot_command =
@@ -174,14 +232,13 @@ int main(int argc, char** argv) {
                            "A DOF to draw, like R_UP_ARM.pitch (repeatable)");
   plot_command->add_option("--group", plot_options.groups,
                            "An action group whose weights to draw (repeatable)");
-  plot_command->add_option("--seconds", plot_options.seconds, "Stage seconds (default 10)")
-      ->check(CLI::NonNegativeNumber);
-  plot_command->add_option("--rate", plot_options.rate, "Steps per second (default 60)")
-      ->check(CLI::PositiveNumber);
-  plot_command->add_option("--seed", plot_options.seed, "Seed (default 0)");
+  add_seconds(plot_command, plot_options.seconds);
+  add_rate(plot_command, plot_options.rate);
+  add_seed(plot_command, plot_options.seed);
   plot_command->add_option("--directives", plot_options.directives,
-                           "A file of lines TIME ACTOR COMMAND");
+                           "A file of lines TIME ACTOR COMMAND (at most 16 MiB)");
   plot_command->add_option("--out", plot_options.out, "The SVG file to write (default curves.svg)");
+  add_max_errors(plot_command, plot_options.max_errors);
 
   ServeCommand serve_options;
   auto* serve_command =
@@ -189,14 +246,20 @@ int main(int argc, char** argv) {
   serve_command->add_option("files", serve_options.files, "Scene files (.improv)")->required();
   serve_command->add_option("--port", serve_options.port,
                             "Port on 127.0.0.1 (default 8080; 0: any free port)");
-  serve_command->add_option("--seed", serve_options.seed, "Seed (default 0)");
-  serve_command->add_option("--rate", serve_options.rate, "Steps per second (default 60)")
-      ->check(CLI::PositiveNumber);
+  add_seed(serve_command, serve_options.seed);
+  add_rate(serve_command, serve_options.rate);
+  add_max_errors(serve_command, serve_options.max_errors);
 
   CLI11_PARSE(app, argc, argv);
-  if (serve_command->parsed()) return serve(serve_options);
-  if (plot_command->parsed()) return improv::apps::plot(plot_options);
-  if (check_command->parsed()) return check(check_files);
-  if (run_command->parsed()) return run(run_options);
-  return 0;
+  int code = 0;
+  if (serve_command->parsed()) code = serve(serve_options);
+  if (plot_command->parsed()) code = improv::apps::plot(plot_options);
+  if (check_command->parsed()) code = check(check_files, check_max_errors);
+  if (run_command->parsed()) code = run(run_options);
+  // What was printed must have gone out: a full disk or a closed standard output is a failure.
+  if (code == 0 && (std::fflush(stdout) != 0 || std::ferror(stdout))) {
+    fmt::print(stderr, "error: cannot write to standard output: {}\n", std::strerror(errno));
+    return 1;
+  }
+  return code;
 }

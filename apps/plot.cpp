@@ -3,12 +3,14 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <sstream>
+#include <cstring>
 
+#include "base/read_file.h"
 #include "lang/loader.h"
+#include "report.h"
 #include "world/directives.h"
 #include "world/stage.h"
 
@@ -81,19 +83,13 @@ int plot(const PlotOptions& options) {
   auto scene = lang::load_scene(options.files, sources, diagnostics);
   std::vector<world::Directive> directives;
   if (scene && !options.directives.empty()) {
-    std::ifstream in(options.directives, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (!in)
-      diagnostics.error({}, fmt::format("cannot read {}: no such file", options.directives));
-    else if (auto d = world::parse_directives(options.directives, text.str(), *scene, sources,
-                                              diagnostics))
-      directives = *d;
+    if (auto text = read_file(options.directives, {}, diagnostics)) {
+      if (auto d = world::parse_directives(options.directives, std::move(*text), *scene, sources,
+                                           diagnostics))
+        directives = *d;
+    }
   }
-  if (!scene || diagnostics.has_errors()) {
-    std::fputs(diagnostics.render(sources).c_str(), stderr);
-    return 1;
-  }
+  if (report(diagnostics, sources, options.max_errors) || !scene) return 1;
   world::Stage stage(*scene, {options.rate, options.seed, true});
   for (auto& d : directives) stage.direct(d);
   // Which actor.
@@ -175,12 +171,14 @@ int plot(const PlotOptions& options) {
   if (!weights.empty())
     panel(svg, weights, x0, y, width, height, options.seconds, "group weights", dofs.size());
   svg += "</svg>\n";
-  std::ofstream out(options.out, std::ios::binary);
-  if (!out) {
-    fmt::print(stderr, "error: cannot write {}\n", options.out);
+  std::FILE* out = std::fopen(options.out.c_str(), "wb");
+  bool written = out && std::fwrite(svg.data(), 1, svg.size(), out) == svg.size();
+  written = written && std::fflush(out) == 0;
+  if (out && std::fclose(out) != 0) written = false;
+  if (!written) {
+    fmt::print(stderr, "error: cannot write {}: {}\n", options.out, std::strerror(errno));
     return 1;
   }
-  out << svg;
   fmt::print("wrote {}\n", options.out);
   return 0;
 }

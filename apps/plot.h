@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "report.h"
+
 namespace improv::apps {
 
 struct PlotOptions {
@@ -18,6 +20,7 @@ struct PlotOptions {
   std::uint64_t seed = 0;
   std::string directives;
   std::string out = "curves.svg";
+  int max_errors = kDefaultMaxErrors;  // errors shown per file (0: all)
 };
 
 int plot(const PlotOptions& options);

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 namespace {
 
@@ -18,8 +19,11 @@ struct Result {
   std::string out;  // stdout and stderr together
 };
 
-Result run(const std::string& arguments) {
-  std::string command = std::string(IMPROV_BINARY) + " " + arguments + " 2>&1";
+// `improv ARGUMENTS` with standard error captured, then `redirect` (like " >&-"); killed after
+// 30 seconds, so that a command that would run for ever fails instead.
+Result run(const std::string& arguments, const std::string& redirect = "") {
+  std::string command =
+      "timeout -k 5 30 " + std::string(IMPROV_BINARY) + " " + arguments + " 2>&1" + redirect;
   Result result;
   FILE* pipe = popen(command.c_str(), "r");
   if (!pipe) return result;
@@ -135,6 +139,194 @@ TEST(Run, ABrokenSceneExitsOneWithTheDiagnostics) {
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.out.find(":1:23: error: unknown action or script \"nope\""), std::string::npos)
       << r.out;
+}
+
+}  // namespace
+
+// Issue 9: nothing an author or a stranger sends may make the command read without end, run
+// without end, print without bound or report success when it failed.
+namespace {
+
+std::string joke() { return (fs::path(IMPROV_SOURCE_DIR) / "examples/joke.improv").string(); }
+
+std::size_t count(const std::string& text, const std::string& part) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(part); at != std::string::npos; at = text.find(part, at + 1)) ++n;
+  return n;
+}
+
+TEST(Check, ALongLineOfBadCharactersIsOneShortError) {
+  fs::path scene = write("at.improv", std::string(30000, '@') + "\n");
+  Result r = run("check " + scene.string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_LT(r.out.size(), 1000u) << r.out.substr(0, 1000);
+  EXPECT_NE(r.out.find(":1:1: error: unexpected characters '@@@@@@@@…' (30000 of them)"),
+            std::string::npos)
+      << r.out.substr(0, 1000);
+  EXPECT_NE(r.out.find("\n1 error\n"), std::string::npos);
+}
+
+TEST(Check, ShowsTwentyErrorsAFileAndCountsThemAll) {
+  std::string text;
+  for (int i = 0; i < 100; ++i)
+    text += "define SCRIPT \"s" + std::to_string(i) + "\" { { nope } }\n";
+  fs::path scene = write("many.improv", text);
+  Result r = run("check " + scene.string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(count(r.out, ": error: "), 20u) << r.out;
+  EXPECT_NE(r.out.find(scene.string() +
+                       ": too many errors (80 more not shown); --max-errors N shows more\n"
+                       "100 errors\n"),
+            std::string::npos)
+      << r.out;
+  Result five = run("check --max-errors 5 " + scene.string());
+  EXPECT_EQ(count(five.out, ": error: "), 5u);
+  EXPECT_NE(five.out.find("(95 more not shown)"), std::string::npos);
+  Result all = run("check --max-errors 0 " + scene.string());
+  EXPECT_EQ(count(all.out, ": error: "), 100u);
+  EXPECT_EQ(all.out.find("too many errors"), std::string::npos);
+  for (const char* bad : {"-1", "x", "1.5"}) {
+    Result r = run(std::string("check --max-errors ") + bad + " " + scene.string());
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_NE(r.out.find("--max-errors"), std::string::npos) << r.out;
+  }
+}
+
+TEST(Check, EveryErrorAfterANulIsPrintedAndTheNulIsOne) {
+  using namespace std::string_literals;
+  fs::path scene =
+      write("nul.improv", "define ACTION \"a\" { }\0 @\ndefine SCRIPT \"s\" { { nope } }\n"s);
+  Result r = run("check " + scene.string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.out.find(":1:22: error: unexpected control character (code 0)"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find(":1:24: error: unexpected character '@'"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(":2:23: error: unknown action or script \"nope\""), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("\n3 errors\n"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find('\0'), std::string::npos);
+}
+
+TEST(Check, ANameThatIsNotUtf8IsAnErrorAtItsByte) {
+  fs::path scene = write("latin1.improv", "define ACTOR \"Zo\xEB\" { }\n");
+  Result r = run("check " + scene.string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.out.find(":1:17: error: a quoted name or text must be UTF-8, and byte 0xeb here "
+                       "is not"),
+            std::string::npos)
+      << r.out;
+}
+
+TEST(Check, AnIncludeOfADeviceOrAFolderIsAnError) {
+  fs::path scene = write("include-device.improv", "include \"/dev/zero\"\ninclude \"/tmp\"\n");
+  Result r = run("check " + scene.string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.out.find("cannot read /dev/zero: it is not a regular file"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("cannot read /tmp: it is a folder"), std::string::npos) << r.out;
+}
+
+TEST(Run, NumbersOutOfRangeAreErrorsNamingTheOption) {
+  const std::pair<const char*, const char*> kBad[] = {
+      {"--seconds", "nan"},
+      {"--seconds", "inf"},
+      {"--seconds", "1e300"},
+      {"--seconds", "-1"},
+      {"--seconds", "1e7"},
+      {"--rate", "nan"},
+      {"--rate", "0"},
+      {"--rate", "-inf"},
+      {"--rate", "100000"},
+      {"--seed", "-1"},
+      {"--seed", "99999999999999999999999"},
+      {"--seed", "1.5"},
+  };
+  for (const auto& [option, value] : kBad) {
+    for (const char* command : {"run", "plot"}) {
+      Result r = run(std::string(command) + " " + joke() + " " + option + " " + value);
+      EXPECT_NE(r.exit_code, 0) << command << " " << option << " " << value;
+      EXPECT_NE(r.out.find(std::string(option) + ": must be"), std::string::npos)
+          << command << " " << option << " " << value << ": " << r.out;
+    }
+  }
+  Result r = run("serve " + joke() + " --rate nan");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.out.find("--rate: must be"), std::string::npos) << r.out;
+}
+
+TEST(Run, TheNumbersAtTheBoundsAreAccepted) {
+  Result r = run("run " + joke() + " --seconds 0 --rate 10000 --seed 18446744073709551615");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+}
+
+TEST(Run, DirectivesAreReadOnlyFromARegularFile) {
+  Result device = run("run " + joke() + " --directives /dev/zero");
+  EXPECT_EQ(device.exit_code, 1);
+  EXPECT_NE(device.out.find("error: cannot read /dev/zero: it is not a regular file"),
+            std::string::npos)
+      << device.out;
+  Result folder = run("run " + joke() + " --directives /tmp");
+  EXPECT_EQ(folder.exit_code, 1);
+  EXPECT_NE(folder.out.find("error: cannot read /tmp: it is a folder"), std::string::npos)
+      << folder.out;
+  Result plot = run("plot " + joke() + " --dof HEAD.pitch --out /dev/null --directives /dev/zero");
+  EXPECT_EQ(plot.exit_code, 1);
+  EXPECT_NE(plot.out.find("it is not a regular file"), std::string::npos) << plot.out;
+}
+
+TEST(Run, ATraceThatCannotBeWrittenIsAFailure) {
+  Result full = run("run " + joke() + " --seconds 2 --trace /dev/full");
+  EXPECT_EQ(full.exit_code, 1);
+  EXPECT_NE(full.out.find("error: cannot write the trace to /dev/full: No space left on device"),
+            std::string::npos)
+      << full.out;
+  Result closed = run("run " + joke() + " --seconds 2", " >&-");
+  EXPECT_EQ(closed.exit_code, 1);
+  EXPECT_NE(closed.out.find("error: cannot write the trace to standard output"), std::string::npos)
+      << closed.out;
+  Result summary = run("check " + joke(), " >/dev/full");
+  EXPECT_EQ(summary.exit_code, 1);
+  EXPECT_NE(summary.out.find("error: cannot write to standard output"), std::string::npos)
+      << summary.out;
+}
+
+TEST(Plot, AnSvgThatCannotBeWrittenIsAFailure) {
+  Result r = run("plot " + joke() + " --dof HEAD.pitch --seconds 1 --out /dev/full");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.out.find("error: cannot write /dev/full: No space left on device"), std::string::npos)
+      << r.out;
+}
+
+TEST(Run, DirectivesWithBytesThatAreNotUtf8AreAnErrorAndTheTraceStaysJson) {
+  fs::path bad = write("latin1.txt", "0 Izzy say \"ol\xE9\"\n");
+  Result r = run("run " + joke() + " --seconds 1 --directives " + bad.string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.out.find("must be UTF-8, and byte 0xe9 here is not"), std::string::npos) << r.out;
+  fs::path good = write("utf8.txt", "0.5 Izzy say \"¡olé! 😀\"\n");
+  fs::path trace = fs::temp_directory_path() / "improv-check-test" / "utf8.jsonl";
+  Result ok = run("run " + joke() + " --seconds 2 --directives " + good.string() + " --trace " +
+                  trace.string());
+  ASSERT_EQ(ok.exit_code, 0) << ok.out;
+  std::ifstream in(trace);
+  std::string line;
+  bool said = false;
+  while (std::getline(in, line)) {
+    nlohmann::json event = nlohmann::json::parse(line);  // throws if not JSON
+    said = said || (event["event"] == "say" && event["text"] == "¡olé! 😀");
+  }
+  EXPECT_TRUE(said);
+}
+
+TEST(Serve, ABrokenSceneShowsAtMostMaxErrorsAndExits) {
+  std::string text;
+  for (int i = 0; i < 30; ++i)
+    text += "define SCRIPT \"s" + std::to_string(i) + "\" { { nope } }\n";
+  fs::path scene = write("many-serve.improv", text);
+  Result r = run("serve --port 0 --max-errors 2 " + scene.string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(count(r.out, ": error: "), 2u) << r.out;
+  EXPECT_NE(r.out.find("(28 more not shown)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("30 errors"), std::string::npos) << r.out;
 }
 
 }  // namespace
