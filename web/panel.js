@@ -1,6 +1,7 @@
-// The directing panel, made from the scene's hello (docs/PROTOCOL.md): for each actor its
-// action and script groups with their members as buttons and its numeric properties as
-// sliders; and the widgets that scripts show and hide. Every control sends a directive.
+// The directing panel, made from the scene's hello (docs/PROTOCOL.md): for each actor this page
+// may direct (every actor for a director, its own for a player, none for a viewer) its action
+// and script groups with their members as buttons and its numeric properties as sliders; and
+// the widgets that scripts show and hide. Every control sends a directive.
 
 export function quote(name) {
   return '"' + name.replaceAll('\\', '\\\\').replaceAll('"', '\\"') + '"';
@@ -38,15 +39,20 @@ export function createPanel({ cast, widgets, send, onInspect }) {
                    input, shown);
   }
 
+  let mayDirect = () => false;  // whether this page's seat may direct the actor named
+
   function setScene(hello) {
     cast.textContent = '';
     sliders.clear();
     current.clear();
+    mayDirect = (name) => hello.role === 'director' || (hello.role === 'player' && hello.seat === name);
     for (const actor of hello.actors) {
-      const heading = element('h2', { textContent: actor.name + (actor.player ? ' (you)' : ''),
+      const you = hello.role === 'player' ? actor.name === hello.seat : actor.player;
+      const heading = element('h2', { textContent: actor.name + (you ? ' (you)' : ''),
                                       title: 'inspect ' + actor.name });
       heading.onclick = () => onInspect(actor.name);
       cast.append(heading);
+      if (!mayDirect(actor.name)) continue;
       for (const group of actor.groups) {
         if (group.implicit) continue;
         const div = element('div', { className: 'group' },
@@ -66,6 +72,10 @@ export function createPanel({ cast, widgets, send, onInspect }) {
         cast.append(div);
       }
     }
+    // The widgets showing, as this seat may use them.
+    widgets.textContent = '';
+    widgetSliders.clear();
+    for (const m of [...showing.values()]) showWidget(m);
   }
 
   // A property.set event: the sliders follow what the scripts (or another page) set.
@@ -87,8 +97,12 @@ export function createPanel({ cast, widgets, send, onInspect }) {
   // Author-defined widgets: what a script shows, bound to a directive for its actor.
   const widgetId = (actor, label) => 'widget-' + encodeURIComponent(actor + '\n' + label);
 
+  const showing = new Map();  // widget id -> its widget.show event, whoever may use it
+
   function showWidget(m) {
     const id = widgetId(m.actor, m.label);
+    showing.set(id, m);
+    if (!mayDirect(m.actor)) return;
     document.getElementById(id)?.remove();
     const div = element('div', { className: 'widget', id });
     if (m.widget === 'button') {
@@ -122,6 +136,7 @@ export function createPanel({ cast, widgets, send, onInspect }) {
 
   function hideWidget(m) {
     const id = widgetId(m.actor, m.label);
+    showing.delete(id);
     document.getElementById(id)?.remove();
     widgetSliders.delete(id);
   }

@@ -42,7 +42,7 @@ async function serve(file) {
     let out = '';
     server.stdout.on('data', (chunk) => {
       out += chunk;
-      const found = out.match(/http:\/\/127\.0\.0\.1:\d+\//);
+      const found = out.match(/http:\/\/127\.0\.0\.1:\d+\/\?token=[0-9a-f]+/);
       if (found) done(found[0]);
     });
     server.on('exit', (code) => fail(new Error(`improv serve exited with ${code}`)));

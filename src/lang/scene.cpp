@@ -83,4 +83,10 @@ std::string Scene::summary() const {
       count(model_count, "model", "models"));
 }
 
+void Scene::truncate(Extent to) {
+  if (to.commands < commands.size()) commands.resize(to.commands);
+  if (to.conditions < conditions.size()) conditions.resize(to.conditions);
+  if (to.choices < choices.size()) choices.resize(to.choices);
+}
+
 }  // namespace improv::lang

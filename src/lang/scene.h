@@ -442,6 +442,15 @@ struct Scene {
 
   // One line saying what the scene holds, as `improv check` prints it.
   std::string summary() const;
+
+  // How many compiled commands, conditions and choices the scene holds. Directives append
+  // theirs (resolve_commands); truncate() takes them back once they have run, so that a
+  // long-running stage does not keep every directive it was ever sent.
+  struct Extent {
+    std::size_t commands = 0, conditions = 0, choices = 0;
+  };
+  Extent extent() const { return {commands.size(), conditions.size(), choices.size()}; }
+  void truncate(Extent to);
 };
 
 // `rule` compiled flat (RuleCode), from the scene's conditions and subsets.

@@ -1,5 +1,6 @@
 #include "mind/mind.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -10,8 +11,15 @@ namespace improv::mind {
 namespace {
 
 // A script whose clauses all pass at once and repeat would loop forever inside one step; past
-// this many clause entries in one step the script waits for the next step.
+// this many clause entries in one step its group waits for the next step (the actor's other
+// groups go on).
 constexpr int kMaxClausesPerStep = 256;
+// All the work one actor may do in one step, whatever the path (its scripts' clauses, the
+// scripts it starts, the cues it sends, directives): past it, the rest of its step waits for
+// the next step. Scripts that cue or start each other in a ring cannot freeze the stage.
+constexpr int kWorkPerStep = 1024;
+// Widgets one actor may show at once: every page that connects is sent them all.
+constexpr std::size_t kMaxWidgets = 64;
 // Scripts that start scripts that start scripts, all in one step, nest no deeper than this:
 // bounded work, and a bounded stack.
 constexpr int kMaxStartDepth = 32;
@@ -50,6 +58,34 @@ void Mind::warn(World& world, std::string text) {
   event.actor = actor_;
   event.text = std::move(text);
   world.emit(event);
+}
+
+void Mind::begin_step(World& world) {
+  if (world.time() == work_time_) return;
+  work_time_ = world.time();
+  work_ = 0;
+  was_looping_ = looping_;
+  looping_ = false;
+}
+
+void Mind::warn_loop(World& world, std::string text) {
+  begin_step(world);
+  // Once for a run of steps that all loop: a scene that loops for good says so once.
+  if (!looping_ && !was_looping_) warn(world, std::move(text));
+  looping_ = true;
+}
+
+bool Mind::spend(World& world, Symbol doer) {
+  begin_step(world);
+  if (work_ < kWorkPerStep) {
+    ++work_;
+    return true;
+  }
+  std::string who = doer.valid() ? "\"" + scene_.names.text(doer) + "\"" : "a directive";
+  warn_loop(world, who + " loops without waiting: " + std::to_string(kWorkPerStep) +
+                       " clauses, script starts and cues in one step; the rest waits for the "
+                       "next step");
+  return false;
 }
 
 void Mind::start_groups(World& world) {
@@ -112,7 +148,6 @@ void Mind::step(World& world) {
         break;
     }
   }
-  warned_loop_ = false;
   for (Runner& runner : runners_) advance(world, runner);
 }
 
@@ -121,13 +156,11 @@ void Mind::start_script(World& world, Runner& runner, Id script, ObjectRef it, I
   // group, which finishes at once and so brings the first back) would recurse without end in
   // one step; past a depth, the start waits: the group idles until the next selection.
   if (start_depth_ >= kMaxStartDepth) {
-    if (!warned_loop_) {
-      warn(world, "scripts start each other without waiting; \"" +
-                      scene_.names.text(scene_.scripts[script].name) + "\" is not started");
-      warned_loop_ = true;
-    }
+    warn_loop(world, "scripts start each other without waiting; \"" +
+                         scene_.names.text(scene_.scripts[script].name) + "\" is not started");
     return;
   }
+  if (!spend(world, scene_.scripts[script].name)) return;
   struct Depth {
     int& depth;
     explicit Depth(int& d) : depth(++d) {}
@@ -135,6 +168,7 @@ void Mind::start_script(World& world, Runner& runner, Id script, ObjectRef it, I
   } depth(start_depth_);
   if (runner.script != kNoId) stop_script(world, runner, true);
   runner.script = script;
+  ++runner.generation;
   runner.clause = 0;
   runner.entered = false;
   runner.repeat = false;
@@ -185,7 +219,11 @@ bool Mind::holding(World& world, Runner& runner) {
 }
 
 void Mind::advance(World& world, Runner& runner) {
-  for (int entries = 0; runner.script != kNoId;) {
+  if (runner.entries_time != world.time()) {  // a new step
+    runner.entries_time = world.time();
+    runner.entries = 0;
+  }
+  while (runner.script != kNoId) {
     const lang::Script& script = scene_.scripts[runner.script];
     if (runner.clause >= script.clauses.size()) {
       // Past its last clause: the group goes back to its first member; when that one ends
@@ -199,22 +237,22 @@ void Mind::advance(World& world, Runner& runner) {
       return;
     }
     if (!runner.entered) {
-      if (++entries > kMaxClausesPerStep) {
-        if (!warned_loop_) {
-          warn(world, "script \"" + scene_.names.text(script.name) +
-                          "\" repeats without waiting; it goes on next step");
-          warned_loop_ = true;
-        }
+      if (++runner.entries > kMaxClausesPerStep) {
+        warn_loop(world, "script \"" + scene_.names.text(script.name) +
+                             "\" repeats without waiting; it goes on next step");
         return;
       }
+      if (!spend(world, script.name)) return;
       runner.entered = true;
       runner.clear_holds();
       runner.repeat = false;
       const lang::Clause& clause = script.clauses[runner.clause];
-      Id running = runner.script;
+      const std::uint32_t generation = runner.generation;
       for (std::uint32_t i = 0; i < clause.count; ++i) {
         execute(world, scene_.commands[clause.first + i], &runner, false);
-        if (runner.script != running) return;  // the clause selected another script here
+        // The clause started a script in this group (another, or this one again), which has
+        // already run on from its own first clause: this instance's clause is over.
+        if (runner.generation != generation) return;
       }
     }
     if (holding(world, runner)) return;
@@ -372,6 +410,14 @@ void Mind::execute(World& world, const lang::Command& c, Runner* runner, bool di
       expand_candidates(c.recipients, context, frame.candidates, frame.weights);
       std::erase_if(frame.candidates,
                     [](ObjectRef r) { return r.kind != lang::ObjectKind::actor; });
+      // Every recipient is work for this step (a cue to everyone is many cues).
+      const Symbol cuer = runner && runner->script != kNoId ? scene_.scripts[runner->script].name
+                          : c.what.kind == lang::ObjectKind::script ? scene_.scripts[c.what.id].name
+                          : c.what.kind == lang::ObjectKind::action ? scene_.actions[c.what.id].name
+                                                                    : Symbol{};
+      std::size_t affordable = 0;
+      while (affordable < frame.candidates.size() && spend(world, cuer)) ++affordable;
+      frame.candidates.resize(affordable);
       ObjectRef their_it = c.target.empty() ? ObjectRef{lang::ObjectKind::actor, actor_} : target();
       Event event;
       event.kind = Event::Kind::cue;
@@ -423,6 +469,17 @@ void Mind::execute(World& world, const lang::Command& c, Runner* runner, bool di
       return;
     case lang::CommandKind::show:
     case lang::CommandKind::hide: {
+      auto showing = std::find(widgets_.begin(), widgets_.end(), c.text);
+      if (c.kind == lang::CommandKind::hide && showing != widgets_.end()) widgets_.erase(showing);
+      if (c.kind == lang::CommandKind::show && showing == widgets_.end()) {
+        if (widgets_.size() >= kMaxWidgets) {
+          warn(world, "\"" + scene_.names.text(c.text) +
+                          "\" is not shown: an actor shows at most " + std::to_string(kMaxWidgets) +
+                          " widgets at once");
+          return;
+        }
+        widgets_.push_back(c.text);
+      }
       Event event;
       event.kind =
           c.kind == lang::CommandKind::show ? Event::Kind::widget_show : Event::Kind::widget_hide;

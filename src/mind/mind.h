@@ -58,8 +58,11 @@ class Mind {
     Id group = kNoId;
     Id script = kNoId;  // kNoId: the group is idle
     std::uint32_t clause = 0;
+    std::uint32_t generation = 0;  // counts the scripts started in this group
     bool entered = false;
     bool repeat = false;
+    int entries = 0;  // clauses entered in the step at entries_time
+    double entries_time = -1;
     ObjectRef it;
     std::vector<Hold> holds;
     // While every hold is a time hold, the clause holds until the latest of them: holding()
@@ -93,6 +96,15 @@ class Mind {
   void select_action(World& world, Id action, ObjectRef it, double seconds);
   double duration(World& world, const lang::DurationSpec& spec, ObjectRef it);
   void warn(World& world, std::string text);
+  // At the first call in a step: its work starts from nothing.
+  void begin_step(World& world);
+  // A warning that this step's work found a loop and ended it, given once for a run of steps
+  // that all loop.
+  void warn_loop(World& world, std::string text);
+  // Counts one unit of this step's work (a clause, a script start, a cue) done by `doer` (a
+  // script's name); false, with a warning naming it, once the actor's budget for the step is
+  // spent.
+  bool spend(World& world, Symbol doer);
 
   const lang::Scene& scene_;
   Id actor_;
@@ -100,7 +112,11 @@ class Mind {
   std::vector<Runner> runners_;  // one per script group the actor plays, in scene order
   std::vector<Id> selected_;     // per scene group: the action this mind selected last
   std::vector<Timer> timers_;
-  bool warned_loop_ = false;
+  int work_ = 0;                 // units spent in the step at work_time_
+  double work_time_ = -1;        // the stage time of the step this mind last worked in
+  bool looping_ = false;         // this step found a loop (and ended it)
+  bool was_looping_ = false;     // the step before did
+  std::vector<Symbol> widgets_;  // the labels of the widgets this actor shows now
   int start_depth_ = 0;
   Symbol completed_;
   Scratch scratch_;  // "completed", if the scene ever names it

@@ -9,15 +9,12 @@
 #include <chrono>
 #include <cstring>
 #include <deque>
-#include <filesystem>
-#include <fstream>
 #include <map>
-#include <nlohmann/json.hpp>
 #include <set>
-#include <sstream>
 
 #include "server/inspector.h"
-#include "world/directives.h"
+#include "server/messages.h"
+#include "server/web_files.h"
 #include "world/stage.h"
 #include "world/trace.h"
 
@@ -31,86 +28,51 @@ namespace websocket = beast::websocket;
 using tcp = asio::ip::tcp;
 using Clock = std::chrono::steady_clock;
 
-// A client that reads no more than this many messages behind is disconnected: a closed tab or
-// a stuck page must not make the server hold memory without bound.
+// A client that reads no more than this many messages, or bytes, behind is disconnected: a
+// closed tab or a stuck page must not make the server hold memory without bound.
 constexpr std::size_t kMaxQueued = 2048;
+constexpr std::size_t kMaxQueuedBytes = 8 << 20;
 // Pose frames are only worth the newest: past this many queued, older ones are dropped.
 constexpr std::size_t kMaxQueuedPoses = 2;
 // A late stage catches up by at most this many steps at once, then lets time slip.
 constexpr int kMaxCatchUp = 10;
+// Connections open at once (pages, sockets being read); more are closed as they come.
+constexpr std::size_t kMaxConnections = 512;
+// A file of the page larger than this is not served.
+constexpr std::size_t kMaxFile = 16 << 20;
+// After a failed accept (no file descriptor left, say), the next waits this long, doubling
+// up to the longest while they go on failing.
+constexpr auto kAcceptBackoff = std::chrono::milliseconds(10);
+constexpr auto kAcceptBackoffLongest = std::chrono::milliseconds(500);
 
-std::string_view content_type(const std::filesystem::path& path) {
-  std::string ext = path.extension().string();
-  if (ext == ".html") return "text/html; charset=utf-8";
-  if (ext == ".js" || ext == ".mjs") return "text/javascript; charset=utf-8";
-  if (ext == ".css") return "text/css; charset=utf-8";
-  if (ext == ".json") return "application/json";
-  if (ext == ".svg") return "image/svg+xml";
-  if (ext == ".png") return "image/png";
-  return "application/octet-stream";
-}
-
-std::string color_of(const lang::Scene& scene, Symbol color) {
-  return color.valid() ? scene.names.text(color) : "#b0b0b0";
-}
-
-// The scene as the page needs it: actors with their bodies, groups, properties; places.
-nlohmann::json describe(const world::Stage& stage) {
-  const lang::Scene& scene = stage.scene();
-  using nlohmann::json;
-  json actors = json::array();
-  for (lang::Id a = 0; a < scene.actors.size(); ++a) {
-    const lang::Actor& actor = scene.actors[a];
-    json parts = json::array();
-    if (actor.model != lang::kNoId) {
-      for (const lang::Part& p : scene.models[actor.model].parts) {
-        parts.push_back({{"name", scene.names.text(p.name)},
-                         {"parent", p.parent == lang::kNoId ? -1 : static_cast<int>(p.parent)},
-                         {"size", {p.size.x, p.size.y, p.size.z}},
-                         {"center", {p.center.x, p.center.y, p.center.z}},
-                         {"shape", p.shape.valid() ? scene.names.text(p.shape) : "box"},
-                         {"color", color_of(scene, p.color)}});
-      }
+// The value of `name` in a request target's query (`/ws?token=ab12`), or "".
+std::string_view query_value(std::string_view target, std::string_view name) {
+  std::size_t q = target.find('?');
+  if (q == std::string_view::npos) return {};
+  std::string_view query = target.substr(q + 1);
+  while (!query.empty()) {
+    std::string_view pair = query.substr(0, query.find('&'));
+    query.remove_prefix(std::min(query.size(), pair.size() + 1));
+    if (pair.size() > name.size() && pair.starts_with(name) && pair[name.size()] == '=') {
+      return pair.substr(name.size() + 1);
     }
-    json groups = json::array();
-    for (lang::Id g : actor.groups) {
-      const lang::Group& group = scene.groups[g];
-      json members = json::array();
-      for (lang::Id m : group.members) {
-        members.push_back(scene.names.text(group.kind == lang::GroupKind::actions
-                                               ? scene.actions[m].name
-                                               : scene.scripts[m].name));
-      }
-      groups.push_back({{"name", scene.names.text(group.name)},
-                        {"kind", group.kind == lang::GroupKind::actions ? "actions" : "scripts"},
-                        {"implicit", group.implicit},
-                        {"members", members}});
-    }
-    json properties = json::object();
-    for (const lang::PropertyInit& init : actor.properties) {
-      if (init.argument) continue;
-      if (init.value.kind == lang::Value::Kind::number) {
-        properties[scene.names.text(init.name)] = init.value.number;
-      }
-    }
-    actors.push_back({{"name", scene.names.text(actor.name)},
-                      {"index", a},
-                      {"player", a == scene.player},
-                      {"prop", actor.prop},
-                      {"parts", parts},
-                      {"groups", groups},
-                      {"properties", properties}});
   }
-  json places = json::array();
-  for (const lang::Place& p : scene.places) {
-    places.push_back({{"name", scene.names.text(p.name)}, {"at", {p.at.x, p.at.y, p.at.z}}});
-  }
-  return {{"type", "hello"},
-          {"version", 1},
-          {"rate", stage.rate()},
-          {"actors", actors},
-          {"places", places}};
+  return {};
 }
+
+std::string_view view(beast::string_view text) { return {text.data(), text.size()}; }
+
+// One more open connection for as long as it lives.
+class Counted {
+ public:
+  explicit Counted(std::size_t& count) : count_(count) { ++count_; }
+  Counted(const Counted&) = delete;
+  Counted& operator=(const Counted&) = delete;
+  ~Counted() { --count_; }
+
+ private:
+  std::size_t& count_;
+};
 
 }  // namespace
 
@@ -122,7 +84,10 @@ struct ViewerServer::Impl : world::Observer {
 
   class Session : public std::enable_shared_from_this<Session> {
    public:
-    Session(Impl& server, tcp::socket socket) : server_(server), ws_(std::move(socket)) {}
+    Session(Impl& server, tcp::socket socket, Seat seat)
+        : server_(server), counted_(server.connections), ws_(std::move(socket)) {
+      client_.seat = seat;
+    }
 
     void start(http::request<http::string_body> request) {
       ws_.read_message_max(server_.options.max_message);
@@ -130,10 +95,14 @@ struct ViewerServer::Impl : world::Observer {
       ws_.async_accept(request, [self = shared_from_this()](beast::error_code error) {
         if (error) return;
         self->server_.sessions.insert(self);
-        self->send(std::make_shared<const std::string>(self->server_.hello), false);
-        for (const auto& [key, widget] : self->server_.widgets) self->send(widget, false);
+        self->send(self->server_.messages.hello(self->client_));
+        self->send(self->server_.widgets_message());  // one message, however many
         self->read();
       });
+    }
+
+    void send(std::string text) {
+      if (!text.empty()) send(std::make_shared<const std::string>(std::move(text)), false);
     }
 
     void send(std::shared_ptr<const std::string> bytes, bool binary) {
@@ -143,10 +112,11 @@ struct ViewerServer::Impl : world::Observer {
         for (const Message& m : queue_) poses += m.binary;
         if (poses >= kMaxQueuedPoses) return;  // the client is behind: skip this frame
       }
-      if (queue_.size() >= kMaxQueued) {
+      if (queue_.size() >= kMaxQueued || queued_bytes_ + bytes->size() > kMaxQueuedBytes) {
         close();
         return;
       }
+      queued_bytes_ += bytes->size();
       queue_.push_back({std::move(bytes), binary});
       if (queue_.size() == 1) write();
     }
@@ -154,42 +124,23 @@ struct ViewerServer::Impl : world::Observer {
     void close() {
       if (closed_) return;
       closed_ = true;
+      server_.messages.leave(client_);
       server_.sessions.erase(shared_from_this());
       beast::error_code ignored;
       beast::get_lowest_layer(ws_).socket().close(ignored);
     }
 
     // The actor this client inspects, or kNoId.
-    lang::Id inspected() const { return inspected_; }
+    lang::Id inspected() const { return client_.inspected; }
 
    private:
-    // A request of the protocol (a JSON object), not a directive: `inspect` for now.
-    void request(const std::string& text) {
-      auto m = nlohmann::json::parse(text, nullptr, false);
-      auto type = m.is_object() ? m.find("type") : m.end();
-      if (type == m.end() || !type->is_string() || *type != "inspect") {
-        return send(server_.error_message("not a request: send {\"type\":\"inspect\",...}"), false);
-      }
-      auto actor = m.find("actor");
-      if (actor == m.end() || actor->is_null()) {
-        inspected_ = lang::kNoId;
-        return;
-      }
-      lang::Id found =
-          actor->is_string() ? server_.actor_named(actor->get<std::string>()) : lang::kNoId;
-      if (found == lang::kNoId) return send(server_.error_message("no such actor"), false);
-      inspected_ = found;
-      send(std::make_shared<const std::string>(
-               inspect_message(server_.stage, found, server_.options.sources)),
-           false);
-    }
-
     void write() {
       const Message& m = queue_.front();
       ws_.binary(m.binary);
       ws_.async_write(asio::buffer(*m.bytes),
                       [self = shared_from_this()](beast::error_code error, std::size_t) {
                         if (error) return self->close();
+                        self->queued_bytes_ -= self->queue_.front().bytes->size();
                         self->queue_.pop_front();
                         if (!self->queue_.empty() && !self->closed_) self->write();
                       });
@@ -197,39 +148,40 @@ struct ViewerServer::Impl : world::Observer {
 
     void read() {
       ws_.async_read(buffer_, [self = shared_from_this()](beast::error_code error, std::size_t) {
-        if (error == websocket::error::closed) return self->close();
         if (error == websocket::error::message_too_big) {
-          self->send(self->server_.error_message("the message is too long"), false);
+          self->send(error_message("the message is too long"));
           return self->close();
         }
         if (error) return self->close();
         std::string text = beast::buffers_to_string(self->buffer_.data());
         self->buffer_.consume(self->buffer_.size());
         if (!self->ws_.got_text()) {
-          self->send(self->server_.error_message("send directives as text messages"), false);
-        } else if (!text.empty() && text.front() == '{') {
-          self->request(text);
+          self->send(error_message("send directives as text messages"));
         } else {
-          self->send(self->server_.direct(text), false);
+          self->send(self->server_.messages.handle(self->client_, text));
         }
         self->read();
       });
     }
 
     Impl& server_;
+    Counted counted_;
     websocket::stream<beast::tcp_stream> ws_;
     beast::flat_buffer buffer_;
     std::deque<Message> queue_;
+    std::size_t queued_bytes_ = 0;
     bool closed_ = false;
-    lang::Id inspected_ = lang::kNoId;
+    Client client_;
   };
 
   class HttpSession : public std::enable_shared_from_this<HttpSession> {
    public:
-    HttpSession(Impl& server, tcp::socket socket) : server_(server), stream_(std::move(socket)) {}
+    HttpSession(Impl& server, tcp::socket socket)
+        : server_(server), counted_(server.connections), stream_(std::move(socket)) {}
 
     void start() {
       stream_.expires_after(std::chrono::seconds(10));
+      parser_.header_limit(8 * 1024);
       parser_.body_limit(server_.options.max_message);
       http::async_read(stream_, buffer_, parser_,
                        [self = shared_from_this()](beast::error_code error, std::size_t) {
@@ -240,11 +192,48 @@ struct ViewerServer::Impl : world::Observer {
 
    private:
     void handle(http::request<http::string_body> request) {
-      if (websocket::is_upgrade(request) && request.target() == "/ws") {
-        std::make_shared<Session>(server_, stream_.release_socket())->start(std::move(request));
+      const Access& access = server_.access;
+      const std::string_view host = view(request[http::field::host]);
+      const std::string_view target = view(request.target());
+      std::string_view path = target.substr(0, target.find('?'));
+      if (!access.host_allowed(host)) {
+        return reply(request, http::status::forbidden, "this server does not serve that host\n");
+      }
+      if (websocket::is_upgrade(request) && path == "/ws") {
+        if (!access.origin_allowed(view(request[http::field::origin]), host)) {
+          return reply(request, http::status::forbidden, "pages of that origin may not connect\n");
+        }
+        auto seat = access.seat(query_value(target, "token"));
+        if (!seat) return reply(request, http::status::forbidden, kNeedsToken);
+        std::make_shared<Session>(server_, stream_.release_socket(), *seat)
+            ->start(std::move(request));
         return;
       }
-      auto response = std::make_shared<http::response<http::string_body>>(server_.serve(request));
+      if (request.method() != http::verb::get) {
+        return reply(request, http::status::method_not_allowed, "GET only\n");
+      }
+      if (path == "/scene.json") {
+        auto seat = access.seat(query_value(target, "token"));
+        if (!seat) return reply(request, http::status::forbidden, kNeedsToken);
+        Client client;
+        client.seat = *seat;
+        return reply(request, http::status::ok, server_.messages.hello(client), "application/json");
+      }
+      auto file = server_.files.resolve(target);
+      auto bytes = file ? WebFiles::read(*file, kMaxFile) : std::nullopt;
+      if (!bytes) return reply(request, http::status::not_found, "not found\n");
+      reply(request, http::status::ok, std::move(*bytes), WebFiles::content_type(*file));
+    }
+
+    void reply(const http::request<http::string_body>& request, http::status status,
+               std::string body, std::string_view type = "text/plain; charset=utf-8") {
+      auto response =
+          std::make_shared<http::response<http::string_body>>(status, request.version());
+      response->set(http::field::content_type, std::string(type));
+      response->set(http::field::cache_control, "no-store");
+      response->keep_alive(false);
+      response->body() = std::move(body);
+      response->prepare_payload();
       http::async_write(stream_, *response,
                         [self = shared_from_this(), response](beast::error_code, std::size_t) {
                           beast::error_code ignored;
@@ -252,7 +241,11 @@ struct ViewerServer::Impl : world::Observer {
                         });
     }
 
+    static constexpr const char* kNeedsToken =
+        "this needs a token: open the URL that improv serve printed\n";
+
     Impl& server_;
+    Counted counted_;
     beast::tcp_stream stream_;
     beast::flat_buffer buffer_;
     http::request_parser<http::string_body> parser_;
@@ -262,7 +255,11 @@ struct ViewerServer::Impl : world::Observer {
       : scene(scene),
         options(std::move(serve_options)),
         stage(scene, {options.rate, options.seed, true}),
+        messages(stage, scene, options.sources),
+        access(options.hosts, options.origins),
+        files(options.web_root),
         acceptor(io),
+        accept_timer(io),
         timer(io) {
     tcp::endpoint endpoint(asio::ip::make_address(options.host), options.port);
     acceptor.open(endpoint.protocol());
@@ -270,7 +267,11 @@ struct ViewerServer::Impl : world::Observer {
     acceptor.bind(endpoint);
     acceptor.listen();
     stage.observe(this);
-    hello = describe(stage).dump();
+    tokens.director = access.issue({Role::director, lang::kNoId});
+    tokens.viewer = access.issue({Role::viewer, lang::kNoId});
+    for (lang::Id actor : options.players) {
+      tokens.players.push_back(access.issue({Role::player, actor}));
+    }
   }
 
   // --- the stage, paced by the wall clock -------------------------------------------------
@@ -282,6 +283,7 @@ struct ViewerServer::Impl : world::Observer {
     int steps = 0;
     while (stage.steps() + skipped < due && steps < kMaxCatchUp) {
       stage.step();
+      messages.stepped();
       ++steps;
     }
     if (stage.steps() + skipped < due) skipped = due - stage.steps();  // let time slip
@@ -347,14 +349,6 @@ struct ViewerServer::Impl : world::Observer {
     }
   }
 
-  lang::Id actor_named(const std::string& name) const {
-    Symbol symbol = scene.names.find(name);
-    for (lang::Id a = 0; symbol.valid() && a < scene.actors.size(); ++a) {
-      if (scene.actors[a].name == symbol) return a;
-    }
-    return lang::kNoId;
-  }
-
   void broadcast(std::shared_ptr<const std::string> bytes, bool binary) {
     // Copy: a session may close (and leave the set) while it is sent to.
     std::vector<std::shared_ptr<Session>> all(sessions.begin(), sessions.end());
@@ -364,7 +358,8 @@ struct ViewerServer::Impl : world::Observer {
   void on_event(const world::Stage& on, const mind::Event& event) override {
     std::string line = world::Trace::line(on, event);
     auto message = std::make_shared<const std::string>("{\"type\":\"event\"," + line.substr(1));
-    // The widgets showing now, so that a page that connects later sees them too.
+    // The widgets showing now, so that a page that connects later sees them too (the minds
+    // show at most a few dozen an actor).
     if (event.kind == mind::Event::Kind::widget_show ||
         event.kind == mind::Event::Kind::widget_hide) {
       std::string key = std::to_string(event.actor) + '\n' + std::string(event.text);
@@ -376,63 +371,31 @@ struct ViewerServer::Impl : world::Observer {
     broadcast(message, false);
   }
 
-  // --- what clients send ---------------------------------------------------------------------
-
-  std::shared_ptr<const std::string> error_message(std::string_view message) {
-    return std::make_shared<const std::string>(
-        nlohmann::json{{"type", "error"}, {"message", message}}.dump());
-  }
-
-  // A directive, `"Otto" "Wave_left"`, checked by the front end and applied at the next step.
-  std::shared_ptr<const std::string> direct(const std::string& text) {
-    SourceSet sources;  // this message's only: a long session keeps nothing of it but its commands
-    Diagnostics diagnostics;
-    auto directive = world::parse_directive_line(text, stage.time(), scene, sources, diagnostics);
-    if (!directive || diagnostics.has_errors()) {
-      std::string rendered = diagnostics.render(sources);
-      return error_message(rendered.empty() ? "not a directive" : rendered);
+  // `{"type":"widgets","widgets":[…]}`: the widget.show event of every widget showing now.
+  std::string widgets_message() const {
+    std::string out = "{\"type\":\"widgets\",\"widgets\":[";
+    for (const auto& [key, event] : widgets) {
+      if (out.back() != '[') out += ',';
+      out += *event;
     }
-    stage.direct(*directive);
-    return std::make_shared<const std::string>(
-        nlohmann::json{{"type", "ok"}, {"directive", text}}.dump());
-  }
-
-  http::response<http::string_body> serve(const http::request<http::string_body>& request) {
-    namespace fs = std::filesystem;
-    auto reply = [&](http::status status, std::string body, std::string_view type) {
-      http::response<http::string_body> response{status, request.version()};
-      response.set(http::field::content_type, std::string(type));
-      response.set(http::field::cache_control, "no-store");
-      response.keep_alive(false);
-      response.body() = std::move(body);
-      response.prepare_payload();
-      return response;
-    };
-    if (request.method() != http::verb::get) {
-      return reply(http::status::method_not_allowed, "GET only\n", "text/plain");
-    }
-    std::string target(request.target());
-    if (auto q = target.find('?'); q != std::string::npos) target.resize(q);
-    if (target == "/scene.json") return reply(http::status::ok, hello, "application/json");
-    if (target == "/" || target.empty()) target = "/index.html";
-    if (target.find("..") != std::string::npos || target.find('\0') != std::string::npos) {
-      return reply(http::status::bad_request, "bad path\n", "text/plain");
-    }
-    fs::path path = fs::path(options.web_root) / target.substr(1);
-    std::ifstream in(path, std::ios::binary);
-    std::error_code error;
-    if (!in || !fs::is_regular_file(path, error)) {
-      return reply(http::status::not_found, "not found\n", "text/plain");
-    }
-    std::ostringstream body;
-    body << in.rdbuf();
-    return reply(http::status::ok, std::move(body).str(), content_type(path));
+    return out + "]}";
   }
 
   void accept() {
     acceptor.async_accept([this](beast::error_code error, tcp::socket socket) {
-      if (error) return;  // the acceptor closed: stopping
-      std::make_shared<HttpSession>(*this, std::move(socket))->start();
+      if (!acceptor.is_open()) return;  // stopping
+      if (error) {
+        // Out of file descriptors, or the connection went before it was taken: try again
+        // after a pause, longer while it goes on failing.
+        accept_backoff = std::min<Clock::duration>(accept_backoff * 2, kAcceptBackoffLongest);
+        accept_timer.expires_after(accept_backoff);
+        accept_timer.async_wait([this](beast::error_code) { accept(); });
+        return;
+      }
+      accept_backoff = kAcceptBackoff / 2;
+      if (connections < kMaxConnections) {
+        std::make_shared<HttpSession>(*this, std::move(socket))->start();
+      }  // else the socket closes as it goes out of scope
       accept();
     });
   }
@@ -440,11 +403,17 @@ struct ViewerServer::Impl : world::Observer {
   lang::Scene& scene;
   ServeOptions options;
   world::Stage stage;
+  Messages messages;
+  Access access;
+  WebFiles files;
+  Tokens tokens;
   asio::io_context io;
   tcp::acceptor acceptor;
+  asio::steady_timer accept_timer;
+  Clock::duration accept_backoff = kAcceptBackoff / 2;
   asio::steady_timer timer;
+  std::size_t connections = 0;  // open now, HTTP and WebSocket
   std::set<std::shared_ptr<Session>> sessions;
-  std::string hello;
   std::map<std::string, std::shared_ptr<const std::string>>
       widgets;  // showing now, by actor and label
   std::string frame;
@@ -460,9 +429,22 @@ ViewerServer::~ViewerServer() = default;
 
 std::uint16_t ViewerServer::port() const { return impl_->acceptor.local_endpoint().port(); }
 
+bool ViewerServer::loopback_only() const {
+  return impl_->acceptor.local_endpoint().address().is_loopback();
+}
+
+const ViewerServer::Tokens& ViewerServer::tokens() const { return impl_->tokens; }
+
+std::string ViewerServer::url(std::string_view token) const {
+  std::string host = impl_->options.host;
+  if (host.find(':') != std::string::npos) host = "[" + host + "]";
+  return "http://" + host + ":" + std::to_string(port()) + "/?token=" + std::string(token);
+}
+
 void ViewerServer::run() {
   Impl& s = *impl_;
   s.stage.start();
+  s.messages.stepped();
   s.started = Clock::now();
   s.accept();
   s.tick();
@@ -474,6 +456,7 @@ void ViewerServer::stop() {
     Impl& s = *impl_;
     beast::error_code ignored;
     s.acceptor.close(ignored);
+    s.accept_timer.cancel();
     s.timer.cancel();
     std::vector<std::shared_ptr<Impl::Session>> all(s.sessions.begin(), s.sessions.end());
     for (auto& session : all) session->close();

@@ -1,13 +1,16 @@
 #pragma once
-// The viewer server (`improv serve`): runs a stage in real time and serves it on 127.0.0.1 over
-// HTTP (the page in web/) and a WebSocket (`/ws`): poses as compact binary frames, behaviour as
-// JSON messages, and directives back from any number of browsers. docs/PROTOCOL.md is the
-// protocol. Nothing a client sends may crash, hang or corrupt the stage: a malformed message
-// gets an error message back and changes nothing.
+// The viewer server (`improv serve`): runs a stage in real time and serves it over HTTP (the
+// page in web/) and a WebSocket (`/ws`): poses as compact binary frames, behaviour as JSON
+// messages, and directives back from any number of browsers. docs/PROTOCOL.md is the
+// protocol. Every WebSocket comes with a token the server issued, whose seat (server/access.h)
+// says what it may direct. Nothing a client sends may crash, hang or corrupt the stage: a
+// malformed message gets an error message back and changes nothing.
 
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "base/source.h"
 #include "lang/scene.h"
@@ -15,7 +18,7 @@
 namespace improv::server {
 
 struct ServeOptions {
-  std::string host = "127.0.0.1";  // loopback only
+  std::string host = "127.0.0.1";  // the address to listen on (loopback by default)
   std::uint16_t port = 8080;       // 0: any free port (see ViewerServer::port)
   std::string web_root;            // the folder of the page (web/)
   double rate = 60;                // stage steps per second
@@ -23,17 +26,33 @@ struct ServeOptions {
   std::size_t max_message = 16 * 1024;  // bytes; a longer client message is refused
   const SourceSet* sources = nullptr;   // the scene's files, for the inspector (may be null)
   double inspect_rate = 20;             // inspect messages per second to an inspecting client
+  std::vector<std::string> hosts;       // more names requests may give as Host (see Access)
+  std::vector<std::string> origins;     // more origins whose pages may connect (see Access)
+  std::vector<lang::Id> players;        // actors to issue a player's token for
 };
 
 class ViewerServer {
  public:
   // Binds the port and builds the stage of `scene` (which must outlive the server; directives
-  // from clients append their commands to it). Throws std::runtime_error when the port cannot
-  // be bound: a program cannot go on without it.
+  // from clients append their commands to it until they have run). Throws std::runtime_error
+  // when the port cannot be bound: a program cannot go on without it.
   ViewerServer(lang::Scene& scene, ServeOptions options);
   ~ViewerServer();
 
   std::uint16_t port() const;
+  // Whether it listens on a loopback address only (so only this machine can connect).
+  bool loopback_only() const;
+
+  // The tokens issued at start: the director's, a viewer's, and a player's for each of
+  // ServeOptions::players, in that order.
+  struct Tokens {
+    std::string director, viewer;
+    std::vector<std::string> players;
+  };
+  const Tokens& tokens() const;
+  // The page's URL with `token`: http://HOST:PORT/?token=TOKEN.
+  std::string url(std::string_view token) const;
+
   // Serves and steps the stage in real time until stop(); returns then.
   void run();
   // From any thread (a signal handler's thread, a test): closes every connection, stops run().

@@ -28,4 +28,25 @@ std::optional<std::vector<Directive>> parse_directives(const std::string& path, 
 std::optional<Directive> parse_directive_line(std::string line, double time, lang::Scene& scene,
                                               SourceSet& sources, Diagnostics& diagnostics);
 
+// The directives of a long-running stage (a page's, an outside program's), compiled one line at
+// a time without growing the scene for good: each one's commands go at the end of the scene's
+// compiled lists, and forget() takes them all back once the stage has applied them. (Names a
+// directive brings, such as a new `say` text, stay interned.)
+class DirectiveCompiler {
+ public:
+  explicit DirectiveCompiler(lang::Scene& scene) : scene_(scene), base_(scene.extent()) {}
+
+  // parse_directive_line, in a source set of this line's own.
+  std::optional<Directive> compile(std::string line, double time, SourceSet& sources,
+                                   Diagnostics& diagnostics) {
+    return parse_directive_line(std::move(line), time, scene_, sources, diagnostics);
+  }
+  // Call when the stage has applied every directive compiled here (!Stage::directing()).
+  void forget() { scene_.truncate(base_); }
+
+ private:
+  lang::Scene& scene_;
+  lang::Scene::Extent base_;  // the scene as loaded
+};
+
 }  // namespace improv::world

@@ -83,8 +83,7 @@ Stage::Stage(const lang::Scene& scene, StageOptions options)
 Stage::~Stage() = default;
 
 void Stage::direct(Directive directive) {
-  auto at = std::upper_bound(directives_.begin() + static_cast<std::ptrdiff_t>(next_directive_),
-                             directives_.end(), directive.time,
+  auto at = std::upper_bound(directives_.begin(), directives_.end(), directive.time,
                              [](double t, const Directive& d) { return t < d.time; });
   directives_.insert(at, std::move(directive));
 }
@@ -118,11 +117,14 @@ void Stage::step() {
 }
 
 void Stage::apply_directives() {
-  while (next_directive_ < directives_.size() &&
-         directives_[next_directive_].time <= time_ + kTimeEpsilon) {
-    const Directive& d = directives_[next_directive_++];
+  std::size_t applied = 0;
+  while (applied < directives_.size() && directives_[applied].time <= time_ + kTimeEpsilon) {
+    const Directive& d = directives_[applied++];
     minds_[d.actor].run_directive(*this, d.clause);
   }
+  // Applied directives are forgotten: a long-running stage keeps only those still to come.
+  directives_.erase(directives_.begin(),
+                    directives_.begin() + static_cast<std::ptrdiff_t>(applied));
 }
 
 void Stage::step_bodies() {
@@ -241,6 +243,10 @@ void Stage::finish_script(Id actor, Id script) {
 
 void Stage::cue(Id actor, lang::ObjectRef what, lang::ObjectRef it, Id by) {
   if (cue_depth_ >= kMaxCueDepth) {
+    // Once for a run of steps that all cue too deeply: a loop for good says so once.
+    const bool again = cue_warned_step_ == steps_ || cue_warned_step_ + 1 == steps_;
+    cue_warned_step_ = steps_;
+    if (again) return;
     mind::Event warning;
     warning.kind = mind::Event::Kind::warning;
     warning.actor = by;

@@ -49,6 +49,8 @@ class Stage final : public mind::World {
   void observe(Observer* observer) { observers_.push_back(observer); }
   // Directives apply in time order; adding one in the past applies it at the next step.
   void direct(Directive directive);
+  // Whether a directive given to direct() has yet to apply.
+  bool directing() const { return !directives_.empty(); }
 
   // Time 0: the minds start (first scripts, `starts with`); then steps.
   void start();
@@ -101,13 +103,13 @@ class Stage final : public mind::World {
   std::vector<anim::SteeringEvent> steering_;        // [actor], as staged this step
   std::vector<std::uint32_t> done_seen_;             // [actor]: its body's done_count, as seen
   Symbol steering_speed_, steering_turn_;  // the properties steer sets, if the scene names them
-  std::vector<Directive> directives_;      // sorted by time
-  std::size_t next_directive_ = 0;
+  std::vector<Directive> directives_;      // still to apply, sorted by time
   std::vector<Observer*> observers_;
   std::uint64_t steps_ = 0;
   double time_ = 0;
   bool started_ = false;
   int cue_depth_ = 0;
+  std::uint64_t cue_warned_step_ = ~std::uint64_t{0} - 1;  // the last step that dropped a cue
 };
 
 // The seed of an actor's generator and noise: the stage seed and the actor's name, mixed.

@@ -28,7 +28,7 @@ before(async () => {
     let out = '';
     server.stdout.on('data', (chunk) => {
       out += chunk;
-      const found = out.match(/http:\/\/127\.0\.0\.1:\d+\//);
+      const found = out.match(/http:\/\/127\.0\.0\.1:\d+\/\?token=[0-9a-f]+/);
       if (found) resolve(found[0]);
     });
     server.on('exit', (code) => reject(new Error(`improv serve exited with ${code}`)));
@@ -172,7 +172,7 @@ async function serve(scene) {
     let out = '';
     process.stdout.on('data', (chunk) => {
       out += chunk;
-      const found = out.match(/http:\/\/127\.0\.0\.1:\d+\//);
+      const found = out.match(/http:\/\/127\.0\.0\.1:\d+\/\?token=[0-9a-f]+/);
       if (found) resolve(found[0]);
     });
     process.on('exit', (code) => reject(new Error(`improv serve exited with ${code}`)));

@@ -488,3 +488,72 @@ TEST(Stage, AWalkTakesOverFromSteering) {
 
 }  // namespace
 }  // namespace improv::world
+
+namespace improv::world {
+namespace {
+
+TEST(Stage, AScriptThatCuesItselfAndRepeatsEndsItsStepWithAWarning) {
+  // Each cue restarts the script, which cues again at once: without a bound on the work of a
+  // step this never returned.
+  auto r = run_text(
+      "define SCRIPT \"s\" { { cue me to \"s\" } { repeat } }\n"
+      "define ACTOR \"Z\" { starts with { \"s\" } }",
+      1);
+  ASSERT_TRUE(r->scene) << r->errors();
+  // One warning, naming the loop, for a loop that goes on.
+  EXPECT_EQ(r->find({"warning", "script \\\"s\\\" repeats without waiting"}).size(), 1u);
+  EXPECT_LT(r->lines.size(), 60u * 200u);  // bounded work, so a bounded trace, every step
+}
+
+TEST(Stage, TwoScriptsThatStartEachOtherCannotFreezeTheStage) {
+  auto r = run_text(
+      "define GROUP \"One\" of scripts { \"ping\" } define GROUP \"Two\" of scripts { \"pong\" }\n"
+      "define SCRIPT \"ping\" { { cue me to \"pong\" cue me to \"pong\" } { repeat } }\n"
+      "define SCRIPT \"pong\" { { cue me to \"ping\" cue me to \"ping\" } { repeat } }\n"
+      "define ACTOR \"A\" { starts with { \"ping\" } } define ACTOR \"B\" { starts with { \"pong\" "
+      "} }",
+      1);
+  ASSERT_TRUE(r->scene) << r->errors();
+  EXPECT_FALSE(r->find({"warning", "without waiting"}).empty());
+  EXPECT_LT(r->lines.size(), 60u * 2u * 2000u);
+}
+
+TEST(Stage, ACueToEveryoneIsWorkForEachRecipient) {
+  // A ring of actors each cueing every other, every step: each actor's work stays bounded.
+  std::string scene = "define SCRIPT \"all\" { { cue everyone to \"all\" } { repeat } }\n";
+  for (int i = 0; i < 20; ++i) {
+    scene += "define ACTOR \"A" + std::to_string(i) + "\" { starts with { \"all\" } }\n";
+  }
+  auto r = run_text(scene, 0.5);
+  ASSERT_TRUE(r->scene) << r->errors();
+  EXPECT_FALSE(r->find({"warning", "loops without waiting"}).empty());
+}
+
+TEST(Stage, ADirectiveAppliedIsForgotten) {
+  auto r = run_text(
+      "define ACTION \"Nod\" { HEAD 0:10 0 0 { N0 0 0 } }\n"
+      "define ACTOR \"Z\" { }",
+      2, 0, "0.5 Z \"Nod\"\n1 Z set my \"x\" to 1\n");
+  ASSERT_TRUE(r->scene) << r->errors();
+  EXPECT_EQ(r->find({"action.select", "\"Nod\""}).size(), 1u);
+  EXPECT_EQ(r->find({"property.set", "\"x\""}).size(), 1u);
+}
+
+TEST(Stage, AnActorShowsAtMostSixtyFourWidgetsAtOnce) {
+  std::string directives;
+  for (int i = 0; i < 100; ++i) {
+    directives += "0.5 Z show button \"b" + std::to_string(i) + "\" to \"Nod\"\n";
+  }
+  directives += "1 Z hide \"b0\"\n1.5 Z show button \"late\" to \"Nod\"\n";
+  auto r = run_text(
+      "define ACTION \"Nod\" { HEAD 0:10 0 0 { N0 0 0 } }\n"
+      "define ACTOR \"Z\" { }",
+      2, 0, directives);
+  ASSERT_TRUE(r->scene) << r->errors();
+  EXPECT_EQ(r->find({"widget.show"}).size(), 65u);  // 64, then one more once one is hidden
+  EXPECT_EQ(r->find({"warning", "at most 64 widgets"}).size(), 36u);
+  EXPECT_EQ(r->find({"widget.show", "late"}).size(), 1u);
+}
+
+}  // namespace
+}  // namespace improv::world

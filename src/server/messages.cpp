@@ -1,0 +1,154 @@
+#include "server/messages.h"
+
+#include <fmt/format.h>
+
+#include "server/inspector.h"
+#include "server/scene_description.h"
+
+namespace improv::server {
+namespace {
+
+using nlohmann::json;
+
+std::string dump(const json& message) {
+  // Text that is not UTF-8 is replaced, never thrown about.
+  return message.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+// `text` cut to at most `limit` bytes at a character boundary, "…" marking the cut.
+std::string cut(std::string_view text, std::size_t limit) {
+  if (text.size() <= limit) return std::string(text);
+  std::size_t end = limit - 3;
+  while (end > 0 && (static_cast<unsigned char>(text[end]) & 0xc0) == 0x80) --end;
+  return std::string(text.substr(0, end)) + "…";
+}
+
+}  // namespace
+
+std::string error_message(std::string_view message) {
+  return dump({{"type", "error"}, {"message", cut(message, kMaxReply)}});
+}
+
+Messages::Messages(world::Stage& stage, lang::Scene& scene, const SourceSet* sources)
+    : stage_(stage),
+      scene_(scene),
+      sources_(sources),
+      compiler_(scene),
+      description_(describe_scene(stage)),
+      seated_(scene.actors.size(), 0) {}
+
+std::string Messages::hello(const Client& client) const {
+  json message = description_;
+  message["role"] = role_name(client.seat.role);
+  message["seat"] = client.seat.actor == lang::kNoId
+                        ? json(nullptr)
+                        : json(scene_.names.text(scene_.actors[client.seat.actor].name));
+  return dump(message);
+}
+
+std::string Messages::handle(Client& client, std::string_view text) {
+  if (!text.empty() && text.front() == '{') return request(client, text);
+  return direct(client, text);
+}
+
+void Messages::leave(Client& client) {
+  if (client.seated) --seated_[client.seat.actor];
+  client = Client{};
+}
+
+void Messages::stepped() {
+  if (!stage_.directing()) compiler_.forget();
+}
+
+lang::Id Messages::actor_named(std::string_view name) const {
+  Symbol symbol = scene_.names.find(name);
+  for (lang::Id a = 0; symbol.valid() && a < scene_.actors.size(); ++a) {
+    if (scene_.actors[a].name == symbol) return a;
+  }
+  return lang::kNoId;
+}
+
+// A directive, `"Otto" "Wave_left"`, checked by the front end and applied at the next step.
+std::string Messages::direct(const Client& client, std::string_view text) {
+  if (client.seat.role == Role::viewer) {
+    return error_message(
+        "a viewer's page directs nobody; ask for a player's seat with {\"type\":\"seat\"}");
+  }
+  SourceSet sources;  // this message's only: a long session keeps nothing of it but its commands
+  Diagnostics diagnostics;
+  auto directive = compiler_.compile(std::string(text), stage_.time(), sources, diagnostics);
+  if (!directive || diagnostics.has_errors()) {
+    std::string rendered = diagnostics.render(sources);
+    return error_message(rendered.empty() ? "not a directive" : rendered);
+  }
+  if (std::string why = refusal(client.seat, *directive); !why.empty()) {
+    return error_message(why);
+  }
+  stage_.direct(*directive);
+  return dump({{"type", "ok"}, {"directive", text}});
+}
+
+std::string Messages::refusal(const Seat& seat, const world::Directive& directive) const {
+  if (seat.role == Role::director) return "";
+  const std::string& mine = scene_.names.text(scene_.actors[seat.actor].name);
+  if (directive.actor != seat.actor) {
+    return fmt::format("you play \"{}\": you may direct \"{}\" only", mine, mine);
+  }
+  for (std::uint32_t i = 0; i < directive.clause.count; ++i) {
+    const lang::Command& c = scene_.commands[directive.clause.first + i];
+    if (c.kind == lang::CommandKind::cue) {
+      return fmt::format("you play \"{}\": a player's directive cues nobody", mine);
+    }
+    if (c.kind == lang::CommandKind::set && c.property &&
+        c.property->owner.kind != lang::SubjectKind::me) {
+      return fmt::format("you play \"{}\": a player sets only its own properties (set my …)", mine);
+    }
+  }
+  return "";
+}
+
+// A request of the protocol (a JSON object), not a directive.
+std::string Messages::request(Client& client, std::string_view text) {
+  json m = json::parse(text, nullptr, false);
+  auto type = m.is_object() ? m.find("type") : m.end();
+  if (type == m.end() || !type->is_string()) {
+    return error_message(R"(not a request: send {"type":"inspect",...} or {"type":"seat"})");
+  }
+  if (*type == "seat") return seat(client, m);
+  if (*type != "inspect") {
+    return error_message(R"(not a request: send {"type":"inspect",...} or {"type":"seat"})");
+  }
+  auto actor = m.find("actor");
+  if (actor == m.end() || actor->is_null()) {
+    client.inspected = lang::kNoId;
+    return "";
+  }
+  lang::Id found = actor->is_string() ? actor_named(actor->get<std::string>()) : lang::kNoId;
+  if (found == lang::kNoId) return error_message("no such actor");
+  client.inspected = found;
+  return inspect_message(stage_, found, sources_);
+}
+
+// `{"type":"seat"}` (or with `"actor"`): a viewer takes the free seat of an actor controlled
+// by the user.
+std::string Messages::seat(Client& client, const json& request) {
+  if (client.seat.role != Role::viewer) {
+    return error_message(client.seat.role == Role::director
+                             ? "a director directs every actor already"
+                             : "you have a seat already");
+  }
+  lang::Id actor = scene_.player;
+  auto named = request.find("actor");
+  if (named != request.end() && named->is_string()) actor = actor_named(named->get<std::string>());
+  if (actor == lang::kNoId || !scene_.actors[actor].controlled_by_user) {
+    return error_message("no such seat: only an actor controlled by the user has one");
+  }
+  const std::string& name = scene_.names.text(scene_.actors[actor].name);
+  if (seated_[actor] > 0) return error_message(fmt::format("\"{}\"'s seat is taken", name));
+  ++seated_[actor];
+  client.seat = {Role::player, actor};
+  client.seated = true;
+  return dump({{"type", "seat"}, {"role", "player"}, {"seat", name}});
+}
+
+}  // namespace improv::server

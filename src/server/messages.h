@@ -1,0 +1,65 @@
+#pragma once
+// What the clients of the viewer server say to the stage, and what each message gets back
+// (docs/PROTOCOL.md): directives, which a client's seat must allow, and requests (`inspect`,
+// `seat`). No socket here: the server's sessions and the fuzzer both drive it. Nothing a client
+// sends may crash, hang or corrupt the stage, and no reply is longer than a few KB.
+
+#include <cstddef>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "base/source.h"
+#include "server/access.h"
+#include "world/directives.h"
+#include "world/stage.h"
+
+namespace improv::server {
+
+// One connected client, as the stage knows it.
+struct Client {
+  Seat seat;
+  lang::Id inspected = lang::kNoId;  // the actor it asked to inspect
+  bool seated = false;               // its player's seat came from a `seat` request
+};
+
+// A reply's longest text; an error message is cut to fit, with "…".
+inline constexpr std::size_t kMaxReply = 4096;
+
+class Messages {
+ public:
+  // The messages of `stage`'s clients. Directives are compiled against `scene` (the stage's,
+  // both outliving this); `sources` (may be null) are the scene's files, for the inspector.
+  Messages(world::Stage& stage, lang::Scene& scene, const SourceSet* sources);
+
+  // The `hello` a client gets first: the scene, with its role and seat.
+  std::string hello(const Client& client) const;
+  // The reply to one text message from `client` (JSON: ok, error, inspect or seat; empty for
+  // none). A directive it may give applies at the stage's next step.
+  std::string handle(Client& client, std::string_view text);
+  // `client` has gone: a seat it asked for is free again.
+  void leave(Client& client);
+  // Call after each step: the compiled directives the stage has applied are forgotten.
+  void stepped();
+
+ private:
+  std::string direct(const Client& client, std::string_view text);
+  std::string request(Client& client, std::string_view text);
+  std::string seat(Client& client, const nlohmann::json& request);
+  // Why `seat` may not give `directive`, or "" when it may.
+  std::string refusal(const Seat& seat, const world::Directive& directive) const;
+  lang::Id actor_named(std::string_view name) const;
+
+  world::Stage& stage_;
+  const lang::Scene& scene_;
+  const SourceSet* sources_;
+  world::DirectiveCompiler compiler_;
+  nlohmann::json description_;
+  std::vector<int> seated_;  // [actor]: clients seated there by a `seat` request
+};
+
+// `{"type":"error","message":…}` with `message` cut to kMaxReply.
+std::string error_message(std::string_view message);
+
+}  // namespace improv::server

@@ -1,0 +1,69 @@
+#include "server/scene_description.h"
+
+namespace improv::server {
+namespace {
+
+std::string color_of(const lang::Scene& scene, Symbol color) {
+  return color.valid() ? scene.names.text(color) : "#b0b0b0";
+}
+
+}  // namespace
+
+nlohmann::json describe_scene(const world::Stage& stage) {
+  const lang::Scene& scene = stage.scene();
+  using nlohmann::json;
+  json actors = json::array();
+  for (lang::Id a = 0; a < scene.actors.size(); ++a) {
+    const lang::Actor& actor = scene.actors[a];
+    json parts = json::array();
+    if (actor.model != lang::kNoId) {
+      for (const lang::Part& p : scene.models[actor.model].parts) {
+        parts.push_back({{"name", scene.names.text(p.name)},
+                         {"parent", p.parent == lang::kNoId ? -1 : static_cast<int>(p.parent)},
+                         {"size", {p.size.x, p.size.y, p.size.z}},
+                         {"center", {p.center.x, p.center.y, p.center.z}},
+                         {"shape", p.shape.valid() ? scene.names.text(p.shape) : "box"},
+                         {"color", color_of(scene, p.color)}});
+      }
+    }
+    json groups = json::array();
+    for (lang::Id g : actor.groups) {
+      const lang::Group& group = scene.groups[g];
+      json members = json::array();
+      for (lang::Id m : group.members) {
+        members.push_back(scene.names.text(group.kind == lang::GroupKind::actions
+                                               ? scene.actions[m].name
+                                               : scene.scripts[m].name));
+      }
+      groups.push_back({{"name", scene.names.text(group.name)},
+                        {"kind", group.kind == lang::GroupKind::actions ? "actions" : "scripts"},
+                        {"implicit", group.implicit},
+                        {"members", members}});
+    }
+    json properties = json::object();
+    for (const lang::PropertyInit& init : actor.properties) {
+      if (init.argument) continue;
+      if (init.value.kind == lang::Value::Kind::number) {
+        properties[scene.names.text(init.name)] = init.value.number;
+      }
+    }
+    actors.push_back({{"name", scene.names.text(actor.name)},
+                      {"index", a},
+                      {"player", a == scene.player},
+                      {"prop", actor.prop},
+                      {"parts", parts},
+                      {"groups", groups},
+                      {"properties", properties}});
+  }
+  json places = json::array();
+  for (const lang::Place& p : scene.places) {
+    places.push_back({{"name", scene.names.text(p.name)}, {"at", {p.at.x, p.at.y, p.at.z}}});
+  }
+  return {{"type", "hello"},
+          {"version", 1},
+          {"rate", stage.rate()},
+          {"actors", actors},
+          {"places", places}};
+}
+
+}  // namespace improv::server
