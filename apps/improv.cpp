@@ -218,8 +218,9 @@ int main(int argc, char** argv) {
   run_command->add_option("--trace", run_options.trace,
                           "Where the trace goes: a file, or - (default)");
   run_command->add_flag("--dofs", run_options.dofs, "Also trace every actor's pose every step");
+  const std::string at_most = fmt::format(" (at most {} MiB)", improv::kMaxFileBytes >> 20);
   run_command->add_option("--directives", run_options.directives,
-                          "A file of lines TIME ACTOR COMMAND to direct actors (at most 16 MiB)");
+                          "A file of lines TIME ACTOR COMMAND to direct actors" + at_most);
   add_max_errors(run_command, run_options.max_errors);
 
   improv::apps::PlotOptions plot_options;
@@ -236,7 +237,7 @@ int main(int argc, char** argv) {
   add_rate(plot_command, plot_options.rate);
   add_seed(plot_command, plot_options.seed);
   plot_command->add_option("--directives", plot_options.directives,
-                           "A file of lines TIME ACTOR COMMAND (at most 16 MiB)");
+                           "A file of lines TIME ACTOR COMMAND" + at_most);
   plot_command->add_option("--out", plot_options.out, "The SVG file to write (default curves.svg)");
   add_max_errors(plot_command, plot_options.max_errors);
 
