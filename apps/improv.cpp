@@ -4,6 +4,7 @@
 #include <pthread.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -123,7 +124,10 @@ int run(const RunOptions& options) {
 
 struct ServeCommand {
   std::vector<std::string> files;
+  std::string host = "127.0.0.1";
   std::uint16_t port = 8080;
+  std::vector<std::string> players;  // actors to print a player's URL for
+  std::vector<std::string> hosts, origins;
   std::uint64_t seed = 0;
   double rate = 60;
   int max_errors = improv::apps::kDefaultMaxErrors;
@@ -148,6 +152,19 @@ int serve(const ServeCommand& options) {
   sigaddset(&signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
   improv::server::ServeOptions serve_options;
+  for (const std::string& name : options.players) {
+    improv::Symbol symbol = scene->names.find(name);
+    auto actor = std::find_if(scene->actors.begin(), scene->actors.end(),
+                              [&](const improv::lang::Actor& a) { return a.name == symbol; });
+    if (!symbol.valid() || actor == scene->actors.end()) {
+      fmt::print(stderr, "error: --player {}: the scene has no such actor\n", name);
+      return 1;
+    }
+    serve_options.players.push_back(static_cast<improv::lang::Id>(actor - scene->actors.begin()));
+  }
+  serve_options.host = options.host;
+  serve_options.hosts = options.hosts;
+  serve_options.origins = options.origins;
   serve_options.port = options.port;
   serve_options.seed = options.seed;
   serve_options.rate = options.rate;
@@ -157,11 +174,22 @@ int serve(const ServeCommand& options) {
   try {
     server = std::make_unique<improv::server::ViewerServer>(*scene, serve_options);
   } catch (const std::exception& e) {
-    fmt::print(stderr, "error: cannot serve on 127.0.0.1:{}: {}\n", options.port, e.what());
+    fmt::print(stderr, "error: cannot serve on {}:{}: {}\n", options.host, options.port, e.what());
     return 1;
   }
-  fmt::print("Improv is serving {} at http://127.0.0.1:{}/ (Ctrl-C stops it)\n",
-             options.files.front(), server->port());
+  // The director's URL first; the page needs its token (docs/PROTOCOL.md, "Roles").
+  const improv::server::ViewerServer::Tokens& tokens = server->tokens();
+  fmt::print("Improv is serving {} at {} (Ctrl-C stops it)\n", options.files.front(),
+             server->url(tokens.director));
+  fmt::print("  to watch only: {}\n", server->url(tokens.viewer));
+  for (std::size_t i = 0; i < options.players.size(); ++i) {
+    fmt::print("  to play {}: {}\n", options.players[i], server->url(tokens.players[i]));
+  }
+  if (!server->loopback_only()) {
+    fmt::print(
+        "  serving beyond this machine: whoever has one of these URLs may do what it "
+        "allows\n");
+  }
   std::fflush(stdout);
   std::thread waiter([&] {
     int signal = 0;
@@ -246,7 +274,17 @@ int main(int argc, char** argv) {
       app.add_subcommand("serve", "Run a scene in real time and serve it to browsers");
   serve_command->add_option("files", serve_options.files, "Scene files (.improv)")->required();
   serve_command->add_option("--port", serve_options.port,
-                            "Port on 127.0.0.1 (default 8080; 0: any free port)");
+                            "Port to serve on (default 8080; 0: any free port)");
+  serve_command->add_option("--host", serve_options.host,
+                            "Address to serve on (default 127.0.0.1, this machine only)");
+  serve_command->add_option("--player", serve_options.players,
+                            "Also print the URL of a player who directs only this actor "
+                            "(repeatable)");
+  serve_command->add_option("--allow-host", serve_options.hosts,
+                            "A name besides this machine's that pages may use to reach it "
+                            "(repeatable)");
+  serve_command->add_option("--allow-origin", serve_options.origins,
+                            "An origin (http://name:port) whose pages may connect (repeatable)");
   add_seed(serve_command, serve_options.seed);
   add_rate(serve_command, serve_options.rate);
   add_max_errors(serve_command, serve_options.max_errors);

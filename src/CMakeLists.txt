@@ -53,7 +53,14 @@ target_include_directories(improv_world PUBLIC ${PROJECT_SOURCE_DIR}/include)
 
 # The viewer server (HTTP + WebSocket with Boost.Beast); not part of the fuzz build.
 if(NOT IMPROV_FUZZ)
-  add_library(improv_server server/inspector.cpp server/viewer_server.cpp)
+  add_library(improv_server
+    server/access.cpp
+    server/inspector.cpp
+    server/messages.cpp
+    server/scene_description.cpp
+    server/viewer_server.cpp
+    server/web_files.cpp
+  )
   target_link_libraries(improv_server PUBLIC improv_world
                         PRIVATE Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
 endif()

@@ -18,33 +18,11 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "clients.h"
 #include "lang/loader.h"
 
 namespace improv::server {
 namespace {
-
-namespace asio = boost::asio;
-namespace beast = boost::beast;
-namespace http = beast::http;
-namespace websocket = beast::websocket;
-using tcp = asio::ip::tcp;
-
-// GET `target` from the server on `port`, as `host` names it; the body, and the status.
-std::string http_get(std::uint16_t port, const std::string& target, unsigned* status,
-                     const std::string& host = "127.0.0.1") {
-  asio::io_context io;
-  beast::tcp_stream stream(io);
-  stream.connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), port));
-  stream.expires_after(std::chrono::seconds(10));
-  http::request<http::empty_body> request{http::verb::get, target, 11};
-  request.set(http::field::host, host);
-  http::write(stream, request);
-  beast::flat_buffer buffer;
-  http::response<http::string_body> response;
-  http::read(stream, buffer, response);
-  *status = response.result_int();
-  return response.body();
-}
 
 // A real server on a free loopback port, in its own thread, for the length of a test.
 class Served : public ::testing::Test {
@@ -83,54 +61,7 @@ class Served : public ::testing::Test {
   }
   const ViewerServer::Tokens& tokens() const { return server_->tokens(); }
 
-  struct Client {
-    asio::io_context io;
-    websocket::stream<beast::tcp_stream> ws{io};
-    beast::flat_buffer buffer;
-
-    // A page's socket with `token` (the director's when empty); `origin`, when given, is sent
-    // as a browser would.
-    Client(std::uint16_t port, const std::string& token, const std::string& origin = "") {
-      beast::get_lowest_layer(ws).connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), port));
-      if (!origin.empty()) {
-        ws.set_option(websocket::stream_base::decorator([origin](websocket::request_type& request) {
-          request.set(http::field::origin, origin);
-        }));
-      }
-      ws.handshake("127.0.0.1:" + std::to_string(port), "/ws?token=" + token);
-    }
-    // The next message; `binary` tells which kind it was.
-    std::string next(bool* binary) {
-      buffer.consume(buffer.size());
-      ws.read(buffer);
-      *binary = ws.got_binary();
-      return beast::buffers_to_string(buffer.data());
-    }
-    // Reads until a text message contains every part (at most `limit` messages).
-    std::string until(std::initializer_list<std::string_view> parts, int limit = 20000) {
-      for (int i = 0; i < limit; ++i) {
-        bool binary = false;
-        std::string m = next(&binary);
-        if (binary) continue;
-        bool all = true;
-        for (std::string_view p : parts) all = all && m.find(p) != std::string::npos;
-        if (all) return m;
-      }
-      return "";
-    }
-  };
-
-  // Reads pose frames for `seconds` of wall time; how many came.
-  static int frames_for(Client& client, double seconds) {
-    auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-    int frames = 0;
-    while (std::chrono::steady_clock::now() < end) {
-      bool binary = false;
-      client.next(&binary);
-      frames += binary;
-    }
-    return frames;
-  }
+  using Client = PageClient;
 
   SourceSet sources_;
   Diagnostics diagnostics_;
