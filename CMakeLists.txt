@@ -20,9 +20,9 @@ if(IMPROV_FUZZ)
 endif()
 
 find_package(fmt REQUIRED)
+find_package(Boost 1.74 REQUIRED)  # Beast and Asio, for the viewer server
+find_package(nlohmann_json REQUIRED)
 if(NOT IMPROV_FUZZ)
-  find_package(Boost 1.74 REQUIRED)  # Beast and Asio, for the viewer server
-  find_package(nlohmann_json REQUIRED)
   find_package(Threads REQUIRED)
 endif()
 

@@ -26,20 +26,26 @@ test: build fuzz
 	@ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
 # The parsers and the engines under libFuzzer with AddressSanitizer and UndefinedBehaviorSanitizer,
-# for a bounded time each, starting from the paper's examples and the bundled scenes: the front
-# end (any bytes as a scene; whatever parses must round-trip through the printer), then the
-# stage (whatever loads runs for a second, directed by the same bytes as directives).
+# for a bounded time each: the front end (any bytes as a scene; whatever parses must round-trip
+# through the printer) and the stage (whatever loads runs for a second, directed by the same
+# bytes as directives), from the paper's examples and the bundled scenes; then the viewer
+# server's HTTP requests and its clients' messages, from the seeds in fuzz/corpus/.
+FUZZ_SEEDS_front_end_fuzzer = tests/lang/paper examples
+FUZZ_SEEDS_stage_fuzzer = tests/lang/paper examples
+FUZZ_SEEDS_http_fuzzer = fuzz/corpus/http
+FUZZ_SEEDS_messages_fuzzer = fuzz/corpus/messages
+FUZZ_TARGETS = front_end_fuzzer stage_fuzzer http_fuzzer messages_fuzzer
+
 fuzz: setup
 	@CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -G Ninja -DIMPROV_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo > $(FUZZ_BUILD).configure.log 2>&1 || { cat $(FUZZ_BUILD).configure.log; exit 1; }
 	@cmake --build $(FUZZ_BUILD) -j $(JOBS)
-	@for target in front_end_fuzzer stage_fuzzer; do \
-	  mkdir -p $(FUZZ_BUILD)/corpus-$$target; \
-	  $(FUZZ_BUILD)/fuzz/$$target $(FUZZ_BUILD)/corpus-$$target tests/lang/paper examples \
+	@$(foreach target,$(FUZZ_TARGETS), \
+	  mkdir -p $(FUZZ_BUILD)/corpus-$(target) && \
+	  { $(FUZZ_BUILD)/fuzz/$(target) $(FUZZ_BUILD)/corpus-$(target) $(FUZZ_SEEDS_$(target)) \
 	    -max_total_time=$(FUZZ_SECONDS) -max_len=4096 -timeout=10 -print_final_stats=1 \
-	    -artifact_prefix=$(FUZZ_BUILD)/$$target- > $(FUZZ_BUILD)/$$target.log 2>&1 \
-	    || { tail -80 $(FUZZ_BUILD)/$$target.log; exit 1; }; \
-	  grep -E '^stat::number_of_executed_units' $(FUZZ_BUILD)/$$target.log | sed "s/^/fuzz $$target: /"; \
-	done
+	    -artifact_prefix=$(FUZZ_BUILD)/$(target)- > $(FUZZ_BUILD)/$(target).log 2>&1 \
+	    || { tail -80 $(FUZZ_BUILD)/$(target).log; exit 1; }; } && \
+	  grep -E '^stat::number_of_executed_units' $(FUZZ_BUILD)/$(target).log | sed "s/^/fuzz $(target): /" &&) true
 
 bench: build
 	@$(BUILD)/bench/improv_bench

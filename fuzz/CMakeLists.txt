@@ -7,3 +7,12 @@ target_link_options(front_end_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined
 add_executable(stage_fuzzer stage_fuzzer.cpp)
 target_link_libraries(stage_fuzzer PRIVATE improv_world)
 target_link_options(stage_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+
+# The viewer server's inputs: HTTP requests (parsing, Host and Origin, paths to the page's
+# files), and the messages of its WebSocket's clients.
+foreach(target http_fuzzer messages_fuzzer)
+  add_executable(${target} ${target}.cpp)
+  target_link_libraries(${target} PRIVATE improv_server_core)
+  target_compile_definitions(${target} PRIVATE IMPROV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
+endforeach()

@@ -51,16 +51,18 @@ add_library(improv_world
 target_link_libraries(improv_world PUBLIC improv_mind improv_anim)
 target_include_directories(improv_world PUBLIC ${PROJECT_SOURCE_DIR}/include)
 
-# The viewer server (HTTP + WebSocket with Boost.Beast); not part of the fuzz build.
+# The viewer server. What its clients meet — who may connect, what they say and get back, the
+# page's files — holds no socket, so the fuzzers drive it too; the sessions over HTTP and a
+# WebSocket (Boost.Beast) are not part of the fuzz build.
+add_library(improv_server_core
+  server/access.cpp
+  server/inspector.cpp
+  server/messages.cpp
+  server/scene_description.cpp
+  server/web_files.cpp
+)
+target_link_libraries(improv_server_core PUBLIC improv_world Boost::headers nlohmann_json::nlohmann_json)
 if(NOT IMPROV_FUZZ)
-  add_library(improv_server
-    server/access.cpp
-    server/inspector.cpp
-    server/messages.cpp
-    server/scene_description.cpp
-    server/viewer_server.cpp
-    server/web_files.cpp
-  )
-  target_link_libraries(improv_server PUBLIC improv_world
-                        PRIVATE Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
+  add_library(improv_server server/viewer_server.cpp)
+  target_link_libraries(improv_server PUBLIC improv_server_core PRIVATE Threads::Threads)
 endif()
