@@ -2,8 +2,8 @@
 // `improv serve` on a free loopback port: it loads without console errors, builds its directing
 // panel from the scene, a click directs an actor (the server's event comes back) and its arm
 // moves, a malformed directive gets an error while the stage goes on, script widgets and
-// property sliders work, the keyboard steers the user's actor, and the inspector shows why an
-// actor does what it does. Screenshots go to build/screenshots.
+// property sliders work, the keyboard steers the user's actor, the inspector shows why an
+// actor does what it does, and a page directs only what its token's seat allows. Screenshots go to build/screenshots.
 
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
@@ -18,7 +18,7 @@ const shots = join(process.env.IMPROV_BINARY_DIR, 'screenshots');
 const require = createRequire(join(source, 'web', 'package.json'));
 const { chromium } = require('playwright-core');
 
-let server, url, browser;
+let server, url, viewerUrl, browser;
 
 before(async () => {
   mkdirSync(shots, { recursive: true });
@@ -29,7 +29,11 @@ before(async () => {
     server.stdout.on('data', (chunk) => {
       out += chunk;
       const found = out.match(/http:\/\/127\.0\.0\.1:\d+\/\?token=[0-9a-f]+/);
-      if (found) resolve(found[0]);
+      const viewing = out.match(/to watch only: (http:\/\/127\.0\.0\.1:\d+\/\?token=[0-9a-f]+)/);
+      if (found && viewing) {
+        viewerUrl = viewing[1];
+        resolve(found[0]);
+      }
     });
     server.on('exit', (code) => reject(new Error(`improv serve exited with ${code}`)));
     setTimeout(() => reject(new Error('improv serve printed no URL')), 20000);
@@ -62,6 +66,24 @@ test('the page loads without console errors and builds its panel from the scene'
   await page.getByText(/stage time/).waitFor();
   await page.screenshot({ path: join(shots, 'page.png') });
   assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('without its token a page gets nothing; a viewer directs nobody until it takes a seat', async () => {
+  const page = await browser.newPage();
+  await page.goto(url.replace(/\?token=.*/, ''));
+  await page.getByText(/needs its token/).waitFor({ timeout: 10000 });
+  assert.equal(await page.getByRole('button', { name: 'Shrug' }).count(), 0);
+  await page.goto(viewerUrl);
+  await page.getByText(/stage time/).waitFor();
+  assert.equal(await page.getByRole('button', { name: 'Shrug' }).count(), 0, 'a viewer has no controls');
+  assert.equal(await page.locator('#direct').isVisible(), false);
+  await page.getByRole('button', { name: 'Play Otto' }).click();
+  await page.getByRole('heading', { name: 'Otto (you)' }).waitFor({ timeout: 10000 });
+  assert.equal(await page.getByRole('button', { name: 'Shrug' }).count(), 1, "Otto's controls only");
+  await page.getByRole('button', { name: 'Shrug' }).click();
+  await page.getByText(/Otto\s+action\.select\s+Shrug/).waitFor({ timeout: 10000 });
+  await page.screenshot({ path: join(shots, 'player.png') });
   await page.close();
 });
 
