@@ -13,6 +13,7 @@ add_executable(improv_tests
   apps/extension_test.cpp
   mind/decision_test.cpp
   mind/fuzzy_test.cpp
+  world/directives_test.cpp
   world/stage_test.cpp
   world/trace_test.cpp
   signal/interpolant_gather_test.cpp

@@ -16,4 +16,11 @@ Symbol Names::find(std::string_view text) const {
   return found == ids_.end() ? Symbol{} : Symbol{found->second};
 }
 
+void Names::truncate(std::uint32_t size) {
+  while (texts_.size() > size) {
+    ids_.erase(texts_.back());
+    texts_.pop_back();
+  }
+}
+
 }  // namespace improv

@@ -27,6 +27,9 @@ class Names {
   Symbol find(std::string_view text) const;
   const std::string& text(Symbol symbol) const { return texts_[symbol.id]; }
   std::uint32_t size() const { return static_cast<std::uint32_t>(texts_.size()); }
+  // Forgets every name interned after the first `size`. No Symbol of theirs may be held
+  // anywhere (as for a directive refused before it ran).
+  void truncate(std::uint32_t size);
 
  private:
   struct Hash {

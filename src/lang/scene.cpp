@@ -89,4 +89,10 @@ void Scene::truncate(Extent to) {
   if (to.choices < choices.size()) choices.resize(to.choices);
 }
 
+void Scene::truncate_names(Extent to) {
+  names.truncate(to.names);
+  if (property_slot.size() > to.names) property_slot.resize(to.names);
+  property_slots = std::min(property_slots, to.property_slots);
+}
+
 }  // namespace improv::lang

@@ -443,14 +443,20 @@ struct Scene {
   // One line saying what the scene holds, as `improv check` prints it.
   std::string summary() const;
 
-  // How many compiled commands, conditions and choices the scene holds. Directives append
-  // theirs (resolve_commands); truncate() takes them back once they have run, so that a
-  // long-running stage does not keep every directive it was ever sent.
+  // How many compiled commands, conditions and choices, names and property slots the scene
+  // holds. Directives append theirs (resolve_commands); truncate() takes their commands back
+  // once they have run, so that a long-running stage does not keep every directive it was
+  // ever sent, and truncate_names() their names when nothing can hold them (a directive that
+  // was refused).
   struct Extent {
     std::size_t commands = 0, conditions = 0, choices = 0;
+    std::uint32_t names = 0, property_slots = 0;
   };
-  Extent extent() const { return {commands.size(), conditions.size(), choices.size()}; }
+  Extent extent() const {
+    return {commands.size(), conditions.size(), choices.size(), names.size(), property_slots};
+  }
   void truncate(Extent to);
+  void truncate_names(Extent to);
 };
 
 // `rule` compiled flat (RuleCode), from the scene's conditions and subsets.

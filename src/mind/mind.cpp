@@ -412,9 +412,7 @@ void Mind::execute(World& world, const lang::Command& c, Runner* runner, bool di
                     [](ObjectRef r) { return r.kind != lang::ObjectKind::actor; });
       // Every recipient is work for this step (a cue to everyone is many cues).
       const Symbol cuer = runner && runner->script != kNoId ? scene_.scripts[runner->script].name
-                          : c.what.kind == lang::ObjectKind::script ? scene_.scripts[c.what.id].name
-                          : c.what.kind == lang::ObjectKind::action ? scene_.actions[c.what.id].name
-                                                                    : Symbol{};
+                                                            : Symbol{};  // a directive
       std::size_t affordable = 0;
       while (affordable < frame.candidates.size() && spend(world, cuer)) ++affordable;
       frame.candidates.resize(affordable);

@@ -83,6 +83,7 @@ std::string Messages::direct(const Client& client, std::string_view text) {
     return error_message(rendered.empty() ? "not a directive" : rendered);
   }
   if (std::string why = refusal(client.seat, *directive); !why.empty()) {
+    compiler_.withdraw();
     return error_message(why);
   }
   stage_.direct(*directive);

@@ -110,4 +110,36 @@ std::optional<Directive> parse_directive_line(std::string line, double time, lan
   return compile_line(std::move(tokens), time, scene, SourcePos{id, 1, 1}, diagnostics);
 }
 
+std::optional<Directive> DirectiveCompiler::compile(std::string line, double time,
+                                                    SourceSet& sources, Diagnostics& diagnostics) {
+  last_ = scene_.extent();
+  const int errors = diagnostics.error_count();
+  auto directive = parse_directive_line(std::move(line), time, scene_, sources, diagnostics);
+  last_name_bytes_ = 0;
+  for (std::uint32_t id = last_.names; id < scene_.names.size(); ++id) {
+    last_name_bytes_ += scene_.names.text(Symbol{id}).size();
+  }
+  if (directive && new_name_bytes_ + last_name_bytes_ > kMaxNewNameBytes) {
+    diagnostics.error({}, fmt::format("this directive names what the scene does not, and the "
+                                      "stage has learned {} MiB of such names already; use the "
+                                      "scene's names",
+                                      kMaxNewNameBytes >> 20));
+  }
+  if (!directive || diagnostics.error_count() != errors) {
+    scene_.truncate(last_);  // nothing of it stays
+    scene_.truncate_names(last_);
+    last_name_bytes_ = 0;
+    return std::nullopt;
+  }
+  new_name_bytes_ += last_name_bytes_;
+  return directive;
+}
+
+void DirectiveCompiler::withdraw() {
+  scene_.truncate(last_);
+  scene_.truncate_names(last_);
+  new_name_bytes_ -= last_name_bytes_;
+  last_name_bytes_ = 0;
+}
+
 }  // namespace improv::world

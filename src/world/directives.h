@@ -30,23 +30,30 @@ std::optional<Directive> parse_directive_line(std::string line, double time, lan
 
 // The directives of a long-running stage (a page's, an outside program's), compiled one line at
 // a time without growing the scene for good: each one's commands go at the end of the scene's
-// compiled lists, and forget() takes them all back once the stage has applied them. (Names a
-// directive brings, such as a new `say` text, stay interned.)
+// compiled lists, and forget() takes them all back once the stage has applied them. A directive
+// that fails to compile, or is withdrawn before it runs, leaves nothing at all. The names that
+// applied directives bring (a new `say` text, a new property) stay, since the stage may hold
+// them; past kMaxNewNameBytes of them, directives that bring more are refused.
 class DirectiveCompiler {
  public:
+  static constexpr std::size_t kMaxNewNameBytes = 16 << 20;
+
   explicit DirectiveCompiler(lang::Scene& scene) : scene_(scene), base_(scene.extent()) {}
 
-  // parse_directive_line, in a source set of this line's own.
+  // As parse_directive_line: the line's commands, appended to the scene's compiled lists.
   std::optional<Directive> compile(std::string line, double time, SourceSet& sources,
-                                   Diagnostics& diagnostics) {
-    return parse_directive_line(std::move(line), time, scene_, sources, diagnostics);
-  }
+                                   Diagnostics& diagnostics);
+  // Takes back the directive compile() just returned: it will not be given to the stage.
+  void withdraw();
   // Call when the stage has applied every directive compiled here (!Stage::directing()).
   void forget() { scene_.truncate(base_); }
 
  private:
   lang::Scene& scene_;
-  lang::Scene::Extent base_;  // the scene as loaded
+  lang::Scene::Extent base_;         // the scene as loaded
+  lang::Scene::Extent last_;         // the scene before the last compile()
+  std::size_t new_name_bytes_ = 0;   // of names that directives brought and that stay
+  std::size_t last_name_bytes_ = 0;  // of those, the last compile()'s
 };
 
 }  // namespace improv::world
