@@ -401,6 +401,12 @@ void Mind::execute(World& world, const lang::Command& c, Runner* runner, bool di
       return;
     }
     case lang::CommandKind::cue: {
+      // A cue is work for this step; what it starts in its recipients is theirs (so a cue to
+      // a whole crowd reaches everyone).
+      if (!spend(world, runner && runner->script != kNoId ? scene_.scripts[runner->script].name
+                                                          : Symbol{})) {
+        return;
+      }
       // The recipients live in a scratch frame: a cue can come back to this mind before the
       // loop below ends (A cues B, whose script cues A).
       if (scratch_.depth == scratch_.frames.size()) scratch_.frames.emplace_back();
@@ -410,12 +416,6 @@ void Mind::execute(World& world, const lang::Command& c, Runner* runner, bool di
       expand_candidates(c.recipients, context, frame.candidates, frame.weights);
       std::erase_if(frame.candidates,
                     [](ObjectRef r) { return r.kind != lang::ObjectKind::actor; });
-      // Every recipient is work for this step (a cue to everyone is many cues).
-      const Symbol cuer = runner && runner->script != kNoId ? scene_.scripts[runner->script].name
-                                                            : Symbol{};  // a directive
-      std::size_t affordable = 0;
-      while (affordable < frame.candidates.size() && spend(world, cuer)) ++affordable;
-      frame.candidates.resize(affordable);
       ObjectRef their_it = c.target.empty() ? ObjectRef{lang::ObjectKind::actor, actor_} : target();
       Event event;
       event.kind = Event::Kind::cue;

@@ -28,8 +28,8 @@ namespace websocket = beast::websocket;
 using tcp = asio::ip::tcp;
 using Clock = std::chrono::steady_clock;
 
-// A client that reads no more than this many messages, or bytes, behind is disconnected: a
-// closed tab or a stuck page must not make the server hold memory without bound.
+// A client that reads no more than this many messages, or bytes of text, behind is
+// disconnected: a closed tab or a stuck page must not make the server hold memory without bound.
 constexpr std::size_t kMaxQueued = 2048;
 constexpr std::size_t kMaxQueuedBytes = 8 << 20;
 // Pose frames are only worth the newest: past this many queued, older ones are dropped.
@@ -112,11 +112,12 @@ struct ViewerServer::Impl : world::Observer {
         for (const Message& m : queue_) poses += m.binary;
         if (poses >= kMaxQueuedPoses) return;  // the client is behind: skip this frame
       }
-      if (queue_.size() >= kMaxQueued || queued_bytes_ + bytes->size() > kMaxQueuedBytes) {
+      if (queue_.size() >= kMaxQueued ||
+          (!binary && queued_text_ + bytes->size() > kMaxQueuedBytes)) {
         close();
         return;
       }
-      queued_bytes_ += bytes->size();
+      if (!binary) queued_text_ += bytes->size();
       queue_.push_back({std::move(bytes), binary});
       if (queue_.size() == 1) write();
     }
@@ -140,7 +141,8 @@ struct ViewerServer::Impl : world::Observer {
       ws_.async_write(asio::buffer(*m.bytes),
                       [self = shared_from_this()](beast::error_code error, std::size_t) {
                         if (error) return self->close();
-                        self->queued_bytes_ -= self->queue_.front().bytes->size();
+                        const Message& sent = self->queue_.front();
+                        if (!sent.binary) self->queued_text_ -= sent.bytes->size();
                         self->queue_.pop_front();
                         if (!self->queue_.empty() && !self->closed_) self->write();
                       });
@@ -169,7 +171,7 @@ struct ViewerServer::Impl : world::Observer {
     websocket::stream<beast::tcp_stream> ws_;
     beast::flat_buffer buffer_;
     std::deque<Message> queue_;
-    std::size_t queued_bytes_ = 0;
+    std::size_t queued_text_ = 0;  // bytes of the text messages queued (poses skip instead)
     bool closed_ = false;
     Client client_;
   };

@@ -518,7 +518,7 @@ TEST(Stage, TwoScriptsThatStartEachOtherCannotFreezeTheStage) {
   EXPECT_LT(r->lines.size(), 60u * 2u * 2000u);
 }
 
-TEST(Stage, ACueToEveryoneIsWorkForEachRecipient) {
+TEST(Stage, ACueToEveryoneReachesACrowdAndARingOfThemStaysBounded) {
   // A ring of actors each cueing every other, every step: each actor's work stays bounded.
   std::string scene = "define SCRIPT \"all\" { { cue everyone to \"all\" } { repeat } }\n";
   for (int i = 0; i < 20; ++i) {
@@ -526,7 +526,22 @@ TEST(Stage, ACueToEveryoneIsWorkForEachRecipient) {
   }
   auto r = run_text(scene, 0.5);
   ASSERT_TRUE(r->scene) << r->errors();
-  EXPECT_FALSE(r->find({"warning", "loops without waiting"}).empty());
+  EXPECT_FALSE(r->find({"warning", "without waiting"}).empty());
+  EXPECT_LT(r->lines.size(), 30u * 20u * 4000u);
+}
+
+TEST(Stage, ACueReachesEveryActorOfALargeCrowd) {
+  std::string scene =
+      "define SCRIPT \"rest\" { { wait 100 seconds } }\n"
+      "define SCRIPT \"march\" { { set my \"marching\" to 1 } }\n"
+      "define SCRIPT \"order\" { { cue everyone to \"march\" } }\n"
+      "define GROUP \"B\" of scripts { \"rest\" \"march\" \"order\" }\n"
+      "define ACTOR \"General\" { starts with { \"order\" } }\n";
+  for (int i = 0; i < 3000; ++i) scene += "define ACTOR \"S" + std::to_string(i) + "\" { }\n";
+  auto r = run_text(scene, 0.1);
+  ASSERT_TRUE(r->scene) << r->errors();
+  EXPECT_EQ(r->find({"property.set", "marching"}).size(), 3001u);
+  EXPECT_TRUE(r->find({"warning"}).empty());
 }
 
 TEST(Stage, ADirectiveAppliedIsForgotten) {
