@@ -38,8 +38,6 @@ constexpr std::size_t kMaxQueuedPoses = 2;
 constexpr int kMaxCatchUp = 10;
 // Connections open at once (pages, sockets being read); more are closed as they come.
 constexpr std::size_t kMaxConnections = 512;
-// A file of the page larger than this is not served.
-constexpr std::size_t kMaxFile = 16 << 20;
 // After a failed accept (no file descriptor left, say), the next waits this long, doubling
 // up to the longest while they go on failing.
 constexpr auto kAcceptBackoff = std::chrono::milliseconds(10);
@@ -222,7 +220,7 @@ struct ViewerServer::Impl : world::Observer {
         return reply(request, http::status::ok, server_.messages.hello(client), "application/json");
       }
       auto file = server_.files.resolve(target);
-      auto bytes = file ? WebFiles::read(*file, kMaxFile) : std::nullopt;
+      auto bytes = file ? WebFiles::read(*file) : std::nullopt;
       if (!bytes) return reply(request, http::status::not_found, "not found\n");
       reply(request, http::status::ok, std::move(*bytes), WebFiles::content_type(*file));
     }

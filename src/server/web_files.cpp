@@ -1,7 +1,8 @@
 #include "server/web_files.h"
 
 #include <algorithm>
-#include <fstream>
+
+#include "base/read_file.h"
 
 namespace improv::server {
 namespace {
@@ -53,14 +54,9 @@ std::optional<fs::path> WebFiles::resolve(std::string_view target) const {
   return file;
 }
 
-std::optional<std::string> WebFiles::read(const fs::path& file, std::size_t limit) {
-  std::error_code error;
-  const std::uintmax_t size = fs::file_size(file, error);
-  if (error || size > limit) return std::nullopt;
-  std::ifstream in(file, std::ios::binary);
-  std::string bytes(static_cast<std::size_t>(size), '\0');
-  if (!in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()))) return std::nullopt;
-  return bytes;
+std::optional<std::string> WebFiles::read(const fs::path& file) {
+  Diagnostics ignored;  // a page's file that cannot be read is not found, whatever the reason
+  return read_file(file.string(), {}, ignored);
 }
 
 std::string_view WebFiles::content_type(const fs::path& file) {

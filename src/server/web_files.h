@@ -21,8 +21,8 @@ class WebFiles {
   // there. `/` is `/index.html`.
   std::optional<std::filesystem::path> resolve(std::string_view target) const;
 
-  // The file's bytes, or nothing when it cannot be read or is larger than `limit`.
-  static std::optional<std::string> read(const std::filesystem::path& file, std::size_t limit);
+  // The file's bytes, or nothing when it cannot be read (or holds more than kMaxFileBytes).
+  static std::optional<std::string> read(const std::filesystem::path& file);
 
   // The Content-Type of a file of the page, by its extension.
   static std::string_view content_type(const std::filesystem::path& file);
