@@ -89,6 +89,9 @@ bool Mind::spend(World& world, Symbol doer) {
 }
 
 void Mind::start_groups(World& world) {
+  // A prop runs nothing unless it is given scripts (`uses`, `starts with`, a cue, a directive).
+  const lang::Actor& actor = scene_.actors[actor_];
+  if (actor.prop && !actor.explicit_groups) return;
   for (Runner& runner : runners_) {
     const lang::Group& group = scene_.groups[runner.group];
     if (!group.implicit && !group.members.empty()) {

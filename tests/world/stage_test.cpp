@@ -572,3 +572,34 @@ TEST(Stage, AnActorShowsAtMostSixtyFourWidgetsAtOnce) {
 
 }  // namespace
 }  // namespace improv::world
+
+namespace improv::world {
+namespace {
+
+TEST(Stage, APropRunsNothingUnlessItIsGivenScripts) {
+  // ../shared/reports/author-trial/prop-runs-scripts.improv
+  const std::string groups =
+      "define GROUP \"Waiter\" of scripts { \"Greet\" }\n"
+      "define ACTION \"Bow\" { CHEST 0:30 0 0 { N0 0 0 } }\n"
+      "define SCRIPT \"Greet\" { { \"Bow\" } { say \"Good evening.\" } }\n";
+  auto r = run_text(groups +
+                        "define PROP \"Tray\" { \"held\" is false }\n"
+                        "define ACTOR \"Gregor\" { at 0 0 0 }\n",
+                    2);
+  ASSERT_TRUE(r->scene) << r->errors();
+  EXPECT_TRUE(r->find({"\"actor\":\"Tray\""}).empty());
+  EXPECT_EQ(r->find({"say", "\"actor\":\"Gregor\""}).size(), 1u);
+  // Given them — with `uses`, or told to — a prop runs them.
+  for (std::string tray : {"define PROP \"Tray\" { uses { \"Waiter\" } }\n",
+                           "define PROP \"Tray\" { starts with { \"Greet\" } }\n"}) {
+    auto given = run_text(groups + tray, 2);
+    ASSERT_TRUE(given->scene) << given->errors();
+    EXPECT_EQ(given->find({"say", "\"actor\":\"Tray\""}).size(), 1u) << tray;
+  }
+  auto cued = run_text(groups + "define PROP \"Tray\" { }\n", 2, 0, "1 Tray do \"Greet\"\n");
+  ASSERT_TRUE(cued->scene) << cued->errors();
+  EXPECT_EQ(cued->find({"say", "\"actor\":\"Tray\""}).size(), 1u);
+}
+
+}  // namespace
+}  // namespace improv::world
