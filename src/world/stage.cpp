@@ -55,6 +55,7 @@ Stage::Stage(const lang::Scene& scene, StageOptions options)
       blackboard_(scene),
       bodies_(scene.actors.size()),
       done_(scene.actors.size() * scene.actions.size(), false),
+      script_done_(scene.actors.size() * scene.scripts.size(), false),
       steering_(scene.actors.size()),
       done_seen_(scene.actors.size(), 0) {
   table_ = blackboard_.table();
@@ -133,9 +134,6 @@ void Stage::step_bodies() {
       bodies_[change.actor]->apply(change.steering);
     }
     if (change.kind != Change::Kind::action) continue;
-    if (!change.selection.release) {
-      done_[change.actor * scene_.actions.size() + change.selection.action] = false;
-    }
     if (bodies_[change.actor]) bodies_[change.actor]->apply(change.selection);
   }
   const Id actors = static_cast<Id>(scene_.actors.size());
@@ -176,9 +174,14 @@ std::optional<lang::Vec3> Stage::location(lang::ObjectRef object) const {
   return std::nullopt;
 }
 
+// `is done` is asked by the actor about its own latest instance (an action selected or a script
+// started again is not done, from that moment, in its own eyes), so it reads the stage's view of
+// the actor's own selections, not the blackboard's last commit.
 bool Stage::done(Id actor, lang::ObjectRef what) const {
   if (what.kind == lang::ObjectKind::action) return done_[actor * scene_.actions.size() + what.id];
-  if (what.kind == lang::ObjectKind::script) return blackboard_.finished(actor, what.id);
+  if (what.kind == lang::ObjectKind::script) {
+    return script_done_[actor * scene_.scripts.size() + what.id];
+  }
   return false;
 }
 
@@ -197,6 +200,7 @@ void Stage::select_action(Id actor, Id action, std::optional<lang::ObjectRef> ta
   change.group = scene_.actions[action].group;
   change.selection.action = action;
   change.selection.time = time_;
+  done_[actor * scene_.actions.size() + action] = false;  // this instance has just begun
   if (target) {
     if (auto where = location(*target)) {
       change.selection.has_target = true;
@@ -225,6 +229,7 @@ void Stage::release_action(Id actor, Id action) {
 }
 
 void Stage::publish_script(Id actor, Id group, Id script) {
+  if (script != kNoId) script_done_[actor * scene_.scripts.size() + script] = false;
   Change change;
   change.kind = Change::Kind::script;
   change.actor = actor;
@@ -234,6 +239,7 @@ void Stage::publish_script(Id actor, Id group, Id script) {
 }
 
 void Stage::finish_script(Id actor, Id script) {
+  script_done_[actor * scene_.scripts.size() + script] = true;
   Change change;
   change.kind = Change::Kind::finished;
   change.actor = actor;

@@ -98,12 +98,13 @@ class Stage final : public mind::World {
   std::vector<mind::Mind> minds_;                    // [actor]
   std::vector<std::unique_ptr<anim::Body>> bodies_;  // [actor]
   std::vector<lang::Vec3> locations_;                // [actor], published by the bodies
-  std::vector<bool> done_;                           // [actor][action], published by the bodies
-  std::vector<bool> can_end_;                        // [action]: it lasts, walks or turns
-  std::vector<anim::SteeringEvent> steering_;        // [actor], as staged this step
-  std::vector<std::uint32_t> done_seen_;             // [actor]: its body's done_count, as seen
-  Symbol steering_speed_, steering_turn_;  // the properties steer sets, if the scene names them
-  std::vector<Directive> directives_;      // still to apply, sorted by time
+  std::vector<bool> done_;         // [actor][action]: its latest instance ended (by its body)
+  std::vector<bool> script_done_;  // [actor][script]: its latest run finished
+  std::vector<bool> can_end_;      // [action]: it lasts, walks or turns
+  std::vector<anim::SteeringEvent> steering_;  // [actor], as staged this step
+  std::vector<std::uint32_t> done_seen_;       // [actor]: its body's done_count, as seen
+  Symbol steering_speed_, steering_turn_;      // the properties steer sets, if the scene names them
+  std::vector<Directive> directives_;          // still to apply, sorted by time
   std::vector<Observer*> observers_;
   std::uint64_t steps_ = 0;
   double time_ = 0;

@@ -603,3 +603,51 @@ TEST(Stage, APropRunsNothingUnlessItIsGivenScripts) {
 
 }  // namespace
 }  // namespace improv::world
+
+namespace improv::world {
+namespace {
+
+TEST(Stage, IsDoneIsAboutTheLatestInstance) {
+  // ../shared/reports/author-trial/done-stale-on-reselect.improv: bowing twice, the second
+  // `wait until { "Bow" is done }` waits for the second bow.
+  auto r = run_text(
+      "define ACTOR \"Otto\" { starts with { \"Bow twice\" } }\n"
+      "define ACTION \"Bow\" { CHEST 0:40 0 0 { sin(pi * t / 2) 0 0 } lasts 2 seconds }\n"
+      "define SCRIPT \"Bow twice\"\n"
+      "{\n"
+      "  { \"Bow\" } { wait until { \"Bow\" is done } } { say \"One.\" }\n"
+      "  { \"Bow\" } { wait until { \"Bow\" is done } } { say \"Two.\" }\n"
+      "}",
+      10);
+  ASSERT_TRUE(r->scene) << r->errors();
+  auto one = r->find({"\"event\":\"say\"", "One."});
+  auto two = r->find({"\"event\":\"say\"", "Two."});
+  ASSERT_EQ(one.size(), 1u);
+  ASSERT_EQ(two.size(), 1u);
+  EXPECT_NEAR(time_of(one.front()), 2, 0.05);
+  // "One." holds its clause a second (two words a second, at least one), then the second bow.
+  EXPECT_NEAR(time_of(two.front()), time_of(one.front()) + 1 + 2, 0.05);
+}
+
+TEST(Stage, IsDoneIsAboutTheLatestRunOfAScript) {
+  auto r = run_text(
+      "define SCRIPT \"Pause\" { { wait 2 seconds } }\n"
+      "define SCRIPT \"Twice\"\n"
+      "{\n"
+      "  { do \"Pause\" } { wait until { \"Pause\" is done } } { set my \"n\" to 1 }\n"
+      "  { do \"Pause\" } { wait until { \"Pause\" is done } } { set my \"n\" to 2 }\n"
+      "}\n"
+      "define GROUP \"Main\" of scripts { \"Twice\" } define GROUP \"Side\" of scripts { \"Pause\" "
+      "}\n"
+      "define ACTOR \"Z\" { uses { \"Main\" \"Side\" } }",
+      10);
+  ASSERT_TRUE(r->scene) << r->errors();
+  auto first = r->find({"property.set", "\"value\":1"});
+  auto second = r->find({"property.set", "\"value\":2"});
+  ASSERT_EQ(first.size(), 1u) << r->lines.size();
+  ASSERT_EQ(second.size(), 1u);
+  EXPECT_NEAR(time_of(second.front()) - time_of(first.front()), 2, 0.05);
+}
+
+}  // namespace
+}  // namespace improv::world
