@@ -504,7 +504,7 @@ const Value* judge_row(const lang::Rule& rule, const PropertyTable& table, Id me
 // One candidate by the compiled rule, or the general way when the table holds no row for it.
 double weigh_alone(const lang::Rule& rule, ObjectRef candidate, const Value* mine,
                    Context& context) {
-  const PropertyTable& table = context.world.table();
+  const PropertyTable& table = context.table();
   const Value* row = rule.code.slots > 0 ? row_of(table, candidate) : nullptr;
   if (rule.code.slots > 0 && !row) return section_weight(rule, candidate, context);
   One one{{context.world, context.me, candidate, context.random, context.scratch},
@@ -518,7 +518,7 @@ double weigh_alone(const lang::Rule& rule, ObjectRef candidate, const Value* min
 void rule_weights(const lang::Rule& rule, std::span<const ObjectRef> candidates,
                   std::span<double> weights, Context& context) {
   const lang::RuleCode& code = rule.code;
-  const PropertyTable& table = context.world.table();
+  const PropertyTable& table = context.table();
   bool usable;
   Reads reads{context, judge_row(rule, table, context.me, usable), table};
   if (!usable) {
@@ -569,7 +569,7 @@ void rule_weights(const lang::Rule& rule, std::span<const ObjectRef> candidates,
 
 double rule_weight(const lang::Rule& rule, ObjectRef candidate, Context& context) {
   bool usable;
-  const Value* mine = judge_row(rule, context.world.table(), context.me, usable);
+  const Value* mine = judge_row(rule, context.table(), context.me, usable);
   if (!usable) return section_weight(rule, candidate, context);
   return weigh_alone(rule, candidate, mine, context);
 }

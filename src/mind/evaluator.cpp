@@ -74,9 +74,9 @@ inline __attribute__((always_inline)) Value push(const lang::Program& program,
       const lang::PropertyRef& ref = program.properties[in.index];
       if (!ref.argument) {
         ObjectRef owner = resolve(ref.owner, context);
-        if (const Value* v = context.world.table().find(owner, ref.slot)) return *v;
+        if (const Value* v = context.table().find(owner, ref.slot)) return *v;
       }
-      return context.world.property(key_of(ref, context));
+      return context.world.property(key_of(ref, context), context.me);
     }
     case Op::location: {
       auto where = context.world.location(resolve(program.subjects[in.index], context));
@@ -175,7 +175,7 @@ inline bool fast_number(const lang::Operand& operand, const Context& context, do
     return true;
   }
   if (operand.kind != lang::Operand::Kind::property) return false;
-  const Value* v = context.world.table().find(resolve(operand.owner, context), operand.slot);
+  const Value* v = context.table().find(resolve(operand.owner, context), operand.slot);
   if (!v || v->kind != Value::Kind::number) return false;
   out = v->number;
   return true;
@@ -249,7 +249,7 @@ double truth(Id id, Context& context) {
     case lang::ConditionKind::is_tag: {
       if (c.fast_left.kind == lang::Operand::Kind::subject) {
         ObjectRef owner = resolve(c.fast_left.owner, context);
-        if (const Value* cell = context.world.table().find(owner, c.tag_slot)) {
+        if (const Value* cell = context.table().find(owner, c.tag_slot)) {
           double y = std::clamp(cell->as_number(), 0.0, 1.0);
           return c.negated ? 1 - y : y;
         }
@@ -257,8 +257,9 @@ double truth(Id id, Context& context) {
       Value subject = evaluate(c.left, context);
       double y = 0;
       if (subject.kind == Value::Kind::object) {
-        const Value* cell = context.world.table().find(subject.object(), c.tag_slot);
-        Value tag = cell ? *cell : context.world.property({subject.object(), c.tag, {}});
+        const Value* cell = context.table().find(subject.object(), c.tag_slot);
+        Value tag =
+            cell ? *cell : context.world.property({subject.object(), c.tag, {}}, context.me);
         y = std::clamp(tag.as_number(), 0.0, 1.0);
       }
       return c.negated ? 1 - y : y;

@@ -28,6 +28,9 @@ struct Context {
   ObjectRef it;      // the script's target, or the candidate being judged
   Random& random;    // the actor's own generator, for choices made inside expressions
   Scratch& scratch;  // the actor's buffers for choices
+
+  // The dense properties as `me` may read them (World::table).
+  const PropertyTable& table() const { return world.table(me); }
 };
 
 // The object a subject names now (nothing when, say, there is no player). Inline for the two

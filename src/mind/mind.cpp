@@ -208,8 +208,9 @@ bool Mind::holding(World& world, Runner& runner) {
   for (const Hold& hold : runner.holds) {
     if (hold.speech != kNoId) {
       if (world.time() + kTimeEpsilon < hold.until) return true;
-      if (world.property({{lang::ObjectKind::script, hold.speech}, completed_, {}}).as_number() <
-          kHolds) {
+      // Committed: other scripts waiting for "completed" see it while this one runs.
+      if (world.property({{lang::ObjectKind::script, hold.speech}, completed_, {}}, kNoId)
+              .as_number() < kHolds) {
         return true;
       }
     } else if (hold.condition != kNoId) {

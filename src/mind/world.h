@@ -170,8 +170,12 @@ class World {
   virtual ~World() = default;
 
   const lang::Scene& scene() const { return scene_; }
-  // The dense properties; an empty table (the default) sends every read through property().
-  const PropertyTable& table() const { return table_; }
+  // The dense properties as `reader` may read them directly: the committed table, or, while
+  // `reader` has writes of its own staged this step, an empty one, which sends every read through
+  // property(). (An empty table, the default, always does.)
+  const PropertyTable& table(Id reader) const {
+    return wrote_ && reader != kNoId && wrote_[reader] ? kNoTable : table_;
+  }
   // Stage seconds now.
   virtual double time() const = 0;
   // The actor the user controls, or kNoId.
@@ -179,8 +183,10 @@ class World {
   // Every actor and prop of the cast, in scene order.
   virtual std::span<const Id> cast() const = 0;
 
-  // Committed behaviour state.
-  virtual Value property(const PropertyKey& key) const = 0;
+  // Committed behaviour state. A property as `reader` sees it: its own writes of this step
+  // (a mind reads what it has set, as any sequential program does), else the committed value;
+  // kNoId reads the committed value.
+  virtual Value property(const PropertyKey& key, Id reader) const = 0;
   virtual std::optional<lang::Vec3> location(ObjectRef object) const = 0;
   virtual bool done(Id actor, ObjectRef action_or_script) const = 0;
   virtual Id running_script(Id actor, Id group) const = 0;
@@ -213,8 +219,10 @@ class World {
 
  protected:
   PropertyTable table_;
+  const std::uint8_t* wrote_ = nullptr;  // [actor]: has staged a property this step
 
  private:
+  static inline const PropertyTable kNoTable{};
   const lang::Scene& scene_;
 };
 

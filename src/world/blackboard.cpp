@@ -25,6 +25,7 @@ Blackboard::Blackboard(const lang::Scene& scene)
       running_(scene.actors.size() * scene.groups.size(), kNoId),
       selections_(scene.actors.size() * scene.groups.size()),
       finished_(scene.actors.size() * scene.scripts.size(), false),
+      wrote_(scene.actors.size(), 0),
       steering_(scene.actors.size()) {
   slots_ = scene.property_slots;
   row_base_[0] = 0;
@@ -100,12 +101,25 @@ Value Blackboard::property(const PropertyKey& key) const {
   return found == others_.end() ? Value{} : found->second;
 }
 
+void Blackboard::stage(Change change) {
+  if (change.kind == Change::Kind::property && change.by != kNoId) wrote_[change.by] = 1;
+  pending_.push_back(std::move(change));
+}
+
+const Value* Blackboard::staged(const PropertyKey& key, Id actor) const {
+  for (auto c = pending_.rbegin(); c != pending_.rend(); ++c) {
+    if (c->kind == Change::Kind::property && c->by == actor && c->key == key) return &c->value;
+  }
+  return nullptr;
+}
+
 const std::vector<Change>& Blackboard::commit() {
   committed_.swap(pending_);
   pending_.clear();
   for (const Change& change : committed_) {
     switch (change.kind) {
       case Change::Kind::property:
+        if (change.by != kNoId) wrote_[change.by] = 0;
         if (Value* v = cell(change.key)) {
           *v = change.value;
         } else {

@@ -2,7 +2,8 @@
 // The blackboard: all behaviour state of the cast, shared by every mind ("Coordination Of
 // Multiple Actors", figure 4). Minds read the committed state; what they write during a step is
 // staged as one change set and becomes visible to everyone at once when the step commits. The
-// change set is exactly what replication sends to other nodes.
+// change set is exactly what replication sends to other nodes. A mind reads its own staged
+// writes, as any sequential program does (staged()); never another mind's before the commit.
 
 #include <unordered_map>
 #include <vector>
@@ -31,6 +32,7 @@ struct Change {
   Id script = kNoId;               // script (kNoId: the group idles), finished
   PropertyKey key;                 // property
   Value value;                     // property
+  Id by = kNoId;                   // property: the actor whose mind (or directive) wrote it
   anim::SelectionEvent selection;  // action
   anim::SteeringEvent steering;    // steer: the actor's whole steering from now on
 };
@@ -52,7 +54,12 @@ class Blackboard {
   const anim::SteeringEvent& steering(Id actor) const { return steering_[actor]; }
 
   // --- staging ------------------------------------------------------------------------------
-  void stage(Change change) { pending_.push_back(std::move(change)); }
+  void stage(Change change);
+  // Whether `actor` has staged a property this step (then its reads look at staged() first).
+  bool wrote(Id actor) const { return wrote_[actor] != 0; }
+  const std::uint8_t* wrote_flags() const { return wrote_.data(); }  // [actor], for minds
+  // The latest value `actor` staged for `key` this step, or nullptr.
+  const Value* staged(const PropertyKey& key, Id actor) const;
 
   // Applies every staged change in the order staged; returns them (valid until the next commit).
   const std::vector<Change>& commit();
@@ -72,6 +79,7 @@ class Blackboard {
   std::vector<Id> running_;                       // [actor][group]
   std::vector<anim::SelectionEvent> selections_;  // [actor][group]
   std::vector<bool> finished_;                    // [actor][script]
+  std::vector<std::uint8_t> wrote_;               // [actor]: staged a property this step
   std::vector<anim::SteeringEvent> steering_;     // [actor]
   std::vector<Change> pending_, committed_;
 };

@@ -31,7 +31,7 @@ std::string_view Actor::target() const {
 double Actor::number(std::string_view property) const {
   Symbol name = stage_.scene().names.find(property);
   if (!name.valid()) return 0;
-  mind::Value v = stage_.property({{lang::ObjectKind::actor, id_}, name, {}});
+  mind::Value v = stage_.property({{lang::ObjectKind::actor, id_}, name, {}}, id_);
   return v.kind == mind::Value::Kind::number ? v.number : 0;
 }
 

@@ -38,7 +38,7 @@ double read_property(void* context, const lang::PropertyRef& ref) {
       break;
   }
   if (owner.kind == lang::ObjectKind::none) return 0;
-  return c->stage->property({owner, ref.name, {}}).as_number();
+  return c->stage->property({owner, ref.name, {}}, kNoId).as_number();  // bodies: committed
 }
 
 }  // namespace
@@ -59,6 +59,7 @@ Stage::Stage(const lang::Scene& scene, StageOptions options)
       steering_(scene.actors.size()),
       done_seen_(scene.actors.size(), 0) {
   table_ = blackboard_.table();
+  wrote_ = blackboard_.wrote_flags();
   steering_speed_ = scene.names.find("steering speed");
   steering_turn_ = scene.names.find("steering turn");
   for (const lang::Action& action : scene.actions) {
@@ -185,11 +186,19 @@ bool Stage::done(Id actor, lang::ObjectRef what) const {
   return false;
 }
 
-void Stage::set_property(const PropertyKey& key, const Value& value, Id) {
+Value Stage::property(const PropertyKey& key, Id reader) const {
+  if (reader != kNoId && blackboard_.wrote(reader)) {
+    if (const Value* mine = blackboard_.staged(key, reader)) return *mine;
+  }
+  return blackboard_.property(key);
+}
+
+void Stage::set_property(const PropertyKey& key, const Value& value, Id by) {
   Change change;
   change.kind = Change::Kind::property;
   change.key = key;
   change.value = value;
+  change.by = by;
   blackboard_.stage(change);
 }
 

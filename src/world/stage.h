@@ -67,7 +67,7 @@ class Stage final : public mind::World {
   double time() const override { return time_; }
   Id player() const override { return scene_.player; }
   std::span<const Id> cast() const override { return cast_; }
-  Value property(const PropertyKey& key) const override { return blackboard_.property(key); }
+  Value property(const PropertyKey& key, Id reader) const override;
   std::optional<lang::Vec3> location(lang::ObjectRef object) const override;
   bool done(Id actor, lang::ObjectRef what) const override;
   Id running_script(Id actor, Id group) const override {

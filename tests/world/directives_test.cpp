@@ -73,7 +73,8 @@ TEST(DirectiveCompiler, AppliedDirectivesAreForgottenAndWithdrawnOnesLeaveNoName
   compiler.forget();
   EXPECT_TRUE(loaded.scene->names.find("words").valid());
   EXPECT_EQ(
-      stage.property({{lang::ObjectKind::actor, 0}, loaded.scene->names.find("new"), {}}).kind,
+      stage.property({{lang::ObjectKind::actor, 0}, loaded.scene->names.find("new"), {}}, kNoId)
+          .kind,
       Value::Kind::text);
   // One withdrawn before it runs leaves no name behind.
   auto refused = compiler.compile(R"(Z say "never said")", stage.time(), sources, diagnostics);

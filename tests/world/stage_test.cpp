@@ -459,11 +459,11 @@ TEST(Stage, ScriptsSeeTheSteeringAndTheJokesOttoWalksWhileSteered) {
   ASSERT_TRUE(r->scene) << r->errors();
   auto walks = r->find({"\"actor\":\"Otto\"", "\"action\":\"Walk\""});
   ASSERT_EQ(walks.size(), 1u);
-  EXPECT_NEAR(time_of(walks[0]), 5 + 1.0 / 60, 1e-9);  // the step after the steering commits
+  // The same step: the steering is Otto's own write, which his scripts read at once.
+  EXPECT_NEAR(time_of(walks[0]), 5, 1e-9);
   auto stands = r->find({"\"actor\":\"Otto\"", "\"action\":\"Stand\""});
   bool stood = false;
-  for (const std::string& line : stands)
-    stood = stood || std::abs(time_of(line) - (7 + 1.0 / 60)) < 1e-9;
+  for (const std::string& line : stands) stood = stood || std::abs(time_of(line) - 7) < 1e-9;
   EXPECT_TRUE(stood);
   for (const std::string& line : stands) {  // Idle lets him walk
     EXPECT_FALSE(time_of(line) > 5 && time_of(line) < 7) << line;
@@ -647,6 +647,40 @@ TEST(Stage, IsDoneIsAboutTheLatestRunOfAScript) {
   ASSERT_EQ(first.size(), 1u) << r->lines.size();
   ASSERT_EQ(second.size(), 1u);
   EXPECT_NEAR(time_of(second.front()) - time_of(first.front()), 2, 0.05);
+}
+
+}  // namespace
+}  // namespace improv::world
+
+namespace improv::world {
+namespace {
+
+TEST(Stage, AScriptReadsItsOwnWritesAtOnce) {
+  // ../shared/reports/author-trial/set-invisible-same-step.improv, and its siblings: two sets in
+  // one step count twice; a choice right after a set sees it; so does a directive after another
+  // at the same time, and a cue the actor runs.
+  auto r = run_text(
+      "define ACTOR \"Sam\" { \"count\" is 0 \"simon said\" is false starts with { \"Count\" } }\n"
+      "define ACTION \"Obey\" { \"needs simon\" is 1 }\n"
+      "define ACTION \"Refuse\" { \"needs simon\" is 0 }\n"
+      "define DECISION_RULE \"simon rule\" { factor { my \"simon said\" equals its \"needs simon\" "
+      "} }\n"
+      "define SCRIPT \"Count\"\n"
+      "{ { set my \"count\" to my \"count\" + 1 } { set my \"count\" to my \"count\" + 1 }\n"
+      "  { set my \"simon said\" to true } { choose from { \"Obey\" \"Refuse\" } based on \"simon "
+      "rule\" } }\n"
+      "define ACTOR \"Ann\" { \"seen\" is 0 }\n",
+      1, 0,
+      "0.5 Sam set my \"n\" to 41\n0.5 Sam set my \"n\" to my \"n\" + 1\n"
+      "0.5 Ann set my \"seen\" to \"n\" of \"Sam\"\n");
+  ASSERT_TRUE(r->scene) << r->errors();
+  auto counts = r->find({"property.set", "\"count\""});
+  ASSERT_EQ(counts.size(), 2u);
+  EXPECT_NE(counts[1].find("\"value\":2"), std::string::npos) << counts[1];
+  EXPECT_EQ(r->find({"choice", "\"picked\":\"Obey\""}).size(), 1u);
+  EXPECT_FALSE(r->find({"property.set", "\"n\"", "\"value\":42"}).empty());
+  // Another mind sees none of it before the commit.
+  EXPECT_FALSE(r->find({"property.set", "\"seen\"", "\"value\":null"}).empty());
 }
 
 }  // namespace
