@@ -685,3 +685,24 @@ TEST(Stage, AScriptReadsItsOwnWritesAtOnce) {
 
 }  // namespace
 }  // namespace improv::world
+
+namespace improv::world {
+namespace {
+
+TEST(Stage, AWaitUntilWithinSHoldsWithinHalfOfS) {
+  // ../shared/reports/author-trial/within-means-half.improv: a wait needs the condition at least
+  // half true, which `to within 1`'s raised cosine is within half a metre (LANGUAGE.md §14.2).
+  auto r = run_text(
+      "define PLACE \"spot\" at 0 0 0\n"
+      "define SCRIPT \"Wait for spot\"\n"
+      "{ { wait until { my location equals spot to within 1 } } { say \"Close enough.\" } }\n"
+      "define ACTOR \"Far\" { at 0.8 0 0 starts with { \"Wait for spot\" } }\n"
+      "define ACTOR \"Near\" { at 0 0 0.45 starts with { \"Wait for spot\" } }\n",
+      3);
+  ASSERT_TRUE(r->scene) << r->errors();
+  EXPECT_TRUE(r->find({"say", "\"actor\":\"Far\""}).empty());
+  EXPECT_EQ(r->find({"say", "\"actor\":\"Near\""}).size(), 1u);
+}
+
+}  // namespace
+}  // namespace improv::world
