@@ -388,11 +388,26 @@ class Resolver {
       std::string_view target = line.target.text;
       std::size_t dot = target.find('.');
       if (line.ranges.size() != line.interpolants.size()) {
+        // Inside the braces a space separates interpolants, so `sin (t)` is two of them.
+        std::string spaced;
+        for (const ast::ExprPtr& e : line.interpolants) {
+          static constexpr std::string_view kFunctions[] = {"sin", "cos", "abs",
+                                                            "min", "max", "clamp"};
+          if (e->kind != ast::ExprKind::subject) continue;
+          for (std::string_view f : kFunctions) {
+            if (e->owner.text == f) spaced = e->owner.text;
+          }
+        }
         d_.error(line.pos,
                  fmt::format("{} has {} interval{} but {} interpolant{}: each interval "
-                             "needs one interpolant in the braces",
+                             "needs one interpolant in the braces{}",
                              target, line.ranges.size(), line.ranges.size() == 1 ? "" : "s",
-                             line.interpolants.size(), line.interpolants.size() == 1 ? "" : "s"));
+                             line.interpolants.size(), line.interpolants.size() == 1 ? "" : "s",
+                             spaced.empty()
+                                 ? ""
+                                 : fmt::format("; `{0} (t)` there is two interpolants, `{0}` and "
+                                               "`(t)`: write `{0}(t)`, with no space",
+                                               spaced)));
         continue;
       }
       if (dot == std::string_view::npos && line.ranges.size() == 3) {
@@ -635,7 +650,15 @@ class Resolver {
       }
       case ExprKind::subject: {
         if (interpolant) {
-          d_.error(e.pos, "an interpolant is a number, not an actor or place");
+          const std::string_view word = e.owner.text;
+          const bool octave = word.size() > 2 && (word[0] == 'N' || word[0] == 'n') &&
+                              std::all_of(word.begin() + 1, word.end(),
+                                          [](char c) { return c >= '0' && c <= '9'; });
+          d_.error(e.pos, octave
+                              ? fmt::format("there is no noise {}: the octaves of noise are N0 "
+                                            "to N9, each twice as fast as the one before",
+                                            word)
+                              : std::string("an interpolant is a number, not an actor or place"));
           return;
         }
         if (auto subject = subject_expr(e)) emit(Op::subject, push(program.subjects, *subject));

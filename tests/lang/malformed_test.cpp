@@ -104,6 +104,10 @@ const Case kCases[] = {
     {"define SCRIPT \"s\" { { define ACTION \"x\" { } } }", "expected a command", 1, 23},
     // Resolution
     {"define SCRIPT \"s\" { { \"nope\" } }", "unknown action or script \"nope\"", 1, 23},
+    {"define ACTION \"A\" { R_UP_ARM 0:30 0 0 { N10 0 0 } }", "the octaves of noise are N0 to N9",
+     1, 41},
+    {"define ACTION \"B\" { L_UP_ARM 0:30 0 0 { sin (t) 0 0 } }", "write `sin(t)`, with no space",
+     1, 21},
     {"define ACTION \"a\" { R_UP_ARM 1 2 { N0 N0 } }", "a part takes three", 1, 21},
     {"define ACTION \"a\" { R_UP_ARM 1 2 3 { N0 } }", "3 intervals but 1 interpolant", 1, 21},
     {"define ACTION \"a\" { R_HAND.twist 1 { N0 } }", "unknown DOF 'twist'", 1, 21},
