@@ -79,7 +79,7 @@ std::string Messages::direct(const Client& client, std::string_view text) {
   auto directive = compiler_.compile(std::string(text), stage_.time(), sources, diagnostics);
   if (!directive || diagnostics.has_errors()) {
     // A few errors, each quoting a bounded stretch of the line: a reply of a few KB at most.
-    std::string rendered = diagnostics.render(sources, {.max_per_file = 3});
+    std::string rendered = diagnostics.render(sources, {.max_per_file = 3, .more_hint = {}});
     return error_message(rendered.empty() ? "not a directive" : rendered);
   }
   if (std::string why = refusal(client.seat, *directive); !why.empty()) {

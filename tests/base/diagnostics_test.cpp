@@ -143,7 +143,7 @@ TEST(Diagnostics, ALimitOfZeroShowsEveryOne) {
   SourceSet sources;
   Diagnostics diagnostics;
   for (int i = 0; i < 100; ++i) diagnostics.error({}, "e");
-  std::string out = diagnostics.render(sources, {.max_per_file = 0});
+  std::string out = diagnostics.render(sources, {.max_per_file = 0, .more_hint = {}});
   EXPECT_EQ(out.size(), 100 * std::string("error: e\n").size());
 }
 
@@ -154,7 +154,7 @@ TEST(Diagnostics, ANoteIsShownWithTheErrorItFollows) {
   diagnostics.note({}, "about first");
   diagnostics.error({}, "second");
   diagnostics.note({}, "about second");
-  EXPECT_EQ(diagnostics.render(sources, {.max_per_file = 1}),
+  EXPECT_EQ(diagnostics.render(sources, {.max_per_file = 1, .more_hint = {}}),
             "error: first\nnote: about first\ntoo many errors (1 more not shown)\n");
 }
 
@@ -183,7 +183,7 @@ TEST(Diagnostics, AReportStaysSmallWhateverTheInput) {
   Diagnostics diagnostics;
   for (std::uint32_t column = 1; column <= 16000; ++column) diagnostics.error({id, 1, column}, "@");
   EXPECT_EQ(diagnostics.error_count(), 16000);
-  EXPECT_LT(diagnostics.render(sources, {.max_per_file = 3}).size(), 4096u);
+  EXPECT_LT(diagnostics.render(sources, {.max_per_file = 3, .more_hint = {}}).size(), 4096u);
   EXPECT_LT(diagnostics.render(sources).size(), 20 * 300u);
 }
 
