@@ -762,6 +762,10 @@ class Parser {
           command->kind = ast::CommandKind::steer;
           command->steer = parse_steer();
           return command;
+        case K::if_:
+          fail(peek(),
+               "'if' is reserved for a later version of the language; to act on a condition, "
+               "hold a clause with 'wait until { … }', or weigh the choices with a decision rule");
         default:
           break;
       }

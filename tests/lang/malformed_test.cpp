@@ -102,6 +102,7 @@ const Case kCases[] = {
      "((((((((((((((((((((((((N0 0 0 } }",
      "nested too deeply", 1, 0},
     {"define SCRIPT \"s\" { { define ACTION \"x\" { } } }", "expected a command", 1, 23},
+    {"define SCRIPT \"s\" { { if my \"x\" is 1 } }", "'if' is reserved for a later version", 1, 23},
     // Resolution
     {"define SCRIPT \"s\" { { \"nope\" } }", "unknown action or script \"nope\"", 1, 23},
     {"define ACTION \"A\" { R_UP_ARM 0:30 0 0 { N10 0 0 } }", "the octaves of noise are N0 to N9",
