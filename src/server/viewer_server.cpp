@@ -363,10 +363,16 @@ struct ViewerServer::Impl : world::Observer {
     if (event.kind == mind::Event::Kind::widget_show ||
         event.kind == mind::Event::Kind::widget_hide) {
       std::string key = std::to_string(event.actor) + '\n' + std::string(event.text);
-      if (event.kind == mind::Event::Kind::widget_show)
-        widgets[key] = message;
-      else
-        widgets.erase(key);
+      // In the order shown, as a page that saw them come lists them: showing one again moves it
+      // last, as on the page.
+      if (auto old = widget_order.find(key); old != widget_order.end()) {
+        widgets.erase(old->second);
+        widget_order.erase(old);
+      }
+      if (event.kind == mind::Event::Kind::widget_show) {
+        widget_order[key] = ++widgets_shown;
+        widgets[widgets_shown] = message;
+      }
     }
     broadcast(message, false);
   }
@@ -414,8 +420,11 @@ struct ViewerServer::Impl : world::Observer {
   asio::steady_timer timer;
   std::size_t connections = 0;  // open now, HTTP and WebSocket
   std::set<std::shared_ptr<Session>> sessions;
-  std::map<std::string, std::shared_ptr<const std::string>>
-      widgets;  // showing now, by actor and label
+  // The widgets showing now: their widget.show events in the order shown, and where each
+  // actor's label stands in it.
+  std::map<std::uint64_t, std::shared_ptr<const std::string>> widgets;
+  std::map<std::string, std::uint64_t> widget_order;
+  std::uint64_t widgets_shown = 0;
   std::string frame;
   Clock::time_point started;
   std::uint64_t skipped = 0;  // steps let slip when the stage fell too far behind

@@ -401,5 +401,28 @@ TEST_F(Served, ManyWidgetsCannotLockOutALatePage) {
   EXPECT_GT(frames_for(late, 0.5), 5);  // and the late page is served on
 }
 
+TEST_F(Served, ALatePageGetsTheWidgetsInTheOrderTheyWereShown) {
+  // ../shared/reports/author-trial/widgets-sorted-by-label.improv: not sorted by label.
+  Client sender(server_->port(), tokens().director);
+  for (std::string label : {"Wave to Nana", "Mood", "Hands", "Mood"}) {
+    sender.ws.write(asio::buffer(R"("Otto" show button ")" + label + R"(" to "Shrug")"));
+    EXPECT_FALSE(sender.until({"\"type\":\"ok\""}).empty());
+  }
+  sender.ws.write(asio::buffer(std::string(R"("Otto" hide "Hands")")));
+  EXPECT_FALSE(sender.until({"\"type\":\"ok\""}).empty());
+  EXPECT_FALSE(sender.until({"widget.hide", "Hands"}).empty());  // applied at the step
+  Client late(server_->port(), tokens().director);
+  bool binary = false;
+  late.next(&binary);  // hello
+  auto widgets = nlohmann::json::parse(late.next(&binary));
+  std::vector<std::string> labels;
+  for (const auto& w : widgets["widgets"]) {
+    if (w["actor"] == "Otto" && w["label"] != "Laugh at the joke" && w["label"] != "Otto's mood") {
+      labels.push_back(w["label"]);
+    }
+  }
+  EXPECT_EQ(labels, (std::vector<std::string>{"Wave to Nana", "Mood"}));
+}
+
 }  // namespace
 }  // namespace improv::server
