@@ -45,6 +45,7 @@ class Resolver {
       for (const auto& decl : file.actors) define_actor(decl);
     }
     check_parts();
+    check_property_reads();
     // Last, when every subset a rule names has its condition, whichever file defined it.
     for (Rule& rule : scene_.rules) rule.code = compile_rule(scene_, rule);
   }
@@ -519,6 +520,7 @@ class Resolver {
     for (const auto& decl : decls) {
       PropertyInit init;
       init.name = property_name(decl.name);
+      give(init.name);
       init.pos = decl.pos;
       if (decl.argument) {
         ObjectRef argument = find_object(*decl.argument);
@@ -566,6 +568,7 @@ class Resolver {
       for (const ast::Name& tag : decl.tags) {
         PropertyInit init;
         init.name = property_name(tag);
+        give(init.name);
         init.pos = tag.pos;
         init.value.kind = Value::Kind::truth;
         init.value.number = 1;
@@ -669,6 +672,7 @@ class Resolver {
         if (!owner) return;
         PropertyRef ref{*owner, property_name(e.name), std::nullopt, 0};
         ref.slot = scene_.slot_of(ref.name);
+        reads_.push_back({ref.name, e.pos});
         if (!e.operands.empty()) {
           auto argument = subject_expr(*e.operands[0]);
           if (!argument) return;
@@ -890,6 +894,7 @@ class Resolver {
         out.left = compile_value(*c.left);
         out.tag = property_name(c.tag);
         out.tag_slot = scene_.slot_of(out.tag);
+        reads_.push_back({out.tag, c.tag.pos});
         break;
       case ast::ConditionKind::is_done: {
         out.kind = ConditionKind::is_done;
@@ -987,11 +992,45 @@ class Resolver {
     return out;
   }
 
+  // The property that a `set` or a slider writes.
   std::optional<PropertyRef> property_ref(const ast::Expr& e) {
     Program program;
     compile_expr(e, program, Context::value);
     if (program.properties.size() != 1) return std::nullopt;
+    give(program.properties[0].name);
     return program.properties[0];
+  }
+
+  // A property name that some declaration gives or some command sets.
+  void give(Symbol name) {
+    if (given_.size() <= name.id) given_.resize(name.id + 1, false);
+    given_[name.id] = true;
+  }
+
+  // A read of a property that nothing in the scene gives or sets reads as nothing (0, false)
+  // for ever: most likely a typo, so say so, with the closest name that is given. (A C++
+  // extension or a directive may still set it: a warning, not an error.)
+  void check_property_reads() {
+    if (natives_ && !natives_->commands.empty()) return;
+    for (std::string_view builtin : {"completed", "steering speed", "steering turn"}) {
+      give(scene_.names.intern(builtin));
+    }
+    std::vector<std::string_view> known;
+    for (std::uint32_t id = 0; id < given_.size(); ++id) {
+      if (given_[id]) known.push_back(text(Symbol{id}));
+    }
+    std::vector<bool> warned(scene_.names.size(), false);
+    for (const auto& [name, pos] : reads_) {
+      if ((name.id < given_.size() && given_[name.id]) || warned[name.id]) continue;
+      warned[name.id] = true;
+      std::string suggestion = closest_name(text(name), known);
+      d_.warning(pos, fmt::format("nothing gives or sets the property {}, so it is always "
+                                  "nothing (0, false){}",
+                                  quoted(text(name)),
+                                  suggestion.empty()
+                                      ? ""
+                                      : fmt::format("; did you mean {}?", quoted(suggestion))));
+    }
   }
 
   // Compiles commands into a contiguous run of Scene::commands.
@@ -1225,6 +1264,8 @@ class Resolver {
   Scene& scene_;
   Diagnostics& d_;
   const Natives* natives_;
+  std::vector<bool> given_;                          // [name]: some declaration or set gives it
+  std::vector<std::pair<Symbol, SourcePos>> reads_;  // every read of a property, where
   Table actions_, scripts_, groups_, rules_, subsets_, actors_, places_, models_;
 };
 

@@ -405,3 +405,44 @@ TEST(ClosestName, IgnoresCase) { EXPECT_EQ(closest_name("WAVE", {"Wind", "wave"}
 
 }  // namespace
 }  // namespace improv::lang
+
+namespace improv::lang {
+namespace {
+
+TEST(Resolver, APropertyThatNothingGivesOrSetsIsAWarningWithTheClosestName) {
+  // ../shared/reports/author-trial/property-typo-silent.improv
+  auto l = load(
+      "define ACTOR \"Sam\" { \"mood\" is .9 \"patience\" is 2 starts with { \"Cheer up\" } }\n"
+      "define SCRIPT \"Cheer up\"\n"
+      "{\n"
+      "  { wait my \"patiense\" seconds }\n"
+      "  { wait until { my \"Mood\" is greater than .5 } }\n"
+      "  { say \"I feel great\" }\n"
+      "}\n");
+  ok(*l);
+  std::vector<std::string> warnings;
+  for (const auto& d : l->diagnostics.all()) {
+    if (d.severity == Severity::warning) warnings.push_back(d.message);
+  }
+  ASSERT_EQ(warnings.size(), 2u) << l->errors();
+  EXPECT_NE(warnings[0].find("\"patiense\""), std::string::npos);
+  EXPECT_NE(warnings[0].find("did you mean \"patience\"?"), std::string::npos);
+  EXPECT_NE(warnings[1].find("did you mean \"mood\"?"), std::string::npos);
+}
+
+TEST(Resolver, APropertyGivenSetTaggedOrBuiltInIsNoWarning) {
+  auto l = load(
+      "define ACTION \"Nod\" { is \"reactive\" }\n"
+      "define SCRIPT \"s\" { { set my \"count\" to my \"count\" + 1 } { show slider \"Energy\" for "
+      "my \"energy\" } { wait until { my \"energy\" is greater than my \"steering speed\" } }\n"
+      "  { choose from { \"Nod\" } based on \"r\" } { wait until { \"completed\" of current \"G\" "
+      "} } }\n"
+      "define GROUP \"G\" of scripts { \"s\" }\n"
+      "define DECISION_RULE \"r\" { factor { it is \"reactive\" } }\n"
+      "define ACTOR \"Z\" { }\n");
+  ok(*l);
+  EXPECT_TRUE(l->diagnostics.all().empty()) << l->errors();
+}
+
+}  // namespace
+}  // namespace improv::lang
