@@ -46,6 +46,7 @@ class Resolver {
     }
     check_parts();
     check_property_reads();
+    check_groups_played();
     // Last, when every subset a rule names has its condition, whichever file defined it.
     for (Rule& rule : scene_.rules) rule.code = compile_rule(scene_, rule);
   }
@@ -999,6 +1000,61 @@ class Resolver {
     if (program.properties.size() != 1) return std::nullopt;
     give(program.properties[0].name);
     return program.properties[0];
+  }
+
+  // An actor runs only what is in the groups it plays: a script it plays (or its `starts
+  // with`) that runs an action or script of another group, or a cue to a named actor to run
+  // what that one does not play, would be refused at run time. Say so now, once for each place.
+  void check_groups_played() {
+    auto group_of = [&](ObjectRef what) {
+      return what.kind == ObjectKind::action ? scene_.actions[what.id].group
+                                             : scene_.scripts[what.id].group;
+    };
+    auto plays = [&](const Actor& actor, ObjectRef what) {
+      if (what.kind != ObjectKind::action && what.kind != ObjectKind::script) return true;
+      return std::find(actor.groups.begin(), actor.groups.end(), group_of(what)) !=
+             actor.groups.end();
+    };
+    auto warn = [&](const Command& c, const Actor& who, std::string_view consequence) {
+      const std::string_view what =
+          text(c.what.kind == ObjectKind::action ? scene_.actions[c.what.id].name
+                                                 : scene_.scripts[c.what.id].name);
+      d_.warning(c.pos,
+                 fmt::format("{} does not play {}'s group ({}), so {}; add the group to its "
+                             "uses {{ … }}",
+                             quoted(text(who.name)), quoted(what),
+                             quoted(text(scene_.groups[group_of(c.what)].name)), consequence));
+    };
+    // Cues to named actors: the same whoever cues.
+    auto check_cue = [&](const Command& c) {
+      if (c.kind != CommandKind::cue) return;
+      for (const Candidate& r : c.recipients) {
+        if (r.kind != CandidateKind::object || r.object.kind != ObjectKind::actor) continue;
+        const Actor& to = scene_.actors[r.object.id];
+        if (!plays(to, c.what)) warn(c, to, "this cue would be refused");
+      }
+    };
+    for (const Command& c : scene_.commands) check_cue(c);
+    // Runs: for each actor that lists its groups, in what it plays.
+    for (const Actor& actor : scene_.actors) {
+      if (!actor.explicit_groups) continue;  // it plays every group
+      auto check_run = [&](const Command& c) {
+        if (c.kind == CommandKind::run && !plays(actor, c.what)) warn(c, actor, "it cannot run it");
+      };
+      for (std::uint32_t i = 0; i < actor.starts_count; ++i) {
+        check_run(scene_.commands[actor.starts_first + i]);
+      }
+      for (Id g : actor.groups) {
+        if (scene_.groups[g].kind != GroupKind::scripts) continue;
+        for (Id script : scene_.groups[g].members) {
+          for (const Clause& clause : scene_.scripts[script].clauses) {
+            for (std::uint32_t i = 0; i < clause.count; ++i) {
+              check_run(scene_.commands[clause.first + i]);
+            }
+          }
+        }
+      }
+    }
   }
 
   // A property name that some declaration gives or some command sets.

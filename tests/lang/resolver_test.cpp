@@ -446,3 +446,42 @@ TEST(Resolver, APropertyGivenSetTaggedOrBuiltInIsNoWarning) {
 
 }  // namespace
 }  // namespace improv::lang
+
+namespace improv::lang {
+namespace {
+
+TEST(Resolver, RunningOrCueingWhatAnActorDoesNotPlayIsAWarningAtCheck) {
+  // ../shared/reports/author-trial/uses-mismatch-passes-check.improv
+  auto l = load(
+      "define ACTOR \"Gregor\" { uses { \"Waiter\" } starts with { \"Serve\" } }\n"
+      "define ACTOR \"Maria\" { uses { \"Arms\" } }\n"
+      "define GROUP \"Waiter\" of scripts { \"Serve\" }\n"
+      "define GROUP \"Customer\" of scripts { \"Eat\" }\n"
+      "define GROUP \"Arms\" of actions { \"Arms down\" \"Wave\" }\n"
+      "define ACTION \"Arms down\" { }\n"
+      "define ACTION \"Wave\" { R_UP_ARM -160:-120 0 0 { N0 0 0 } }\n"
+      "define SCRIPT \"Serve\" { { cue \"Maria\" to \"Eat\" } { \"Wave\" } }\n"
+      "define SCRIPT \"Eat\" { { say \"Yum\" } }\n");
+  ok(*l);
+  std::vector<Diagnostic> warnings;
+  for (const auto& d : l->diagnostics.all()) {
+    if (d.severity == Severity::warning) warnings.push_back(d);
+  }
+  ASSERT_EQ(warnings.size(), 2u) << l->errors();
+  EXPECT_NE(warnings[0].message.find("\"Maria\" does not play \"Eat\"'s group (\"Customer\")"),
+            std::string::npos);
+  EXPECT_EQ(warnings[0].pos.line, 8u);
+  EXPECT_NE(warnings[1].message.find("\"Gregor\" does not play \"Wave\"'s group (\"Arms\")"),
+            std::string::npos);
+  // An actor without `uses` plays every group: nothing to say.
+  auto all = load(
+      "define ACTOR \"Gregor\" { starts with { \"Serve\" } }\n"
+      "define ACTION \"Wave\" { }\n"
+      "define SCRIPT \"Serve\" { { cue \"Gregor\" to \"Eat\" } { \"Wave\" } }\n"
+      "define SCRIPT \"Eat\" { }\n");
+  ok(*all);
+  EXPECT_TRUE(all->diagnostics.all().empty()) << all->errors();
+}
+
+}  // namespace
+}  // namespace improv::lang
