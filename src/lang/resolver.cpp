@@ -1,6 +1,7 @@
 #include "lang/resolver.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <unordered_map>
@@ -1303,12 +1304,22 @@ class Resolver {
       }
       if (found) continue;
       std::string suggestion = closest_name(text(channel.part), known);
-      d_.error(
-          channel.pos,
-          fmt::format("model {} (of actor {}) has no {} {}{}", quoted(text(model.name)),
-                      quoted(text(actor.name)), deform ? "deformation" : "part", text(channel.part),
-                      suggestion.empty() ? "" : fmt::format("; did you mean {}?", suggestion)));
-      if (!actor.explicit_groups) {
+      std::string hint;
+      if (!suggestion.empty()) {
+        hint = fmt::format("; did you mean {}?", suggestion);
+      } else if (known.empty()) {
+        hint = fmt::format("; it has no {}", deform ? "deformations" : "parts");
+      } else {
+        hint = fmt::format("; its {} are {}", deform ? "deformations" : "parts",
+                           fmt::join(known, ", "));
+      }
+      d_.error(channel.pos, fmt::format("model {} (of actor {}) has no {} {}{}",
+                                        quoted(text(model.name)), quoted(text(actor.name)),
+                                        deform ? "deformation" : "part", text(channel.part), hint));
+      // The note helps only when the action is in a group the actor may not mean to play, and
+      // once for the actor is enough.
+      if (!actor.explicit_groups && !scene_.groups[action.group].implicit &&
+          noted_.insert(actor.name.id).second) {
         d_.note(actor.pos,
                 fmt::format("actor {} plays every group of the scene; list the groups it "
                             "plays with uses {{ ... }}",
@@ -1321,6 +1332,7 @@ class Resolver {
   Diagnostics& d_;
   const Natives* natives_;
   std::vector<bool> given_;                          // [name]: some declaration or set gives it
+  std::unordered_set<std::uint32_t> noted_;          // actors told that they play every group
   std::vector<std::pair<Symbol, SourcePos>> reads_;  // every read of a property, where
   Table actions_, scripts_, groups_, rules_, subsets_, actors_, places_, models_;
 };

@@ -485,3 +485,30 @@ TEST(Resolver, RunningOrCueingWhatAnActorDoesNotPlayIsAWarningAtCheck) {
 
 }  // namespace
 }  // namespace improv::lang
+
+namespace improv::lang {
+namespace {
+
+TEST(Resolver, AWrongPartNameListsTheModelsPartsWithoutAnUnrelatedNote) {
+  // ../shared/reports/author-trial/part-error-note-noise.improv
+  auto l = load(
+      "define ACTOR \"Otto\" { }\n"
+      "define ACTION \"Wave\" { RIGHT_ARM -160:-120 0 0 { N0 0 0 } LEFT_KNEE 0:30 0 0 { N0 0 0 } "
+      "}\n");
+  EXPECT_FALSE(l->scene);
+  ASSERT_EQ(l->diagnostics.all().size(), 2u) << l->errors();  // no note: "Wave" is in no group
+  EXPECT_NE(l->diagnostics.all()[0].message.find("its parts are PELVIS, CHEST"), std::string::npos);
+  // In a named group, the note comes once for the actor.
+  auto grouped = load(
+      "define ACTOR \"Otto\" { }\n"
+      "define GROUP \"G\" of actions { \"Wave\" \"Kick\" }\n"
+      "define ACTION \"Wave\" { RIGHT_ARM 0 0 0 { 0 0 0 } } define ACTION \"Kick\" { LEFT_KNEE 0 0 "
+      "0 "
+      "{ 0 0 0 } }\n");
+  int notes = 0;
+  for (const auto& d : grouped->diagnostics.all()) notes += d.severity == Severity::note;
+  EXPECT_EQ(notes, 1) << grouped->errors();
+}
+
+}  // namespace
+}  // namespace improv::lang
