@@ -368,6 +368,9 @@ struct File {
   std::vector<PlaceDecl> places;
   std::vector<BufferDecl> buffers;
   std::vector<ModelDecl> models;
+  // The names of declarations dropped for a syntax error in them (`define SCRIPT "Play" {` …),
+  // so that their uses are not also reported as unknown.
+  std::vector<Name> broken;
   // The order of declarations as written: (kind, index into its vector), for printing.
   enum class Kind { include, action, script, group, rule, subset, actor, place, buffer, model };
   std::vector<std::pair<Kind, std::uint32_t>> order;

@@ -52,6 +52,15 @@ class Parser {
       try {
         parse_declaration(file);
       } catch (const SyntaxError&) {
+        // `define KIND NAME …`: remember NAME, if the error came after it.
+        if (index_ > start + 2 && tokens_[start].keyword == K::define &&
+            (tokens_[start + 2].kind == T::string ||
+             (tokens_[start + 2].kind == T::word && tokens_[start + 2].keyword == K::none))) {
+          const Token& name = tokens_[start + 2];
+          file.broken.push_back(
+              {name.kind == T::string ? string_value(name) : std::string(name.text), name.pos,
+               name.kind == T::string});
+        }
         synchronize(start);
       }
     }

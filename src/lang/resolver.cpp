@@ -27,6 +27,9 @@ class Resolver {
       : scene_(scene), d_(diagnostics), natives_(natives) {}
 
   void run(const std::vector<ast::File>& files) {
+    for (const ast::File& file : files) {
+      broken_.insert(broken_.end(), file.broken.begin(), file.broken.end());
+    }
     for (const ast::File& file : files) declare(file);
     for (const ast::File& file : files) {
       for (const auto& decl : file.models) define_model(decl);
@@ -170,6 +173,19 @@ class Resolver {
     return out;
   }
 
+  // Whether `name` is that of a declaration dropped for a syntax error (already reported): then
+  // a note says so where it is used, rather than a second, misleading "unknown".
+  bool dropped(const ast::Name& name) {
+    for (const ast::Name& broken : broken_) {
+      if (broken.text != name.text) continue;
+      d_.note(name.pos, fmt::format("{} is used here; its definition at line {} was dropped for "
+                                    "the error in it",
+                                    quoted(name.text), broken.pos.line));
+      return true;
+    }
+    return false;
+  }
+
   void unknown(const ast::Name& name, std::string_view what,
                std::initializer_list<const Table*> tables) {
     std::vector<std::string_view> candidates;
@@ -177,6 +193,7 @@ class Resolver {
       auto more = names_of(*table);
       candidates.insert(candidates.end(), more.begin(), more.end());
     }
+    if (dropped(name)) return;
     std::string suggestion = closest_name(name.text, candidates);
     if (suggestion.empty()) {
       d_.error(name.pos, fmt::format("unknown {} {}", what, quoted(name.text)));
@@ -205,6 +222,7 @@ class Resolver {
   ObjectRef find_runnable(const ast::Name& name) {
     if (Id id = find(actions_, name); id != kNoId) return {ObjectKind::action, id};
     if (Id id = find(scripts_, name); id != kNoId) return {ObjectKind::script, id};
+    if (dropped(name)) return {};
     std::vector<std::string_view> all = names_of(actions_);
     auto scripts = names_of(scripts_);
     all.insert(all.end(), scripts.begin(), scripts.end());
@@ -1333,6 +1351,7 @@ class Resolver {
   const Natives* natives_;
   std::vector<bool> given_;                          // [name]: some declaration or set gives it
   std::unordered_set<std::uint32_t> noted_;          // actors told that they play every group
+  std::vector<ast::Name> broken_;                    // declarations dropped for a syntax error
   std::vector<std::pair<Symbol, SourcePos>> reads_;  // every read of a property, where
   Table actions_, scripts_, groups_, rules_, subsets_, actors_, places_, models_;
 };

@@ -512,3 +512,29 @@ TEST(Resolver, AWrongPartNameListsTheModelsPartsWithoutAnUnrelatedNote) {
 
 }  // namespace
 }  // namespace improv::lang
+
+namespace improv::lang {
+namespace {
+
+TEST(Resolver, ADeclarationDroppedForASyntaxErrorIsNotAlsoUnknownWhereItIsUsed) {
+  // ../shared/reports/author-trial/cascade-unknown-after-syntax-error.improv
+  auto l = load(
+      "define ACTOR \"Sam\" { starts with { \"Play\" } }\n"
+      "define ACTION \"Hands up\" { R_UP_ARM -170:-160 0 0 { N0 0 0 } }\n"
+      "define SCRIPT \"Play\"\n"
+      "{\n"
+      "  { \"Hands up\" for 2 seconds\n"
+      "  { wait 3 seconds }\n"
+      "  { repeat }\n"
+      "}\n");
+  EXPECT_FALSE(l->scene);
+  EXPECT_EQ(l->diagnostics.error_count(), 1) << l->errors();
+  ASSERT_EQ(l->diagnostics.all().size(), 2u) << l->errors();
+  const Diagnostic& note = l->diagnostics.all()[1];
+  EXPECT_EQ(note.severity, Severity::note);
+  EXPECT_EQ(note.pos.line, 1u);
+  EXPECT_NE(note.message.find("its definition at line 3 was dropped"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace improv::lang
