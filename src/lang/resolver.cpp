@@ -440,6 +440,13 @@ class Resolver {
         add_channel(action, line, scene_.names.intern(target), DofKind::deform, 0);
       } else if (dot != std::string_view::npos && line.ranges.size() == 1) {
         auto dof = dof_suffix(target.substr(dot + 1));
+        if (dof && lower(target.substr(dot + 1)) != target.substr(dot + 1)) {
+          // Names are case-sensitive everywhere; the six suffixes are written in lower case.
+          d_.error(line.pos,
+                   fmt::format("write the DOF in lower case: {}.{}, not {}", target.substr(0, dot),
+                               lower(target.substr(dot + 1)), target));
+          continue;
+        }
         if (!dof) {
           d_.error(line.pos,
                    fmt::format("unknown DOF '{}' of part {}: use pitch, roll, yaw, x, y or z",

@@ -105,6 +105,8 @@ const Case kCases[] = {
     {"define SCRIPT \"s\" { { if my \"x\" is 1 } }", "'if' is reserved for a later version", 1, 23},
     // Resolution
     {"define SCRIPT \"s\" { { \"nope\" } }", "unknown action or script \"nope\"", 1, 23},
+    {"define ACTION \"R\" { R_HAND.X -.1:.2 { N1 } }", "lower case: R_HAND.x, not R_HAND.X", 1, 21},
+    {"define ACTION \"R\" { R_HAND.Pitch 0:30 { N0 } }", "R_HAND.pitch, not R_HAND.Pitch", 1, 21},
     {"define ACTION \"A\" { R_UP_ARM 0:30 0 0 { N10 0 0 } }", "the octaves of noise are N0 to N9",
      1, 41},
     {"define ACTION \"B\" { L_UP_ARM 0:30 0 0 { sin (t) 0 0 } }", "write `sin(t)`, with no space",
