@@ -1259,6 +1259,13 @@ class Resolver {
         actor.position = scene_.places[place].at;
     }
     if (decl.position) actor.position = to_vec(*decl.position);
+    if (!decl.place && !decl.position) {
+      // Without `at`, each stands on a spot of its own along x, 1.2 m apart, the first at the
+      // origin and the others alternately to its left and right: never inside one another.
+      const int n = unplaced_++;
+      const double step = kDefaultSpacing * ((n + 1) / 2);
+      if (n > 0) actor.position.x = n % 2 == 1 ? step : -step;
+    }
     actor.explicit_groups = decl.uses.has_value();
     if (decl.uses) {
       std::vector<bool> used(scene_.groups.size(), false);
@@ -1359,6 +1366,8 @@ class Resolver {
   std::vector<bool> given_;                          // [name]: some declaration or set gives it
   std::unordered_set<std::uint32_t> noted_;          // actors told that they play every group
   std::vector<ast::Name> broken_;                    // declarations dropped for a syntax error
+  int unplaced_ = 0;                                 // actors placed without `at` so far
+  static constexpr double kDefaultSpacing = 1.2;     // metres between them
   std::vector<std::pair<Symbol, SourcePos>> reads_;  // every read of a property, where
   Table actions_, scripts_, groups_, rules_, subsets_, actors_, places_, models_;
 };

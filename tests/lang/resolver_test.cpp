@@ -538,3 +538,28 @@ TEST(Resolver, ADeclarationDroppedForASyntaxErrorIsNotAlsoUnknownWhereItIsUsed) 
 
 }  // namespace
 }  // namespace improv::lang
+
+namespace improv::lang {
+namespace {
+
+TEST(Resolver, ActorsWithoutAtEachStandOnASpotOfTheirOwn) {
+  // ../shared/reports/author-trial/actors-share-one-spot.improv
+  auto l = load(
+      "define ACTOR \"Q\" { } define ACTOR \"R\" { } define ACTOR \"S\" { at 5 0 0 }\n"
+      "define ACTOR \"T\" { } define PROP \"Tray\" { } define ACTOR \"U\" { at 0 0 0 }\n");
+  const Scene& scene = ok(*l);
+  auto x = [&](int a) { return scene.actors[a].position.x; };
+  EXPECT_EQ(x(0), 0);     // the first at the origin
+  EXPECT_EQ(x(1), 1.2);   // then right
+  EXPECT_EQ(x(2), 5);     // `at` as written
+  EXPECT_EQ(x(3), -1.2);  // then left
+  EXPECT_EQ(x(4), 2.4);   // props too
+  EXPECT_EQ(x(5), 0);
+  for (int a = 0; a < 6; ++a) {
+    EXPECT_EQ(scene.actors[a].position.y, 0);
+    EXPECT_EQ(scene.actors[a].position.z, 0);
+  }
+}
+
+}  // namespace
+}  // namespace improv::lang
