@@ -87,6 +87,21 @@ export function createViewer(container) {
 
   function setScene(hello) {
     for (const place of hello.places) if (place.name !== 'Camera') label(place.name, place.at);
+    // The audience watches from the scene's "Camera" place (docs/LANGUAGE.md §16), looking at
+    // the middle of the cast, a metre up.
+    const from = hello.places.find((p) => p.name === 'Camera');
+    const cast = hello.actors.filter((a) => a.parts.length && a.at);
+    if (from) {
+      camera.position.set(...from.at);
+      const middle = new THREE.Vector3(0, 1, 0);
+      if (cast.length) {
+        middle.set(0, 0, 0);
+        for (const a of cast) middle.add(new THREE.Vector3(...a.at));
+        middle.divideScalar(cast.length).add(new THREE.Vector3(0, 1, 0));
+      }
+      controls.target.copy(middle);
+      controls.update();
+    }
     for (const b of batches.values()) scene.remove(b.mesh);
     batches.clear();
     pickable.length = 0;
@@ -282,6 +297,7 @@ export function createViewer(container) {
   const stats = () => ({ calls: renderer.info.render.calls, triangles: renderer.info.render.triangles,
                          scriptMs });
   return { setScene, setPose, say, speaking: () => [...bubbles.keys()], frames: () => frames, stats,
+           camera: () => camera.position.toArray(),
            canvas: renderer.domElement, project,
            partMatrix, onPick(callback) { picked = callback; } };
 }

@@ -51,6 +51,7 @@ nlohmann::json describe_scene(const world::Stage& stage) {
                       {"index", a},
                       {"player", a == scene.player},
                       {"prop", actor.prop},
+                      {"at", {actor.position.x, actor.position.y, actor.position.z}},
                       {"parts", parts},
                       {"groups", groups},
                       {"properties", properties}});

@@ -249,6 +249,21 @@ test('sliders for numeric properties set them and follow the scripts', async () 
   await page.close();
 });
 
+test("the view starts at the scene's Camera place, looking at the cast", async () => {
+  const camera = await serve(join(source, 'tests', 'browser', 'camera.improv'));
+  try {
+    const page = await browser.newPage();
+    await page.goto(camera.address);
+    await page.getByText(/stage time/).waitFor();
+    const at = await page.evaluate(() => window.improvViewer.camera());
+    assert.deepEqual(at.map((v) => Math.round(v * 100) / 100), [1.2, 0.7, 1.2]);
+    await page.screenshot({ path: join(shots, 'camera.png') });
+    await page.close();
+  } finally {
+    await camera.stop();
+  }
+});
+
 test('the keyboard steers the actor the user controls', async () => {
   const widgets = await serve(join(source, 'tests', 'browser', 'widgets.improv'));
   try {
