@@ -4,7 +4,6 @@
 #include <pthread.h>
 
 #include <CLI/CLI.hpp>
-#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -153,14 +152,12 @@ int serve(const ServeCommand& options) {
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
   improv::server::ServeOptions serve_options;
   for (const std::string& name : options.players) {
-    improv::Symbol symbol = scene->names.find(name);
-    auto actor = std::find_if(scene->actors.begin(), scene->actors.end(),
-                              [&](const improv::lang::Actor& a) { return a.name == symbol; });
-    if (!symbol.valid() || actor == scene->actors.end()) {
+    const improv::lang::Id actor = scene->actor_named(name);
+    if (actor == improv::lang::kNoId) {
       fmt::print(stderr, "error: --player {}: the scene has no such actor\n", name);
       return 1;
     }
-    serve_options.players.push_back(static_cast<improv::lang::Id>(actor - scene->actors.begin()));
+    serve_options.players.push_back(actor);
   }
   serve_options.host = options.host;
   serve_options.hosts = options.hosts;

@@ -83,6 +83,14 @@ std::string Scene::summary() const {
       count(model_count, "model", "models"));
 }
 
+Id Scene::actor_named(std::string_view name) const {
+  const Symbol symbol = names.find(name);
+  for (Id a = 0; symbol.valid() && a < actors.size(); ++a) {
+    if (actors[a].name == symbol) return a;
+  }
+  return kNoId;
+}
+
 void Scene::truncate(Extent to) {
   if (to.commands < commands.size()) commands.resize(to.commands);
   if (to.conditions < conditions.size()) conditions.resize(to.conditions);

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "base/names.h"
@@ -442,6 +443,8 @@ struct Scene {
 
   // One line saying what the scene holds, as `improv check` prints it.
   std::string summary() const;
+  // The actor (or prop) named `name`, or kNoId.
+  Id actor_named(std::string_view name) const;
 
   // How many compiled commands, conditions and choices, names and property slots the scene
   // holds. Directives append theirs (resolve_commands); truncate() takes their commands back

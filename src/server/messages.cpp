@@ -60,14 +60,6 @@ void Messages::stepped() {
   if (!stage_.directing()) compiler_.forget();
 }
 
-lang::Id Messages::actor_named(std::string_view name) const {
-  Symbol symbol = scene_.names.find(name);
-  for (lang::Id a = 0; symbol.valid() && a < scene_.actors.size(); ++a) {
-    if (scene_.actors[a].name == symbol) return a;
-  }
-  return lang::kNoId;
-}
-
 // A directive, `"Otto" "Wave_left"`, checked by the front end and applied at the next step.
 std::string Messages::direct(const Client& client, std::string_view text) {
   if (client.seat.role == Role::viewer) {
@@ -113,11 +105,8 @@ std::string Messages::refusal(const Seat& seat, const world::Directive& directiv
 std::string Messages::request(Client& client, std::string_view text) {
   json m = json::parse(text, nullptr, false);
   auto type = m.is_object() ? m.find("type") : m.end();
-  if (type == m.end() || !type->is_string()) {
-    return error_message(R"(not a request: send {"type":"inspect",...} or {"type":"seat"})");
-  }
-  if (*type == "seat") return seat(client, m);
-  if (*type != "inspect") {
+  if (type != m.end() && *type == "seat") return seat(client, m);
+  if (type == m.end() || *type != "inspect") {
     return error_message(R"(not a request: send {"type":"inspect",...} or {"type":"seat"})");
   }
   auto actor = m.find("actor");
@@ -125,7 +114,7 @@ std::string Messages::request(Client& client, std::string_view text) {
     client.inspected = lang::kNoId;
     return "";
   }
-  lang::Id found = actor->is_string() ? actor_named(actor->get<std::string>()) : lang::kNoId;
+  lang::Id found = actor->is_string() ? scene_.actor_named(actor->get<std::string>()) : lang::kNoId;
   if (found == lang::kNoId) return error_message("no such actor");
   client.inspected = found;
   return inspect_message(stage_, found, sources_);
@@ -141,7 +130,8 @@ std::string Messages::seat(Client& client, const json& request) {
   }
   lang::Id actor = scene_.player;
   auto named = request.find("actor");
-  if (named != request.end() && named->is_string()) actor = actor_named(named->get<std::string>());
+  if (named != request.end() && named->is_string())
+    actor = scene_.actor_named(named->get<std::string>());
   if (actor == lang::kNoId || !scene_.actors[actor].controlled_by_user) {
     return error_message("no such seat: only an actor controlled by the user has one");
   }

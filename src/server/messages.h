@@ -49,7 +49,6 @@ class Messages {
   std::string seat(Client& client, const nlohmann::json& request);
   // Why `seat` may not give `directive`, or "" when it may.
   std::string refusal(const Seat& seat, const world::Directive& directive) const;
-  lang::Id actor_named(std::string_view name) const;
 
   world::Stage& stage_;
   const lang::Scene& scene_;

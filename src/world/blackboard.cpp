@@ -21,10 +21,8 @@ Value initial(const lang::PropertyInit& init) {
 Blackboard::Blackboard(const lang::Scene& scene)
     : scene_(scene),
       groups_(scene.groups.size()),
-      scripts_(scene.scripts.size()),
       running_(scene.actors.size() * scene.groups.size(), kNoId),
       selections_(scene.actors.size() * scene.groups.size()),
-      finished_(scene.actors.size() * scene.scripts.size(), false),
       wrote_(scene.actors.size(), 0),
       steering_(scene.actors.size()) {
   slots_ = scene.property_slots;
@@ -128,13 +126,11 @@ const std::vector<Change>& Blackboard::commit() {
         break;
       case Change::Kind::script:
         running_[change.actor * groups_ + change.group] = change.script;
-        if (change.script != kNoId) finished_[change.actor * scripts_ + change.script] = false;
         break;
       case Change::Kind::action:
         selections_[change.actor * groups_ + change.group] = change.selection;
         break;
-      case Change::Kind::finished:
-        finished_[change.actor * scripts_ + change.script] = true;
+      case Change::Kind::finished:  // for other nodes; the stage keeps who has finished what
         break;
       case Change::Kind::steer:
         steering_[change.actor] = change.steering;

@@ -50,7 +50,6 @@ class Blackboard {
   const anim::SelectionEvent& selection(Id actor, Id group) const {
     return selections_[actor * groups_ + group];
   }
-  bool finished(Id actor, Id script) const { return finished_[actor * scripts_ + script]; }
   const anim::SteeringEvent& steering(Id actor) const { return steering_[actor]; }
 
   // --- staging ------------------------------------------------------------------------------
@@ -71,14 +70,13 @@ class Blackboard {
   const Value* cell(const PropertyKey& key) const;
 
   const lang::Scene& scene_;
-  std::size_t groups_, scripts_;
+  std::size_t groups_;
   std::uint32_t slots_;       // slots per row, fixed at construction
   std::size_t row_base_[4];   // first row of actors, actions, scripts, places
   std::vector<Value> dense_;  // [row][slot]
   std::unordered_map<PropertyKey, Value> others_;
   std::vector<Id> running_;                       // [actor][group]
   std::vector<anim::SelectionEvent> selections_;  // [actor][group]
-  std::vector<bool> finished_;                    // [actor][script]
   std::vector<std::uint8_t> wrote_;               // [actor]: staged a property this step
   std::vector<anim::SteeringEvent> steering_;     // [actor]
   std::vector<Change> pending_, committed_;
