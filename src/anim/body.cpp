@@ -3,18 +3,19 @@
 //
 // Where the paper and the issue are silent, this is what the body does:
 // - An action's interpolants see t as seconds since its instance began; an action with a tempo
-//   sees the group's master clock instead (phase / tempo, tempo.h), which starts at phase 0 when
-//   a rhythmic action is selected while no other one shows.
-// - Selecting the leader again restarts it (a fresh instance and seed); selecting an action that
-//   is still fading out takes it back without a jump (same instance), its `lasts` anew.
+//   sees the beats of the group's master clock instead (its phase, tempo.h), which starts at 0
+//   when a rhythmic action is selected while no other one shows.
+// - Selecting an action that still shows (the leader again, or one fading out) goes on with the
+//   same instance, so no DOF jumps; only its `lasts` counts anew. An action that shows no more
+//   starts a fresh instance (t from 0, a new noise seed).
 // - An action that ends (`lasts`, a walk that arrives, a turn that faces its target) is done at
 //   that moment, and its group returns to its rest action (an implicit group, having none, fades
 //   it out). One replaced before it ends is done too: it will not end any more.
 // - A buffered transition goes on from the buffer once the buffer is fully in (after its own
 //   transition time). Internal events like these happen at their own stage times, not at the
 //   next step, so the pose never depends on the step rate.
-// - dof() of a positional DOF is where the part is (actor's frame), driven or not; of a joint IK
-//   turned, the angles IK gave it.
+// - dof() of a positional DOF is where the part is (actor's frame, from its rest position),
+//   driven or not; of a joint IK turned, the angles IK gave it.
 
 #include "anim/body.h"
 
@@ -442,16 +443,17 @@ void Body::State::lead(std::uint32_t g, std::uint32_t a, double t, bool has_targ
     turn = Turn{t, 0, h, h};
     turner = kNone;
   }
-  // A fresh instance unless the action is still showing (fading out, and selected back).
-  if (previous == a || action.curve.at(t) <= 0) {
+  // A fresh instance only when the action is not showing at all: one that still shows (the
+  // leader selected again, or one fading out and selected back) goes on, so no DOF jumps.
+  if (action.curve.at(t) <= 0) {
     action.instance_start = t;
     action.seed = signal::seed_for(seed, instances++);
   }
   if (action.tempo > 0) {
-    bool running = false;
+    bool running = false;  // the clock is counting a rhythm that shows: keep its phase
     for (std::uint32_t i = 0; i < group.member_count; ++i) {
       std::uint32_t m = members[group.member_first + i];
-      if (m != a && actions[m].tempo > 0 && actions[m].curve.at(t) > 0) running = true;
+      if (actions[m].tempo > 0 && actions[m].curve.at(t) > 0) running = true;
     }
     if (running) {
       group.clock.retarget(t, action.tempo, seconds);
@@ -616,9 +618,9 @@ void Body::step(double t, PropertyReader properties) {
       ActionSlot& action = s.actions[m];
       action.weight = static_cast<float>(action.curve.at(t));
       if (action.weight <= 0 || action.channel_count == 0) continue;
-      // The action's clock: seconds since its instance began, or its share of the master
-      // clock's phase when it has a tempo (tempo.h).
-      action.local_time = action.tempo > 0 ? phase / action.tempo : t - action.instance_start;
+      // The action's clock: seconds since its instance began, or the beats of the master
+      // clock when it has a tempo (tempo.h).
+      action.local_time = action.tempo > 0 ? phase : t - action.instance_start;
       action.noise_first = static_cast<std::uint32_t>(points);
       for (std::uint16_t bits = action.octaves; bits != 0; bits &= bits - 1) {
         s.gather_octaves[points] = static_cast<std::uint8_t>(std::countr_zero(bits));
@@ -694,12 +696,11 @@ void Body::step(double t, PropertyReader properties) {
     s.solved[p] = 0;
   }
   if (parts > 0) {
+    // The composite of the root's positions is an offset from its rest position (skeleton.h).
     body::Vec3f rest = s.skeleton->rest_offset(0);
-    float* root = &s.value[3];
-    const float* cover = &s.coverage[3];
-    body::Vec3f root_offset{root[0] + (1 - cover[0]) * rest.x, root[1] + (1 - cover[1]) * rest.y,
-                            root[2] + (1 - cover[2]) * rest.z};
-    body::forward_kinematics(*s.skeleton, s.local, root_offset, s.model_space);
+    const float* root = &s.value[3];
+    body::forward_kinematics(*s.skeleton, s.local, rest + body::Vec3f{root[0], root[1], root[2]},
+                             s.model_space);
   }
   // Positional DOFs over rotational ones: what is behind a positional DOF is where the
   // rotations put the part, so at coverage 0 IK has nothing to do and at coverage 1 it reaches
@@ -708,10 +709,14 @@ void Body::step(double t, PropertyReader properties) {
     std::size_t base = body::kDofsPerPart * entry.part + 3;
     const float* cover = &s.coverage[base];
     if (cover[0] <= 0 && cover[1] <= 0 && cover[2] <= 0) continue;
+    // The composite `v` holds coverage-weighted offsets from the rest position; what it does
+    // not cover is where the rotations put the part (`now`).
     body::Vec3f now = s.model_space[entry.part].translation;
+    body::Vec3f rest = s.skeleton->rest_position(entry.part);
     const float* v = &s.value[base];
-    body::Vec3f target{v[0] + (1 - cover[0]) * now.x, v[1] + (1 - cover[1]) * now.y,
-                       v[2] + (1 - cover[2]) * now.z};
+    body::Vec3f target{v[0] + cover[0] * rest.x + (1 - cover[0]) * now.x,
+                       v[1] + cover[1] * rest.y + (1 - cover[1]) * now.y,
+                       v[2] + cover[2] * rest.z + (1 - cover[2]) * now.z};
     const bool fixed[3] = {cover[0] > 0, cover[1] > 0, cover[2] > 0};
     target = body::reachable_target(entry.chain, s.model_space, target, fixed);
     body::solve_ik(*s.skeleton, entry.chain, target, s.local, s.model_space);
@@ -733,7 +738,7 @@ void Body::step(double t, PropertyReader properties) {
     } else {
       out[0] = in[0], out[1] = in[1], out[2] = in[2];
     }
-    body::Vec3f position = s.model_space[p].translation;
+    body::Vec3f position = s.model_space[p].translation - s.skeleton->rest_position(p);
     out[3] = position.x, out[4] = position.y, out[5] = position.z;
   }
   for (std::size_t d = body::kDofsPerPart * parts; d < s.dofs.size(); ++d) s.dofs[d] = s.value[d];

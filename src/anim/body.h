@@ -58,8 +58,9 @@ class Body {
   Body(Body&&) noexcept;
   Body& operator=(Body&&) noexcept;
 
-  // Selections, in stage-time order (time >= the last step's time). Selecting the action that
-  // already leads its group again restarts it (a fresh instance, its `lasts` counting anew).
+  // Selections, in stage-time order (time >= the last step's time). Selecting an action that
+  // still shows goes on with its instance (no DOF jumps), its `lasts` counting anew; one that
+  // shows no more starts afresh.
   void apply(const SelectionEvent& event);
   void apply(const SteeringEvent& event);
 
@@ -74,7 +75,8 @@ class Body {
 
   // --- what the body shows --------------------------------------------------------------------
   // Every DOF of the model in a fixed order: "R_UP_ARM.pitch" (degrees), "R_HAND.x" (metres,
-  // the part's position relative to the actor's root), "SMILE" (a deformation weight).
+  // in the actor's frame, from where the part is in the rest pose), "SMILE" (a deformation
+  // weight). Like angles, positions are 0 in the rest pose.
   std::size_t dof_count() const;
   std::string_view dof_name(std::size_t index) const;
   float dof(std::size_t index) const;

@@ -3,10 +3,11 @@
 // "During the time of the transition, speed of a master clock is continuously varied from the
 // first tempo to the second tempo, so that the phases of the two actions are always aligned").
 //
-// The clock counts cycles (phase). An action of tempo f sees its interpolant time as
-// t = phase / f, so in a steady state (clock speed f) its t runs at one second per second, and
-// two actions of tempos f1 and f2 share the phase f1·t1 = f2·t2 = phase at every moment: their
-// rhythms stay in step while the clock's speed slides from f1 to f2.
+// The clock counts beats (phase, in cycles). An action with a tempo sees its interpolant time
+// as t = phase: written with one cycle per unit of t (`sin(2 * pi * t)`), it makes `tempo`
+// cycles a second in a steady state (clock speed = its tempo). Two actions of tempos f1 and f2
+// read the same t at every moment, so their rhythms stay in step while the clock's speed slides
+// from f1 to f2 across a transition.
 //
 // The phase is a closed-form function of stage time (the speed follows the smoothstep ease, whose
 // integral is exact), so a body stepped at any rate shows the same phase at the same time.

@@ -94,6 +94,8 @@ Skeleton::Skeleton(const lang::Scene& scene, const lang::Model& model) {
     if (parents_[p] != kNoIndex) ++child_counts_[parents_[p]];
     offsets_[p] = {static_cast<float>(part.at.x), static_cast<float>(part.at.y),
                    static_cast<float>(part.at.z)};
+    rest_positions_.push_back(parents_[p] == kNoIndex ? offsets_[p]
+                                                      : rest_positions_[parents_[p]] + offsets_[p]);
     part_names_[p] = part.name;
     for (const char* suffix : kSuffixes) dof_names_.push_back(scene.names.text(part.name) + suffix);
   }

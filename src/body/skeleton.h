@@ -21,7 +21,8 @@
 // DOF layout. Every part has six DOFs, in part order, then the model's deformations:
 //     part p: 6p + 0 pitch, +1 roll, +2 yaw, +3 x, +4 y, +5 z;   deformation d: 6·parts + d.
 // Positional DOFs (x, y, z) are the part's joint position in the actor's frame (the actor's
-// ground position, turned by its heading): the frame a part's `at` is written in for the root.
+// ground position, turned by its heading), measured from where the joint is in the rest pose:
+// like an angle, a position DOF is 0 at rest (a hop is `PELVIS.y 0:.25`).
 
 #include <array>
 #include <cstddef>
@@ -112,6 +113,9 @@ class Skeleton {
   std::uint32_t subtree_end(std::size_t part) const { return subtree_ends_[part]; }
   // The joint position in the parent's frame (for the root: in the actor's frame).
   Vec3f rest_offset(std::size_t part) const { return offsets_[part]; }
+  // The joint position in the actor's frame in the rest pose (every angle 0): where a part's
+  // positional DOFs are measured from.
+  Vec3f rest_position(std::size_t part) const { return rest_positions_[part]; }
   // +1, or -1 for a part declared with `flip pitch` (the humanoid's arms, so that the paper's
   // positive arm pitches swing forward): the sign its pitch DOF is applied with.
   float pitch_sign(std::size_t part) const { return pitch_signs_[part]; }
@@ -131,6 +135,7 @@ class Skeleton {
   std::vector<std::uint32_t> child_counts_;
   std::vector<std::uint32_t> subtree_ends_;
   std::vector<Vec3f> offsets_;
+  std::vector<Vec3f> rest_positions_;
   std::vector<std::string> dof_names_;
 };
 

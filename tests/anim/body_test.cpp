@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -93,6 +94,51 @@ TEST(Body, AnActionThatLastsReportsDoneAndItsGroupRests) {
   body.step(4.5, {});
   EXPECT_FALSE(body.done(bow));
   EXPECT_FALSE(body.done(still));  // a looping action is never done
+}
+
+// No selection makes a DOF jump: re-selecting the action that leads its group goes on with the
+// running instance (author trial: reselect-pose-jump, where PELVIS.roll jumped 10 → 0).
+TEST(Body, SelectingTheLeaderAgainGoesOnWithoutAJump) {
+  auto scene = load(R"(
+define GROUP "Body" of actions { "Stand" "Dance" }
+define ACTION "Stand" { }
+define ACTION "Dance" { PELVIS 0 -10:10 0 { 0 .5 + .5 * sin(2 * pi * t) 0 } }
+define ACTOR "Gregor" { }
+)");
+  ASSERT_TRUE(scene->scene);
+  Body body = scene->body();
+  const lang::Id dance = scene->action("Dance");
+  body.apply(select(dance, 0));
+  const double dt = 1 / 60.0;
+  double previous = 0, largest_step = 0;
+  for (int i = 1; i <= 300; ++i) {
+    const double t = i * dt;
+    if (i == 135) body.apply(select(dance, t));  // at 2.25 s: the roll is at its peak, 10
+    body.step(t, {});
+    const double roll = dof(body, "PELVIS.roll");
+    if (i > 1) largest_step = std::max(largest_step, std::fabs(roll - previous));
+    previous = roll;
+  }
+  // sin at 1 Hz over ±10°: at most 2π·10/60 ≈ 1.05° a frame.
+  EXPECT_LT(largest_step, 1.1);
+  EXPECT_FLOAT_EQ(body.weight(dance), 1);
+}
+
+// Selected again while it runs, an action that lasts counts its time anew and is done only at
+// the new instance's end ("is done" is about the latest selection).
+TEST(Body, SelectingARunningActionThatLastsCountsItsTimeAnew) {
+  auto scene = load(kNoisyScene);
+  ASSERT_TRUE(scene->scene);
+  Body body = scene->body();
+  const lang::Id bow = scene->action("bow");
+  body.apply(select(bow, 1));
+  body.step(2.5, {});
+  body.apply(select(bow, 2.5));
+  body.step(3.5, {});
+  EXPECT_FALSE(body.done(bow));  // the first selection would have ended at 3
+  EXPECT_FLOAT_EQ(body.weight(bow), 1);
+  body.step(4.5, {});
+  EXPECT_TRUE(body.done(bow));
 }
 
 TEST(Body, AnUngroupedActionThatLastsFadesOutWhenDone) {

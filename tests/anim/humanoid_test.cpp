@@ -14,10 +14,14 @@ namespace {
 using testing::load;
 using testing::select;
 
-// The part's position in the actor's frame (its positional DOFs).
-lang::Vec3 at(const Body& body, const std::string& part) {
-  return {testing::dof(body, part + ".x"), testing::dof(body, part + ".y"),
-          testing::dof(body, part + ".z")};
+// Humanoid part indices (prelude order).
+constexpr std::size_t kRightUpperArm = 4, kRightLowerArm = 5, kRightHand = 6, kRightShin = 11,
+                      kRightFoot = 12;
+
+// Where the part's joint is (the actor stands at the origin facing +z: world = actor's frame).
+lang::Vec3 at(const Body& body, std::size_t part) {
+  std::span<const float> m = body.part_matrices();
+  return {m[16 * part + 12], m[16 * part + 13], m[16 * part + 14]};
 }
 
 constexpr const char* kScene = R"(
@@ -41,7 +45,7 @@ TEST(Humanoid, APositiveArmPitchSwingsTheArmForward) {
   auto scene = load(kScene);
   ASSERT_TRUE(scene->scene);
   Body body = posed(*scene, "Arm forward");
-  lang::Vec3 shoulder = at(body, "R_UP_ARM"), elbow = at(body, "R_LO_ARM");
+  lang::Vec3 shoulder = at(body, kRightUpperArm), elbow = at(body, kRightLowerArm);
   EXPECT_GT(elbow.z - shoulder.z, 0.25);  // the upper arm (0.3 m) points ahead, +z
   EXPECT_NEAR(elbow.y, shoulder.y, 0.02);
 }
@@ -50,7 +54,7 @@ TEST(Humanoid, APositiveElbowPitchBendsTheForearmForward) {
   auto scene = load(kScene);
   ASSERT_TRUE(scene->scene);
   Body body = posed(*scene, "Elbow bent");
-  lang::Vec3 elbow = at(body, "R_LO_ARM"), wrist = at(body, "R_HAND");
+  lang::Vec3 elbow = at(body, kRightLowerArm), wrist = at(body, kRightHand);
   EXPECT_GT(wrist.z - elbow.z, 0.2);
 }
 
@@ -69,7 +73,7 @@ TEST(Humanoid, APositiveKneePitchBendsTheShinBack) {
   auto scene = load(kScene);
   ASSERT_TRUE(scene->scene);
   Body body = posed(*scene, "Knee bent");
-  lang::Vec3 knee = at(body, "R_LO_LEG"), ankle = at(body, "R_FOOT");
+  lang::Vec3 knee = at(body, kRightShin), ankle = at(body, kRightFoot);
   EXPECT_LT(ankle.z - knee.z, -0.3);
 }
 

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "test_scene.h"
@@ -21,8 +22,8 @@ define ACTION "No scratching" { }
 define ACTION "Scratch" { R_UP_ARM 150 0 0 { 0 0 0 } R_LO_ARM 110 0 0 { 0 0 0 } }
 define ACTION "Hang" { }
 define ACTION "Raise" { R_UP_ARM 70 -30 0 { 0 0 0 } R_LO_ARM 40 0 0 { 0 0 0 } }
-define ACTION "Reach" { R_HAND.x -.35 { 0 } R_HAND.y 1.2 { 0 } R_HAND.z .35 { 0 } }
-define ACTION "Reach sideways" { R_HAND.x -.6 { 0 } }
+define ACTION "Reach" { R_HAND.x -.14 { 0 } R_HAND.y .38 { 0 } R_HAND.z .35 { 0 } }
+define ACTION "Reach sideways" { R_HAND.x -.39 { 0 } }
 define ACTOR "Otto" { }
 )";
 
@@ -44,14 +45,45 @@ TEST(PositionalDofs, AtFullWeightTheHandMeetsItsTarget) {
   Body body = scene->body();
   body.apply(select(scene->action("Reach"), 0));
   body.step(1, {});
-  // Metres in the actor's frame, within a millimetre.
-  EXPECT_NEAR(dof(body, "R_HAND.x"), -0.35, 1e-3);
-  EXPECT_NEAR(dof(body, "R_HAND.y"), 1.2, 1e-3);
+  // Metres in the actor's frame from the hand's rest position (-.21, .82, 0), within a
+  // millimetre: in the world (the actor at the origin, facing +z) the hand is at -.35 1.2 .35.
+  EXPECT_NEAR(dof(body, "R_HAND.x"), -0.14, 1e-3);
+  EXPECT_NEAR(dof(body, "R_HAND.y"), 0.38, 1e-3);
   EXPECT_NEAR(dof(body, "R_HAND.z"), 0.35, 1e-3);
+  Point hand = part_position(body, kRightHand);
+  EXPECT_NEAR(hand.x, -0.35, 1e-3);
+  EXPECT_NEAR(hand.y, 1.2, 1e-3);
+  EXPECT_NEAR(hand.z, 0.35, 1e-3);
   EXPECT_NEAR(distance(part_position(body, kRightUpperArm), part_position(body, kRightLowerArm)),
               0.30, 1e-5);
   EXPECT_NEAR(distance(part_position(body, kRightLowerArm), part_position(body, kRightHand)), 0.27,
               1e-5);
+}
+
+// Like an angle, a position DOF is 0 in the rest pose: `PELVIS.y 0:.25` hops up to a quarter
+// metre above the standing pelvis, not down to the floor (author trial: position-dof-absolute).
+TEST(PositionalDofs, APositionIsMeasuredFromTheRestPose) {
+  auto scene = load(R"(
+define GROUP "Body" of actions { "Stand" "Hop" }
+define ACTION "Stand" { }
+define ACTION "Hop" { PELVIS.y 0:.25 { abs(sin(2 * pi * t)) } }
+define ACTOR "Sam" { }
+)");
+  ASSERT_TRUE(scene->scene);
+  Body body = scene->body();
+  body.step(0, {});
+  EXPECT_NEAR(dof(body, "PELVIS.y"), 0, 1e-6);
+  EXPECT_NEAR(dof(body, "R_HAND.x"), 0, 1e-6);  // undriven parts rest at 0 too
+  EXPECT_NEAR(part_position(body, 0).y, 0.95, 1e-6);
+  body.apply(select(scene->action("Hop"), 0));
+  double lowest = 10, highest = -10;
+  for (double t = 1; t < 3; t += 1 / 120.0) {
+    body.step(t, {});
+    lowest = std::min(lowest, part_position(body, 0).y);
+    highest = std::max(highest, part_position(body, 0).y);
+  }
+  EXPECT_NEAR(lowest, 0.95, 1e-3);
+  EXPECT_NEAR(highest, 1.2, 1e-3);
 }
 
 TEST(PositionalDofs, AxesNoActionSetsGiveWaySoTheSetOneIsReached) {
@@ -62,7 +94,7 @@ TEST(PositionalDofs, AxesNoActionSetsGiveWaySoTheSetOneIsReached) {
   float y = dof(body, "R_HAND.y"), z = dof(body, "R_HAND.z");
   body.apply(select(scene->action("Reach sideways"), 0));
   body.step(1, {});
-  EXPECT_NEAR(dof(body, "R_HAND.x"), -0.6, 1e-3);
+  EXPECT_NEAR(dof(body, "R_HAND.x"), -0.39, 1e-3);
   // y and z, which nothing sets, give way (the arm swings out and up on its own length) rather
   // than the hand missing its x.
   EXPECT_GT(dof(body, "R_HAND.y"), y);
@@ -94,7 +126,7 @@ TEST(PositionalDofs, TheHandMovesContinuouslyAcrossARotationalToPositionalTransi
   // The whole move is under 0.6 m; smoothstep's peak speed is 1.5× the mean over .5 s, so no
   // 1/120 s step should exceed ~1.5 cm. A jump would be tens of centimetres.
   EXPECT_LT(largest, 0.02);
-  EXPECT_NEAR(dof(body, "R_HAND.x"), -0.35, 1e-3);
+  EXPECT_NEAR(dof(body, "R_HAND.x"), -0.14, 1e-3);
   // And back again: positional → rotational.
   body.apply(select(scene->action("Raise"), 3));
   largest = 0;

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -20,7 +21,7 @@ using testing::select;
 
 constexpr double kTwoPi = 2 * std::numbers::pi;
 
-// Each action writes sin and cos of its own rhythm (tempo · t cycles) on two DOFs of its own,
+// Each action writes sin and cos of its rhythm (one cycle per beat t) on two DOFs of its own,
 // so its phase can be read back from the composite.
 constexpr const char* kScene = R"(
 define GROUP "Stances" of actions transition 1 second { "Stand" "Walk" "Run" }
@@ -28,7 +29,7 @@ define ACTION "Stand" { }
 define ACTION "Walk" { tempo 1
   R_UP_LEG.pitch 0:1 { sin(2 * pi * t) }  R_UP_LEG.roll 0:1 { cos(2 * pi * t) } }
 define ACTION "Run" { tempo 2
-  L_UP_LEG.pitch 0:1 { sin(4 * pi * t) }  L_UP_LEG.roll 0:1 { cos(4 * pi * t) } }
+  L_UP_LEG.pitch 0:1 { sin(2 * pi * t) }  L_UP_LEG.roll 0:1 { cos(2 * pi * t) } }
 define ACTOR "Otto" { }
 )";
 
@@ -78,6 +79,88 @@ TEST(Tempo, MorphingTheMasterClockKeepsPhasesAligned) {
   // The clock's speed slid from the walk's tempo to the run's.
   EXPECT_NEAR(first_speed, 1.0, 0.02);
   EXPECT_NEAR(last_speed, 2.0, 0.02);
+}
+
+// LANGUAGE.md §4.4: `tempo N` is the rhythm's speed in cycles a second. With one cycle per beat
+// (`sin(2 * pi * t)`), tempo 3 nods three times a second (author trial: tempo-does-not-set-speed).
+TEST(Tempo, TheTempoIsTheRhythmInCyclesPerSecond) {
+  auto scene = load(R"(
+define GROUP "Beat" of actions { "Still" "Nod" }
+define ACTION "Still" { }
+define ACTION "Nod" { tempo 3  HEAD.pitch 0:1 { sin(2 * pi * t) } }
+define ACTOR "Ringo" { }
+)");
+  ASSERT_TRUE(scene->scene);
+  Body body = scene->body();
+  body.apply(select(scene->action("Nod"), 0));
+  // From 2 s on (the transition long over), count the upward zero crossings over 4 seconds.
+  int crossings = 0;
+  double previous = 0;
+  for (double t = 2; t <= 6 + 1e-9; t += 1 / 240.0) {
+    body.step(t, {});
+    double v = dof(body, "HEAD.pitch");
+    if (t > 2 && previous < 0 && v >= 0) ++crossings;
+    previous = v;
+  }
+  EXPECT_EQ(crossings, 12);
+}
+
+// test-gaps.md 1: a second transition that starts before the first has ended starts from the
+// clock's speed at that moment, so the speed and the phase's slope are continuous there.
+TEST(TempoClock, RetargetingMidMorphStartsFromTheCurrentSpeed) {
+  TempoClock clock;
+  clock.restart(0, 1);
+  clock.retarget(1, 3, 1);  // 1 → 3 over [1, 2]
+  const double at = 1.5;
+  const double speed_before = clock.speed(at);
+  const double phase_before = clock.phase(at);
+  EXPECT_GT(speed_before, 1.5);
+  EXPECT_LT(speed_before, 2.5);
+  clock.retarget(at, 1, 1);  // back to 1 before the first change has ended
+  EXPECT_NEAR(clock.speed(at), speed_before, 1e-12);
+  EXPECT_NEAR(clock.phase(at), phase_before, 1e-12);
+  const double h = 1e-6;
+  EXPECT_NEAR((clock.phase(at + h) - clock.phase(at)) / h, speed_before, 1e-4);
+  EXPECT_NEAR(clock.speed(2.5), 1, 1e-12);
+}
+
+// The same at the body: Walk → Run, then Walk again before that transition has ended. The
+// walk's phase, read back from its DOFs, never jumps, and its speed passes continuously.
+TEST(Tempo, ABodyTurningBackMidMorphKeepsItsRhythmContinuous) {
+  auto scene = load(kScene);
+  ASSERT_TRUE(scene->scene);
+  Body body = scene->body();
+  const lang::Id walk = scene->action("Walk"), run = scene->action("Run");
+  body.apply(select(walk, 0));
+  body.step(2, {});
+  body.apply(select(run, 2));
+  double previous_phase = -1, previous_speed = -1, largest_change = 0;
+  bool turned = false;
+  const double dt = 1 / 240.0;
+  for (double t = 2 + dt; t < 4; t += dt) {
+    if (!turned && t >= 2.5) {
+      body.apply(select(walk, t));
+      turned = true;
+    }
+    body.step(t, {});
+    float ww = body.weight(walk);
+    ASSERT_GT(ww, 0);
+    double p = phase_of(dof(body, "R_UP_LEG.pitch") / ww, dof(body, "R_UP_LEG.roll") / ww);
+    if (previous_phase >= 0) {
+      double advance = p - previous_phase;
+      if (advance < 0) advance += 1;
+      double speed = advance / dt;
+      EXPECT_LT(speed, 2.05) << "t = " << t;  // never faster than the run's tempo
+      if (previous_speed >= 0)
+        largest_change = std::max(largest_change, std::fabs(speed - previous_speed));
+      previous_speed = speed;
+    }
+    previous_phase = p;
+  }
+  // A jump of the clock's speed (restarting the morph from a tempo it was not at) would show as
+  // a step of the measured speed; a continuous morph changes it by little from frame to frame.
+  EXPECT_LT(largest_change, 0.05);
+  EXPECT_NEAR(previous_speed, 1, 0.02);  // walking again
 }
 
 TEST(TempoClock, PhaseIsTheIntegralOfItsSpeed) {
