@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <tuple>
+
 #include "base/utf8.h"
 
 namespace improv {
@@ -107,23 +110,41 @@ std::string Diagnostics::render(const Diagnostic& d, const SourceSet& sources) {
 }
 
 std::string Diagnostics::render(const SourceSet& sources, const RenderLimits& limits) const {
+  // Each error or warning with the notes that follow it, in file order and within a file in
+  // line order (a pass that finds an error late must not show it first); reports at one
+  // position keep the order they came in. Notes before any error stand alone.
+  auto slot_of = [&](const Diagnostic& d) {
+    return d.pos.file < sources.size() ? std::size_t{d.pos.file} : sources.size();
+  };
+  struct Entry {
+    std::size_t first, end;
+  };
+  std::vector<Entry> entries;
+  for (std::size_t i = 0; i < diagnostics_.size(); ++i) {
+    if (diagnostics_[i].severity == Severity::note && !entries.empty()) {
+      entries.back().end = i + 1;
+    } else {
+      entries.push_back({i, i + 1});
+    }
+  }
+  std::stable_sort(entries.begin(), entries.end(), [&](const Entry& a, const Entry& b) {
+    const Diagnostic &x = diagnostics_[a.first], &y = diagnostics_[b.first];
+    return std::tuple(slot_of(x), x.pos.line, x.pos.column) <
+           std::tuple(slot_of(y), y.pos.line, y.pos.column);
+  });
   // Per file id, how many were shown and how many were not; the last slot is for no file.
   std::vector<int> shown(sources.size() + 1, 0), hidden(sources.size() + 1, 0);
   std::string out;
-  bool last_shown = true;
-  for (const Diagnostic& d : diagnostics_) {
-    if (d.severity == Severity::note) {
-      if (last_shown) out += render(d, sources);
-      continue;
+  for (const Entry& entry : entries) {
+    const Diagnostic& lead = diagnostics_[entry.first];
+    bool show = true;
+    if (lead.severity != Severity::note) {
+      std::size_t slot = slot_of(lead);
+      show = limits.max_per_file <= 0 || shown[slot] < limits.max_per_file;
+      ++(show ? shown : hidden)[slot];
     }
-    std::size_t slot = d.pos.file < sources.size() ? d.pos.file : sources.size();
-    last_shown = limits.max_per_file <= 0 || shown[slot] < limits.max_per_file;
-    if (last_shown) {
-      ++shown[slot];
-      out += render(d, sources);
-    } else {
-      ++hidden[slot];
-    }
+    if (!show) continue;
+    for (std::size_t i = entry.first; i < entry.end; ++i) out += render(diagnostics_[i], sources);
   }
   for (std::size_t slot = 0; slot < hidden.size(); ++slot) {
     if (hidden[slot] == 0) continue;

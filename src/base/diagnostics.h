@@ -27,10 +27,10 @@ struct Diagnostic {
 
 // How much of a report Diagnostics::render writes.
 struct RenderLimits {
-  // Errors and warnings shown per file, in the order reported (those without a file count as one
-  // more file); a note is shown when the diagnostic it follows is. After them comes one line per
-  // file that had more: "FILE: too many errors (N more not shown)" and `more_hint`.
-  // 0: show every one.
+  // Errors and warnings shown per file, the first in line order (those without a file count as
+  // one more file); a note is shown when the diagnostic it follows is. After them comes one line
+  // per file that had more: "FILE: too many errors (N more not shown)" and `more_hint`. 0: show
+  // every one.
   int max_per_file = 20;
   // Appended to each "too many errors" line, e.g. "; --max-errors N shows more".
   std::string_view more_hint;
@@ -52,7 +52,8 @@ class Diagnostics {
   int error_count() const { return error_count_; }
   const std::vector<Diagnostic>& all() const { return diagnostics_; }
 
-  // The diagnostics in the order reported, each with its source line and a caret, within
+  // The diagnostics in file order and, within a file, in line and column order (each error or
+  // warning with the notes reported after it), each with its source line and a caret, within
   // `limits`: e.g. `render(sources, {.max_per_file = 3})` for a reply that must stay small.
   // Each diagnostic renders to at most about 1 KB plus its file's path.
   std::string render(const SourceSet& sources, const RenderLimits& limits = {}) const;

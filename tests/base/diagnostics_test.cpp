@@ -39,6 +39,31 @@ TEST(Diagnostics, WarningsAndNotesAreNotErrors) {
   EXPECT_EQ(diagnostics.render(sources), "warning: w\nnote: n\n");
 }
 
+// A later pass may find an error above one an earlier pass found: the author reads them top
+// down, each with its notes, files in the order they were loaded.
+TEST(Diagnostics, RendersInLineOrderWithinAFileEachErrorWithItsNotes) {
+  SourceSet sources;
+  std::uint32_t first = sources.add("a.improv", "one\ntwo\nthree\n");
+  std::uint32_t second = sources.add("b.improv", "four\n");
+  Diagnostics diagnostics;
+  diagnostics.error({second, 1, 1}, "in b");
+  diagnostics.error({first, 3, 1}, "on three");
+  diagnostics.note({first, 1, 1}, "see one");
+  diagnostics.warning({first, 2, 2}, "on two");
+  diagnostics.error({first, 2, 1}, "also on two");
+  EXPECT_EQ(diagnostics.render(sources),
+            "a.improv:2:1: error: also on two\n  two\n  ^\n"
+            "a.improv:2:2: warning: on two\n  two\n   ^\n"
+            "a.improv:3:1: error: on three\n  three\n  ^\n"
+            "a.improv:1:1: note: see one\n  one\n  ^\n"
+            "b.improv:1:1: error: in b\n  four\n  ^\n");
+  // The limit shows a file's first lines, not its first reports.
+  std::string limited = diagnostics.render(sources, {.max_per_file = 1, .more_hint = ""});
+  EXPECT_NE(limited.find("also on two"), std::string::npos);
+  EXPECT_EQ(limited.find("on three"), std::string::npos);
+  EXPECT_NE(limited.find("a.improv: too many errors (2 more not shown)"), std::string::npos);
+}
+
 TEST(Diagnostics, APositionPastTheEndOfTheFileStillRenders) {
   SourceSet sources;
   std::uint32_t id = sources.add("t.improv", "a");
