@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "base/read_file.h"
+#include "lang/aliasing.h"
 #include "lang/loader.h"
 #include "plot.h"
 #include "report.h"
@@ -61,10 +62,11 @@ CLI::Validator whole_number(Integer high = std::numeric_limits<Integer>::max()) 
       "", "");
 }
 
-int check(const std::vector<std::string>& files, int max_errors) {
+int check(const std::vector<std::string>& files, double rate, int max_errors) {
   improv::SourceSet sources;
   improv::Diagnostics diagnostics;
   auto scene = improv::lang::load_scene(files, sources, diagnostics);
+  if (scene) improv::lang::warn_signals_faster_than_steps(*scene, rate, diagnostics);
   if (improv::apps::report(diagnostics, sources, max_errors) || !scene) return 1;
   fmt::print("{}\n", scene->summary());
   return 0;
@@ -85,6 +87,7 @@ int run(const RunOptions& options) {
   improv::SourceSet sources;
   improv::Diagnostics diagnostics;
   auto scene = improv::lang::load_scene(options.files, sources, diagnostics);
+  if (scene) improv::lang::warn_signals_faster_than_steps(*scene, options.rate, diagnostics);
   std::vector<improv::world::Directive> directives;
   if (scene && !options.directives.empty()) {
     if (auto text = improv::read_file(options.directives, {}, diagnostics)) {
@@ -136,6 +139,7 @@ int serve(const ServeCommand& options) {
   improv::SourceSet sources;
   improv::Diagnostics diagnostics;
   auto scene = improv::lang::load_scene(options.files, sources, diagnostics);
+  if (scene) improv::lang::warn_signals_faster_than_steps(*scene, options.rate, diagnostics);
   std::fputs(diagnostics.render(sources, improv::apps::render_limits(options.max_errors)).c_str(),
              stderr);
   if (!scene) {
@@ -232,6 +236,8 @@ int main(int argc, char** argv) {
   auto* check_command =
       app.add_subcommand("check", "Check scene files and print what the scene holds");
   check_command->add_option("files", check_files, "Scene files (.improv)")->required();
+  double check_rate = 60;
+  add_rate(check_command, check_rate);
   add_max_errors(check_command, check_max_errors);
 
   RunOptions run_options;
@@ -290,7 +296,7 @@ int main(int argc, char** argv) {
   int code = 0;
   if (serve_command->parsed()) code = serve(serve_options);
   if (plot_command->parsed()) code = improv::apps::plot(plot_options);
-  if (check_command->parsed()) code = check(check_files, check_max_errors);
+  if (check_command->parsed()) code = check(check_files, check_rate, check_max_errors);
   if (run_command->parsed()) code = run(run_options);
   // What was printed must have gone out: a full disk or a closed standard output is a failure.
   if (code == 0 && (std::fflush(stdout) != 0 || std::ferror(stdout))) {

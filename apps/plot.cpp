@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "base/read_file.h"
+#include "lang/aliasing.h"
 #include "lang/loader.h"
 #include "report.h"
 #include "world/directives.h"
@@ -81,6 +82,7 @@ int plot(const PlotOptions& options) {
   SourceSet sources;
   Diagnostics diagnostics;
   auto scene = lang::load_scene(options.files, sources, diagnostics);
+  if (scene) lang::warn_signals_faster_than_steps(*scene, options.rate, diagnostics);
   std::vector<world::Directive> directives;
   if (scene && !options.directives.empty()) {
     if (auto text = read_file(options.directives, {}, diagnostics)) {

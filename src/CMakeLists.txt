@@ -20,6 +20,7 @@ add_library(improv_lang
   lang/rule_code.cpp
   lang/scene.cpp
   lang/loader.cpp
+  lang/aliasing.cpp
 )
 target_link_libraries(improv_lang PUBLIC improv_base)
 

@@ -87,6 +87,28 @@ TEST(Check, TheBundledExamplesAreClean) {
   }
 }
 
+// A body is sampled once a step: N9 (about 512 swings a second) at 60 steps a second shows as
+// jitter, which check says at the channel's line, with the octave and the rate that would show
+// it; a noise with a tempo runs that much faster.
+TEST(Check, NoiseFasterThanHalfTheStepRateIsAWarning) {
+  fs::path scene = write("fast.improv",
+                         "define ACTION \"Shiver\" { R_UP_ARM 0:10 0 0 { N9 0 0 } }\n"
+                         "define ACTION \"Sway\" { CHEST 0:4 0 0 { N4 0 0 } }\n"
+                         "define ACTION \"Drum\" { tempo 4 HEAD 0:4 0 0 { N3 0 0 } }\n"
+                         "define ACTOR \"Otto\" { }\n");
+  Result r = run("check " + scene.string());
+  EXPECT_EQ(r.exit_code, 0) << r.out;  // a warning, not an error
+  EXPECT_NE(r.out.find("fast.improv:1:26: warning: N9 swings about 512 times a second, more than "
+                       "half the step rate (30 at 60 steps a second), so it shows as jitter; use "
+                       "N4 or lower, or a step rate of 1024 or more"),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.out.find("fast.improv:2:"), std::string::npos) << r.out;  // N4: 16 a second shows
+  EXPECT_NE(r.out.find("fast.improv:3:"), std::string::npos) << r.out;  // N3 at tempo 4: 32
+  Result faster = run("check --rate 1024 " + scene.string());
+  EXPECT_EQ(faster.out.find("warning"), std::string::npos) << faster.out;
+}
+
 TEST(Check, NoArgumentsIsAUsageError) {
   Result r = run("");
   EXPECT_NE(r.exit_code, 0);
