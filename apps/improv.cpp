@@ -20,6 +20,7 @@
 #include "report.h"
 #include "server/viewer_server.h"
 #include "world/directives.h"
+#include "world/live_stage.h"
 #include "world/stage.h"
 #include "world/trace.h"
 
@@ -72,6 +73,33 @@ int check(const std::vector<std::string>& files, double rate, int max_errors) {
   return 0;
 }
 
+// Where a trace goes: standard output for "-", else the file, created or emptied.
+struct TraceFile {
+  std::FILE* out = nullptr;
+  std::string where;
+
+  bool open(const std::string& path) {
+    if (path == "-") {
+      out = stdout, where = "standard output";
+      return true;
+    }
+    where = path;
+    out = std::fopen(path.c_str(), "wb");
+    if (!out) fmt::print(stderr, "error: cannot write {}: {}\n", where, std::strerror(errno));
+    return out != nullptr;
+  }
+  // Flushes and closes it; false, with the reason on standard error, when anything written was
+  // lost.
+  bool close(improv::world::Trace& trace) {
+    int error = trace.flush();
+    if (out != stdout && std::fclose(out) != 0 && error == 0) error = errno;
+    out = nullptr;
+    if (error == 0) return true;
+    fmt::print(stderr, "error: cannot write the trace to {}: {}\n", where, std::strerror(error));
+    return false;
+  }
+};
+
 struct RunOptions {
   std::vector<std::string> files;
   double seconds = 10;
@@ -97,31 +125,17 @@ int run(const RunOptions& options) {
     }
   }
   if (improv::apps::report(diagnostics, sources, options.max_errors) || !scene) return 1;
-  std::FILE* out = stdout;
-  std::string where = "standard output";
-  if (options.trace != "-") {
-    out = std::fopen(options.trace.c_str(), "wb");
-    where = options.trace;
-    if (!out) {
-      fmt::print(stderr, "error: cannot write {}: {}\n", where, std::strerror(errno));
-      return 1;
-    }
-  }
+  TraceFile file;
+  if (!file.open(options.trace)) return 1;
   improv::world::Stage stage(*scene, {options.rate, options.seed, true});
-  improv::world::Trace trace(out, options.dofs);
+  improv::world::Trace trace(file.out, options.dofs);
   stage.observe(&trace);
   for (auto& d : directives) stage.direct(d);
   stage.start();
   auto steps = static_cast<std::uint64_t>(std::llround(options.seconds * stage.rate()));
   // A trace that cannot be written ends the run: nobody would see the rest.
   for (std::uint64_t i = 0; i < steps && trace.write_error() == 0; ++i) stage.step();
-  int error = trace.flush();
-  if (out != stdout && std::fclose(out) != 0 && error == 0) error = errno;
-  if (error != 0) {
-    fmt::print(stderr, "error: cannot write the trace to {}: {}\n", where, std::strerror(error));
-    return 1;
-  }
-  return 0;
+  return file.close(trace) ? 0 : 1;
 }
 
 struct ServeCommand {
@@ -133,6 +147,24 @@ struct ServeCommand {
   std::uint64_t seed = 0;
   double rate = 60;
   int max_errors = improv::apps::kDefaultMaxErrors;
+  bool no_page = false;  // no HTTP server: a headless stage (with --trace, --seconds)
+  double seconds = improv::world::LiveStage::kForever;
+  std::string trace;  // "" for none, "-" for standard output
+  bool dofs = false;
+};
+
+// A trace of the live stage that stops it when the trace can no longer be written.
+class LiveTrace final : public improv::world::LiveStage::Adapter {
+ public:
+  LiveTrace(improv::world::LiveStage& live, improv::world::Trace& trace)
+      : live_(live), trace_(trace) {}
+  void stepped() override {
+    if (trace_.write_error() != 0) live_.stop();
+  }
+
+ private:
+  improv::world::LiveStage& live_;
+  improv::world::Trace& trace_;
 };
 
 int serve(const ServeCommand& options) {
@@ -154,53 +186,76 @@ int serve(const ServeCommand& options) {
   sigaddset(&signals, SIGINT);
   sigaddset(&signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
-  improv::server::ServeOptions serve_options;
+  std::vector<improv::lang::Id> players;
   for (const std::string& name : options.players) {
     const improv::lang::Id actor = scene->actor_named(name);
     if (actor == improv::lang::kNoId) {
       fmt::print(stderr, "error: --player {}: the scene has no such actor\n", name);
       return 1;
     }
-    serve_options.players.push_back(actor);
+    players.push_back(actor);
   }
-  serve_options.host = options.host;
-  serve_options.hosts = options.hosts;
-  serve_options.origins = options.origins;
-  serve_options.port = options.port;
-  serve_options.seed = options.seed;
-  serve_options.rate = options.rate;
-  serve_options.web_root = IMPROV_WEB_ROOT;
-  serve_options.sources = &sources;
+  // The program owns the stage; the page's server and the trace plug into it.
+  improv::world::Stage stage(*scene, {options.rate, options.seed, true});
+  improv::world::LiveStage live(stage, *scene);
+  TraceFile file;
+  std::unique_ptr<improv::world::Trace> trace;
+  std::unique_ptr<LiveTrace> trace_stopper;
+  if (!options.trace.empty()) {
+    if (!file.open(options.trace)) return 1;
+    trace = std::make_unique<improv::world::Trace>(file.out, options.dofs);
+    stage.observe(trace.get());
+    trace_stopper = std::make_unique<LiveTrace>(live, *trace);
+    live.plug(trace_stopper.get());
+  }
+  // What the server prints goes where the trace does not.
+  std::FILE* say = options.trace == "-" ? stderr : stdout;
   std::unique_ptr<improv::server::ViewerServer> server;
-  try {
-    server = std::make_unique<improv::server::ViewerServer>(*scene, serve_options);
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "error: cannot serve on {}:{}: {}\n", options.host, options.port, e.what());
-    return 1;
+  if (!options.no_page) {
+    improv::server::ServeOptions serve_options;
+    serve_options.players = players;
+    serve_options.host = options.host;
+    serve_options.hosts = options.hosts;
+    serve_options.origins = options.origins;
+    serve_options.port = options.port;
+    serve_options.web_root = IMPROV_WEB_ROOT;
+    serve_options.sources = &sources;
+    try {
+      server = std::make_unique<improv::server::ViewerServer>(live, serve_options);
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "error: cannot serve on {}:{}: {}\n", options.host, options.port,
+                 e.what());
+      return 1;
+    }
+    // The director's URL first; the page needs its token (docs/PROTOCOL.md, "Roles").
+    const improv::server::ViewerServer::Tokens& tokens = server->tokens();
+    fmt::print(say, "Improv is serving {} at {} (Ctrl-C stops it)\n", options.files.front(),
+               server->url(tokens.director));
+    fmt::print(say, "  to watch only: {}\n", server->url(tokens.viewer));
+    for (std::size_t i = 0; i < options.players.size(); ++i) {
+      fmt::print(say, "  to play {}: {}\n", options.players[i], server->url(tokens.players[i]));
+    }
+    if (!server->loopback_only()) {
+      fmt::print(say,
+                 "  serving beyond this machine: whoever has one of these URLs may do what it "
+                 "allows\n");
+    }
+  } else {
+    fmt::print(say, "Improv is running {} without a page (Ctrl-C stops it)\n",
+               options.files.front());
   }
-  // The director's URL first; the page needs its token (docs/PROTOCOL.md, "Roles").
-  const improv::server::ViewerServer::Tokens& tokens = server->tokens();
-  fmt::print("Improv is serving {} at {} (Ctrl-C stops it)\n", options.files.front(),
-             server->url(tokens.director));
-  fmt::print("  to watch only: {}\n", server->url(tokens.viewer));
-  for (std::size_t i = 0; i < options.players.size(); ++i) {
-    fmt::print("  to play {}: {}\n", options.players[i], server->url(tokens.players[i]));
-  }
-  if (!server->loopback_only()) {
-    fmt::print(
-        "  serving beyond this machine: whoever has one of these URLs may do what it "
-        "allows\n");
-  }
-  std::fflush(stdout);
+  std::fflush(say);
   std::thread waiter([&] {
     int signal = 0;
     sigwait(&signals, &signal);
-    server->stop();
+    live.stop();
   });
-  server->run();
+  live.run(options.seconds);
   pthread_kill(waiter.native_handle(), SIGTERM);  // if run() ended otherwise, end the waiter
   waiter.join();
-  fmt::print("stopped\n");
+  server.reset();
+  if (trace && !file.close(*trace)) return 1;
+  fmt::print(say, "stopped\n");
   return 0;
 }
 
@@ -290,6 +345,21 @@ int main(int argc, char** argv) {
                             "An origin (http://name:port) whose pages may connect (repeatable)");
   add_seed(serve_command, serve_options.seed);
   add_rate(serve_command, serve_options.rate);
+  serve_command->add_flag("--no-page", serve_options.no_page,
+                          "Serve no page: run the stage headless (with --trace, --seconds)");
+  serve_command
+      ->add_option("--seconds", serve_options.seconds,
+                   "Stop cleanly after this many stage seconds, 0 to 1000000 (default: run "
+                   "until Ctrl-C)")
+      ->check(number_from(0, kMaxSeconds, false));
+  auto* serve_trace =
+      serve_command->add_option("--trace", serve_options.trace,
+                                "Also write the trace (JSON Lines, docs/TRACE.md) to FILE, or - "
+                                "for standard output");
+  serve_command
+      ->add_flag("--dofs", serve_options.dofs,
+                 "With --trace, also a pose event per actor every step")
+      ->needs(serve_trace);
   add_max_errors(serve_command, serve_options.max_errors);
 
   CLI11_PARSE(app, argc, argv);

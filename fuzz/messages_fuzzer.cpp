@@ -31,7 +31,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const lang::Scene::Extent loaded = scene.extent();
   world::Stage stage(scene, {30, 1, true});
   stage.start();
-  server::Messages messages(stage, scene, nullptr);
+  world::DirectiveCompiler directives(scene);
+  server::Messages messages(stage, scene, directives, nullptr);
   server::Client client;
   client.seat.role = static_cast<server::Role>(data[0] % 3);
   if (client.seat.role == server::Role::player) client.seat.actor = scene.player;
@@ -48,7 +49,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       if (!inspect && reply.size() > server::kMaxReply + 1024) __builtin_trap();
     }
     stage.step();
-    messages.stepped();
+    if (!stage.directing()) directives.forget();  // as the live stage does after each step
   }
   messages.leave(client);
   const lang::Scene::Extent now = scene.extent();

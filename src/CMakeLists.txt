@@ -6,6 +6,7 @@ add_library(improv_base
   base/random.cpp
   base/read_file.cpp
   base/source.cpp
+  base/stage_clock.cpp
   base/utf8.cpp
 )
 target_include_directories(improv_base PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -47,9 +48,10 @@ add_library(improv_world
   world/extensions.cpp
   world/stage.cpp
   world/json.cpp
+  world/live_stage.cpp
   world/trace.cpp
 )
-target_link_libraries(improv_world PUBLIC improv_mind improv_anim)
+target_link_libraries(improv_world PUBLIC improv_mind improv_anim Boost::headers)
 target_include_directories(improv_world PUBLIC ${PROJECT_SOURCE_DIR}/include)
 
 # The viewer server. What its clients meet — who may connect, what they say and get back, the
@@ -59,6 +61,7 @@ add_library(improv_server_core
   server/access.cpp
   server/inspector.cpp
   server/messages.cpp
+  server/pose_frame.cpp
   server/scene_description.cpp
   server/web_files.cpp
 )

@@ -3,6 +3,7 @@ include(GoogleTest)
 add_executable(improv_tests
   base/diagnostics_test.cpp
   base/read_file_test.cpp
+  base/stage_clock_test.cpp
   base/utf8_test.cpp
   lang/lexer_test.cpp
   lang/parser_test.cpp

@@ -29,11 +29,12 @@ std::string error_message(std::string_view message) {
   return dump({{"type", "error"}, {"message", cut(message, kMaxReply)}});
 }
 
-Messages::Messages(world::Stage& stage, lang::Scene& scene, const SourceSet* sources)
+Messages::Messages(world::Stage& stage, lang::Scene& scene, world::DirectiveCompiler& directives,
+                   const SourceSet* sources)
     : stage_(stage),
       scene_(scene),
       sources_(sources),
-      compiler_(scene),
+      compiler_(directives),
       description_(describe_scene(stage)),
       seated_(scene.actors.size(), 0) {}
 
@@ -54,10 +55,6 @@ std::string Messages::handle(Client& client, std::string_view text) {
 void Messages::leave(Client& client) {
   if (client.seated) --seated_[client.seat.actor];
   client = Client{};
-}
-
-void Messages::stepped() {
-  if (!stage_.directing()) compiler_.forget();
 }
 
 // A directive, `"Otto" "Wave_left"`, checked by the front end and applied at the next step.

@@ -29,9 +29,12 @@ inline constexpr std::size_t kMaxReply = 4096;
 
 class Messages {
  public:
-  // The messages of `stage`'s clients. Directives are compiled against `scene` (the stage's,
-  // both outliving this); `sources` (may be null) are the scene's files, for the inspector.
-  Messages(world::Stage& stage, lang::Scene& scene, const SourceSet* sources);
+  // The messages of `stage`'s clients. Directives are compiled by `directives`, the stage's one
+  // compiler (against `scene`, the stage's; all three outlive this), which forgets them once the
+  // stage has applied them (world/live_stage.h); `sources` (may be null) are the scene's files,
+  // for the inspector.
+  Messages(world::Stage& stage, lang::Scene& scene, world::DirectiveCompiler& directives,
+           const SourceSet* sources);
 
   // The `hello` a client gets first: the scene, with its role and seat.
   std::string hello(const Client& client) const;
@@ -40,8 +43,6 @@ class Messages {
   std::string handle(Client& client, std::string_view text);
   // `client` has gone: a seat it asked for is free again.
   void leave(Client& client);
-  // Call after each step: the compiled directives the stage has applied are forgotten.
-  void stepped();
 
  private:
   std::string direct(const Client& client, std::string_view text);
@@ -53,7 +54,7 @@ class Messages {
   world::Stage& stage_;
   const lang::Scene& scene_;
   const SourceSet* sources_;
-  world::DirectiveCompiler compiler_;
+  world::DirectiveCompiler& compiler_;
   nlohmann::json description_;
   std::vector<int> seated_;  // [actor]: clients seated there by a `seat` request
 };

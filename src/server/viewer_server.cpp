@@ -14,6 +14,7 @@
 
 #include "server/inspector.h"
 #include "server/messages.h"
+#include "server/pose_frame.h"
 #include "server/web_files.h"
 #include "world/stage.h"
 #include "world/trace.h"
@@ -34,8 +35,6 @@ constexpr std::size_t kMaxQueued = 2048;
 constexpr std::size_t kMaxQueuedBytes = 8 << 20;
 // Pose frames are only worth the newest: past this many queued, older ones are dropped.
 constexpr std::size_t kMaxQueuedPoses = 2;
-// A late stage catches up by at most this many steps at once, then lets time slip.
-constexpr int kMaxCatchUp = 10;
 // Connections open at once (pages, sockets being read); more are closed as they come.
 constexpr std::size_t kMaxConnections = 512;
 // After a failed accept (no file descriptor left, say), the next waits this long, doubling
@@ -251,16 +250,15 @@ struct ViewerServer::Impl : world::Observer {
     http::request_parser<http::string_body> parser_;
   };
 
-  Impl(lang::Scene& scene, ServeOptions serve_options)
-      : scene(scene),
+  Impl(world::LiveStage& live, ServeOptions serve_options)
+      : live(live),
+        stage(live.stage()),
         options(std::move(serve_options)),
-        stage(scene, {options.rate, options.seed, true}),
-        messages(stage, scene, options.sources),
+        messages(stage, live.scene(), live.directives(), options.sources),
         access(options.hosts, options.origins),
         files(options.web_root),
-        acceptor(io),
-        accept_timer(io),
-        timer(io) {
+        acceptor(live.io()),
+        accept_timer(live.io()) {
     tcp::endpoint endpoint(asio::ip::make_address(options.host), options.port);
     acceptor.open(endpoint.protocol());
     acceptor.set_option(asio::socket_base::reuse_address(true));
@@ -272,65 +270,25 @@ struct ViewerServer::Impl : world::Observer {
     for (lang::Id actor : options.players) {
       tokens.players.push_back(access.issue({Role::player, actor}));
     }
+    accept();
   }
 
-  // --- the stage, paced by the wall clock -------------------------------------------------
-
-  void tick() {
-    auto now = Clock::now();
-    auto due = static_cast<std::uint64_t>(std::chrono::duration<double>(now - started).count() *
-                                          stage.rate());
-    int steps = 0;
-    while (stage.steps() + skipped < due && steps < kMaxCatchUp) {
-      stage.step();
-      messages.stepped();
-      ++steps;
-    }
-    if (stage.steps() + skipped < due) skipped = due - stage.steps();  // let time slip
-    if (steps > 0) broadcast(pose_frame(), true);
-    if (steps > 0 && stage.time() >= next_inspect) {
+  // After the steps of a tick: one pose frame for every page, and the inspections when due.
+  void stepped() {
+    write_pose_frame(stage, frame);
+    broadcast(std::make_shared<const std::string>(frame), true);
+    if (stage.time() >= next_inspect) {
       next_inspect = stage.time() + 1 / std::max(1e-3, options.inspect_rate);
       send_inspections();
     }
-    timer.expires_at(started +
-                     std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
-                         static_cast<double>(stage.steps() + skipped + 1) / stage.rate())));
-    timer.async_wait([this](beast::error_code error) {
-      if (!error) tick();
-    });
   }
 
-  // Binary pose frame (docs/PROTOCOL.md): header, then every actor with a body.
-  std::shared_ptr<const std::string> pose_frame() {
-    frame.clear();
-    auto put = [&](const void* data, std::size_t size) {
-      frame.append(static_cast<const char*>(data), size);
-    };
-    const std::uint32_t magic = 0x56504d49, version = 1;  // "IMPV"
-    const double t = stage.time();
-    std::uint32_t count = 0;
-    for (lang::Id a = 0; a < scene.actors.size(); ++a) count += stage.body(a) != nullptr;
-    put(&magic, 4);
-    put(&version, 4);
-    put(&t, 8);
-    put(&count, 4);
-    for (lang::Id a = 0; a < scene.actors.size(); ++a) {
-      const anim::Body* body = stage.body(a);
-      if (!body) continue;
-      std::span<const float> matrices = body->part_matrices();
-      const std::uint32_t index = a, parts = static_cast<std::uint32_t>(matrices.size() / 16);
-      put(&index, 4);
-      put(&parts, 4);
-      put(matrices.data(), matrices.size() * sizeof(float));
-      // The deformations (SMILE, BLINK, ...): the DOFs after the parts' six each.
-      const std::uint32_t deforms = static_cast<std::uint32_t>(body->dof_count() - 6 * parts);
-      put(&deforms, 4);
-      for (std::size_t d = 6 * parts; d < body->dof_count(); ++d) {
-        float v = body->dof(d);
-        put(&v, 4);
-      }
-    }
-    return std::make_shared<const std::string>(frame);
+  void stopping() {
+    beast::error_code ignored;
+    acceptor.close(ignored);
+    accept_timer.cancel();
+    std::vector<std::shared_ptr<Session>> all(sessions.begin(), sessions.end());
+    for (auto& session : all) session->close();
   }
 
   // Each inspecting client gets its actor's inspect message (made once per actor).
@@ -406,18 +364,16 @@ struct ViewerServer::Impl : world::Observer {
     });
   }
 
-  lang::Scene& scene;
+  world::LiveStage& live;
+  world::Stage& stage;
   ServeOptions options;
-  world::Stage stage;
   Messages messages;
   Access access;
   WebFiles files;
   Tokens tokens;
-  asio::io_context io;
   tcp::acceptor acceptor;
   asio::steady_timer accept_timer;
   Clock::duration accept_backoff = kAcceptBackoff / 2;
-  asio::steady_timer timer;
   std::size_t connections = 0;  // open now, HTTP and WebSocket
   std::set<std::shared_ptr<Session>> sessions;
   // The widgets showing now: their widget.show events in the order shown, and where each
@@ -426,15 +382,18 @@ struct ViewerServer::Impl : world::Observer {
   std::map<std::string, std::uint64_t> widget_order;
   std::uint64_t widgets_shown = 0;
   std::string frame;
-  Clock::time_point started;
-  std::uint64_t skipped = 0;  // steps let slip when the stage fell too far behind
-  double next_inspect = 0;    // stage time of the next inspect messages
+  double next_inspect = 0;  // stage time of the next inspect messages
 };
 
-ViewerServer::ViewerServer(lang::Scene& scene, ServeOptions options)
-    : impl_(std::make_unique<Impl>(scene, std::move(options))) {}
+ViewerServer::ViewerServer(world::LiveStage& live, ServeOptions options)
+    : impl_(std::make_unique<Impl>(live, std::move(options))) {
+  live.plug(this);
+}
 
 ViewerServer::~ViewerServer() = default;
+
+void ViewerServer::stepped() { impl_->stepped(); }
+void ViewerServer::stopping() { impl_->stopping(); }
 
 std::uint16_t ViewerServer::port() const { return impl_->acceptor.local_endpoint().port(); }
 
@@ -448,29 +407,6 @@ std::string ViewerServer::url(std::string_view token) const {
   std::string host = impl_->options.host;
   if (host.find(':') != std::string::npos) host = "[" + host + "]";
   return "http://" + host + ":" + std::to_string(port()) + "/?token=" + std::string(token);
-}
-
-void ViewerServer::run() {
-  Impl& s = *impl_;
-  s.stage.start();
-  s.messages.stepped();
-  s.started = Clock::now();
-  s.accept();
-  s.tick();
-  s.io.run();
-}
-
-void ViewerServer::stop() {
-  asio::post(impl_->io, [this] {
-    Impl& s = *impl_;
-    beast::error_code ignored;
-    s.acceptor.close(ignored);
-    s.accept_timer.cancel();
-    s.timer.cancel();
-    std::vector<std::shared_ptr<Impl::Session>> all(s.sessions.begin(), s.sessions.end());
-    for (auto& session : all) session->close();
-    s.io.stop();
-  });
 }
 
 }  // namespace improv::server

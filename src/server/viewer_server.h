@@ -1,10 +1,10 @@
 #pragma once
-// The viewer server (`improv serve`): runs a stage in real time and serves it over HTTP (the
-// page in web/) and a WebSocket (`/ws`): poses as compact binary frames, behaviour as JSON
-// messages, and directives back from any number of browsers. docs/PROTOCOL.md is the
-// protocol. Every WebSocket comes with a token the server issued, whose seat (server/access.h)
-// says what it may direct. Nothing a client sends may crash, hang or corrupt the stage: a
-// malformed message gets an error message back and changes nothing.
+// The viewer server (`improv serve`): an adapter of a live stage (world/live_stage.h) that serves
+// it over HTTP (the page in web/) and a WebSocket (`/ws`): poses as compact binary frames,
+// behaviour as JSON messages, and directives back from any number of browsers.
+// docs/PROTOCOL.md is the protocol. Every WebSocket comes with a token the server issued, whose
+// seat (server/access.h) says what it may direct. Nothing a client sends may crash, hang or
+// corrupt the stage: a malformed message gets an error message back and changes nothing.
 
 #include <cstdint>
 #include <memory>
@@ -14,15 +14,14 @@
 
 #include "base/source.h"
 #include "lang/scene.h"
+#include "world/live_stage.h"
 
 namespace improv::server {
 
 struct ServeOptions {
-  std::string host = "127.0.0.1";  // the address to listen on (loopback by default)
-  std::uint16_t port = 8080;       // 0: any free port (see ViewerServer::port)
-  std::string web_root;            // the folder of the page (web/)
-  double rate = 60;                // stage steps per second
-  std::uint64_t seed = 0;
+  std::string host = "127.0.0.1";       // the address to listen on (loopback by default)
+  std::uint16_t port = 8080;            // 0: any free port (see ViewerServer::port)
+  std::string web_root;                 // the folder of the page (web/)
   std::size_t max_message = 16 * 1024;  // bytes; a longer client message is refused
   const SourceSet* sources = nullptr;   // the scene's files, for the inspector (may be null)
   double inspect_rate = 20;             // inspect messages per second to an inspecting client
@@ -31,13 +30,13 @@ struct ServeOptions {
   std::vector<lang::Id> players;        // actors to issue a player's token for
 };
 
-class ViewerServer {
+class ViewerServer final : world::LiveStage::Adapter {
  public:
-  // Binds the port and builds the stage of `scene` (which must outlive the server; directives
-  // from clients append their commands to it until they have run). Throws std::runtime_error
-  // when the port cannot be bound: a program cannot go on without it.
-  ViewerServer(lang::Scene& scene, ServeOptions options);
-  ~ViewerServer();
+  // Binds the port and plugs into `live` (which must outlive the server): it serves while
+  // live.run() runs, and closes every connection when the live stage stops. Throws
+  // std::runtime_error when the port cannot be bound: a program cannot go on without it.
+  ViewerServer(world::LiveStage& live, ServeOptions options);
+  ~ViewerServer() override;
 
   std::uint16_t port() const;
   // Whether it listens on a loopback address only (so only this machine can connect).
@@ -53,12 +52,10 @@ class ViewerServer {
   // The page's URL with `token`: http://HOST:PORT/?token=TOKEN.
   std::string url(std::string_view token) const;
 
-  // Serves and steps the stage in real time until stop(); returns then.
-  void run();
-  // From any thread (a signal handler's thread, a test): closes every connection, stops run().
-  void stop();
-
  private:
+  void stepped() override;
+  void stopping() override;
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

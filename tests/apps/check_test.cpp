@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 
 namespace {
@@ -349,6 +351,46 @@ TEST(Serve, ABrokenSceneShowsAtMostMaxErrorsAndExits) {
   EXPECT_EQ(count(r.out, ": error: "), 2u) << r.out;
   EXPECT_NE(r.out.find("(28 more not shown)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("30 errors"), std::string::npos) << r.out;
+}
+
+std::string read(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// A headless serve is the stage a page would see, stepped in real time: its trace for S seconds
+// is `improv run --seconds S`'s, event for event and pose for pose.
+TEST(Serve, WithoutAPageForSomeSecondsItWritesTheTraceRunWrites) {
+  const std::string scene = (fs::path(IMPROV_SOURCE_DIR) / "examples/wander.improv").string();
+  fs::path dir = fs::temp_directory_path() / "improv-check-test";
+  fs::create_directories(dir);
+  Result served = run("serve " + scene + " --no-page --seconds 1.5 --seed 7 --dofs --trace " +
+                      (dir / "served.jsonl").string());
+  EXPECT_EQ(served.exit_code, 0) << served.out;
+  EXPECT_NE(served.out.find("without a page"), std::string::npos) << served.out;
+  EXPECT_NE(served.out.find("stopped\n"), std::string::npos) << served.out;
+  Result ran = run("run " + scene + " --seconds 1.5 --seed 7 --dofs --trace " +
+                   (dir / "ran.jsonl").string());
+  EXPECT_EQ(ran.exit_code, 0) << ran.out;
+  const std::string trace = read(dir / "ran.jsonl");
+  EXPECT_GT(std::count(trace.begin(), trace.end(), '\n'), 90) << trace.substr(0, 300);
+  EXPECT_EQ(read(dir / "served.jsonl"), trace);
+}
+
+TEST(Serve, ATraceToStandardOutputKeepsTheServersWordsOnStandardError) {
+  const std::string scene = (fs::path(IMPROV_SOURCE_DIR) / "examples/joke.improv").string();
+  Result r = run("serve " + scene + " --port 0 --seconds 0.5 --seed 3 --trace -", " 2>/dev/null");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_TRUE(r.out.starts_with("{\"t\":0,\"actor\":\"Izzy\",\"event\":\"script.start\""))
+      << r.out.substr(0, 200);
+  EXPECT_EQ(r.out.find("http://"), std::string::npos) << r.out.substr(0, 300);
+}
+
+TEST(Serve, DofsWithoutATraceIsAUsageError) {
+  Result r = run("serve --no-page --dofs " +
+                 (fs::path(IMPROV_SOURCE_DIR) / "examples/joke.improv").string());
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.out.find("--dofs requires --trace"), std::string::npos) << r.out;
 }
 
 }  // namespace

@@ -31,7 +31,7 @@ class Served : public ::testing::Test {
   // Serves `scene` (a file) with the page in `web_root`, and a player's token for Otto when
   // the scene has him.
   void serve(const std::string& scene, const std::string& web_root) {
-    server_.reset();
+    stop();
     sources_ = SourceSet{};
     diagnostics_ = Diagnostics{};
     scene_ = lang::load_scene({scene}, sources_, diagnostics_);
@@ -43,18 +43,24 @@ class Served : public ::testing::Test {
     for (lang::Id a = 0; a < scene_->actors.size(); ++a) {
       if (scene_->names.text(scene_->actors[a].name) == "Otto") options.players.push_back(a);
     }
-    server_ = std::make_unique<ViewerServer>(*scene_, options);
-    thread_ = std::thread([this] { server_->run(); });
+    stage_ = std::make_unique<world::Stage>(*scene_, world::StageOptions{60, 0, true});
+    live_ = std::make_unique<world::LiveStage>(*stage_, *scene_);
+    server_ = std::make_unique<ViewerServer>(*live_, options);
+    thread_ = std::thread([this] { live_->run(); });
+  }
+  void stop() {
+    if (live_) live_->stop();
+    if (thread_.joinable()) thread_.join();
+    server_.reset();
+    live_.reset();
+    stage_.reset();
   }
   static std::string source(const std::string& path) {
     return (std::filesystem::path(IMPROV_SOURCE_DIR) / path).string();
   }
   static std::string example(const std::string& file) { return source("examples/" + file); }
 
-  void TearDown() override {
-    if (server_) server_->stop();
-    if (thread_.joinable()) thread_.join();
-  }
+  void TearDown() override { stop(); }
 
   std::string get(const std::string& target, unsigned* status, std::string host = "127.0.0.1") {
     return http_get(server_->port(), target, status, host);
@@ -66,6 +72,8 @@ class Served : public ::testing::Test {
   SourceSet sources_;
   Diagnostics diagnostics_;
   std::optional<lang::Scene> scene_;
+  std::unique_ptr<world::Stage> stage_;
+  std::unique_ptr<world::LiveStage> live_;
   std::unique_ptr<ViewerServer> server_;
   std::thread thread_;
 };

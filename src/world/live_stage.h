@@ -1,0 +1,80 @@
+#pragma once
+// A stage run in real time, which the program owns and adapters plug into (DESIGN.md, "Adapters
+// plug into a stage the program owns"): the viewer server, replication, any later one. One
+// thread — the one that calls run() — steps the stage when its clock says and runs every
+// adapter's work on one Asio io_context, so the stage needs no lock; other threads (a signal's,
+// a network library's) hand work in with post().
+//
+// Every adapter's directives go through the one DirectiveCompiler here, which forgets them once
+// the stage has applied them: a stage directed for months keeps none of them.
+
+// Boost 1.74's asio uses std::exchange without including <utility> under C++20.
+#include <utility>
+// clang-format off
+#include <boost/asio/io_context.hpp>
+// clang-format on
+#include <functional>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "base/stage_clock.h"
+#include "world/directives.h"
+#include "world/stage.h"
+
+namespace improv::world {
+
+class LiveStage {
+ public:
+  static constexpr double kForever = std::numeric_limits<double>::infinity();
+
+  // Something plugged into the live stage. Both calls come on the stage's thread.
+  class Adapter {
+   public:
+    virtual ~Adapter() = default;
+    // After the steps of one tick of the clock (one, or a few when the stage was late).
+    virtual void stepped() = 0;
+    // The stage stops: close everything that would keep the io_context busy.
+    virtual void stopping() {}
+  };
+
+  // `stage` (not started yet) of `scene`; both must outlive this.
+  LiveStage(Stage& stage, lang::Scene& scene);
+  ~LiveStage();
+  LiveStage(const LiveStage&) = delete;
+  LiveStage& operator=(const LiveStage&) = delete;
+
+  Stage& stage() { return stage_; }
+  lang::Scene& scene() { return scene_; }
+  DirectiveCompiler& directives() { return compiler_; }
+  boost::asio::io_context& io() { return *io_; }
+
+  // Adapters are told in the order they were plugged in. Plug in before run().
+  void plug(Adapter* adapter) { adapters_.push_back(adapter); }
+
+  // Starts the stage (time 0 now) and steps it in real time, running every adapter, until stop()
+  // — or, when `seconds` is finite, until the stage has taken the steps of `seconds` stage
+  // seconds (as many as `improv run --seconds` takes), then stops by itself.
+  void run(double seconds = kForever);
+  // From any thread: every adapter stops, then run() returns.
+  void stop();
+  // From any thread: `work` runs on the stage's thread soon.
+  void post(std::function<void()> work);
+
+ private:
+  void tick();
+  void finish();
+
+  Stage& stage_;
+  lang::Scene& scene_;
+  DirectiveCompiler compiler_;
+  std::unique_ptr<boost::asio::io_context> io_;
+  struct Timer;
+  std::unique_ptr<Timer> timer_;
+  std::vector<Adapter*> adapters_;
+  std::unique_ptr<StageClock> clock_;
+  std::uint64_t last_step_ = 0;  // the step at which to stop; 0: none
+  bool stopped_ = false;
+};
+
+}  // namespace improv::world
