@@ -12,6 +12,7 @@ add_executable(improv_tests
   apps/check_test.cpp
   apps/extension_test.cpp
   mind/decision_test.cpp
+  mind/evaluator_test.cpp
   mind/fuzzy_test.cpp
   world/directives_test.cpp
   world/stage_test.cpp

@@ -209,14 +209,16 @@ double compare(const lang::Condition& c, Context& context) {
   below = spread_or(c.spread_below, context, 0);
   above = spread_or(c.spread_above, context, 0);
 
-  // Locations compare by distance: `my location equals center`.
+  // Locations compare by distance: `my location equals center`. Without a spread they are equal
+  // within kArrivalDistance; with `to within S` the truth is Appendix B's w(distance / S) from
+  // the place itself, so that a wait for it ends within S/2 (LANGUAGE.md §14.4).
   if (left.kind == Value::Kind::position || right.kind == Value::Kind::position) {
     auto a = position_of(left, context), b = position_of(right, context);
     if (!a || !b) return c.negated ? 1 : 0;
     double dx = a->x - b->x, dz = a->z - b->z, dy = a->y - b->y;
     double distance = std::sqrt(dx * dx + dy * dy + dz * dz);
-    return fuzzy_compare(FuzzyComparison::equals, c.negated, distance,
-                         {0, kArrivalDistance, 0, above});
+    FuzzyTarget target = above > 0 ? FuzzyTarget{0, 0, 0, above} : FuzzyTarget{0, kArrivalDistance};
+    return fuzzy_compare(FuzzyComparison::equals, c.negated, distance, target);
   }
   // Texts and objects are the same or not.
   if (left.kind == Value::Kind::text || right.kind == Value::Kind::text ||
