@@ -14,6 +14,8 @@ add_executable(improv_tests
   mind/decision_test.cpp
   mind/evaluator_test.cpp
   mind/fuzzy_test.cpp
+  mind/mind_test.cpp
+  world/blackboard_test.cpp
   world/directives_test.cpp
   world/stage_test.cpp
   world/trace_test.cpp

@@ -112,5 +112,75 @@ TEST(DirectiveCompiler, NewNamesAreBoundedSoMemoryIs) {
   EXPECT_TRUE(compiler.compile(R"(Z "Nod")", 0, sources, diagnostics));
 }
 
+TEST(Directives, EachLineIsATimeAnActorAndTheCommandsItRunsAsThatActor) {
+  Loaded loaded(kScene);
+  ASSERT_TRUE(loaded.scene) << loaded.diagnostics.render(loaded.sources);
+  auto directives = parse_directives("d.txt",
+                                     "-- a comment, and a blank line\n\n"
+                                     "2.5 Z \"Nod\"\n"
+                                     ".5 \"Z\" set my \"mood\" to .3 \"Nod\"\n",
+                                     *loaded.scene, loaded.sources, loaded.diagnostics);
+  ASSERT_TRUE(directives) << loaded.diagnostics.render(loaded.sources);
+  ASSERT_EQ(directives->size(), 2u);  // in the file's order; the stage sorts them by time
+  EXPECT_EQ((*directives)[0].time, 2.5);
+  EXPECT_EQ((*directives)[0].actor, 0u);
+  EXPECT_EQ((*directives)[0].clause.count, 1u);
+  EXPECT_EQ((*directives)[1].time, .5);
+  EXPECT_EQ((*directives)[1].clause.count, 2u);
+  EXPECT_EQ(loaded.diagnostics.error_count(), 0);
+}
+
+TEST(Directives, EveryBrokenLineIsReportedAtItsLineAndColumnAndNoneIsReturned) {
+  Loaded loaded(kScene);
+  ASSERT_TRUE(loaded.scene);
+  auto directives = parse_directives("d.txt",
+                                     "1 Z \"Nod\"\n"
+                                     "2 Z\n"
+                                     "3 4 \"Nod\"\n"
+                                     "4 Zed \"Nod\"\n"
+                                     "5\n",
+                                     *loaded.scene, loaded.sources, loaded.diagnostics);
+  EXPECT_FALSE(directives);
+  const std::string errors = loaded.diagnostics.render(loaded.sources);
+  for (const char* error : {"d.txt:2:3: error: expected a command after the actor's name",
+                            "d.txt:3:3: error: expected the name of the actor to direct",
+                            "d.txt:4:3: error: unknown actor \"Zed\"; did you mean \"Z\"?",
+                            "d.txt:5:1: error: expected the actor's name and a command"}) {
+    EXPECT_NE(errors.find(error), std::string::npos) << error << " in:\n" << errors;
+  }
+  EXPECT_EQ(loaded.diagnostics.error_count(), 4);
+}
+
+TEST(Directives, ALineWithoutATimeAppliesWhenItIsGiven) {
+  Loaded loaded(kScene);
+  ASSERT_TRUE(loaded.scene);
+  SourceSet sources;
+  Diagnostics diagnostics;
+  auto directive =
+      parse_directive_line(R"("Z" set my "mood" to .9)", 7.25, *loaded.scene, sources, diagnostics);
+  ASSERT_TRUE(directive) << diagnostics.render(sources);
+  EXPECT_EQ(directive->time, 7.25);
+  EXPECT_EQ(directive->actor, 0u);
+  // A line with a time is not one: its number is no actor's name.
+  EXPECT_FALSE(parse_directive_line(R"(2 Z "Nod")", 0, *loaded.scene, sources, diagnostics));
+  EXPECT_NE(diagnostics.render(sources).find("<directive>:1:1: error: expected the name of the "
+                                             "actor to direct"),
+            std::string::npos)
+      << diagnostics.render(sources);
+}
+
+TEST(Directives, WaitContinueAndRepeatAreRefusedSinceADirectiveRunsAtOnce) {
+  Loaded loaded(kScene);
+  ASSERT_TRUE(loaded.scene);
+  for (const char* line :
+       {R"(Z wait 2 seconds)", R"(Z "Nod" continue until { my "mood" })", R"(Z repeat)"}) {
+    SourceSet sources;
+    Diagnostics diagnostics;
+    EXPECT_FALSE(parse_directive_line(line, 0, *loaded.scene, sources, diagnostics)) << line;
+    EXPECT_NE(diagnostics.render(sources).find("belong inside a script"), std::string::npos)
+        << line;
+  }
+}
+
 }  // namespace
 }  // namespace improv::world
