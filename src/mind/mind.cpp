@@ -462,10 +462,11 @@ void Mind::execute(World& world, const lang::Command& c, Runner* runner, bool di
       }
       return;
     }
-    case lang::CommandKind::native:
-      world.native_command(c.native, actor_,
-                           target().kind != lang::ObjectKind::none ? target() : it);
+    case lang::CommandKind::native: {
+      ObjectRef to = target();  // once: a target may choose, which draws and reports a choice
+      world.native_command(c.native, actor_, to.kind != lang::ObjectKind::none ? to : it);
       return;
+    }
     case lang::CommandKind::steer:
       world.steer(actor_, c.steer);
       return;

@@ -5,6 +5,7 @@
 #include "world/stage.h"
 
 #include <gtest/gtest.h>
+#include <improv/extensions.h>
 
 #include <cmath>
 #include <filesystem>
@@ -702,6 +703,55 @@ TEST(Stage, AWaitUntilWithinSHoldsWithinHalfOfS) {
   ASSERT_TRUE(r->scene) << r->errors();
   EXPECT_TRUE(r->find({"say", "\"actor\":\"Far\""}).empty());
   EXPECT_EQ(r->find({"say", "\"actor\":\"Near\""}).size(), 1u);
+}
+
+}  // namespace
+}  // namespace improv::world
+
+namespace improv::world {
+namespace {
+
+// `do X to choose from { … }` draws its target once: one choice in the trace, and the selection
+// aims at the place it picked, whether X is an action or a command a C++ program added (which
+// runs the action with the same target).
+TEST(Stage, ACommandsTargetIsChosenOnce) {
+  Extensions extensions;
+  extensions.add_command("point", [](Actor& actor) { actor.run("Point"); });
+  const std::string places =
+      "define PLACE \"left\" at -2 0 0\n"
+      "define PLACE \"right\" at 2 0 0\n"
+      "define GROUP \"Arms\" of actions { \"Rest\" \"Point\" }\n"
+      "define ACTION \"Rest\" { }\n"
+      "define ACTION \"Point\" { R_UP_ARM -90:-80 0 0 { N0 0 0 } }\n";
+  for (std::string_view command : {"Point", "point"}) {
+    for (std::uint64_t seed = 0; seed < 8; ++seed) {
+      SCOPED_TRACE(std::string(command) + ", seed " + std::to_string(seed));
+      SourceSet sources;
+      Diagnostics diagnostics;
+      auto scene = lang::load_scene_text(
+          {{"target.improv", places + "define ACTOR \"Otto\" { starts with { do \"" +
+                                 std::string(command) +
+                                 "\" to choose from { \"left\" \"right\" } } }\n"}},
+          sources, diagnostics, &extensions.natives());
+      ASSERT_TRUE(scene) << diagnostics.render(sources);
+      Stage stage(*scene, {60, seed, true, &extensions});
+      Lines lines;
+      stage.observe(&lines);
+      stage.start();
+      std::vector<std::string> choices;
+      for (const std::string& line : lines.lines) {
+        if (line.find("\"event\":\"choice\"") != std::string::npos) choices.push_back(line);
+      }
+      ASSERT_EQ(choices.size(), 1u);
+      const bool left = choices[0].find("\"picked\":\"left\"") != std::string::npos;
+      const lang::Id point = 1;  // "Point", after "Rest"
+      const anim::SelectionEvent& selection =
+          stage.blackboard().selection(0, scene->actions[point].group);
+      ASSERT_EQ(selection.action, point);
+      ASSERT_TRUE(selection.has_target);
+      EXPECT_EQ(selection.target.x, left ? -2 : 2) << choices[0];
+    }
+  }
 }
 
 }  // namespace
