@@ -1,5 +1,7 @@
 #include "world/blackboard.h"
 
+#include "base/overloaded.h"
+
 namespace improv::world {
 namespace {
 
@@ -99,14 +101,18 @@ Value Blackboard::property(const PropertyKey& key) const {
   return found == others_.end() ? Value{} : found->second;
 }
 
-void Blackboard::stage(Change change) {
-  if (change.kind == Change::Kind::property && change.by != kNoId) wrote_[change.by] = 1;
-  pending_.push_back(std::move(change));
+void Blackboard::stage(const Change& change) {
+  if (const auto* property = std::get_if<PropertyChange>(&change);
+      property && property->by != kNoId) {
+    wrote_[property->by] = 1;
+  }
+  pending_.push_back(change);
 }
 
 const Value* Blackboard::staged(const PropertyKey& key, Id actor) const {
   for (auto c = pending_.rbegin(); c != pending_.rend(); ++c) {
-    if (c->kind == Change::Kind::property && c->by == actor && c->key == key) return &c->value;
+    const auto* property = std::get_if<PropertyChange>(&*c);
+    if (property && property->by == actor && property->key == key) return &property->value;
   }
   return nullptr;
 }
@@ -115,27 +121,24 @@ const std::vector<Change>& Blackboard::commit() {
   committed_.swap(pending_);
   pending_.clear();
   for (const Change& change : committed_) {
-    switch (change.kind) {
-      case Change::Kind::property:
-        if (change.by != kNoId) wrote_[change.by] = 0;
-        if (Value* v = cell(change.key)) {
-          *v = change.value;
-        } else {
-          others_[change.key] = change.value;
-        }
-        break;
-      case Change::Kind::script:
-        running_[change.actor * groups_ + change.group] = change.script;
-        break;
-      case Change::Kind::action:
-        selections_[change.actor * groups_ + change.group] = change.selection;
-        break;
-      case Change::Kind::finished:  // for other nodes; the stage keeps who has finished what
-        break;
-      case Change::Kind::steer:
-        steering_[change.actor] = change.steering;
-        break;
-    }
+    std::visit(Overloaded{
+                   [&](const PropertyChange& c) {
+                     if (c.by != kNoId) wrote_[c.by] = 0;
+                     if (Value* v = cell(c.key)) {
+                       *v = c.value;
+                     } else {
+                       others_[c.key] = c.value;
+                     }
+                   },
+                   [&](const ScriptChange& c) { running_[c.actor * groups_ + c.group] = c.script; },
+                   [&](const SelectionChange& c) {
+                     selections_[c.actor * groups_ + c.group] = c.selection;
+                   },
+                   // For other nodes; the stage keeps who has finished what.
+                   [](const FinishedChange&) {},
+                   [&](const SteeringChange& c) { steering_[c.actor] = c.steering; },
+               },
+               change);
   }
   return committed_;
 }

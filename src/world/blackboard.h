@@ -6,6 +6,7 @@
 // writes, as any sequential program does (staged()); never another mind's before the commit.
 
 #include <unordered_map>
+#include <variant>
 #include <vector>
 
 #include "anim/body.h"
@@ -18,24 +19,40 @@ using lang::kNoId;
 using mind::PropertyKey;
 using mind::Value;
 
-// One change of behaviour state.
-struct Change {
-  enum class Kind : std::uint8_t {
-    property,
-    script,
-    action,
-    finished,
-    steer
-  } kind = Kind::property;
-  Id actor = kNoId;
-  Id group = kNoId;                // script, action
-  Id script = kNoId;               // script (kNoId: the group idles), finished
-  PropertyKey key;                 // property
-  Value value;                     // property
-  Id by = kNoId;                   // property: the actor whose mind (or directive) wrote it
-  anim::SelectionEvent selection;  // action
-  anim::SteeringEvent steering;    // steer: the actor's whole steering from now on
+// One change of behaviour state, one struct per kind (Change below). The change set of a step
+// is a run of these, in the order staged; it is what replication will send.
+
+// A property: `by` is the actor whose mind (or directive to it) wrote it; it reads its own
+// writes before the commit (Blackboard::staged).
+struct PropertyChange {
+  PropertyKey key;
+  Value value;
+  Id by = kNoId;
 };
+// The script now running in an actor's group (kNoId: the group idles).
+struct ScriptChange {
+  Id actor = kNoId;
+  Id group = kNoId;
+  Id script = kNoId;
+};
+// An action selected in (or released by) an actor's group, as its body will apply it.
+struct SelectionChange {
+  Id actor = kNoId;
+  Id group = kNoId;
+  anim::SelectionEvent selection;
+};
+// A script of the actor ran to its end (for other nodes: the stage keeps who has finished what).
+struct FinishedChange {
+  Id actor = kNoId;
+  Id script = kNoId;
+};
+// The actor's whole steering from now on.
+struct SteeringChange {
+  Id actor = kNoId;
+  anim::SteeringEvent steering;
+};
+using Change =
+    std::variant<PropertyChange, ScriptChange, SelectionChange, FinishedChange, SteeringChange>;
 
 class Blackboard {
  public:
@@ -53,7 +70,7 @@ class Blackboard {
   const anim::SteeringEvent& steering(Id actor) const { return steering_[actor]; }
 
   // --- staging ------------------------------------------------------------------------------
-  void stage(Change change);
+  void stage(const Change& change);
   // Whether `actor` has staged a property this step (then its reads look at staged() first).
   bool wrote(Id actor) const { return wrote_[actor] != 0; }
   const std::uint8_t* wrote_flags() const { return wrote_.data(); }  // [actor], for minds

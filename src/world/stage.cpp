@@ -131,11 +131,11 @@ void Stage::apply_directives() {
 
 void Stage::step_bodies() {
   for (const Change& change : blackboard_.commit()) {
-    if (change.kind == Change::Kind::steer && bodies_[change.actor]) {
-      bodies_[change.actor]->apply(change.steering);
+    if (const auto* steering = std::get_if<SteeringChange>(&change)) {
+      if (bodies_[steering->actor]) bodies_[steering->actor]->apply(steering->steering);
+    } else if (const auto* selection = std::get_if<SelectionChange>(&change)) {
+      if (bodies_[selection->actor]) bodies_[selection->actor]->apply(selection->selection);
     }
-    if (change.kind != Change::Kind::action) continue;
-    if (bodies_[change.actor]) bodies_[change.actor]->apply(change.selection);
   }
   const Id actors = static_cast<Id>(scene_.actors.size());
   for (Id a = 0; a < actors; ++a) {
@@ -194,19 +194,11 @@ Value Stage::property(const PropertyKey& key, Id reader) const {
 }
 
 void Stage::set_property(const PropertyKey& key, const Value& value, Id by) {
-  Change change;
-  change.kind = Change::Kind::property;
-  change.key = key;
-  change.value = value;
-  change.by = by;
-  blackboard_.stage(change);
+  blackboard_.stage(PropertyChange{key, value, by});
 }
 
 void Stage::select_action(Id actor, Id action, std::optional<lang::ObjectRef> target) {
-  Change change;
-  change.kind = Change::Kind::action;
-  change.actor = actor;
-  change.group = scene_.actions[action].group;
+  SelectionChange change{actor, scene_.actions[action].group, {}};
   change.selection.action = action;
   change.selection.time = time_;
   done_[actor * scene_.actions.size() + action] = false;  // this instance has just begun
@@ -227,10 +219,7 @@ void Stage::select_action(Id actor, Id action, std::optional<lang::ObjectRef> ta
 }
 
 void Stage::release_action(Id actor, Id action) {
-  Change change;
-  change.kind = Change::Kind::action;
-  change.actor = actor;
-  change.group = scene_.actions[action].group;
+  SelectionChange change{actor, scene_.actions[action].group, {}};
   change.selection.action = action;
   change.selection.time = time_;
   change.selection.release = true;
@@ -239,21 +228,12 @@ void Stage::release_action(Id actor, Id action) {
 
 void Stage::publish_script(Id actor, Id group, Id script) {
   if (script != kNoId) script_done_[actor * scene_.scripts.size() + script] = false;
-  Change change;
-  change.kind = Change::Kind::script;
-  change.actor = actor;
-  change.group = group;
-  change.script = script;
-  blackboard_.stage(change);
+  blackboard_.stage(ScriptChange{actor, group, script});
 }
 
 void Stage::finish_script(Id actor, Id script) {
   script_done_[actor * scene_.scripts.size() + script] = true;
-  Change change;
-  change.kind = Change::Kind::finished;
-  change.actor = actor;
-  change.script = script;
-  blackboard_.stage(change);
+  blackboard_.stage(FinishedChange{actor, script});
 }
 
 void Stage::cue(Id actor, lang::ObjectRef what, lang::ObjectRef it, Id by) {
@@ -297,11 +277,7 @@ void Stage::steer(Id actor, lang::Steer how) {
       break;
   }
   s.time = time_;
-  Change change;
-  change.kind = Change::Kind::steer;
-  change.actor = actor;
-  change.steering = s;
-  blackboard_.stage(change);
+  blackboard_.stage(SteeringChange{actor, s});
   report_steering(actor);
 }
 
