@@ -589,11 +589,7 @@ std::optional<ObjectRef> choose(Id id, Context& context) {
   const lang::Choice& choice = scene.choices[id];
   expand_candidates(choice.candidates, context, frame.candidates, frame.weights);
   auto warn = [&](std::string_view text) {
-    Event warning;
-    warning.kind = Event::Kind::warning;
-    warning.actor = context.me;
-    warning.text = text;
-    context.world.emit(warning);
+    context.world.emit({context.me, Event::Warning{text}});
   };
   if (frame.candidates.empty()) {
     warn("'choose from' found no candidate");
@@ -628,14 +624,8 @@ std::optional<ObjectRef> choose(Id id, Context& context) {
       break;
     }
   }
-  Event event;
-  event.kind = Event::Kind::choice;
-  event.actor = context.me;
-  event.rule = choice.rule;
-  event.candidates = frame.candidates;
-  event.weights = weights;
-  event.picked = frame.candidates[picked];
-  context.world.emit(event);
+  context.world.emit({context.me, Event::Choice{choice.rule, frame.candidates, weights,
+                                                frame.candidates[picked]}});
   return frame.candidates[picked];
 }
 

@@ -52,13 +52,7 @@ Mind::Runner* Mind::runner_for(Id group) {
   return nullptr;
 }
 
-void Mind::warn(World& world, std::string text) {
-  Event event;
-  event.kind = Event::Kind::warning;
-  event.actor = actor_;
-  event.text = std::move(text);
-  world.emit(event);
-}
+void Mind::warn(World& world, std::string text) { world.emit({actor_, Event::Warning{text}}); }
 
 void Mind::begin_step(World& world) {
   if (world.time() == work_time_) return;
@@ -125,12 +119,7 @@ void Mind::step(World& world) {
         } else {
           selected_[timer.group] = kNoId;
           world.release_action(actor_, timer.what);
-          Event event;
-          event.kind = Event::Kind::action_release;
-          event.actor = actor_;
-          event.group = timer.group;
-          event.what = {lang::ObjectKind::action, timer.what};
-          world.emit(event);
+          world.emit({actor_, Event::ActionRelease{timer.group, timer.what}});
         }
         break;
       }
@@ -178,24 +167,12 @@ void Mind::start_script(World& world, Runner& runner, Id script, ObjectRef it, I
   runner.it = it;
   runner.clear_holds();
   world.publish_script(actor_, runner.group, script);
-  Event event;
-  event.kind = Event::Kind::script_start;
-  event.actor = actor_;
-  event.group = runner.group;
-  event.what = {lang::ObjectKind::script, script};
-  event.by = by;
-  world.emit(event);
+  world.emit({actor_, Event::ScriptStart{runner.group, script, by}});
   advance(world, runner);
 }
 
 void Mind::stop_script(World& world, Runner& runner, bool replaced) {
-  Event event;
-  event.kind = Event::Kind::script_stop;
-  event.actor = actor_;
-  event.group = runner.group;
-  event.what = {lang::ObjectKind::script, runner.script};
-  event.replaced = replaced;
-  world.emit(event);
+  world.emit({actor_, Event::ScriptStop{runner.group, runner.script, replaced}});
   if (!replaced) world.finish_script(actor_, runner.script);
   runner.script = kNoId;
   runner.clear_holds();
@@ -293,13 +270,7 @@ void Mind::select_action(World& world, Id action, ObjectRef it, double seconds) 
   }
   world.select_action(actor_, action,
                       target.kind == lang::ObjectKind::none ? std::nullopt : std::optional(target));
-  Event event;
-  event.kind = Event::Kind::action_select;
-  event.actor = actor_;
-  event.group = group;
-  event.what = {lang::ObjectKind::action, action};
-  event.seconds = seconds;
-  world.emit(event);
+  world.emit({actor_, Event::ActionSelect{group, action, seconds}});
   if (seconds >= 0) {
     timers_.push_back({Timer::Kind::rest_action, world.time() + seconds, group, action});
   }
@@ -396,12 +367,7 @@ void Mind::execute(World& world, const lang::Command& c, Runner* runner, bool di
       }
       Value value = evaluate(c.value, context);
       world.set_property(key, value, actor_);
-      Event event;
-      event.kind = Event::Kind::property_set;
-      event.actor = actor_;
-      event.property = key;
-      event.value = value;
-      world.emit(event);
+      world.emit({actor_, Event::PropertySet{key, value}});
       return;
     }
     case lang::CommandKind::cue: {
@@ -421,37 +387,29 @@ void Mind::execute(World& world, const lang::Command& c, Runner* runner, bool di
       std::erase_if(frame.candidates,
                     [](ObjectRef r) { return r.kind != lang::ObjectKind::actor; });
       ObjectRef their_it = c.target.empty() ? ObjectRef{lang::ObjectKind::actor, actor_} : target();
-      Event event;
-      event.kind = Event::Kind::cue;
-      event.actor = actor_;
-      event.what = c.what;
-      event.recipients = frame.candidates;
-      world.emit(event);
+      world.emit({actor_, Event::Cue{c.what, frame.candidates}});
       for (ObjectRef recipient : frame.candidates)
         world.cue(recipient.id, c.what, their_it, actor_);
       --scratch_.depth;
       return;
     }
     case lang::CommandKind::say: {
-      Event event;
-      event.kind = Event::Kind::say;
-      event.actor = actor_;
-      event.text = scene_.names.text(c.text);
+      Event::Say say{scene_.names.text(c.text)};
       int words = 0;
       bool in_word = false;
-      for (char ch : event.text) {
+      for (char ch : say.text) {
         bool letter = ch != ' ' && ch != '\t' && ch != '\n';
         if (letter && !in_word) ++words;
         in_word = letter;
       }
-      event.seconds = std::max(1.0, words / kWordsPerSecond);
-      world.emit(event);
+      say.seconds = std::max(1.0, words / kWordsPerSecond);
+      world.emit({actor_, say});
       // Speaking holds the clause until the words are said; then the script's "completed"
       // property becomes true, and the clause goes on once that is committed, so that other
       // scripts waiting for it (`current "Joke" is "completed"`) see it while this one runs.
       if (runner && runner->script != kNoId) {
         Hold hold;
-        hold.until = world.time() + event.seconds;
+        hold.until = world.time() + say.seconds;
         if (completed_.valid()) {
           hold.speech = runner->script;
           world.set_property({{lang::ObjectKind::script, runner->script}, completed_, {}},
@@ -483,13 +441,12 @@ void Mind::execute(World& world, const lang::Command& c, Runner* runner, bool di
         }
         widgets_.push_back(c.text);
       }
-      Event event;
-      event.kind =
-          c.kind == lang::CommandKind::show ? Event::Kind::widget_show : Event::Kind::widget_hide;
-      event.actor = actor_;
-      event.text = scene_.names.text(c.text);
-      event.widget = &c;
-      world.emit(event);
+      std::string_view label = scene_.names.text(c.text);
+      if (c.kind == lang::CommandKind::show) {
+        world.emit({actor_, Event::WidgetShow{label, &c}});
+      } else {
+        world.emit({actor_, Event::WidgetHide{label}});
+      }
       return;
     }
   }

@@ -8,6 +8,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <variant>
 #include <vector>
 
 #include "lang/scene.h"
@@ -95,40 +96,73 @@ struct PropertyKey {
   friend bool operator==(const PropertyKey&, const PropertyKey&) = default;
 };
 
-// Something a mind did that observers (the trace) may want to know. Names are given as scene
-// ids; the stage turns them into text. The spans and text are valid only during World::emit.
+// Something a mind did that observers (the trace) may want to know: the actor it is about, and
+// one struct per kind of event. Names are given as scene ids; the stage turns them into text.
+// The spans and text are valid only during World::emit.
 struct Event {
-  enum class Kind : std::uint8_t {
-    script_start,
-    script_stop,
-    action_select,
-    action_release,
-    action_done,
-    choice,
-    property_set,
-    cue,
-    say,
-    warning,
-    widget_show,
-    widget_hide,
-    steer,
-  } kind = Kind::warning;
+  struct ScriptStart {
+    Id group = kNoId;
+    Id script = kNoId;
+    Id by = kNoId;  // the actor that cued it (kNoId: its own mind)
+  };
+  struct ScriptStop {
+    Id group = kNoId;
+    Id script = kNoId;
+    bool replaced = false;  // another script of the group replaced it (else it finished)
+  };
+  struct ActionSelect {
+    Id group = kNoId;
+    Id action = kNoId;
+    double seconds = -1;  // `for`; < 0: until something else is selected
+  };
+  // An action of a group without a rest action is let go (it fades out).
+  struct ActionRelease {
+    Id group = kNoId;
+    Id action = kNoId;
+  };
+  // The body has ended an action that lasts, walks or turns.
+  struct ActionDone {
+    Id group = kNoId;
+    Id action = kNoId;
+  };
+  struct Choice {
+    Id rule = kNoId;  // based on (kNoId: weights, or none)
+    std::span<const ObjectRef> candidates;
+    std::span<const double> weights;  // one per candidate
+    ObjectRef picked;
+  };
+  struct PropertySet {
+    PropertyKey property;
+    Value value;
+  };
+  struct Cue {
+    ObjectRef what;                         // the cued action or script
+    std::span<const ObjectRef> recipients;  // actors
+  };
+  struct Say {
+    std::string_view text;
+    double seconds = 0;  // how long the words take
+  };
+  struct Warning {
+    std::string_view text;
+  };
+  struct WidgetShow {
+    std::string_view label;
+    const lang::Command* widget = nullptr;  // the `show` command
+  };
+  struct WidgetHide {
+    std::string_view label;
+  };
+  // The user's steering of the actor, as it now is.
+  struct Steer {
+    double speed = 0;    // m/s
+    double turning = 0;  // degrees/s (positive: to the left)
+  };
+
   Id actor = kNoId;
-  Id group = kNoId;
-  ObjectRef what;         // the script, action or cued script
-  Id by = kNoId;          // script_start: the actor that cued it (kNoId: its own mind)
-  bool replaced = false;  // script_stop: replaced (else finished)
-  double seconds = -1;    // action_select: `for`; say: how long the words take
-  Id rule = kNoId;        // choice
-  std::span<const ObjectRef> candidates;  // choice
-  std::span<const double> weights;        // choice
-  ObjectRef picked;                       // choice
-  PropertyKey property;                   // property_set
-  Value value;                            // property_set
-  std::span<const ObjectRef> recipients;  // cue (actors)
-  std::string_view text;                  // say, warning, widget label
-  const lang::Command* widget = nullptr;  // widget_show
-  double speed = 0, turning = 0;          // steer: m/s and degrees/s (positive: to the left)
+  std::variant<ScriptStart, ScriptStop, ActionSelect, ActionRelease, ActionDone, Choice,
+               PropertySet, Cue, Say, Warning, WidgetShow, WidgetHide, Steer>
+      what;
 };
 
 // The dense part of the blackboard's properties, which minds read directly on their hot path

@@ -360,16 +360,18 @@ struct ViewerServer::Impl : world::Observer {
     auto message = std::make_shared<const std::string>("{\"type\":\"event\"," + line.substr(1));
     // The widgets showing now, so that a page that connects later sees them too (the minds
     // show at most a few dozen an actor).
-    if (event.kind == mind::Event::Kind::widget_show ||
-        event.kind == mind::Event::Kind::widget_hide) {
-      std::string key = std::to_string(event.actor) + '\n' + std::string(event.text);
+    const auto* show = std::get_if<mind::Event::WidgetShow>(&event.what);
+    const auto* hide = std::get_if<mind::Event::WidgetHide>(&event.what);
+    if (show || hide) {
+      std::string key =
+          std::to_string(event.actor) + '\n' + std::string(show ? show->label : hide->label);
       // In the order shown, as a page that saw them come lists them: showing one again moves it
       // last, as on the page.
       if (auto old = widget_order.find(key); old != widget_order.end()) {
         widgets.erase(old->second);
         widget_order.erase(old);
       }
-      if (event.kind == mind::Event::Kind::widget_show) {
+      if (show) {
         widget_order[key] = ++widgets_shown;
         widgets[widgets_shown] = message;
       }

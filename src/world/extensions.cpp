@@ -40,12 +40,7 @@ bool Actor::set(std::string_view property, double value) {
   if (!name.valid()) return false;
   mind::PropertyKey key{{lang::ObjectKind::actor, id_}, name, {}};
   stage_.set_property(key, mind::Value::of(value), id_);
-  mind::Event event;
-  event.kind = mind::Event::Kind::property_set;
-  event.actor = id_;
-  event.property = key;
-  event.value = mind::Value::of(value);
-  stage_.emit(event);
+  stage_.emit({id_, mind::Event::PropertySet{key, mind::Value::of(value)}});
   return true;
 }
 

@@ -157,12 +157,7 @@ void Stage::step_bodies() {
       std::size_t index = a * scene_.actions.size() + action;
       if (!done_[index] && body->done(action)) {
         done_[index] = true;
-        mind::Event event;
-        event.kind = mind::Event::Kind::action_done;
-        event.actor = a;
-        event.group = g;
-        event.what = {lang::ObjectKind::action, action};
-        emit(event);
+        emit({a, mind::Event::ActionDone{g, action}});
       }
     }
   }
@@ -242,11 +237,8 @@ void Stage::cue(Id actor, lang::ObjectRef what, lang::ObjectRef it, Id by) {
     const bool again = cue_warned_step_ == steps_ || cue_warned_step_ + 1 == steps_;
     cue_warned_step_ = steps_;
     if (again) return;
-    mind::Event warning;
-    warning.kind = mind::Event::Kind::warning;
-    warning.actor = by;
-    warning.text = "cues cue each other too deeply in one step; this one is dropped";
-    emit(warning);
+    emit({by,
+          mind::Event::Warning{"cues cue each other too deeply in one step; this one is dropped"}});
     return;
   }
   ++cue_depth_;
@@ -288,12 +280,7 @@ void Stage::report_steering(Id actor) {
   const lang::ObjectRef me{lang::ObjectKind::actor, actor};
   if (steering_speed_.valid()) set_property({me, steering_speed_, {}}, Value::of(s.speed), actor);
   if (steering_turn_.valid()) set_property({me, steering_turn_, {}}, Value::of(degrees), actor);
-  mind::Event event;
-  event.kind = mind::Event::Kind::steer;
-  event.actor = actor;
-  event.speed = s.speed;
-  event.turning = degrees;
-  emit(event);
+  emit({actor, mind::Event::Steer{s.speed, degrees}});
 }
 
 void Stage::emit(const mind::Event& event) {

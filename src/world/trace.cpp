@@ -4,6 +4,7 @@
 
 #include <cerrno>
 
+#include "base/overloaded.h"
 #include "world/json.h"
 
 namespace improv::world {
@@ -30,161 +31,160 @@ void field(std::string& out, std::string_view name) {
   out += "\":";
 }
 
+// What a `show` command shows: the widget's kind and what it sends back.
+void widget(std::string& out, const lang::Scene& scene, const lang::Command& w) {
+  static constexpr const char* kKinds[] = {"button", "slider", "choice"};
+  field(out, "widget");
+  quote(out, kKinds[static_cast<int>(w.widget)]);
+  if (w.widget == lang::WidgetKind::button) {
+    field(out, "command");
+    quote(out, w.widget_text);
+  } else if (w.widget == lang::WidgetKind::slider) {
+    field(out, "property");
+    quote(out, w.widget_text);
+    auto constant = [](const lang::Program& p, double otherwise) {
+      return p.code.size() == 1 && p.code[0].op == lang::Op::number ? p.constants[p.code[0].index]
+                                                                    : otherwise;
+    };
+    field(out, "low");
+    number(out, constant(w.low, 0));
+    field(out, "high");
+    number(out, constant(w.high, 1));
+  } else {
+    field(out, "options");
+    out += '[';
+    for (std::size_t i = 0; i < w.options.size(); ++i) {
+      if (i) out += ',';
+      quote(out, name_of(scene, w.options[i]));
+    }
+    out += ']';
+  }
+}
+
 }  // namespace
 
 std::string Trace::line(const Stage& stage, const mind::Event& e) {
   const lang::Scene& scene = stage.scene();
   std::string out;
-  using K = mind::Event::Kind;
-  lang::ObjectRef group{lang::ObjectKind::group, e.group};
-  switch (e.kind) {
-    case K::script_start:
-      begin(out, stage, e.actor, "script.start");
-      field(out, "group");
-      quote(out, name_of(scene, group));
-      field(out, "script");
-      quote(out, name_of(scene, e.what));
-      if (e.by != lang::kNoId) {
-        field(out, "by");
-        quote(out, name_of(scene, {lang::ObjectKind::actor, e.by}));
-      }
-      break;
-    case K::script_stop:
-      begin(out, stage, e.actor, "script.stop");
-      field(out, "group");
-      quote(out, name_of(scene, group));
-      field(out, "script");
-      quote(out, name_of(scene, e.what));
-      field(out, "reason");
-      quote(out, e.replaced ? "replaced" : "finished");
-      break;
-    case K::action_select:
-      begin(out, stage, e.actor, "action.select");
-      field(out, "group");
-      quote(out, name_of(scene, group));
-      field(out, "action");
-      quote(out, name_of(scene, e.what));
-      if (e.seconds >= 0) {
-        field(out, "for");
-        number(out, e.seconds);
-      }
-      break;
-    case K::action_release:
-      begin(out, stage, e.actor, "action.release");
-      field(out, "group");
-      quote(out, name_of(scene, group));
-      field(out, "action");
-      quote(out, name_of(scene, e.what));
-      break;
-    case K::action_done:
-      begin(out, stage, e.actor, "action.done");
-      field(out, "action");
-      quote(out, name_of(scene, e.what));
-      break;
-    case K::choice:
-      begin(out, stage, e.actor, "choice");
-      if (e.rule != lang::kNoId) {
-        field(out, "rule");
-        quote(out, name_of(scene, {lang::ObjectKind::rule, e.rule}));
-      }
-      field(out, "candidates");
-      out += '[';
-      for (std::size_t i = 0; i < e.candidates.size(); ++i) {
-        if (i) out += ',';
-        quote(out, name_of(scene, e.candidates[i]));
-      }
-      out += ']';
-      field(out, "weights");
-      out += '[';
-      for (std::size_t i = 0; i < e.weights.size(); ++i) {
-        if (i) out += ',';
-        number(out, e.weights[i]);
-      }
-      out += ']';
-      field(out, "picked");
-      quote(out, name_of(scene, e.picked));
-      break;
-    case K::property_set:
-      begin(out, stage, e.actor, "property.set");
-      field(out, "owner");
-      quote(out, name_of(scene, e.property.owner));
-      field(out, "property");
-      quote(out, scene.names.text(e.property.name));
-      if (e.property.argument.kind != lang::ObjectKind::none) {
-        field(out, "argument");
-        quote(out, name_of(scene, e.property.argument));
-      }
-      field(out, "value");
-      value(out, scene, e.value);
-      break;
-    case K::cue:
-      begin(out, stage, e.actor, "cue");
-      field(out, "to");
-      out += '[';
-      for (std::size_t i = 0; i < e.recipients.size(); ++i) {
-        if (i) out += ',';
-        quote(out, name_of(scene, e.recipients[i]));
-      }
-      out += ']';
-      field(out, "script");
-      quote(out, name_of(scene, e.what));
-      break;
-    case K::say:
-      begin(out, stage, e.actor, "say");
-      field(out, "text");
-      quote(out, e.text);
-      field(out, "seconds");
-      number(out, e.seconds);
-      break;
-    case K::steer:
-      begin(out, stage, e.actor, "steer");
-      field(out, "speed");
-      number(out, e.speed);
-      field(out, "turning");
-      number(out, e.turning);
-      break;
-    case K::warning:
-      begin(out, stage, e.actor, "warning");
-      field(out, "message");
-      quote(out, e.text);
-      break;
-    case K::widget_show:
-    case K::widget_hide:
-      begin(out, stage, e.actor, e.kind == K::widget_show ? "widget.show" : "widget.hide");
-      field(out, "label");
-      quote(out, e.text);
-      if (e.kind == K::widget_show && e.widget) {
-        static constexpr const char* kKinds[] = {"button", "slider", "choice"};
-        const lang::Command& w = *e.widget;
-        field(out, "widget");
-        quote(out, kKinds[static_cast<int>(w.widget)]);
-        if (w.widget == lang::WidgetKind::button) {
-          field(out, "command");
-          quote(out, w.widget_text);
-        } else if (w.widget == lang::WidgetKind::slider) {
-          field(out, "property");
-          quote(out, w.widget_text);
-          auto constant = [](const lang::Program& p, double otherwise) {
-            return p.code.size() == 1 && p.code[0].op == lang::Op::number
-                       ? p.constants[p.code[0].index]
-                       : otherwise;
-          };
-          field(out, "low");
-          number(out, constant(w.low, 0));
-          field(out, "high");
-          number(out, constant(w.high, 1));
-        } else {
-          field(out, "options");
-          out += '[';
-          for (std::size_t i = 0; i < w.options.size(); ++i) {
-            if (i) out += ',';
-            quote(out, name_of(scene, w.options[i]));
-          }
-          out += ']';
-        }
-      }
-      break;
-  }
+  using E = mind::Event;
+  auto group = [&](Id id) {
+    field(out, "group");
+    quote(out, name_of(scene, {lang::ObjectKind::group, id}));
+  };
+  auto named = [&](std::string_view name, lang::ObjectKind kind, Id id) {
+    field(out, name);
+    quote(out, name_of(scene, {kind, id}));
+  };
+  std::visit(Overloaded{
+                 [&](const E::ScriptStart& start) {
+                   begin(out, stage, e.actor, "script.start");
+                   group(start.group);
+                   named("script", lang::ObjectKind::script, start.script);
+                   if (start.by != lang::kNoId) named("by", lang::ObjectKind::actor, start.by);
+                 },
+                 [&](const E::ScriptStop& stop) {
+                   begin(out, stage, e.actor, "script.stop");
+                   group(stop.group);
+                   named("script", lang::ObjectKind::script, stop.script);
+                   field(out, "reason");
+                   quote(out, stop.replaced ? "replaced" : "finished");
+                 },
+                 [&](const E::ActionSelect& select) {
+                   begin(out, stage, e.actor, "action.select");
+                   group(select.group);
+                   named("action", lang::ObjectKind::action, select.action);
+                   if (select.seconds >= 0) {
+                     field(out, "for");
+                     number(out, select.seconds);
+                   }
+                 },
+                 [&](const E::ActionRelease& release) {
+                   begin(out, stage, e.actor, "action.release");
+                   group(release.group);
+                   named("action", lang::ObjectKind::action, release.action);
+                 },
+                 [&](const E::ActionDone& done) {
+                   begin(out, stage, e.actor, "action.done");
+                   named("action", lang::ObjectKind::action, done.action);
+                 },
+                 [&](const E::Choice& choice) {
+                   begin(out, stage, e.actor, "choice");
+                   if (choice.rule != lang::kNoId)
+                     named("rule", lang::ObjectKind::rule, choice.rule);
+                   field(out, "candidates");
+                   out += '[';
+                   for (std::size_t i = 0; i < choice.candidates.size(); ++i) {
+                     if (i) out += ',';
+                     quote(out, name_of(scene, choice.candidates[i]));
+                   }
+                   out += ']';
+                   field(out, "weights");
+                   out += '[';
+                   for (std::size_t i = 0; i < choice.weights.size(); ++i) {
+                     if (i) out += ',';
+                     number(out, choice.weights[i]);
+                   }
+                   out += ']';
+                   field(out, "picked");
+                   quote(out, name_of(scene, choice.picked));
+                 },
+                 [&](const E::PropertySet& set) {
+                   begin(out, stage, e.actor, "property.set");
+                   field(out, "owner");
+                   quote(out, name_of(scene, set.property.owner));
+                   field(out, "property");
+                   quote(out, scene.names.text(set.property.name));
+                   if (set.property.argument.kind != lang::ObjectKind::none) {
+                     field(out, "argument");
+                     quote(out, name_of(scene, set.property.argument));
+                   }
+                   field(out, "value");
+                   value(out, scene, set.value);
+                 },
+                 [&](const E::Cue& cue) {
+                   begin(out, stage, e.actor, "cue");
+                   field(out, "to");
+                   out += '[';
+                   for (std::size_t i = 0; i < cue.recipients.size(); ++i) {
+                     if (i) out += ',';
+                     quote(out, name_of(scene, cue.recipients[i]));
+                   }
+                   out += ']';
+                   field(out, "script");
+                   quote(out, name_of(scene, cue.what));
+                 },
+                 [&](const E::Say& say) {
+                   begin(out, stage, e.actor, "say");
+                   field(out, "text");
+                   quote(out, say.text);
+                   field(out, "seconds");
+                   number(out, say.seconds);
+                 },
+                 [&](const E::Steer& steer) {
+                   begin(out, stage, e.actor, "steer");
+                   field(out, "speed");
+                   number(out, steer.speed);
+                   field(out, "turning");
+                   number(out, steer.turning);
+                 },
+                 [&](const E::Warning& warning) {
+                   begin(out, stage, e.actor, "warning");
+                   field(out, "message");
+                   quote(out, warning.text);
+                 },
+                 [&](const E::WidgetShow& show) {
+                   begin(out, stage, e.actor, "widget.show");
+                   field(out, "label");
+                   quote(out, show.label);
+                   if (show.widget) widget(out, scene, *show.widget);
+                 },
+                 [&](const E::WidgetHide& hide) {
+                   begin(out, stage, e.actor, "widget.hide");
+                   field(out, "label");
+                   quote(out, hide.label);
+                 },
+             },
+             e.what);
   out += '}';
   return out;
 }
