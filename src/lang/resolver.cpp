@@ -4,6 +4,7 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <tuple>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -1041,23 +1042,23 @@ class Resolver {
       return std::find(actor.groups.begin(), actor.groups.end(), group_of(what)) !=
              actor.groups.end();
     };
-    auto warn = [&](const Command& c, const Actor& who, std::string_view consequence) {
+    auto warn = [&](SourcePos pos, ObjectRef run, const Actor& who, std::string_view consequence) {
       const std::string_view what =
-          text(c.what.kind == ObjectKind::action ? scene_.actions[c.what.id].name
-                                                 : scene_.scripts[c.what.id].name);
-      d_.warning(c.pos,
-                 fmt::format("{} does not play {}'s group ({}), so {}; add the group to its "
-                             "uses {{ … }}",
-                             quoted(text(who.name)), quoted(what),
-                             quoted(text(scene_.groups[group_of(c.what)].name)), consequence));
+          text(run.kind == ObjectKind::action ? scene_.actions[run.id].name
+                                              : scene_.scripts[run.id].name);
+      d_.warning(pos, fmt::format("{} does not play {}'s group ({}), so {}; add the group to its "
+                                  "uses {{ … }}",
+                                  quoted(text(who.name)), quoted(what),
+                                  quoted(text(scene_.groups[group_of(run)].name)), consequence));
     };
     // Cues to named actors: the same whoever cues.
     auto check_cue = [&](const Command& c) {
-      if (c.kind != CommandKind::cue) return;
-      for (const Candidate& r : c.recipients) {
+      const auto* cue = std::get_if<Command::Cue>(&c.what);
+      if (!cue) return;
+      for (const Candidate& r : cue->recipients) {
         if (r.kind != CandidateKind::object || r.object.kind != ObjectKind::actor) continue;
         const Actor& to = scene_.actors[r.object.id];
-        if (!plays(to, c.what)) warn(c, to, "this cue would be refused");
+        if (!plays(to, cue->what)) warn(c.pos, cue->what, to, "this cue would be refused");
       }
     };
     for (const Command& c : scene_.commands) check_cue(c);
@@ -1065,7 +1066,8 @@ class Resolver {
     for (const Actor& actor : scene_.actors) {
       if (!actor.explicit_groups) continue;  // it plays every group
       auto check_run = [&](const Command& c) {
-        if (c.kind == CommandKind::run && !plays(actor, c.what)) warn(c, actor, "it cannot run it");
+        const auto* run = std::get_if<Command::Run>(&c.what);
+        if (run && !plays(actor, run->what)) warn(c.pos, run->what, actor, "it cannot run it");
       };
       for (std::uint32_t i = 0; i < actor.starts_count; ++i) {
         check_run(scene_.commands[actor.starts_first + i]);
@@ -1132,85 +1134,108 @@ class Resolver {
   }
 
   Command compile_command(const ast::Command& c) {
+    // `to T` and `for D` are compiled after what the kind itself names, so that what they
+    // report comes in the order the text gives it.
+    auto target = [&] { return c.target ? compile_target(*c.target) : Program{}; };
+    auto duration = [&] { return c.duration ? compile_duration(*c.duration) : DurationSpec{}; };
     Command out;
     out.pos = c.pos;
     switch (c.kind) {
       case ast::CommandKind::run:
-        if (Id native = native_command(c.name); native != kNoId) {
-          out.kind = CommandKind::native;
-          out.native = native;
-          break;
+        if (Id index = native_command(c.name); index != kNoId) {
+          Command::Native native;
+          native.index = index;
+          native.target = target();
+          duration();  // a native command has no use for `for D`, but D is checked all the same
+          out.what = std::move(native);
+        } else {
+          Command::Run run;
+          run.what = find_runnable(c.name);
+          run.target = target();
+          run.duration = duration();
+          out.what = std::move(run);
         }
-        out.kind = CommandKind::run;
-        out.what = find_runnable(c.name);
         break;
-      case ast::CommandKind::choose:
-        out.kind = CommandKind::choose;
-        out.choice = compile_choice(*c.choice);
+      case ast::CommandKind::choose: {
+        Command::Choose choose;
+        choose.choice = compile_choice(*c.choice);
+        choose.target = target();
+        choose.duration = duration();
+        out.what = std::move(choose);
         break;
+      }
       case ast::CommandKind::hold:
-        out.kind = CommandKind::hold;
-        if (c.until) out.until = compile_condition(*c.until);
+        if (c.until) {
+          out.what = Command::HoldUntil{compile_condition(*c.until)};
+        } else {
+          out.what = Command::HoldFor{duration()};
+        }
         break;
       case ast::CommandKind::repeat:
-        out.kind = CommandKind::repeat;
+        out.what = Command::Repeat{};
         break;
-      case ast::CommandKind::set:
-        out.kind = CommandKind::set;
-        out.property = property_ref(*c.property);
-        out.value = compile_value(*c.value);
+      case ast::CommandKind::set: {
+        Command::Set set;
+        set.property = property_ref(*c.property);
+        set.value = compile_value(*c.value);
+        out.what = std::move(set);
         break;
-      case ast::CommandKind::cue:
-        out.kind = CommandKind::cue;
-        out.recipients = compile_items(c.recipients, nullptr);
-        out.what = find_runnable(c.name);
+      }
+      case ast::CommandKind::cue: {
+        Command::Cue cue;
+        cue.recipients = compile_items(c.recipients, nullptr);
+        cue.what = find_runnable(c.name);
+        cue.target = target();
+        out.what = std::move(cue);
         break;
+      }
       case ast::CommandKind::say:
-        out.kind = CommandKind::say;
-        out.text = intern(c.name);
+        out.what = Command::Say{intern(c.name)};
         break;
       case ast::CommandKind::show: {
-        out.kind = CommandKind::show;
-        out.text = intern(c.name);
+        Command::Show show;
+        show.label = intern(c.name);
         switch (c.widget) {
           case ast::WidgetKind::button: {
-            out.widget = WidgetKind::button;
+            ButtonWidget button;
             for (const auto& command : c.body) {
-              if (!out.widget_text.empty()) out.widget_text += ' ';
-              out.widget_text += print(*command);
+              if (!button.text.empty()) button.text += ' ';
+              button.text += print(*command);
             }
-            auto [first, count] = compile_commands(c.body);
-            out.body_first = first;
-            out.body_count = count;
+            std::tie(button.first, button.count) = compile_commands(c.body);
+            show.widget = std::move(button);
             break;
           }
-          case ast::WidgetKind::slider:
-            out.widget = WidgetKind::slider;
-            out.property = property_ref(*c.property);
-            out.widget_text = print(*c.property);
+          case ast::WidgetKind::slider: {
+            SliderWidget slider;
+            slider.property = property_ref(*c.property);
+            slider.text = print(*c.property);
             if (c.low) {
-              out.low = compile_value(*c.low);
-              out.high = compile_value(*c.high);
+              slider.low = compile_value(*c.low);
+              slider.high = compile_value(*c.high);
             }
+            show.widget = std::move(slider);
             break;
-          case ast::WidgetKind::choice:
-            out.widget = WidgetKind::choice;
-            for (const ast::Name& option : c.options) out.options.push_back(find_runnable(option));
+          }
+          case ast::WidgetKind::choice: {
+            ChoiceWidget choice;
+            for (const ast::Name& option : c.options) {
+              choice.options.push_back(find_runnable(option));
+            }
+            show.widget = std::move(choice);
             break;
+          }
         }
+        out.what = std::move(show);
         break;
       }
       case ast::CommandKind::hide:
-        out.kind = CommandKind::hide;
-        out.text = intern(c.name);
+        out.what = Command::Hide{intern(c.name)};
         break;
       case ast::CommandKind::steer:
-        out.kind = CommandKind::steer;
-        out.steer = static_cast<Steer>(c.steer);
+        out.what = Command::Steer{static_cast<Steer>(c.steer)};
         break;
     }
-    if (c.target) out.target = compile_target(*c.target);
-    if (c.duration) out.duration = compile_duration(*c.duration);
     return out;
   }
 

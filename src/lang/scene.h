@@ -7,6 +7,8 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <type_traits>
+#include <variant>
 #include <vector>
 
 #include "base/names.h"
@@ -194,20 +196,6 @@ struct Choice {
 
 // --- scripts -------------------------------------------------------------------------------
 
-enum class CommandKind : std::uint8_t {
-  run,
-  choose,
-  hold,
-  repeat,
-  set,
-  cue,
-  say,
-  show,
-  hide,
-  native,  // a native command: Command::native is its index in Natives::commands
-  steer,   // the user's steering: Command::steer
-};
-enum class WidgetKind : std::uint8_t { button, slider, choice };
 // `steer`: forward, back and stop set how the actor walks; left, right and straight how it
 // turns (docs/LANGUAGE.md, "Steering").
 enum class Steer : std::uint8_t { forward, back, stop, left, right, straight };
@@ -218,28 +206,91 @@ struct DurationSpec {
   double unit = 1;       // 60 for minutes
 };
 
-struct Command {
-  CommandKind kind = CommandKind::run;
-  SourcePos pos;
-  ObjectRef what;                       // run, cue: the action or script
-  Id choice = kNoId;                    // choose
-  Program target;                       // run/choose/cue: to T (empty: none)
-  DurationSpec duration;                // run/choose: for; hold: for
-  Id until = kNoId;                     // hold: until (a condition)
-  std::optional<PropertyRef> property;  // set, slider
-  Program value;                        // set
-  std::vector<Candidate> recipients;    // cue
-  Symbol text;                          // say: the text; show/hide: the label
-  WidgetKind widget = WidgetKind::button;
-  // show: what the widget sends back, as directive text for its actor (the viewer sends it as
-  // `"Actor" TEXT`): a button's commands, or a slider's property (`my "mood"`).
-  std::string widget_text;
-  std::uint32_t body_first = 0, body_count = 0;  // show button: commands in Scene::commands
-  Program low, high;                             // slider range
-  std::vector<ObjectRef> options;                // show choice
-  Id native = kNoId;                             // native: the index in Natives::commands
-  Steer steer = Steer::stop;                     // steer
+// The widgets `show` puts on the page. What one sends back is directive text for its actor
+// (the viewer sends it as `"Actor" TEXT`).
+
+// `show button "L" to { commands }`: the viewer sends `text`, the commands as written.
+struct ButtonWidget {
+  std::string text;
+  std::uint32_t first = 0, count = 0;  // the commands, compiled (so checked) in Scene::commands
 };
+// `show slider "L" for P [from LOW to HIGH]`: the viewer sends `set P to V`.
+struct SliderWidget {
+  std::optional<PropertyRef> property;
+  std::string text;   // P as written (`my "mood"`)
+  Program low, high;  // empty: 0 to 1
+};
+// `show choice "L" from { X Y … }`: the viewer sends the option picked.
+struct ChoiceWidget {
+  std::vector<ObjectRef> options;  // actions or scripts
+};
+using Widget = std::variant<ButtonWidget, SliderWidget, ChoiceWidget>;
+
+// One command of a clause, compiled: where it was written, and one struct per kind of command,
+// so that no code reads what belongs to another kind.
+struct Command {
+  // `do X [to T] [for D]`: runs an action or script.
+  struct Run {
+    ObjectRef what;         // the action or script
+    Program target;         // to T (empty: none)
+    DurationSpec duration;  // for D (empty: none)
+  };
+  // `choose from … [to T] [for D]`: runs what the choice picks, as Run would.
+  struct Choose {
+    Id choice = kNoId;  // in Scene::choices
+    Program target;
+    DurationSpec duration;
+  };
+  // `wait for D`, `continue for D`: the clause holds that long.
+  struct HoldFor {
+    DurationSpec duration;
+  };
+  // `wait until C`, `continue until C`: the clause holds until condition C holds.
+  struct HoldUntil {
+    Id condition = kNoId;  // in Scene::conditions
+  };
+  // `repeat`: once this clause is over, the script goes back to its first.
+  struct Repeat {};
+  // `set P to V`.
+  struct Set {
+    std::optional<PropertyRef> property;  // empty: no single property (the command does nothing)
+    Program value;
+  };
+  // `cue WHO to X [to T]`: each recipient that is an actor runs X.
+  struct Cue {
+    std::vector<Candidate> recipients;
+    ObjectRef what;  // the action or script
+    Program target;  // the recipients' `it` (empty: the actor that cues)
+  };
+  // `say "text"`.
+  struct Say {
+    Symbol text;
+  };
+  // `show button|slider|choice "label" …`: a widget on the page (ButtonWidget, SliderWidget,
+  // ChoiceWidget).
+  struct Show {
+    Symbol label;
+    Widget widget;
+  };
+  // `hide "label"`.
+  struct Hide {
+    Symbol label;
+  };
+  // A command a C++ program added (lang::Natives), `[do] "name" [to T]`.
+  struct Native {
+    Id index = kNoId;  // in Natives::commands
+    Program target;    // to T (empty: the script's own target)
+  };
+  // The user's steering: `steer forward`, `steer left`, ...
+  struct Steer {
+    lang::Steer how = lang::Steer::stop;
+  };
+
+  SourcePos pos;
+  std::variant<Run, Choose, HoldFor, HoldUntil, Repeat, Set, Cue, Say, Show, Hide, Native, Steer>
+      what;
+};
+static_assert(std::is_default_constructible_v<Command>, "Scene::truncate resizes the commands");
 
 struct Clause {
   std::uint32_t first = 0, count = 0;  // commands in Scene::commands

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "base/overloaded.h"
 #include "mind/decision.h"
 #include "mind/evaluator.h"
 
@@ -314,142 +315,144 @@ void Mind::run_directive(World& world, const lang::Clause& clause) {
   }
 }
 
-void Mind::execute(World& world, const lang::Command& c, Runner* runner, bool directive) {
+void Mind::execute(World& world, const lang::Command& command, Runner* runner, bool directive) {
+  using C = lang::Command;
   ObjectRef it = runner ? runner->it : ObjectRef{};
   Context context{world, actor_, it, random_, scratch_};
-  auto target = [&]() -> ObjectRef {
-    if (c.target.empty()) return {};
-    Value v = evaluate(c.target, context);
+  // What `to T` names (nothing without it). Evaluate it once: T may choose, which draws from
+  // the actor's generator and reports the choice.
+  auto target = [&](const lang::Program& to) -> ObjectRef {
+    if (to.empty()) return {};
+    Value v = evaluate(to, context);
     return v.kind == Value::Kind::object ? v.object() : ObjectRef{};
   };
-  switch (c.kind) {
-    case lang::CommandKind::run: {
-      ObjectRef to = target();
-      run(world, c.what, to, kNoId, duration(world, c.duration, it));
-      return;
-    }
-    case lang::CommandKind::choose: {
-      auto picked = choose(c.choice, context);
-      if (!picked) return;
-      if (picked->kind != lang::ObjectKind::action && picked->kind != lang::ObjectKind::script) {
-        warn(world,
-             "'choose from' picked an actor or place, which cannot be run; use it as a target");
-        return;
-      }
-      ObjectRef to = target();
-      run(world, *picked, to, kNoId, duration(world, c.duration, it));
-      return;
-    }
-    case lang::CommandKind::hold: {
-      if (directive || !runner) {
-        warn(world, "wait and continue only hold inside a script");
-        return;
-      }
-      Hold hold;
-      if (c.until != kNoId) {
-        hold.condition = c.until;
-      } else {
-        hold.until = world.time() + duration(world, c.duration, it);
-      }
-      runner->add_hold(hold);
-      return;
-    }
-    case lang::CommandKind::repeat:
-      if (runner) runner->repeat = true;
-      return;
-    case lang::CommandKind::set: {
-      if (!c.property) return;
-      PropertyKey key{resolve(c.property->owner, context), c.property->name, {}};
-      if (c.property->argument) key.argument = resolve(*c.property->argument, context);
-      if (key.owner.kind == lang::ObjectKind::none) {
-        warn(world, "'set' found nobody to set the property of");
-        return;
-      }
-      Value value = evaluate(c.value, context);
-      world.set_property(key, value, actor_);
-      world.emit({actor_, Event::PropertySet{key, value}});
-      return;
-    }
-    case lang::CommandKind::cue: {
-      // A cue is work for this step; what it starts in its recipients is theirs (so a cue to
-      // a whole crowd reaches everyone).
-      if (!spend(world, runner && runner->script != kNoId ? scene_.scripts[runner->script].name
-                                                          : Symbol{})) {
-        return;
-      }
-      // The recipients live in a scratch frame: a cue can come back to this mind before the
-      // loop below ends (A cues B, whose script cues A).
-      if (scratch_.depth == scratch_.frames.size()) scratch_.frames.emplace_back();
-      Scratch::Frame& frame = scratch_.frames[scratch_.depth++];
-      frame.candidates.clear();
-      frame.weights.clear();
-      expand_candidates(c.recipients, context, frame.candidates, frame.weights);
-      std::erase_if(frame.candidates,
-                    [](ObjectRef r) { return r.kind != lang::ObjectKind::actor; });
-      ObjectRef their_it = c.target.empty() ? ObjectRef{lang::ObjectKind::actor, actor_} : target();
-      world.emit({actor_, Event::Cue{c.what, frame.candidates}});
-      for (ObjectRef recipient : frame.candidates)
-        world.cue(recipient.id, c.what, their_it, actor_);
-      --scratch_.depth;
-      return;
-    }
-    case lang::CommandKind::say: {
-      Event::Say say{scene_.names.text(c.text)};
-      int words = 0;
-      bool in_word = false;
-      for (char ch : say.text) {
-        bool letter = ch != ' ' && ch != '\t' && ch != '\n';
-        if (letter && !in_word) ++words;
-        in_word = letter;
-      }
-      say.seconds = std::max(1.0, words / kWordsPerSecond);
-      world.emit({actor_, say});
-      // Speaking holds the clause until the words are said; then the script's "completed"
-      // property becomes true, and the clause goes on once that is committed, so that other
-      // scripts waiting for it (`current "Joke" is "completed"`) see it while this one runs.
-      if (runner && runner->script != kNoId) {
-        Hold hold;
-        hold.until = world.time() + say.seconds;
-        if (completed_.valid()) {
-          hold.speech = runner->script;
-          world.set_property({{lang::ObjectKind::script, runner->script}, completed_, {}},
-                             Value::of(0.0), actor_);
-          timers_.push_back({Timer::Kind::said, hold.until, runner->group, runner->script});
-        }
-        runner->add_hold(hold);
-      }
-      return;
-    }
-    case lang::CommandKind::native: {
-      ObjectRef to = target();  // once: a target may choose, which draws and reports a choice
-      world.native_command(c.native, actor_, to.kind != lang::ObjectKind::none ? to : it);
-      return;
-    }
-    case lang::CommandKind::steer:
-      world.steer(actor_, c.steer);
-      return;
-    case lang::CommandKind::show:
-    case lang::CommandKind::hide: {
-      auto showing = std::find(widgets_.begin(), widgets_.end(), c.text);
-      if (c.kind == lang::CommandKind::hide && showing != widgets_.end()) widgets_.erase(showing);
-      if (c.kind == lang::CommandKind::show && showing == widgets_.end()) {
-        if (widgets_.size() >= kMaxWidgets) {
-          warn(world, "\"" + scene_.names.text(c.text) +
-                          "\" is not shown: an actor shows at most " + std::to_string(kMaxWidgets) +
-                          " widgets at once");
-          return;
-        }
-        widgets_.push_back(c.text);
-      }
-      std::string_view label = scene_.names.text(c.text);
-      if (c.kind == lang::CommandKind::show) {
-        world.emit({actor_, Event::WidgetShow{label, &c}});
-      } else {
-        world.emit({actor_, Event::WidgetHide{label}});
-      }
-      return;
-    }
-  }
+  auto can_hold = [&] {
+    if (runner && !directive) return true;
+    warn(world, "wait and continue only hold inside a script");
+    return false;
+  };
+  std::visit(
+      Overloaded{
+          [&](const C::Run& c) {
+            ObjectRef to = target(c.target);
+            run(world, c.what, to, kNoId, duration(world, c.duration, it));
+          },
+          [&](const C::Choose& c) {
+            auto picked = choose(c.choice, context);
+            if (!picked) return;
+            if (picked->kind != lang::ObjectKind::action &&
+                picked->kind != lang::ObjectKind::script) {
+              warn(world,
+                   "'choose from' picked an actor or place, which cannot be run; use it as a "
+                   "target");
+              return;
+            }
+            ObjectRef to = target(c.target);
+            run(world, *picked, to, kNoId, duration(world, c.duration, it));
+          },
+          [&](const C::HoldFor& c) {
+            if (!can_hold()) return;
+            Hold hold;
+            hold.until = world.time() + duration(world, c.duration, it);
+            runner->add_hold(hold);
+          },
+          [&](const C::HoldUntil& c) {
+            if (!can_hold()) return;
+            Hold hold;
+            hold.condition = c.condition;
+            runner->add_hold(hold);
+          },
+          [&](const C::Repeat&) {
+            if (runner) runner->repeat = true;
+          },
+          [&](const C::Set& c) {
+            if (!c.property) return;
+            PropertyKey key{resolve(c.property->owner, context), c.property->name, {}};
+            if (c.property->argument) key.argument = resolve(*c.property->argument, context);
+            if (key.owner.kind == lang::ObjectKind::none) {
+              warn(world, "'set' found nobody to set the property of");
+              return;
+            }
+            Value value = evaluate(c.value, context);
+            world.set_property(key, value, actor_);
+            world.emit({actor_, Event::PropertySet{key, value}});
+          },
+          [&](const C::Cue& c) {
+            // A cue is work for this step; what it starts in its recipients is theirs (so a
+            // cue to a whole crowd reaches everyone).
+            if (!spend(world, runner && runner->script != kNoId
+                                  ? scene_.scripts[runner->script].name
+                                  : Symbol{})) {
+              return;
+            }
+            // The recipients live in a scratch frame: a cue can come back to this mind before
+            // the loop below ends (A cues B, whose script cues A).
+            if (scratch_.depth == scratch_.frames.size()) scratch_.frames.emplace_back();
+            Scratch::Frame& frame = scratch_.frames[scratch_.depth++];
+            frame.candidates.clear();
+            frame.weights.clear();
+            expand_candidates(c.recipients, context, frame.candidates, frame.weights);
+            std::erase_if(frame.candidates,
+                          [](ObjectRef r) { return r.kind != lang::ObjectKind::actor; });
+            ObjectRef their_it =
+                c.target.empty() ? ObjectRef{lang::ObjectKind::actor, actor_} : target(c.target);
+            world.emit({actor_, Event::Cue{c.what, frame.candidates}});
+            for (ObjectRef recipient : frame.candidates) {
+              world.cue(recipient.id, c.what, their_it, actor_);
+            }
+            --scratch_.depth;
+          },
+          [&](const C::Say& c) {
+            Event::Say say{scene_.names.text(c.text)};
+            int words = 0;
+            bool in_word = false;
+            for (char ch : say.text) {
+              bool letter = ch != ' ' && ch != '\t' && ch != '\n';
+              if (letter && !in_word) ++words;
+              in_word = letter;
+            }
+            say.seconds = std::max(1.0, words / kWordsPerSecond);
+            world.emit({actor_, say});
+            // Speaking holds the clause until the words are said; then the script's
+            // "completed" property becomes true, and the clause goes on once that is
+            // committed, so that other scripts waiting for it (`current "Joke" is
+            // "completed"`) see it while this one runs.
+            if (runner && runner->script != kNoId) {
+              Hold speech;
+              speech.until = world.time() + say.seconds;
+              if (completed_.valid()) {
+                speech.speech = runner->script;
+                world.set_property({{lang::ObjectKind::script, runner->script}, completed_, {}},
+                                   Value::of(0.0), actor_);
+                timers_.push_back({Timer::Kind::said, speech.until, runner->group, runner->script});
+              }
+              runner->add_hold(speech);
+            }
+          },
+          [&](const C::Native& c) {
+            ObjectRef to = target(c.target);
+            world.native_command(c.index, actor_, to.kind != lang::ObjectKind::none ? to : it);
+          },
+          [&](const C::Steer& c) { world.steer(actor_, c.how); },
+          [&](const C::Show& c) {
+            if (std::find(widgets_.begin(), widgets_.end(), c.label) == widgets_.end()) {
+              if (widgets_.size() >= kMaxWidgets) {
+                warn(world, "\"" + scene_.names.text(c.label) +
+                                "\" is not shown: an actor shows at most " +
+                                std::to_string(kMaxWidgets) + " widgets at once");
+                return;
+              }
+              widgets_.push_back(c.label);
+            }
+            world.emit({actor_, Event::WidgetShow{scene_.names.text(c.label), &c}});
+          },
+          [&](const C::Hide& c) {
+            auto showing = std::find(widgets_.begin(), widgets_.end(), c.label);
+            if (showing != widgets_.end()) widgets_.erase(showing);
+            world.emit({actor_, Event::WidgetHide{scene_.names.text(c.label)}});
+          },
+      },
+      command.what);
 }
 
 }  // namespace improv::mind

@@ -148,7 +148,7 @@ struct Event {
   };
   struct WidgetShow {
     std::string_view label;
-    const lang::Command* widget = nullptr;  // the `show` command
+    const lang::Command::Show* widget = nullptr;  // the widget, as its command gives it
   };
   struct WidgetHide {
     std::string_view label;

@@ -90,11 +90,11 @@ std::string Messages::refusal(const Seat& seat, const world::Directive& directiv
   }
   for (std::uint32_t i = 0; i < directive.clause.count; ++i) {
     const lang::Command& c = scene_.commands[directive.clause.first + i];
-    if (c.kind == lang::CommandKind::cue) {
+    if (std::holds_alternative<lang::Command::Cue>(c.what)) {
       return fmt::format("you play \"{}\": a player's directive cues nobody", mine);
     }
-    if (c.kind == lang::CommandKind::set && c.property &&
-        c.property->owner.kind != lang::SubjectKind::me) {
+    const auto* set = std::get_if<lang::Command::Set>(&c.what);
+    if (set && set->property && set->property->owner.kind != lang::SubjectKind::me) {
       return fmt::format("you play \"{}\": a player sets only its own properties (set my …)", mine);
     }
   }

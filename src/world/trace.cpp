@@ -32,33 +32,39 @@ void field(std::string& out, std::string_view name) {
 }
 
 // What a `show` command shows: the widget's kind and what it sends back.
-void widget(std::string& out, const lang::Scene& scene, const lang::Command& w) {
-  static constexpr const char* kKinds[] = {"button", "slider", "choice"};
+void widget(std::string& out, const lang::Scene& scene, const lang::Command::Show& show) {
+  auto constant = [](const lang::Program& p, double otherwise) {
+    return p.code.size() == 1 && p.code[0].op == lang::Op::number ? p.constants[p.code[0].index]
+                                                                  : otherwise;
+  };
   field(out, "widget");
-  quote(out, kKinds[static_cast<int>(w.widget)]);
-  if (w.widget == lang::WidgetKind::button) {
-    field(out, "command");
-    quote(out, w.widget_text);
-  } else if (w.widget == lang::WidgetKind::slider) {
-    field(out, "property");
-    quote(out, w.widget_text);
-    auto constant = [](const lang::Program& p, double otherwise) {
-      return p.code.size() == 1 && p.code[0].op == lang::Op::number ? p.constants[p.code[0].index]
-                                                                    : otherwise;
-    };
-    field(out, "low");
-    number(out, constant(w.low, 0));
-    field(out, "high");
-    number(out, constant(w.high, 1));
-  } else {
-    field(out, "options");
-    out += '[';
-    for (std::size_t i = 0; i < w.options.size(); ++i) {
-      if (i) out += ',';
-      quote(out, name_of(scene, w.options[i]));
-    }
-    out += ']';
-  }
+  std::visit(Overloaded{
+                 [&](const lang::ButtonWidget& button) {
+                   quote(out, "button");
+                   field(out, "command");
+                   quote(out, button.text);
+                 },
+                 [&](const lang::SliderWidget& slider) {
+                   quote(out, "slider");
+                   field(out, "property");
+                   quote(out, slider.text);
+                   field(out, "low");
+                   number(out, constant(slider.low, 0));
+                   field(out, "high");
+                   number(out, constant(slider.high, 1));
+                 },
+                 [&](const lang::ChoiceWidget& choice) {
+                   quote(out, "choice");
+                   field(out, "options");
+                   out += '[';
+                   for (std::size_t i = 0; i < choice.options.size(); ++i) {
+                     if (i) out += ',';
+                     quote(out, name_of(scene, choice.options[i]));
+                   }
+                   out += ']';
+                 },
+             },
+             show.widget);
 }
 
 }  // namespace

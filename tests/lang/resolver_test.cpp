@@ -308,7 +308,10 @@ TEST(Resolver, ResolvesDirectiveCommandsAgainstTheScene) {
   auto clause = resolve_commands(scene, commands, diagnostics);
   ASSERT_TRUE(clause) << diagnostics.render(sources);
   EXPECT_EQ(clause->count, 2u);
-  EXPECT_EQ(scene.commands[clause->first].what.kind, ObjectKind::action);
+  const auto* run = std::get_if<Command::Run>(&scene.commands[clause->first].what);
+  ASSERT_NE(run, nullptr);
+  EXPECT_EQ(run->what.kind, ObjectKind::action);
+  EXPECT_TRUE(std::holds_alternative<Command::Set>(scene.commands[clause->first + 1].what));
 
   std::uint32_t bad = sources.add("<directive>", "\"Wave_lft\"");
   auto bad_tokens = lex(sources.file(bad), bad, diagnostics);
