@@ -131,11 +131,11 @@ void Stage::apply_directives() {
 
 void Stage::step_bodies() {
   for (const Change& change : blackboard_.commit()) {
-    if (change.kind == Change::Kind::steer && bodies_[change.actor]) {
-      bodies_[change.actor]->apply(change.steering);
+    if (const auto* steering = std::get_if<SteeringChange>(&change)) {
+      if (bodies_[steering->actor]) bodies_[steering->actor]->apply(steering->steering);
+    } else if (const auto* selection = std::get_if<SelectionChange>(&change)) {
+      if (bodies_[selection->actor]) bodies_[selection->actor]->apply(selection->selection);
     }
-    if (change.kind != Change::Kind::action) continue;
-    if (bodies_[change.actor]) bodies_[change.actor]->apply(change.selection);
   }
   const Id actors = static_cast<Id>(scene_.actors.size());
   for (Id a = 0; a < actors; ++a) {
@@ -157,12 +157,7 @@ void Stage::step_bodies() {
       std::size_t index = a * scene_.actions.size() + action;
       if (!done_[index] && body->done(action)) {
         done_[index] = true;
-        mind::Event event;
-        event.kind = mind::Event::Kind::action_done;
-        event.actor = a;
-        event.group = g;
-        event.what = {lang::ObjectKind::action, action};
-        emit(event);
+        emit({a, mind::Event::ActionDone{g, action}});
       }
     }
   }
@@ -194,19 +189,11 @@ Value Stage::property(const PropertyKey& key, Id reader) const {
 }
 
 void Stage::set_property(const PropertyKey& key, const Value& value, Id by) {
-  Change change;
-  change.kind = Change::Kind::property;
-  change.key = key;
-  change.value = value;
-  change.by = by;
-  blackboard_.stage(change);
+  blackboard_.stage(PropertyChange{key, value, by});
 }
 
 void Stage::select_action(Id actor, Id action, std::optional<lang::ObjectRef> target) {
-  Change change;
-  change.kind = Change::Kind::action;
-  change.actor = actor;
-  change.group = scene_.actions[action].group;
+  SelectionChange change{actor, scene_.actions[action].group, {}};
   change.selection.action = action;
   change.selection.time = time_;
   done_[actor * scene_.actions.size() + action] = false;  // this instance has just begun
@@ -227,10 +214,7 @@ void Stage::select_action(Id actor, Id action, std::optional<lang::ObjectRef> ta
 }
 
 void Stage::release_action(Id actor, Id action) {
-  Change change;
-  change.kind = Change::Kind::action;
-  change.actor = actor;
-  change.group = scene_.actions[action].group;
+  SelectionChange change{actor, scene_.actions[action].group, {}};
   change.selection.action = action;
   change.selection.time = time_;
   change.selection.release = true;
@@ -239,21 +223,12 @@ void Stage::release_action(Id actor, Id action) {
 
 void Stage::publish_script(Id actor, Id group, Id script) {
   if (script != kNoId) script_done_[actor * scene_.scripts.size() + script] = false;
-  Change change;
-  change.kind = Change::Kind::script;
-  change.actor = actor;
-  change.group = group;
-  change.script = script;
-  blackboard_.stage(change);
+  blackboard_.stage(ScriptChange{actor, group, script});
 }
 
 void Stage::finish_script(Id actor, Id script) {
   script_done_[actor * scene_.scripts.size() + script] = true;
-  Change change;
-  change.kind = Change::Kind::finished;
-  change.actor = actor;
-  change.script = script;
-  blackboard_.stage(change);
+  blackboard_.stage(FinishedChange{actor, script});
 }
 
 void Stage::cue(Id actor, lang::ObjectRef what, lang::ObjectRef it, Id by) {
@@ -262,11 +237,8 @@ void Stage::cue(Id actor, lang::ObjectRef what, lang::ObjectRef it, Id by) {
     const bool again = cue_warned_step_ == steps_ || cue_warned_step_ + 1 == steps_;
     cue_warned_step_ = steps_;
     if (again) return;
-    mind::Event warning;
-    warning.kind = mind::Event::Kind::warning;
-    warning.actor = by;
-    warning.text = "cues cue each other too deeply in one step; this one is dropped";
-    emit(warning);
+    emit({by,
+          mind::Event::Warning{"cues cue each other too deeply in one step; this one is dropped"}});
     return;
   }
   ++cue_depth_;
@@ -297,11 +269,7 @@ void Stage::steer(Id actor, lang::Steer how) {
       break;
   }
   s.time = time_;
-  Change change;
-  change.kind = Change::Kind::steer;
-  change.actor = actor;
-  change.steering = s;
-  blackboard_.stage(change);
+  blackboard_.stage(SteeringChange{actor, s});
   report_steering(actor);
 }
 
@@ -312,12 +280,7 @@ void Stage::report_steering(Id actor) {
   const lang::ObjectRef me{lang::ObjectKind::actor, actor};
   if (steering_speed_.valid()) set_property({me, steering_speed_, {}}, Value::of(s.speed), actor);
   if (steering_turn_.valid()) set_property({me, steering_turn_, {}}, Value::of(degrees), actor);
-  mind::Event event;
-  event.kind = mind::Event::Kind::steer;
-  event.actor = actor;
-  event.speed = s.speed;
-  event.turning = degrees;
-  emit(event);
+  emit({actor, mind::Event::Steer{s.speed, degrees}});
 }
 
 void Stage::emit(const mind::Event& event) {
