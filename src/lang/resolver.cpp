@@ -4,9 +4,11 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <cassert>
 #include <unordered_map>
 #include <unordered_set>
 
+#include "lang/opcodes.h"
 #include "lang/prelude.h"
 #include "lang/printer.h"
 
@@ -412,11 +414,8 @@ class Resolver {
         // Inside the braces a space separates interpolants, so `sin (t)` is two of them.
         std::string spaced;
         for (const ast::ExprPtr& e : line.interpolants) {
-          static constexpr std::string_view kFunctions[] = {"sin", "cos", "abs",
-                                                            "min", "max", "clamp"};
-          if (e->kind != ast::ExprKind::subject) continue;
-          for (std::string_view f : kFunctions) {
-            if (e->owner.text == f) spaced = e->owner.text;
+          if (e->kind == ast::ExprKind::subject && function_named(e->owner.text)) {
+            spaced = e->owner.text;
           }
         }
         d_.error(line.pos,
@@ -659,7 +658,11 @@ class Resolver {
   void compile_expr(const ast::Expr& e, Program& program, Context context) {
     using ast::ExprKind;
     bool interpolant = context == Context::interpolant;
-    auto emit = [&](Op op, std::uint32_t index = 0) { program.code.push_back({op, index}); };
+    auto emit = [&](Op op, std::uint32_t index = 0) {
+      // What reaches here may run where it is: the cases below report anything else.
+      assert(interpolant ? info(op).in_interpolant : info(op).in_value);
+      program.code.push_back({op, index});
+    };
     switch (e.kind) {
       case ExprKind::number:
       case ExprKind::truth:
@@ -744,23 +747,14 @@ class Resolver {
         return;
       }
       case ExprKind::call: {
-        struct Function {
-          std::string_view name;
-          Op op;
-          std::size_t arity;
-        };
-        static constexpr Function kFunctions[] = {{"sin", Op::sin, 1}, {"cos", Op::cos, 1},
-                                                  {"abs", Op::abs, 1}, {"min", Op::min, 2},
-                                                  {"max", Op::max, 2}, {"clamp", Op::clamp, 3}};
-        for (const Function& f : kFunctions) {
-          if (f.name != e.name.text) continue;
-          if (e.operands.size() != f.arity) {
-            d_.error(e.pos, fmt::format("{} takes {} argument{}, not {}", f.name, f.arity,
-                                        f.arity == 1 ? "" : "s", e.operands.size()));
+        if (const OpInfo* f = function_named(e.name.text)) {
+          if (e.operands.size() != f->arity) {
+            d_.error(e.pos, fmt::format("{} takes {} argument{}, not {}", f->name, f->arity,
+                                        f->arity == 1 ? "" : "s", e.operands.size()));
             return;
           }
           for (const auto& operand : e.operands) compile_expr(*operand, program, context);
-          emit(f.op);
+          emit(f->op);
           return;
         }
         if (natives_) {

@@ -9,9 +9,10 @@ namespace improv::lang {
 
 namespace {
 
-// Judging the condition may have effects, or depend on the order its parts are judged in: a
-// `choose` inside one of its programs draws from the actor's generator and reports a choice,
-// and a native condition runs the program's own code. Past `depth` nested conditions, assumed.
+// Judging the condition may have effects, or depend on the order its parts are judged in: an
+// instruction with effects inside one of its programs (opcodes.h: a `choose` draws from the
+// actor's generator and reports a choice), and a native condition runs the program's own code.
+// Past `depth` nested conditions, assumed.
 bool has_effects(const Scene& scene, Id id, int depth) {
   if (id >= scene.conditions.size() || depth > 64) return true;
   const Condition& c = scene.conditions[id];
@@ -29,7 +30,7 @@ bool has_effects(const Scene& scene, Id id, int depth) {
   for (const Program* program :
        {&c.left, &c.right, &c.right_high, &c.spread_below, &c.spread_above}) {
     for (const Instruction& in : program->code) {
-      if (in.op == Op::choose || in.op == Op::native) return true;
+      if (info(in.op).effects) return true;
     }
   }
   return false;

@@ -29,30 +29,7 @@ Operand operand_of(const Program& program) {
 std::uint32_t stack_depth(const Program& program) {
   std::int64_t depth = 0, deepest = 0;
   for (const Instruction& instruction : program.code) {
-    switch (instruction.op) {
-      case Op::negate:
-      case Op::sin:
-      case Op::cos:
-      case Op::abs:
-        break;
-      case Op::add:
-      case Op::subtract:
-      case Op::multiply:
-      case Op::divide:
-      case Op::min:
-      case Op::max:
-        --depth;
-        break;
-      case Op::clamp:
-        depth -= 2;
-        break;
-      case Op::native:
-        depth += 1 - static_cast<std::int64_t>(program.natives[instruction.index].arity);
-        break;
-      default:
-        ++depth;
-        break;
-    }
+    depth += 1 - static_cast<std::int64_t>(arity_of(program, instruction));
     deepest = std::max(deepest, depth);
   }
   return static_cast<std::uint32_t>(deepest);

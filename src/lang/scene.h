@@ -12,6 +12,7 @@
 #include "base/names.h"
 #include "base/source.h"
 #include "lang/natives.h"
+#include "lang/opcodes.h"
 
 namespace improv::lang {
 
@@ -56,36 +57,7 @@ struct Subject {
 };
 
 // --- programs ----------------------------------------------------------------------------------
-
-// One instruction of an expression program: a stack machine over values. Programs are compiled
-// once at load; evaluating one reads no names.
-enum class Op : std::uint8_t {
-  number,    // push constants[index]
-  text,      // push the string `symbol`
-  subject,   // push subjects[index] (an object reference)
-  property,  // push the property `properties[index]`
-  location,  // push the location of subjects[index]
-  noise,     // push N<index> of this action instance
-  time,      // push t, seconds since the action instance started
-  negate,
-  add,
-  subtract,
-  multiply,
-  divide,
-  sin,
-  cos,
-  abs,
-  min,
-  max,
-  clamp,
-  choose,  // push what choices[index] picks (an object reference)
-  native,  // pop natives[index].arity values, push the native signal's value
-};
-
-struct Instruction {
-  Op op = Op::number;
-  std::uint32_t index = 0;
-};
+// An expression compiled for the stack machine whose instructions lang/opcodes.h defines.
 
 struct PropertyRef {
   Subject owner;
@@ -105,6 +77,13 @@ struct Program {
   std::uint32_t max_stack = 0;        // the deepest the value stack gets while it runs
   bool empty() const { return code.empty(); }
 };
+
+// How many values `instruction` of `program` takes off the stack (it puts one back): its row of
+// kOpcodes says, or for a native signal, the signal.
+inline std::size_t arity_of(const Program& program, const Instruction& instruction) {
+  const std::uint8_t arity = info(instruction.op).arity;
+  return arity == kNativeArity ? program.natives[instruction.index].arity : arity;
+}
 
 // How deep the value stack of `program` gets while it runs.
 std::uint32_t stack_depth(const Program& program);

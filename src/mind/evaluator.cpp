@@ -36,30 +36,10 @@ PropertyKey key_of(const lang::PropertyRef& ref, const Context& context) {
   return key;
 }
 
-double arithmetic(lang::Op op, double a, double b) {
-  switch (op) {
-    case lang::Op::add:
-      return a + b;
-    case lang::Op::subtract:
-      return a - b;
-    case lang::Op::multiply:
-      return a * b;
-    case lang::Op::divide:
-      return b == 0 ? 0 : a / b;
-    case lang::Op::min:
-      return std::min(a, b);
-    case lang::Op::max:
-      return std::max(a, b);
-    default:
-      return 0;
-  }
-}
-
-}  // namespace
-
-namespace {
-
-// The value an instruction pushes, for the instructions that push one.
+// The value an instruction pushes, for the instructions that push one. Those that give 0 are the
+// ones the table keeps out of values.
+static_assert(!lang::info(lang::Op::noise).in_value && !lang::info(lang::Op::time).in_value &&
+              !lang::info(lang::Op::native).in_value);
 inline __attribute__((always_inline)) Value push(const lang::Program& program,
                                                  const lang::Instruction& in, Context& context) {
   using lang::Op;
@@ -87,8 +67,17 @@ inline __attribute__((always_inline)) Value push(const lang::Program& program,
       return picked ? Value::of(*picked) : Value{};
     }
     default:
-      return Value::of(0.0);  // signals (noise, t) live in actions only
+      return Value::of(0.0);  // signals (noise, t, natives) live in actions only (opcodes.h)
   }
+}
+
+// Operator or function kOp on a stack of values: opcodes.h's kernel, reading each operand as a
+// number.
+template <lang::Op kOp>
+inline __attribute__((always_inline)) int apply(Value* stack, int top) {
+  return lang::apply<kOp>(
+      stack, top, [](const Value& v) { return v.as_number(); },
+      [](double x) { return Value::of(x); });
 }
 
 template <int kDepth>
@@ -99,33 +88,37 @@ Value run(const lang::Program& program, Context& context) {
   for (const lang::Instruction& in : program.code) {
     switch (in.op) {
       case Op::negate:
-        stack[top] = Value::of(-stack[top].as_number());
+        top = apply<Op::negate>(stack, top);
+        break;
+      case Op::add:
+        top = apply<Op::add>(stack, top);
+        break;
+      case Op::subtract:
+        top = apply<Op::subtract>(stack, top);
+        break;
+      case Op::multiply:
+        top = apply<Op::multiply>(stack, top);
+        break;
+      case Op::divide:
+        top = apply<Op::divide>(stack, top);
         break;
       case Op::sin:
-        stack[top] = Value::of(std::sin(stack[top].as_number()));
+        top = apply<Op::sin>(stack, top);
         break;
       case Op::cos:
-        stack[top] = Value::of(std::cos(stack[top].as_number()));
+        top = apply<Op::cos>(stack, top);
         break;
       case Op::abs:
-        stack[top] = Value::of(std::abs(stack[top].as_number()));
+        top = apply<Op::abs>(stack, top);
         break;
-      case Op::clamp: {
-        top -= 2;
-        double lo = stack[top + 1].as_number(), hi = stack[top + 2].as_number();
-        stack[top] =
-            Value::of(std::clamp(stack[top].as_number(), std::min(lo, hi), std::max(lo, hi)));
-        break;
-      }
-      case Op::add:
-      case Op::subtract:
-      case Op::multiply:
-      case Op::divide:
       case Op::min:
+        top = apply<Op::min>(stack, top);
+        break;
       case Op::max:
-        --top;
-        stack[top] =
-            Value::of(arithmetic(in.op, stack[top].as_number(), stack[top + 1].as_number()));
+        top = apply<Op::max>(stack, top);
+        break;
+      case Op::clamp:
+        top = apply<Op::clamp>(stack, top);
         break;
       default:
         stack[++top] = push(program, in, context);

@@ -1,9 +1,16 @@
 #include "signal/interpolant.h"
 
-#include <algorithm>
 #include <cmath>
 
+#include "lang/opcodes.h"
+
 namespace improv::signal {
+
+// The instructions that give 0 below are those the table keeps out of interpolants.
+static_assert(!lang::info(lang::Op::text).in_interpolant &&
+              !lang::info(lang::Op::subject).in_interpolant &&
+              !lang::info(lang::Op::location).in_interpolant &&
+              !lang::info(lang::Op::choose).in_interpolant);
 
 double evaluate_interpolant(const lang::Program& program, const InterpolantInputs& inputs) {
   using lang::Op;
@@ -25,46 +32,39 @@ double evaluate_interpolant(const lang::Program& program, const InterpolantInput
       case Op::property:
         stack[++top] = inputs.properties ? inputs.properties[instruction.index] : 0;
         break;
+      // Operators and functions: opcodes.h's kernel, on this stack of numbers.
       case Op::negate:
-        stack[top] = -stack[top];
-        break;
-      case Op::sin:
-        stack[top] = std::sin(stack[top]);
-        break;
-      case Op::cos:
-        stack[top] = std::cos(stack[top]);
-        break;
-      case Op::abs:
-        stack[top] = std::abs(stack[top]);
+        top = lang::apply<Op::negate>(stack, top);
         break;
       case Op::add:
-        --top;
-        stack[top] += stack[top + 1];
+        top = lang::apply<Op::add>(stack, top);
         break;
       case Op::subtract:
-        --top;
-        stack[top] -= stack[top + 1];
+        top = lang::apply<Op::subtract>(stack, top);
         break;
       case Op::multiply:
-        --top;
-        stack[top] *= stack[top + 1];
+        top = lang::apply<Op::multiply>(stack, top);
         break;
       case Op::divide:
-        --top;
-        stack[top] = stack[top + 1] == 0 ? 0 : stack[top] / stack[top + 1];
+        top = lang::apply<Op::divide>(stack, top);
+        break;
+      case Op::sin:
+        top = lang::apply<Op::sin>(stack, top);
+        break;
+      case Op::cos:
+        top = lang::apply<Op::cos>(stack, top);
+        break;
+      case Op::abs:
+        top = lang::apply<Op::abs>(stack, top);
         break;
       case Op::min:
-        --top;
-        stack[top] = std::min(stack[top], stack[top + 1]);
+        top = lang::apply<Op::min>(stack, top);
         break;
       case Op::max:
-        --top;
-        stack[top] = std::max(stack[top], stack[top + 1]);
+        top = lang::apply<Op::max>(stack, top);
         break;
       case Op::clamp:
-        top -= 2;
-        stack[top] = std::clamp(stack[top], std::min(stack[top + 1], stack[top + 2]),
-                                std::max(stack[top + 1], stack[top + 2]));
+        top = lang::apply<Op::clamp>(stack, top);
         break;
       case Op::native: {
         const lang::NativeSignal& signal = program.natives[instruction.index];
@@ -77,7 +77,7 @@ double evaluate_interpolant(const lang::Program& program, const InterpolantInput
       case Op::subject:
       case Op::location:
       case Op::choose:
-        return 0;
+        return 0;  // not numbers, so never in an interpolant (opcodes.h): a guard
     }
   }
   double value = top >= 0 ? stack[top] : 0;
