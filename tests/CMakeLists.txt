@@ -9,6 +9,7 @@ add_executable(improv_tests
   lang/parser_test.cpp
   lang/paper_test.cpp
   lang/resolver_test.cpp
+  lang/opcodes_test.cpp
   lang/malformed_test.cpp
   apps/check_test.cpp
   apps/extension_test.cpp

@@ -145,6 +145,7 @@ struct Body::State {
   Array<IkEntry> ik{&arena};
   Array<ChainCover> chain_covers{&arena};  // by group, then by entry
   Array<double> property_values{&arena};   // scratch: one program's properties
+  signal::InterpolantFault fault;          // of this step's interpolants
   // Scratch: the step's noise points (signal::interpolant_gather).
   Array<std::uint8_t> gather_octaves{&arena};
   Array<double> gather_times{&arena};
@@ -604,6 +605,7 @@ void Body::step(double t, PropertyReader properties) {
   State& s = *state_;
   s.advance_internal(t);
   s.time = t;
+  s.fault = {};
   std::fill(s.value.begin(), s.value.end(), 0.0f);
   std::fill(s.coverage.begin(), s.coverage.end(), 0.0f);
   // 1. Weights and clocks of every action, and the noise points the showing ones read.
@@ -662,7 +664,7 @@ void Body::step(double t, PropertyReader properties) {
             s.property_values[k] =
                 properties.read ? properties.read(properties.context, program.properties[k]) : 0;
           }
-          v = static_cast<float>(signal::evaluate_interpolant(program, inputs));
+          v = static_cast<float>(signal::evaluate_interpolant(program, inputs, &s.fault));
         }
         s.sum[channel.dof] += w * (channel.low + channel.span * v);
         s.weight_sum[channel.dof] += w;
@@ -794,6 +796,8 @@ float Body::weight(lang::Id action) const {
 }
 
 std::uint32_t Body::done_count() const { return state_->done_count; }
+
+const SourcePos* Body::divided_by_zero() const { return state_->fault.divided_by_zero; }
 
 bool Body::done(lang::Id action) const {
   const State& s = *state_;

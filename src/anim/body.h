@@ -89,6 +89,9 @@ class Body {
   // A non-looping action (one with `lasts`, or a turn that has reached its heading, or a
   // locomotion that has arrived) has finished since it was last selected.
   bool done(lang::Id action) const;
+  // Where the last step's interpolants divided by zero (which gave 0), or nullptr: one place
+  // when several did.
+  const SourcePos* divided_by_zero() const;
   // Counts the times an action has become done: while it stays the same, done() has turned
   // true for no action (so a stage need not ask about each).
   std::uint32_t done_count() const;

@@ -57,6 +57,7 @@ enum class OpOperand : std::uint8_t {
   octave,    // which noise, 0 to 9 (N0 … N9)
   choice,    // Program::choices
   native,    // Program::natives
+  place,     // Program::places: where it is written, for a warning when it runs (a division)
 };
 
 // Arity of an instruction whose operands are counted by the native signal it calls
@@ -91,7 +92,7 @@ inline constexpr OpInfo kOpcodes[] = {
     {.op = Op::add, .name = "add", .arity = 2},
     {.op = Op::subtract, .name = "subtract", .arity = 2},
     {.op = Op::multiply, .name = "multiply", .arity = 2},
-    {.op = Op::divide, .name = "divide", .arity = 2},
+    {.op = Op::divide, .name = "divide", .operand = OpOperand::place, .arity = 2},
     {.op = Op::sin, .name = "sin", .arity = 1, .call = true},
     {.op = Op::cos, .name = "cos", .arity = 1, .call = true},
     {.op = Op::abs, .name = "abs", .arity = 1, .call = true},
@@ -134,7 +135,8 @@ constexpr const OpInfo* function_named(std::string_view name) {
 
 // Operator or function kOp (negate … clamp) of its operands x, deepest first (info(kOp).arity of
 // them). Division by zero gives 0 rather than infinity, so one bad expression cannot fling a
-// limb; clamp takes its bounds in either order.
+// limb (the interpreters report where it happened, from Program::places); clamp takes its bounds in
+// either order.
 template <Op kOp>
 [[gnu::always_inline]] inline double compute(const double* x) {
   if constexpr (kOp == Op::negate) {
@@ -174,7 +176,8 @@ struct AsNumber {
 template <Op kOp, typename Value, typename Number = AsNumber, typename Make = AsNumber>
 [[gnu::always_inline]] inline int apply(Value* stack, int top, Number number = {}, Make make = {}) {
   constexpr int kArity = info(kOp).arity;
-  static_assert(info(kOp).operand == OpOperand::none && kArity >= 1 && kArity <= 3,
+  static_assert((info(kOp).operand == OpOperand::none || info(kOp).operand == OpOperand::place) &&
+                    kArity >= 1 && kArity <= 3,
                 "apply() is for operators and functions only");
   top -= kArity - 1;
   double x[kArity];

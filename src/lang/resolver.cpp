@@ -744,7 +744,13 @@ class Resolver {
         compile_expr(*e.operands[0], program, context);
         compile_expr(*e.operands[1], program, context);
         static constexpr Op kOps[] = {Op::add, Op::subtract, Op::multiply, Op::divide};
-        emit(kOps[static_cast<int>(e.kind) - static_cast<int>(ExprKind::add)]);
+        const Op op = kOps[static_cast<int>(e.kind) - static_cast<int>(ExprKind::add)];
+        if (info(op).operand == OpOperand::place) {
+          emit(op, static_cast<std::uint32_t>(program.places.size()));
+          program.places.push_back(e.pos);
+        } else {
+          emit(op);
+        }
         return;
       }
       case ExprKind::call: {

@@ -76,6 +76,7 @@ struct Program {
   std::vector<PropertyRef> properties;
   std::vector<Id> choices;            // into Scene::choices
   std::vector<NativeSignal> natives;  // native signals this program calls
+  std::vector<SourcePos> places;      // where its divisions are written (OpOperand::place)
   std::uint32_t max_stack = 0;        // the deepest the value stack gets while it runs
   bool empty() const { return code.empty(); }
 };

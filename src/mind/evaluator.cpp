@@ -100,6 +100,9 @@ Value run(const lang::Program& program, Context& context) {
         top = apply<Op::multiply>(stack, top);
         break;
       case Op::divide:
+        if (stack[top].as_number() == 0) {
+          context.world.divided_by_zero(context.me, program.places[in.index]);
+        }
         top = apply<Op::divide>(stack, top);
         break;
       case Op::sin:

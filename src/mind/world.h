@@ -240,6 +240,9 @@ class World {
   virtual void steer(Id actor, lang::Steer how) = 0;
 
   virtual void emit(const Event& event) = 0;
+  // `actor`'s script or body divided by zero at `where` (it gave 0): a warning, once a place.
+  // Without a stage to say it to (a test's world), nothing.
+  virtual void divided_by_zero(Id actor, SourcePos where) { (void)actor, (void)where; }
 
   // Natives a C++ program added (lang::Natives): a command runs for `actor`, a condition says
   // how true it is for `actor`, with `it` as the target. Without natives they do nothing / 0.

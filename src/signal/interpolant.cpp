@@ -12,7 +12,8 @@ static_assert(!lang::info(lang::Op::text).in_interpolant &&
               !lang::info(lang::Op::location).in_interpolant &&
               !lang::info(lang::Op::choose).in_interpolant);
 
-double evaluate_interpolant(const lang::Program& program, const InterpolantInputs& inputs) {
+double evaluate_interpolant(const lang::Program& program, const InterpolantInputs& inputs,
+                            InterpolantFault* fault) {
   using lang::Op;
   if (program.max_stack > lang::kMaxInterpolantStack || program.code.empty()) return 0;
   double stack[lang::kMaxInterpolantStack];
@@ -46,6 +47,7 @@ double evaluate_interpolant(const lang::Program& program, const InterpolantInput
         top = lang::apply<Op::multiply>(stack, top);
         break;
       case Op::divide:
+        if (stack[top] == 0 && fault) fault->divided_by_zero = &program.places[instruction.index];
         top = lang::apply<Op::divide>(stack, top);
         break;
       case Op::sin:

@@ -1,5 +1,6 @@
 #include "world/stage.h"
 
+#include <fmt/format.h>
 #include <improv/extensions.h>
 
 #include <algorithm>
@@ -147,6 +148,7 @@ void Stage::step_bodies() {
     if (!body) continue;
     PropertyContext context{this, a};
     body->step(time_, {&context, &read_property});
+    if (const SourcePos* where = body->divided_by_zero()) divided_by_zero(a, *where);
     locations_[a] = body->location();
     if (body->done_count() == done_seen_[a]) continue;
     done_seen_[a] = body->done_count();
@@ -162,6 +164,13 @@ void Stage::step_bodies() {
     }
   }
   for (Observer* observer : observers_) observer->on_step(*this);
+}
+
+void Stage::divided_by_zero(Id actor, SourcePos where) {
+  if (!divided_by_zero_.emplace(where.file, where.line, where.column).second) return;
+  emit({actor, mind::Event::Warning{fmt::format(
+                   "a division by zero at line {}, column {} gives 0 (said once for each place)",
+                   where.line, where.column)}});
 }
 
 std::optional<lang::Vec3> Stage::location(lang::ObjectRef object) const {

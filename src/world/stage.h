@@ -4,6 +4,8 @@
 
 #include <memory>
 #include <optional>
+#include <set>
+#include <tuple>
 #include <vector>
 
 #include "anim/body.h"
@@ -81,6 +83,7 @@ class Stage final : public mind::World {
   void cue(Id actor, lang::ObjectRef what, lang::ObjectRef it, Id by) override;
   void steer(Id actor, lang::Steer how) override;
   void emit(const mind::Event& event) override;
+  void divided_by_zero(Id actor, SourcePos where) override;
   void native_command(Id index, Id actor, lang::ObjectRef it) override;
   double native_condition(Id index, Id actor, lang::ObjectRef it) override;
 
@@ -111,6 +114,7 @@ class Stage final : public mind::World {
   bool started_ = false;
   int cue_depth_ = 0;
   std::uint64_t cue_warned_step_ = ~std::uint64_t{0} - 1;  // the last step that dropped a cue
+  std::set<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>> divided_by_zero_;  // warned
 };
 
 // The seed of an actor's generator and noise: the stage seed and the actor's name, mixed.

@@ -285,6 +285,25 @@ TEST(Stage, WhenEveryWeightIsZeroTheChoiceIsUniformWithAWarning) {
   EXPECT_EQ(r->find({"\"event\":\"choice\"", "\"weights\":[0,0]"}).size(), 1u);
 }
 
+TEST(Stage, ADivisionByZeroGivesZeroWithOneWarningForEachPlace) {
+  const std::string nod = "define ACTION \"Nod\" { NECK 0:20 0 0 { 1 / (t - t) 0 0 } }";
+  const std::string set = "  { set my \"x\" to 1 / my \"zero\" } { \"Nod\" } { wait .5 seconds }";
+  auto r = run_text(nod + "\ndefine GROUP \"Head\" of actions { \"Nod\" }\n" +
+                        "define SCRIPT \"s\" {\n" + set + " { repeat } }\n" +
+                        "define ACTOR \"Z\" { \"zero\" is 0 \"x\" is 5 starts with { \"s\" } }",
+                    3);
+  ASSERT_TRUE(r->scene) << r->errors();
+  const auto column = [](const std::string& line) { return std::to_string(line.find('/') + 1); };
+  // Run by the body every step and by the script six times, each place is said once.
+  EXPECT_EQ(r->find({"warning", "division by zero"}).size(), 2u);
+  EXPECT_EQ(r->find({"warning", "division by zero at line 1, column " + column(nod) + " "}).size(),
+            1u);
+  EXPECT_EQ(r->find({"warning", "division by zero at line 4, column " + column(set) + " "}).size(),
+            1u);
+  EXPECT_FALSE(r->find({"\"property\":\"x\"", "\"value\":0"}).empty());
+  EXPECT_TRUE(r->find({"\"property\":\"x\"", "\"value\":5"}).empty());
+}
+
 TEST(Stage, AScriptThatRepeatsWithoutWaitingCannotHangTheStage) {
   auto r = run_text(
       "define SCRIPT \"spin\" { { repeat } } define ACTOR \"Z\" { starts with { \"spin\" } }", 1);
