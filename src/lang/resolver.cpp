@@ -892,76 +892,83 @@ class Resolver {
 
   Id compile_condition(const ast::Condition& c) {
     Condition out;
-    out.negated = c.negated;
     switch (c.kind) {
       case ast::ConditionKind::both:
-      case ast::ConditionKind::either:
-        out.kind = c.kind == ast::ConditionKind::both ? ConditionKind::both : ConditionKind::either;
-        out.a = compile_condition(*c.operands[0]);
-        out.b = compile_condition(*c.operands[1]);
+      case ast::ConditionKind::either: {
+        Id a = compile_condition(*c.operands[0]);
+        Id b = compile_condition(*c.operands[1]);
+        if (c.kind == ast::ConditionKind::both) {
+          out.what = Condition::Both{a, b};
+        } else {
+          out.what = Condition::Either{a, b};
+        }
         break;
+      }
       case ast::ConditionKind::negation:
-        out.kind = ConditionKind::negation;
-        out.a = compile_condition(*c.operands[0]);
+        out.what = Condition::Not{compile_condition(*c.operands[0])};
         break;
       case ast::ConditionKind::value:
         if (c.left->kind == ast::ExprKind::text && natives_) {
           const auto& names = natives_->conditions;
           auto found = std::find(names.begin(), names.end(), c.left->name.text);
           if (found != names.end()) {
-            out.kind = ConditionKind::native;
-            out.a = static_cast<Id>(found - names.begin());
+            out.what = Condition::Native{static_cast<Id>(found - names.begin())};
             break;
           }
         }
-        out.kind = ConditionKind::value;
-        out.left = compile_value(*c.left);
+        out.what = Condition::Plain{compile_value(*c.left)};
         break;
-      case ast::ConditionKind::is_tag:
-        out.kind = ConditionKind::is_tag;
-        out.left = compile_value(*c.left);
-        out.tag = property_name(c.tag);
-        out.tag_slot = scene_.slot_of(out.tag);
-        reads_.push_back({out.tag, c.tag.pos});
-        break;
-      case ast::ConditionKind::is_done: {
-        out.kind = ConditionKind::is_done;
-        out.done = find_runnable(c.tag);
+      case ast::ConditionKind::is_tag: {
+        Condition::Tag tag;
+        tag.negated = c.negated;
+        tag.subject = compile_value(*c.left);
+        tag.fast_subject = operand_of(tag.subject);
+        tag.tag = property_name(c.tag);
+        tag.slot = scene_.slot_of(tag.tag);
+        reads_.push_back({tag.tag, c.tag.pos});
+        out.what = std::move(tag);
         break;
       }
-      case ast::ConditionKind::compare:
+      case ast::ConditionKind::is_done:
+        out.what = Condition::Done{c.negated, find_runnable(c.tag)};
+        break;
+      case ast::ConditionKind::compare: {
+        Condition::Compare compare;
+        compare.negated = c.negated;
         switch (c.comparison) {
           case ast::Comparison::equals:
-            out.kind = ConditionKind::equals;
+            compare.comparison = Comparison::equals;
             break;
           case ast::Comparison::greater_than:
-            out.kind = ConditionKind::greater_than;
+            compare.comparison = Comparison::greater_than;
             break;
           case ast::Comparison::less_than:
-            out.kind = ConditionKind::less_than;
+            compare.comparison = Comparison::less_than;
             break;
           case ast::Comparison::between:
-            out.kind = ConditionKind::between;
+            compare.comparison = Comparison::between;
             break;
         }
-        out.left = compile_value(*c.left);
-        out.right = compile_value(*c.right);
-        if (c.right_high) out.right_high = compile_value(*c.right_high);
+        compare.left = compile_value(*c.left);
+        compare.right = compile_value(*c.right);
+        if (c.right_high) compare.right_high = compile_value(*c.right_high);
         // `to within s` is the spread on the side that the comparison leaves finite.
         if (c.spread.both) {
-          if (out.kind != ConditionKind::less_than)
-            out.spread_below = compile_value(*c.spread.both);
-          if (out.kind != ConditionKind::greater_than)
-            out.spread_above = compile_value(*c.spread.both);
+          if (compare.comparison != Comparison::less_than)
+            compare.spread_below = compile_value(*c.spread.both);
+          if (compare.comparison != Comparison::greater_than)
+            compare.spread_above = compile_value(*c.spread.both);
         }
-        if (c.spread.below) out.spread_below = compile_value(*c.spread.below);
-        if (c.spread.above) out.spread_above = compile_value(*c.spread.above);
+        if (c.spread.below) compare.spread_below = compile_value(*c.spread.below);
+        if (c.spread.above) compare.spread_above = compile_value(*c.spread.above);
+        compare.fast_left = operand_of(compare.left);
+        compare.fast_right = operand_of(compare.right);
+        compare.fast_below = operand_of(compare.spread_below);
+        compare.fast_above = operand_of(compare.spread_above);
+        out.what = std::move(compare);
         break;
+      }
     }
-    out.fast_left = operand_of(out.left);
-    out.fast_right = operand_of(out.right);
-    out.fast_below = operand_of(out.spread_below);
-    out.fast_above = operand_of(out.spread_above);
     return push(scene_.conditions, std::move(out));
   }
 

@@ -3,6 +3,7 @@
 
 #include <optional>
 
+#include "base/overloaded.h"
 #include "lang/scene.h"
 
 namespace improv::lang {
@@ -15,25 +16,31 @@ namespace {
 // Past `depth` nested conditions, assumed.
 bool has_effects(const Scene& scene, Id id, int depth) {
   if (id >= scene.conditions.size() || depth > 64) return true;
-  const Condition& c = scene.conditions[id];
-  switch (c.kind) {
-    case ConditionKind::native:
-      return true;
-    case ConditionKind::both:
-    case ConditionKind::either:
-      return has_effects(scene, c.a, depth + 1) || has_effects(scene, c.b, depth + 1);
-    case ConditionKind::negation:
-      return has_effects(scene, c.a, depth + 1);
-    default:
-      break;
-  }
-  for (const Program* program :
-       {&c.left, &c.right, &c.right_high, &c.spread_below, &c.spread_above}) {
-    for (const Instruction& in : program->code) {
+  auto calls = [](const Program& program) {
+    for (const Instruction& in : program.code) {
       if (info(in.op).effects) return true;
     }
-  }
-  return false;
+    return false;
+  };
+  return std::visit(
+      Overloaded{
+          [](const Condition::Native&) { return true; },
+          [&](const Condition::Both& c) {
+            return has_effects(scene, c.a, depth + 1) || has_effects(scene, c.b, depth + 1);
+          },
+          [&](const Condition::Either& c) {
+            return has_effects(scene, c.a, depth + 1) || has_effects(scene, c.b, depth + 1);
+          },
+          [&](const Condition::Not& c) { return has_effects(scene, c.operand, depth + 1); },
+          [&](const Condition::Plain& c) { return calls(c.value); },
+          [&](const Condition::Compare& c) {
+            return calls(c.left) || calls(c.right) || calls(c.right_high) ||
+                   calls(c.spread_below) || calls(c.spread_above);
+          },
+          [&](const Condition::Tag& c) { return calls(c.subject); },
+          [](const Condition::Done&) { return false; },
+      },
+      scene.conditions[id].what);
 }
 
 // The flat form of an operand that is a number or a property of me, it or a named object.
@@ -69,25 +76,27 @@ RuleNode leaf(const Scene& scene, Id id) {
   RuleNode node;
   node.condition = id;
   if (id >= scene.conditions.size()) return node;
-  const Condition& c = scene.conditions[id];
-  node.negated = c.negated;
-  if (c.kind == ConditionKind::equals || c.kind == ConditionKind::greater_than ||
-      c.kind == ConditionKind::less_than) {
-    auto left = rule_operand(c.fast_left, c.left);
-    auto right = rule_operand(c.fast_right, c.right);
-    auto below = rule_operand(c.fast_below, c.spread_below);
-    auto above = rule_operand(c.fast_above, c.spread_above);
-    if (c.left.empty() || c.right.empty() || !left || !right || !below || !above) return node;
+  const Condition& condition = scene.conditions[id];
+  if (const auto* c = std::get_if<Condition::Compare>(&condition.what);
+      c && c->comparison != Comparison::between) {
+    auto left = rule_operand(c->fast_left, c->left);
+    auto right = rule_operand(c->fast_right, c->right);
+    auto below = rule_operand(c->fast_below, c->spread_below);
+    auto above = rule_operand(c->fast_above, c->spread_above);
+    if (c->left.empty() || c->right.empty() || !left || !right || !below || !above) return node;
     node.kind = RuleNode::Kind::compare;
-    node.comparison = c.kind;
+    node.comparison = c->comparison;
+    node.negated = c->negated;
     node.left = *left, node.right = *right, node.below = *below, node.above = *above;
-  } else if (c.kind == ConditionKind::is_tag && c.fast_left.kind == Operand::Kind::subject) {
-    Operand owner = c.fast_left;
+  } else if (const auto* t = std::get_if<Condition::Tag>(&condition.what);
+             t && t->fast_subject.kind == Operand::Kind::subject) {
+    Operand owner = t->fast_subject;
     owner.kind = Operand::Kind::property;
-    owner.slot = c.tag_slot;
-    auto left = rule_operand(owner, c.left);
-    if (!left || c.left.empty()) return node;
+    owner.slot = t->slot;
+    auto left = rule_operand(owner, t->subject);
+    if (!left || t->subject.empty()) return node;
     node.kind = RuleNode::Kind::is_tag;
+    node.negated = t->negated;
     node.left = *left;
   }
   return node;
@@ -95,21 +104,35 @@ RuleNode leaf(const Scene& scene, Id id) {
 
 // Appends the postfix nodes that judge condition `id`; returns the stack of truths they need.
 std::uint32_t append(const Scene& scene, Id id, std::vector<RuleNode>& nodes) {
-  const Condition* c = id < scene.conditions.size() ? &scene.conditions[id] : nullptr;
-  bool compound = c && (c->kind == ConditionKind::both || c->kind == ConditionKind::either ||
-                        c->kind == ConditionKind::negation);
-  if (!compound || has_effects(scene, id, 0)) {
+  // A compound condition's operands, and the node that joins them; none for a leaf.
+  Id a = kNoId, b = kNoId;
+  RuleNode join;
+  join.condition = id;
+  if (id < scene.conditions.size()) {
+    std::visit(Overloaded{
+                   [&](const Condition::Both& c) {
+                     a = c.a, b = c.b;
+                     join.kind = RuleNode::Kind::both;
+                   },
+                   [&](const Condition::Either& c) {
+                     a = c.a, b = c.b;
+                     join.kind = RuleNode::Kind::either;
+                   },
+                   [&](const Condition::Not& c) {
+                     a = c.operand;
+                     join.kind = RuleNode::Kind::negation;
+                   },
+                   [](const auto&) {},
+               },
+               scene.conditions[id].what);
+  }
+  if (join.kind == RuleNode::Kind::condition || has_effects(scene, id, 0)) {
     nodes.push_back(leaf(scene, id));
     return 1;
   }
-  std::uint32_t depth = append(scene, c->a, nodes);
-  if (c->kind != ConditionKind::negation) depth = std::max(depth, 1 + append(scene, c->b, nodes));
-  RuleNode node;
-  node.condition = id;
-  node.kind = c->kind == ConditionKind::both     ? RuleNode::Kind::both
-              : c->kind == ConditionKind::either ? RuleNode::Kind::either
-                                                 : RuleNode::Kind::negation;
-  nodes.push_back(node);
+  std::uint32_t depth = append(scene, a, nodes);
+  if (join.kind != RuleNode::Kind::negation) depth = std::max(depth, 1 + append(scene, b, nodes));
+  nodes.push_back(join);
   return depth;
 }
 

@@ -113,19 +113,8 @@ struct PropertyInit {
 
 // --- conditions (Appendix B) ---------------------------------------------------------------
 
-enum class ConditionKind : std::uint8_t {
-  equals,
-  greater_than,
-  less_than,
-  between,
-  is_tag,
-  is_done,
-  value,
-  both,
-  either,
-  negation,
-  native,  // a native condition: Condition::a is its index in Natives::conditions
-};
+// How a comparison judges its input against its target (Appendix B).
+enum class Comparison : std::uint8_t { equals, greater_than, less_than, between };
 
 // A program that is a single number or a single read of a property without an argument, kept
 // flat so decision rules can judge a candidate without running a program (the hot path).
@@ -140,20 +129,59 @@ struct Operand {
 // The operand form of `program` (Kind::other when it is anything else).
 Operand operand_of(const Program& program);
 
+// A condition, compiled: one struct per kind. mind::truth judges any of them; decision rules
+// compile theirs flat as well (RuleCode), from the Compare and Tag conditions' operands.
 struct Condition {
-  ConditionKind kind = ConditionKind::value;
-  Operand fast_left, fast_right, fast_below, fast_above;  // left, right, spreads as operands
-  bool negated = false;                                   // not equals, is not greater than, ...
-  Program left;          // compare: input; is_tag: subject; value: the value
-  Program right;         // target value (between: range low)
-  Program right_high;    // between: range high
-  Program spread_below;  // empty: the default of Appendix B for this comparison
-  Program spread_above;
-  Symbol tag;                            // is_tag
-  std::uint32_t tag_slot = 0xffffffffu;  // Scene::slot_of(tag)
-  ObjectRef done;                        // is_done: an action or script
-  Id a = kNoId, b = kNoId;               // both, either, negation: operands in Scene::conditions
+  // A plain value used as a condition: its number, unclamped (so that a property can be a
+  // decision factor); 0 for nothing, 1 for a text or an object.
+  struct Plain {
+    Program value;
+  };
+  // `L equals R`, `L is greater than R`, `L is less than R`, `L is between R and H`, each
+  // `to within S` or not.
+  struct Compare {
+    Comparison comparison = Comparison::equals;
+    bool negated = false;  // not equals, is not greater than, ...
+    Program left;          // the input
+    Program right;         // the target value (between: the range's low end)
+    Program right_high;    // between: the range's high end
+    Program spread_below;  // empty: the default of Appendix B for this comparison
+    Program spread_above;
+    Operand fast_left, fast_right, fast_below, fast_above;  // left, right, spreads as operands
+  };
+  // `S is "tag"`: the truth of S's property of that name.
+  struct Tag {
+    bool negated = false;  // is not "tag"
+    Program subject;
+    Operand fast_subject;  // subject as an operand
+    Symbol tag;
+    std::uint32_t slot = 0xffffffffu;  // Scene::slot_of(tag)
+  };
+  // `X is done`: the actor's latest instance of X has ended.
+  struct Done {
+    bool negated = false;  // is not done
+    ObjectRef what;        // an action or script
+  };
+  // `A and B`: the lesser truth; operands in Scene::conditions.
+  struct Both {
+    Id a = kNoId, b = kNoId;
+  };
+  // `A or B`: the greater truth.
+  struct Either {
+    Id a = kNoId, b = kNoId;
+  };
+  // `not A`: 1 - its truth.
+  struct Not {
+    Id operand = kNoId;
+  };
+  // A condition a C++ program added (lang::Natives), by name.
+  struct Native {
+    Id index = kNoId;  // in Natives::conditions
+  };
+
+  std::variant<Plain, Compare, Tag, Done, Both, Either, Not, Native> what;
 };
+static_assert(std::is_default_constructible_v<Condition>, "Scene::truncate resizes the conditions");
 
 // --- choices -------------------------------------------------------------------------------
 
@@ -354,10 +382,10 @@ struct RuleNode {
     negation,   // 1 - the truth on top, clamped to [0, 1] first
   };
   Kind kind = Kind::condition;
-  ConditionKind comparison = ConditionKind::equals;  // compare
-  bool negated = false;                              // compare, is_tag
-  Id condition = kNoId;                              // the condition this node judges
-  RuleOperand left, right, below, above;             // compare; is_tag: left. Absent spreads are 0
+  Comparison comparison = Comparison::equals;  // compare
+  bool negated = false;                        // compare, is_tag
+  Id condition = kNoId;                        // the condition this node judges
+  RuleOperand left, right, below, above;       // compare; is_tag: left. Absent spreads are 0
 };
 
 // The stack of truths a compiled condition needs at most; deeper conditions are one

@@ -243,9 +243,9 @@ void leaf_column(const lang::RuleNode& node, const Judged& judged, const Reads& 
   switch (node.kind) {
     case lang::RuleNode::Kind::compare:
       switch (node.comparison) {
-        case lang::ConditionKind::greater_than:
+        case lang::Comparison::greater_than:
           return compare_column<FuzzyComparison::greater_than>(node, judged, reads, out);
-        case lang::ConditionKind::less_than:
+        case lang::Comparison::less_than:
           return compare_column<FuzzyComparison::less_than>(node, judged, reads, out);
         default:
           return compare_column<FuzzyComparison::equals>(node, judged, reads, out);
@@ -409,9 +409,9 @@ inline bool number_of(const lang::RuleOperand& operand, const One& one, double& 
   }
   FuzzyTarget target{b, b, std::max(0.0, low), std::max(0.0, high)};
   switch (node.comparison) {
-    case lang::ConditionKind::greater_than:
+    case lang::Comparison::greater_than:
       return fuzzy_compare(FuzzyComparison::greater_than, node.negated, a, target);
-    case lang::ConditionKind::less_than:
+    case lang::Comparison::less_than:
       return fuzzy_compare(FuzzyComparison::less_than, node.negated, a, target);
     default:
       return fuzzy_compare(FuzzyComparison::equals, node.negated, a, target);

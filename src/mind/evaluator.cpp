@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "base/overloaded.h"
 #include "mind/decision.h"
 #include "mind/fuzzy.h"
 
@@ -177,28 +178,28 @@ inline bool fast_number(const lang::Operand& operand, const Context& context, do
   return true;
 }
 
-FuzzyComparison comparison_of(lang::ConditionKind kind) {
-  if (kind == lang::ConditionKind::greater_than) return FuzzyComparison::greater_than;
-  if (kind == lang::ConditionKind::less_than) return FuzzyComparison::less_than;
+FuzzyComparison comparison_of(lang::Comparison comparison) {
+  if (comparison == lang::Comparison::greater_than) return FuzzyComparison::greater_than;
+  if (comparison == lang::Comparison::less_than) return FuzzyComparison::less_than;
   return FuzzyComparison::equals;
 }
 
 // A comparison of numbers that are all flat operands, or false (the hot path of rules).
-inline bool fast_compare(const lang::Condition& c, const Context& context, double& y) {
+inline bool fast_compare(const lang::Condition::Compare& c, const Context& context, double& y) {
   double a, b, below = 0, above = 0;
-  if (c.kind == lang::ConditionKind::between || !fast_number(c.fast_left, context, a) ||
+  if (c.comparison == lang::Comparison::between || !fast_number(c.fast_left, context, a) ||
       !fast_number(c.fast_right, context, b) ||
       (!c.spread_below.empty() && !fast_number(c.fast_below, context, below)) ||
       (!c.spread_above.empty() && !fast_number(c.fast_above, context, above))) {
     return false;
   }
-  y = fuzzy_compare(comparison_of(c.kind), c.negated, a,
+  y = fuzzy_compare(comparison_of(c.comparison), c.negated, a,
                     {b, b, std::max(0.0, below), std::max(0.0, above)});
   return true;
 }
 
-double compare(const lang::Condition& c, Context& context) {
-  FuzzyComparison comparison = comparison_of(c.kind);
+double compare(const lang::Condition::Compare& c, Context& context) {
+  FuzzyComparison comparison = comparison_of(c.comparison);
   double below = 0, above = 0;
   Value left = evaluate(c.left, context);
   Value right = evaluate(c.right, context);
@@ -223,7 +224,7 @@ double compare(const lang::Condition& c, Context& context) {
     return c.negated ? 1 - same : same;
   }
   FuzzyTarget target{right.as_number(), right.as_number(), below, above};
-  if (c.kind == lang::ConditionKind::between) {
+  if (c.comparison == lang::Comparison::between) {
     target.high = evaluate(c.right_high, context).as_number();
   }
   return fuzzy_compare(comparison, c.negated, left.as_number(), target);
@@ -232,48 +233,50 @@ double compare(const lang::Condition& c, Context& context) {
 }  // namespace
 
 double truth(Id id, Context& context) {
-  const lang::Condition& c = context.world.scene().conditions[id];
-  switch (c.kind) {
-    case lang::ConditionKind::both:
-      return std::min(truth(c.a, context), truth(c.b, context));
-    case lang::ConditionKind::either:
-      return std::max(truth(c.a, context), truth(c.b, context));
-    case lang::ConditionKind::negation:
-      return 1 - std::clamp(truth(c.a, context), 0.0, 1.0);
-    case lang::ConditionKind::value: {
-      Value v = evaluate(c.left, context);
-      return v.kind == Value::Kind::number ? v.number : v.kind == Value::Kind::nothing ? 0 : 1;
-    }
-    case lang::ConditionKind::is_tag: {
-      if (c.fast_left.kind == lang::Operand::Kind::subject) {
-        ObjectRef owner = resolve(c.fast_left.owner, context);
-        if (const Value* cell = context.table().find(owner, c.tag_slot)) {
-          double y = std::clamp(cell->as_number(), 0.0, 1.0);
-          return c.negated ? 1 - y : y;
-        }
-      }
-      Value subject = evaluate(c.left, context);
-      double y = 0;
-      if (subject.kind == Value::Kind::object) {
-        const Value* cell = context.table().find(subject.object(), c.tag_slot);
-        Value tag =
-            cell ? *cell : context.world.property({subject.object(), c.tag, {}}, context.me);
-        y = std::clamp(tag.as_number(), 0.0, 1.0);
-      }
-      return c.negated ? 1 - y : y;
-    }
-    case lang::ConditionKind::native:
-      return context.world.native_condition(c.a, context.me, context.it);
-    case lang::ConditionKind::is_done: {
-      double y = context.world.done(context.me, c.done) ? 1 : 0;
-      return c.negated ? 1 - y : y;
-    }
-    default: {
-      double y;
-      if (fast_compare(c, context, y)) return y;
-      return compare(c, context);
-    }
-  }
+  using C = lang::Condition;
+  return std::visit(
+      Overloaded{
+          [&](const C::Both& c) { return std::min(truth(c.a, context), truth(c.b, context)); },
+          [&](const C::Either& c) { return std::max(truth(c.a, context), truth(c.b, context)); },
+          [&](const C::Not& c) { return 1 - std::clamp(truth(c.operand, context), 0.0, 1.0); },
+          [&](const C::Plain& c) {
+            Value v = evaluate(c.value, context);
+            return v.kind == Value::Kind::number    ? v.number
+                   : v.kind == Value::Kind::nothing ? 0
+                                                    : 1;
+          },
+          [&](const C::Tag& c) {
+            if (c.fast_subject.kind == lang::Operand::Kind::subject) {
+              ObjectRef owner = resolve(c.fast_subject.owner, context);
+              if (const Value* cell = context.table().find(owner, c.slot)) {
+                double y = std::clamp(cell->as_number(), 0.0, 1.0);
+                return c.negated ? 1 - y : y;
+              }
+            }
+            Value subject = evaluate(c.subject, context);
+            double y = 0;
+            if (subject.kind == Value::Kind::object) {
+              const Value* cell = context.table().find(subject.object(), c.slot);
+              Value tag =
+                  cell ? *cell : context.world.property({subject.object(), c.tag, {}}, context.me);
+              y = std::clamp(tag.as_number(), 0.0, 1.0);
+            }
+            return c.negated ? 1 - y : y;
+          },
+          [&](const C::Native& c) {
+            return context.world.native_condition(c.index, context.me, context.it);
+          },
+          [&](const C::Done& c) {
+            double y = context.world.done(context.me, c.what) ? 1 : 0;
+            return c.negated ? 1 - y : y;
+          },
+          [&](const C::Compare& c) {
+            double y;
+            if (fast_compare(c, context, y)) return y;
+            return compare(c, context);
+          },
+      },
+      context.world.scene().conditions[id].what);
 }
 
 }  // namespace improv::mind

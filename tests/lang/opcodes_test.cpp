@@ -92,14 +92,21 @@ std::vector<std::pair<const Program*, bool>> programs_of(const Scene& scene) {
     if (action.moves_to) out.push_back({&*action.moves_to, false});
     if (action.turns_toward) out.push_back({&*action.turns_toward, false});
   }
-  for (const Condition& c : scene.conditions) {
-    for (const Program* p : {&c.left, &c.right, &c.right_high, &c.spread_below, &c.spread_above}) {
-      out.push_back({p, false});
-    }
-  }
   const auto add = [&](std::initializer_list<const Program*> programs) {
     for (const Program* p : programs) out.push_back({p, false});
   };
+  for (const Condition& c : scene.conditions) {
+    std::visit(Overloaded{
+                   [&](const Condition::Plain& plain) { add({&plain.value}); },
+                   [&](const Condition::Compare& compare) {
+                     add({&compare.left, &compare.right, &compare.right_high, &compare.spread_below,
+                          &compare.spread_above});
+                   },
+                   [&](const Condition::Tag& tag) { add({&tag.subject}); },
+                   [](const auto&) {},
+               },
+               c.what);
+  }
   for (const Command& c : scene.commands) {
     std::visit(Overloaded{
                    [&](const Command::Run& r) {

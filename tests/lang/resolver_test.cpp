@@ -268,12 +268,18 @@ TEST(Resolver, ToWithinSetsTheFiniteSideOfGreaterAndLessThan) {
       ".3 } } }");
   const Scene& scene = ok(*l);
   ASSERT_EQ(scene.conditions.size(), 3u);
-  EXPECT_FALSE(scene.conditions[0].spread_below.empty());
-  EXPECT_TRUE(scene.conditions[0].spread_above.empty());
-  EXPECT_TRUE(scene.conditions[1].spread_below.empty());
-  EXPECT_FALSE(scene.conditions[1].spread_above.empty());
-  EXPECT_FALSE(scene.conditions[2].spread_below.empty());
-  EXPECT_FALSE(scene.conditions[2].spread_above.empty());
+  auto compare = [&](std::size_t i) -> const Condition::Compare& {
+    return std::get<Condition::Compare>(scene.conditions[i].what);
+  };
+  EXPECT_EQ(compare(0).comparison, Comparison::greater_than);
+  EXPECT_FALSE(compare(0).spread_below.empty());
+  EXPECT_TRUE(compare(0).spread_above.empty());
+  EXPECT_EQ(compare(1).comparison, Comparison::less_than);
+  EXPECT_TRUE(compare(1).spread_below.empty());
+  EXPECT_FALSE(compare(1).spread_above.empty());
+  EXPECT_EQ(compare(2).comparison, Comparison::equals);
+  EXPECT_FALSE(compare(2).spread_below.empty());
+  EXPECT_FALSE(compare(2).spread_above.empty());
 }
 
 TEST(Resolver, ABufferMustShareTheGroupOfTheActionItBuffers) {
