@@ -130,14 +130,14 @@ std::uint32_t Skeleton::find_dof(Symbol name, lang::DofKind kind) const {
   if (kind == lang::DofKind::deform) {
     for (std::size_t d = 0; d < deform_names_.size(); ++d) {
       if (deform_names_[d] == name) {
-        return static_cast<std::uint32_t>(kDofsPerPart * part_count() + d);
+        return static_cast<std::uint32_t>(first_deform_dof(part_count()) + d);
       }
     }
     return kNoIndex;
   }
   std::uint32_t part = find_part(name);
   if (part == kNoIndex) return kNoIndex;
-  return part * kDofsPerPart + static_cast<std::uint32_t>(kind);
+  return part_dof(part, static_cast<std::uint32_t>(kind));
 }
 
 void forward_kinematics(const Skeleton& skeleton, std::span<const Mat3> local, Vec3f root_offset,

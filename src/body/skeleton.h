@@ -39,6 +39,30 @@ namespace improv::body {
 inline constexpr std::uint32_t kNoIndex = 0xffffffffu;
 inline constexpr std::uint32_t kDofsPerPart = 6;
 
+// The DOF layout above, written once: every layer finds a part's DOFs through these.
+// `axis` counts a part's DOFs in lang::DofKind's order: 0 pitch, 1 roll, 2 yaw, 3 x, 4 y, 5 z.
+inline constexpr std::uint32_t kFirstPositionAxis = 3;
+inline constexpr std::uint32_t part_dof(std::size_t part, std::uint32_t axis) {
+  return kDofsPerPart * static_cast<std::uint32_t>(part) + axis;
+}
+// The part's pitch, roll, yaw are rotation_dof(part) + 0, 1, 2; its x, y, z position_dof + 0, 1, 2.
+inline constexpr std::uint32_t rotation_dof(std::size_t part) { return part_dof(part, 0); }
+inline constexpr std::uint32_t position_dof(std::size_t part) {
+  return part_dof(part, kFirstPositionAxis);
+}
+// The part a part's DOF belongs to, and which of its six it is.
+inline constexpr std::uint32_t part_of_dof(std::size_t dof) {
+  return static_cast<std::uint32_t>(dof / kDofsPerPart);
+}
+inline constexpr std::uint32_t axis_of_dof(std::size_t dof) {
+  return static_cast<std::uint32_t>(dof % kDofsPerPart);
+}
+// The first deformation's DOF in a model of `part_count` parts (the deformations follow the
+// parts' DOFs).
+inline constexpr std::size_t first_deform_dof(std::size_t part_count) {
+  return kDofsPerPart * part_count;
+}
+
 struct Vec3f {
   float x = 0, y = 0, z = 0;
 };
@@ -103,7 +127,13 @@ class Skeleton {
 
   std::size_t part_count() const { return parents_.size(); }
   std::size_t dof_count() const { return dof_names_.size(); }
-  std::size_t deform_count() const { return dof_count() - kDofsPerPart * part_count(); }
+  std::size_t deform_count() const { return dof_count() - first_deform_dof(part_count()); }
+  // Whether `dof` belongs to a part (not a deformation), and whether it is one of a part's
+  // positions (x, y, z: the IK DOFs) rather than its rotations.
+  bool is_part_dof(std::size_t dof) const { return dof < first_deform_dof(part_count()); }
+  bool is_position_dof(std::size_t dof) const {
+    return is_part_dof(dof) && !is_rotation(axis_of_dof(dof));
+  }
   // Parent of `part`, kNoIndex for the root (part 0). Parents come before their children.
   std::uint32_t parent(std::size_t part) const { return parents_[part]; }
   std::uint32_t child_count(std::size_t part) const { return child_counts_[part]; }
@@ -125,7 +155,8 @@ class Skeleton {
   std::uint32_t find_dof(Symbol name, lang::DofKind kind) const;
   std::uint32_t find_part(Symbol name) const;
 
-  static bool is_rotation(std::size_t dof_in_part) { return dof_in_part < 3; }
+  // Whether a part's DOF `axis` (axis_of_dof) is a rotation (pitch, roll, yaw).
+  static bool is_rotation(std::size_t axis) { return axis < kFirstPositionAxis; }
 
  private:
   std::vector<Symbol> part_names_;

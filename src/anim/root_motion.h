@@ -1,0 +1,48 @@
+#pragma once
+// Where one body's root goes (locomotion.h's closed forms, and which actions drive them): at most
+// one walk (`moves to`), one turn (`turns toward`) and the user's steering. Part of the body's
+// state (body_state.h); the selection state machine (selection.h) starts and stops them, and
+// this file is the one place that knows what stopping each one leaves behind.
+
+#include <cstdint>
+
+#include "anim/action_library.h"
+#include "anim/locomotion.h"
+#include "lang/scene.h"
+
+namespace improv::anim {
+
+struct RootMotion {
+  lang::Vec3 location;  // where the actor stands when no travel moves it
+  Travel travel;
+  bool travelling = false;
+  std::uint32_t traveller = kNone;  // the slot of the walking action
+  Turn turn;
+  std::uint32_t turner = kNone;  // the slot of the turning action
+  Steered steered;               // the user's steering, while it moves
+
+  lang::Vec3 location_at(double t) const {
+    return travelling ? travel.position(t) : steered.moving() ? steered.position(t) : location;
+  }
+  double heading_at(double t) const {
+    return steered.moving() ? steered.heading_at(t) : turn.heading(t);
+  }
+
+  // Ends the walk at time t, leaving the actor where it is then.
+  void stop_travelling(double t);
+  // Ends the turn at time t, facing where it faces then.
+  void stop_turning(double t);
+  // Action `slot` drives the root no more (it ended, or was let go): its walk stops where the
+  // actor is at t; its turn goes on to the heading it eases to, undriven.
+  void let_go(std::uint32_t slot, double t);
+  // Ends steering and any walk or turn at time t, leaving the actor where it is then.
+  void settle(double t);
+  // From `t` on, the user steers (body.h's SteeringEvent), from wherever the actor is.
+  void steer(double t, double speed, double turning);
+  // The walk of action `slot` from where the actor is at t to `target`, turning to face the way.
+  void walk(std::uint32_t slot, double t, lang::Vec3 target, double speed, double ramp);
+  // The turn of action `slot` to face `target`, taking `seconds` (negative: its natural time).
+  void turn_to(std::uint32_t slot, double t, lang::Vec3 target, double seconds);
+};
+
+}  // namespace improv::anim
