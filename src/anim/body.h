@@ -51,8 +51,8 @@ class Body {
   // The body of scene.actors[actor], which must have a model. `seed` decorrelates this actor's
   // noise from every other actor's (the stage derives it from its seed and the actor's name).
   // `like`, another body of the scene, shares what the two have the same and never changes
-  // (the compiled channels of a model playing the same actions), so that a crowd's bodies fit
-  // the caches; it need not outlive this body.
+  // (the compiled action library of a model playing the same groups, else the model's
+  // skeleton), so that a crowd's bodies fit the caches; it need not outlive this body.
   Body(const lang::Scene& scene, lang::Id actor, std::uint64_t seed, const Body* like = nullptr);
   ~Body();
   Body(Body&&) noexcept;

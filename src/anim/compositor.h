@@ -16,11 +16,11 @@
 // What lies behind the back group is the rest pose: 0 for rotations and deformations (so the
 // final value is `value`), and for positional DOFs wherever the rotational pose puts the part
 // (final = value + (1 − coverage) · position_from_rotations): the rule that composites IK DOFs
-// over rotational ones without a jump (anim/body.cpp). The converse, rotations over positions:
-// a group that turns the joints of an IK chain with weight W is, for the positional DOFs of that
-// chain's part, a layer of coverage W whose value is "where the rotations put it", so it scales
-// their value and coverage by (1 − W) before its own layer goes on; a scratch in front of a reach
-// wins, and fades in without a jump.
+// over rotational ones without a jump (anim/kinematics_pass.cpp). The converse, rotations over
+// positions: a group that turns the joints of an IK chain with weight W is, for the positional DOFs
+// of that chain's part, a layer of coverage W whose value is "where the rotations put it", so it
+// scales their value and coverage by (1 − W) before its own layer goes on; a scratch in front of a
+// reach wins, and fades in without a jump.
 
 #include <cstdint>
 #include <span>

@@ -4,6 +4,7 @@ add_executable(improv_anim_tests
   ../body/skeleton_test.cpp
   ../body/ik_test.cpp
   ../body/deformation_test.cpp
+  action_library_test.cpp
   ease_test.cpp
   compositor_test.cpp
   body_test.cpp

@@ -1,4 +1,4 @@
-// Positional DOFs composited over rotational ones (compositor.h, body.cpp): the paper's
+// Positional DOFs composited over rotational ones (compositor.h, kinematics_pass.cpp): the paper's
 // "correctly compositing inverse kinematic DOFs over direct rotational DOFs".
 
 #include <gtest/gtest.h>
