@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "mind/comparison.h"
 #include "mind/fuzzy.h"
 
 namespace improv::mind {
@@ -168,7 +169,8 @@ inline bool number_at(const Source& source, int k, double& out) {
 // kRightEach false) or per candidate, its spreads the same for every candidate.
 template <FuzzyComparison kComparison, bool kLeftEach, bool kRightEach>
 void compare_loop(const lang::RuleNode& node, const Judged& judged, const Reads& reads,
-                  const Source& left, const Source& right, FuzzyTarget target, double* out) {
+                  const Source& left, const Source& right, double below, double above,
+                  double* out) {
   for (int k = 0; k < judged.count; ++k) {
     double a = left.number, b = right.number;
     if ((kLeftEach && !number_at(left, k, a)) || (kRightEach && !number_at(right, k, b)))
@@ -176,8 +178,7 @@ void compare_loop(const lang::RuleNode& node, const Judged& judged, const Reads&
       out[k] = general_truth(node, judged, k, reads);
       continue;
     }
-    target.low = target.high = b;
-    out[k] = fuzzy_compare(kComparison, node.negated, a, target);
+    out[k] = comparison_truth<kComparison>(node.negated, a, b, b, below, above);
   }
 }
 
@@ -196,33 +197,32 @@ void compare_column(const lang::RuleNode& node, const Judged& judged, const Read
       double a, b, low, high;
       if (number_at(left, k, a) && number_at(right, k, b) && number_at(below, k, low) &&
           number_at(above, k, high)) {
-        out[k] = fuzzy_compare(kComparison, node.negated, a,
-                               {b, b, std::max(0.0, low), std::max(0.0, high)});
+        out[k] = comparison_truth<kComparison>(node.negated, a, b, b, low, high);
       } else {
         out[k] = general_truth(node, judged, k, reads);
       }
     }
     return;
   }
-  FuzzyTarget target{0, 0, std::max(0.0, below.number), std::max(0.0, above.number)};
   if (left_each && right_each) {
-    compare_loop<kComparison, true, true>(node, judged, reads, left, right, target, out);
+    compare_loop<kComparison, true, true>(node, judged, reads, left, right, below.number,
+                                          above.number, out);
   } else if (left_each) {
-    compare_loop<kComparison, true, false>(node, judged, reads, left, right, target, out);
+    compare_loop<kComparison, true, false>(node, judged, reads, left, right, below.number,
+                                           above.number, out);
   } else if (right_each) {
-    compare_loop<kComparison, false, true>(node, judged, reads, left, right, target, out);
+    compare_loop<kComparison, false, true>(node, judged, reads, left, right, below.number,
+                                           above.number, out);
   } else {
-    compare_loop<kComparison, false, false>(node, judged, reads, left, right, target, out);
+    compare_loop<kComparison, false, false>(node, judged, reads, left, right, below.number,
+                                            above.number, out);
   }
 }
 
 // `is "tag"` for every candidate: as the flat path of truth() for tags.
 void tag_column(const lang::RuleNode& node, const Judged& judged, const Reads& reads, double* out) {
   const lang::RuleOperand& owner = node.left;
-  auto truth_of = [&](const Value& cell) {
-    double y = std::clamp(cell.as_number(), 0.0, 1.0);
-    return node.negated ? 1 - y : y;
-  };
+  auto truth_of = [&](const Value& cell) { return tag_truth(cell.as_number(), node.negated); };
   if (owner.kind == lang::RuleOperand::Kind::its) {
     for (int k = 0; k < judged.count; ++k) out[k] = truth_of(judged.rows[k][owner.slot]);
     return;
@@ -272,18 +272,18 @@ const double* run_column(const lang::RuleCode& code, lang::RuleCode::Run run, co
       case lang::RuleNode::Kind::both:
         --top;
         for (int k = 0; k < judged.count; ++k) {
-          stack[top][k] = std::min(stack[top][k], stack[top + 1][k]);
+          stack[top][k] = both_truth(stack[top][k], stack[top + 1][k]);
         }
         break;
       case lang::RuleNode::Kind::either:
         --top;
         for (int k = 0; k < judged.count; ++k) {
-          stack[top][k] = std::max(stack[top][k], stack[top + 1][k]);
+          stack[top][k] = either_truth(stack[top][k], stack[top + 1][k]);
         }
         break;
       case lang::RuleNode::Kind::negation:
         for (int k = 0; k < judged.count; ++k) {
-          stack[top][k] = 1 - std::clamp(stack[top][k], 0.0, 1.0);
+          stack[top][k] = negation_truth(stack[top][k]);
         }
         break;
       default:
@@ -407,22 +407,13 @@ inline bool number_of(const lang::RuleOperand& operand, const One& one, double& 
       !number_of(node.below, one, low) || !number_of(node.above, one, high)) {
     return truth(node.condition, one.judged);
   }
-  FuzzyTarget target{b, b, std::max(0.0, low), std::max(0.0, high)};
-  switch (node.comparison) {
-    case lang::Comparison::greater_than:
-      return fuzzy_compare(FuzzyComparison::greater_than, node.negated, a, target);
-    case lang::Comparison::less_than:
-      return fuzzy_compare(FuzzyComparison::less_than, node.negated, a, target);
-    default:
-      return fuzzy_compare(FuzzyComparison::equals, node.negated, a, target);
-  }
+  return comparison_truth(node.comparison, node.negated, a, b, b, low, high);
 }
 
 inline double leaf_truth(const lang::RuleNode& node, One& one) {
   if (node.kind == lang::RuleNode::Kind::is_tag) {
     if (const Value* cell = cell_of(node.left, one)) [[likely]] {
-      double y = std::clamp(cell->as_number(), 0.0, 1.0);
-      return node.negated ? 1 - y : y;
+      return tag_truth(cell->as_number(), node.negated);
     }
     return general_truth(node, one);
   }
@@ -440,14 +431,14 @@ double run_truth(const lang::RuleCode& code, lang::RuleCode::Run run, One& one) 
     switch (node->kind) {
       case lang::RuleNode::Kind::both:
         --top;
-        stack[top] = std::min(stack[top], stack[top + 1]);
+        stack[top] = both_truth(stack[top], stack[top + 1]);
         break;
       case lang::RuleNode::Kind::either:
         --top;
-        stack[top] = std::max(stack[top], stack[top + 1]);
+        stack[top] = either_truth(stack[top], stack[top + 1]);
         break;
       case lang::RuleNode::Kind::negation:
-        stack[top] = 1 - std::clamp(stack[top], 0.0, 1.0);
+        stack[top] = negation_truth(stack[top]);
         break;
       default:
         stack[++top] = leaf_truth(*node, one);

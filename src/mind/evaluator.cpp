@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "base/overloaded.h"
+#include "mind/comparison.h"
 #include "mind/decision.h"
 #include "mind/fuzzy.h"
 
@@ -178,12 +179,6 @@ inline bool fast_number(const lang::Operand& operand, const Context& context, do
   return true;
 }
 
-FuzzyComparison comparison_of(lang::Comparison comparison) {
-  if (comparison == lang::Comparison::greater_than) return FuzzyComparison::greater_than;
-  if (comparison == lang::Comparison::less_than) return FuzzyComparison::less_than;
-  return FuzzyComparison::equals;
-}
-
 // A comparison of numbers that are all flat operands, or false (the hot path of rules).
 inline bool fast_compare(const lang::Condition::Compare& c, const Context& context, double& y) {
   double a, b, below = 0, above = 0;
@@ -193,13 +188,11 @@ inline bool fast_compare(const lang::Condition::Compare& c, const Context& conte
       (!c.spread_above.empty() && !fast_number(c.fast_above, context, above))) {
     return false;
   }
-  y = fuzzy_compare(comparison_of(c.comparison), c.negated, a,
-                    {b, b, std::max(0.0, below), std::max(0.0, above)});
+  y = comparison_truth(c.comparison, c.negated, a, b, b, below, above);
   return true;
 }
 
 double compare(const lang::Condition::Compare& c, Context& context) {
-  FuzzyComparison comparison = comparison_of(c.comparison);
   double below = 0, above = 0;
   Value left = evaluate(c.left, context);
   Value right = evaluate(c.right, context);
@@ -211,23 +204,23 @@ double compare(const lang::Condition::Compare& c, Context& context) {
   // the place itself, so that a wait for it ends within S/2 (LANGUAGE.md §14.4).
   if (left.kind == Value::Kind::position || right.kind == Value::Kind::position) {
     auto a = position_of(left, context), b = position_of(right, context);
-    if (!a || !b) return c.negated ? 1 : 0;
+    if (!a || !b) return crisp_truth(false, c.negated);
     double dx = a->x - b->x, dz = a->z - b->z, dy = a->y - b->y;
     double distance = std::sqrt(dx * dx + dy * dy + dz * dz);
-    FuzzyTarget target = above > 0 ? FuzzyTarget{0, 0, 0, above} : FuzzyTarget{0, kArrivalDistance};
-    return fuzzy_compare(FuzzyComparison::equals, c.negated, distance, target);
+    return above > 0
+               ? comparison_truth<FuzzyComparison::equals>(c.negated, distance, 0, 0, 0, above)
+               : comparison_truth<FuzzyComparison::equals>(c.negated, distance, 0, kArrivalDistance,
+                                                           0, 0);
   }
   // Texts and objects are the same or not.
   if (left.kind == Value::Kind::text || right.kind == Value::Kind::text ||
       left.kind == Value::Kind::object || right.kind == Value::Kind::object) {
-    double same = (left.kind == right.kind && left == right) ? 1 : 0;
-    return c.negated ? 1 - same : same;
+    return crisp_truth(left.kind == right.kind && left == right, c.negated);
   }
-  FuzzyTarget target{right.as_number(), right.as_number(), below, above};
-  if (c.comparison == lang::Comparison::between) {
-    target.high = evaluate(c.right_high, context).as_number();
-  }
-  return fuzzy_compare(comparison, c.negated, left.as_number(), target);
+  const double low = right.as_number();
+  const double high =
+      c.comparison == lang::Comparison::between ? evaluate(c.right_high, context).as_number() : low;
+  return comparison_truth(c.comparison, c.negated, left.as_number(), low, high, below, above);
 }
 
 }  // namespace
@@ -236,9 +229,11 @@ double truth(Id id, Context& context) {
   using C = lang::Condition;
   return std::visit(
       Overloaded{
-          [&](const C::Both& c) { return std::min(truth(c.a, context), truth(c.b, context)); },
-          [&](const C::Either& c) { return std::max(truth(c.a, context), truth(c.b, context)); },
-          [&](const C::Not& c) { return 1 - std::clamp(truth(c.operand, context), 0.0, 1.0); },
+          [&](const C::Both& c) { return both_truth(truth(c.a, context), truth(c.b, context)); },
+          [&](const C::Either& c) {
+            return either_truth(truth(c.a, context), truth(c.b, context));
+          },
+          [&](const C::Not& c) { return negation_truth(truth(c.operand, context)); },
           [&](const C::Plain& c) {
             Value v = evaluate(c.value, context);
             return v.kind == Value::Kind::number    ? v.number
@@ -249,26 +244,21 @@ double truth(Id id, Context& context) {
             if (c.fast_subject.kind == lang::Operand::Kind::subject) {
               ObjectRef owner = resolve(c.fast_subject.owner, context);
               if (const Value* cell = context.table().find(owner, c.slot)) {
-                double y = std::clamp(cell->as_number(), 0.0, 1.0);
-                return c.negated ? 1 - y : y;
+                return tag_truth(cell->as_number(), c.negated);
               }
             }
             Value subject = evaluate(c.subject, context);
-            double y = 0;
-            if (subject.kind == Value::Kind::object) {
-              const Value* cell = context.table().find(subject.object(), c.slot);
-              Value tag =
-                  cell ? *cell : context.world.property({subject.object(), c.tag, {}}, context.me);
-              y = std::clamp(tag.as_number(), 0.0, 1.0);
-            }
-            return c.negated ? 1 - y : y;
+            if (subject.kind != Value::Kind::object) return tag_truth(0, c.negated);
+            const Value* cell = context.table().find(subject.object(), c.slot);
+            Value tag =
+                cell ? *cell : context.world.property({subject.object(), c.tag, {}}, context.me);
+            return tag_truth(tag.as_number(), c.negated);
           },
           [&](const C::Native& c) {
             return context.world.native_condition(c.index, context.me, context.it);
           },
           [&](const C::Done& c) {
-            double y = context.world.done(context.me, c.what) ? 1 : 0;
-            return c.negated ? 1 - y : y;
+            return crisp_truth(context.world.done(context.me, c.what), c.negated);
           },
           [&](const C::Compare& c) {
             double y;
