@@ -304,6 +304,24 @@ TEST(Stage, ADivisionByZeroGivesZeroWithOneWarningForEachPlace) {
   EXPECT_TRUE(r->find({"\"property\":\"x\"", "\"value\":5"}).empty());
 }
 
+// Author trial: div-by-zero-silent. `wait 1 / my "zero" seconds` waits 0 seconds, and both
+// divisions are said where they are.
+TEST(Stage, AWaitOfADivisionByZeroWaitsNoTimeAndSaysWhere) {
+  auto r = run_text(
+      "define ACTOR \"Otto\" { \"zero\" is 0 starts with { \"Breaking\" } }\n"
+      "define ACTION \"Reach\" { R_UP_ARM 0:30 0 0 { 1 / my \"zero\" 0 0 } }\n"
+      "define SCRIPT \"Breaking\" { { \"Reach\" } { wait 1 / my \"zero\" seconds } { say \"after\" "
+      "} "
+      "}",
+      1);
+  ASSERT_TRUE(r->scene) << r->errors();
+  EXPECT_EQ(r->find({"warning", "division by zero at line 2, column 47 "}).size(), 1u);
+  EXPECT_EQ(r->find({"warning", "division by zero at line 3, column 49 "}).size(), 1u);
+  const auto said = r->find({"\"event\":\"say\""});
+  ASSERT_EQ(said.size(), 1u);
+  EXPECT_LE(time_of(said[0]), 2.0 / 60);
+}
+
 TEST(Stage, AScriptThatRepeatsWithoutWaitingCannotHangTheStage) {
   auto r = run_text(
       "define SCRIPT \"spin\" { { repeat } } define ACTOR \"Z\" { starts with { \"spin\" } }", 1);
