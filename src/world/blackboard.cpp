@@ -61,26 +61,7 @@ Blackboard::Blackboard(const lang::Scene& scene)
 
 const Value* Blackboard::cell(const PropertyKey& key) const {
   if (key.argument.kind != lang::ObjectKind::none) return nullptr;
-  std::uint32_t slot = scene_.slot_of(key.name);
-  if (slot >= slots_) return nullptr;
-  std::size_t row;
-  switch (key.owner.kind) {
-    case lang::ObjectKind::actor:
-      row = row_base_[0];
-      break;
-    case lang::ObjectKind::action:
-      row = row_base_[1];
-      break;
-    case lang::ObjectKind::script:
-      row = row_base_[2];
-      break;
-    case lang::ObjectKind::place:
-      row = row_base_[3];
-      break;
-    default:
-      return nullptr;
-  }
-  return &dense_[(row + key.owner.id) * slots_ + slot];
+  return table().find(key.owner, scene_.slot_of(key.name));
 }
 
 Value* Blackboard::cell(const PropertyKey& key) {
