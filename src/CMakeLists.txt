@@ -67,3 +67,16 @@ if(NOT IMPROV_FUZZ)
   add_library(improv_server server/viewer_server.cpp)
   target_link_libraries(improv_server PUBLIC improv_server_core PRIVATE Threads::Threads)
 endif()
+
+# The net layer: everything NATS, over nats.c (Debian's libnats-dev), which no other layer sees.
+if(NOT IMPROV_FUZZ)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(NATS REQUIRED IMPORTED_TARGET libnats)
+  add_library(improv_net
+    net/status.cpp
+    net/connection.cpp
+    net/key_value.cpp
+  )
+  target_include_directories(improv_net PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(improv_net PRIVATE PkgConfig::NATS Threads::Threads)
+endif()

@@ -31,6 +31,7 @@ gtest_discover_tests(improv_tests DISCOVERY_TIMEOUT 60)
 # The animation engine's tests are one executable of their own (tests/anim/CMakeLists.txt).
 add_subdirectory(anim)
 add_subdirectory(server)
+add_subdirectory(net)
 
 # Style is never a review topic: every C++ file must be as clang-format (.clang-format) writes it.
 find_program(CLANG_FORMAT clang-format REQUIRED)

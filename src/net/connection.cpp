@@ -1,0 +1,477 @@
+#include "net/connection.h"
+
+#include <nats/nats.h>
+
+#include <charconv>
+#include <memory>
+#include <string>
+#include <type_traits>
+#include <utility>
+
+#include "net/connection_state.h"
+#include "net/nats_error.h"
+
+namespace improv::net {
+namespace {
+
+// How long a destructor waits for nats.c's last callback before giving up on it (and keeping the
+// state it would call alive rather than risk a call into freed memory).
+constexpr auto kLastCallbackWait = std::chrono::seconds(5);
+
+// The subscription whose handler this thread is running, so that stop() from inside the handler
+// does not wait for itself.
+thread_local SubscriptionState* delivering = nullptr;
+
+std::string text_of(std::string_view text) { return std::string(text); }
+
+}  // namespace
+
+// --- Message ---------------------------------------------------------------------------------
+
+Message::Message(natsMsg* message, natsConnection* connection)
+    : message_(message), connection_(connection) {}
+
+Message::Message(Message&& other) noexcept
+    : message_(std::exchange(other.message_, nullptr)),
+      connection_(std::exchange(other.connection_, nullptr)) {}
+
+Message& Message::operator=(Message&& other) noexcept {
+  if (this != &other) {
+    if (message_ != nullptr) natsMsg_Destroy(message_);
+    message_ = std::exchange(other.message_, nullptr);
+    connection_ = std::exchange(other.connection_, nullptr);
+  }
+  return *this;
+}
+
+Message::~Message() {
+  if (message_ != nullptr) natsMsg_Destroy(message_);
+}
+
+std::string_view Message::subject() const {
+  const char* subject = message_ != nullptr ? natsMsg_GetSubject(message_) : nullptr;
+  return subject != nullptr ? subject : "";
+}
+
+std::string_view Message::reply() const {
+  const char* reply = message_ != nullptr ? natsMsg_GetReply(message_) : nullptr;
+  return reply != nullptr ? reply : "";
+}
+
+std::string_view Message::data() const {
+  if (message_ == nullptr) return {};
+  const char* data = natsMsg_GetData(message_);
+  int length = natsMsg_GetDataLength(message_);
+  return data != nullptr && length > 0 ? std::string_view(data, static_cast<std::size_t>(length))
+                                       : std::string_view();
+}
+
+std::optional<std::string_view> Message::header(std::string_view name) const {
+  if (message_ == nullptr) return std::nullopt;
+  const char* value = nullptr;
+  if (natsMsgHeader_Get(message_, text_of(name).c_str(), &value) != NATS_OK || value == nullptr) {
+    return std::nullopt;
+  }
+  return std::string_view(value);
+}
+
+Status Message::respond(std::string_view data) const {
+  std::string reply(this->reply());
+  if (reply.empty() || connection_ == nullptr) {
+    return Error{ErrorKind::invalid, 0,
+                 "the message on " + text_of(subject()) + " asks for no reply"};
+  }
+  natsStatus status = natsConnection_Publish(connection_, reply.c_str(), data.data(),
+                                             static_cast<int>(data.size()));
+  if (status != NATS_OK) return error_from(status, "cannot reply on " + reply);
+  return {};
+}
+
+// --- Subscription ----------------------------------------------------------------------------
+
+void SubscriptionState::on_message(natsConnection* connection, natsSubscription*,
+                                   natsMsg* message, void* closure) {
+  auto* state = static_cast<SubscriptionState*>(closure);
+  delivering = state;
+  state->handler(Message(message, connection));
+  delivering = nullptr;
+}
+
+void SubscriptionState::on_complete(void* closure) {
+  auto* state = static_cast<SubscriptionState*>(closure);
+  std::lock_guard lock(state->mutex);
+  state->complete = true;
+  state->completed.notify_all();
+}
+
+bool SubscriptionState::stop() {
+  if (subscription == nullptr) return true;
+  natsSubscription_Unsubscribe(subscription);
+  bool done = true;
+  if (delivering != this) {
+    std::unique_lock lock(mutex);
+    done = completed.wait_for(lock, kLastCallbackWait, [&] { return complete; });
+  }
+  natsSubscription_Destroy(subscription);
+  subscription = nullptr;
+  return done;
+}
+
+Result<std::unique_ptr<SubscriptionState>> subscribe_state(natsConnection* connection,
+                                                           std::string_view subject,
+                                                           Connection::MessageHandler handler) {
+  auto state = std::make_unique<SubscriptionState>();
+  state->connection = connection;
+  state->handler = std::move(handler);
+  std::string name(subject);
+  natsStatus status =
+      natsConnection_Subscribe(&state->subscription, connection, name.c_str(),
+                               SubscriptionState::on_message, state.get());
+  if (status != NATS_OK) return error_from(status, "cannot subscribe to " + name);
+  if (natsSubscription_SetOnCompleteCB(state->subscription, SubscriptionState::on_complete,
+                                       state.get()) !=
+      NATS_OK) {
+    // Closed already (its connection closed in between): nothing is left to deliver.
+    state->complete = true;
+  }
+  return state;
+}
+
+Subscription::Subscription() = default;
+Subscription::Subscription(std::unique_ptr<SubscriptionState> state) : state_(std::move(state)) {}
+Subscription::Subscription(Subscription&&) noexcept = default;
+
+Subscription& Subscription::operator=(Subscription&& other) noexcept {
+  if (this != &other) {
+    unsubscribe();
+    state_ = std::move(other.state_);
+  }
+  return *this;
+}
+
+Subscription::~Subscription() { unsubscribe(); }
+
+bool Subscription::active() const {
+  return state_ != nullptr && state_->subscription != nullptr &&
+         natsSubscription_IsValid(state_->subscription);
+}
+
+void Subscription::unsubscribe() {
+  if (state_ == nullptr) return;
+  // When nats.c never said it was done, it might still call the handler: keep the state.
+  if (!state_->stop()) (void)state_.release();
+  state_.reset();
+}
+
+// --- ConnectionState -------------------------------------------------------------------------
+
+std::uint64_t ConnectionState::error_count() const {
+  std::lock_guard lock(mutex);
+  return async_error_count;
+}
+
+std::optional<Error> ConnectionState::publish_refused_since(std::uint64_t since,
+                                                            std::string_view subject) const {
+  {
+    std::lock_guard lock(mutex);
+    for (const auto& [number, error] : async_errors) {
+      if (number > since && error.kind == ErrorKind::not_permitted &&
+          refuses_publish(error.text, subject)) {
+        return error;
+      }
+    }
+  }
+  // nats.c keeps only the latest refusal as the connection's error; when it names this subject
+  // the server refuses it to this user now (permissions do not change while connected).
+  const char* text = nullptr;
+  if (natsConnection_GetLastError(connection, &text) == NATS_NOT_PERMITTED && text != nullptr &&
+      refuses_publish(text, subject)) {
+    return Error{ErrorKind::not_permitted, NATS_NOT_PERMITTED, text};
+  }
+  return std::nullopt;
+}
+
+Status ConnectionState::ensure_responses() {
+  std::lock_guard guard(responses_mutex);
+  if (responses != nullptr) return {};
+  natsInbox* inbox = nullptr;
+  natsStatus status = natsInbox_Create(&inbox);
+  if (status != NATS_OK) return error_from(status, "cannot make an inbox");
+  inbox_prefix = std::string(inbox) + ".";
+  natsInbox_Destroy(inbox);
+  auto subscribed = subscribe_state(connection, inbox_prefix + "*", [this](Message reply) {
+    std::string_view token_text = reply.subject().substr(inbox_prefix.size());
+    std::uint64_t token = 0;
+    auto [end, failed] =
+        std::from_chars(token_text.data(), token_text.data() + token_text.size(), token);
+    if (failed != std::errc() || end != token_text.data() + token_text.size()) return;
+    bool nobody = natsMsg_IsNoResponders(reply.message_);
+    {
+      std::lock_guard lock(mutex);
+      auto found = pending.find(token);
+      if (found == pending.end() || found->second->outcome) return;
+      Pending& request = *found->second;
+      if (nobody) {
+        request.outcome = Error{ErrorKind::no_responders, NATS_NO_RESPONDERS,
+                                "no one subscribes to " + request.subject};
+      } else {
+        request.outcome = std::string(reply.data());
+      }
+    }
+    changed.notify_all();
+  });
+  if (!subscribed) return subscribed.error();
+  responses = std::move(subscribed.value());
+  return {};
+}
+
+bool ConnectionState::close() {
+  closing = true;
+  bool clean = true;
+  if (responses != nullptr && !responses->stop()) {
+    clean = false;
+    (void)responses.release();
+  }
+  natsConnection_Close(connection);
+  {
+    std::unique_lock lock(mutex);
+    if (!changed.wait_for(lock, kLastCallbackWait, [&] { return closed; })) clean = false;
+  }
+  natsConnection_Destroy(connection);
+  connection = nullptr;
+  return clean;
+}
+
+namespace {
+
+// Ends every waiting request with `error` (the caller holds the state's mutex).
+void fail_pending(ConnectionState& state, const Error& error) {
+  for (auto& [token, request] : state.pending) {
+    if (!request->outcome) request->outcome = error;
+  }
+}
+
+}  // namespace
+
+void ConnectionState::on_error(natsConnection* connection, natsSubscription*, natsStatus status,
+                               void* closure) {
+  auto* state = static_cast<ConnectionState*>(closure);
+  const char* text = nullptr;
+  natsStatus last = natsConnection_GetLastError(connection, &text);
+  Error error{kind_of(status), static_cast<int>(status),
+              last == status && text != nullptr && *text != '\0' ? std::string(text)
+                                                                 : natsStatus_GetText(status)};
+  {
+    std::lock_guard lock(state->mutex);
+    state->async_errors.emplace_back(++state->async_error_count, error);
+    if (state->async_errors.size() > kKeptErrors) state->async_errors.pop_front();
+    if (status == NATS_NOT_PERMITTED) {
+      bool replies_refused = !state->inbox_prefix.empty() &&
+                             error.text.find("Subscription") != std::string::npos &&
+                             error.text.find(state->inbox_prefix) != std::string::npos;
+      for (auto& [token, request] : state->pending) {
+        if (!request->outcome && (replies_refused || refuses_publish(error.text, request->subject))) {
+          request->outcome = error;
+        }
+      }
+    }
+  }
+  state->changed.notify_all();
+  if (!state->closing && state->options.on_error) state->options.on_error(error);
+}
+
+void ConnectionState::on_disconnected(natsConnection*, void* closure) {
+  auto* state = static_cast<ConnectionState*>(closure);
+  {
+    std::lock_guard lock(state->mutex);
+    fail_pending(*state, Error{ErrorKind::connection, NATS_CONNECTION_DISCONNECTED,
+                               "disconnected from the server while waiting for a reply"});
+  }
+  state->changed.notify_all();
+  if (!state->closing && state->options.on_disconnected) state->options.on_disconnected();
+}
+
+void ConnectionState::on_reconnected(natsConnection*, void* closure) {
+  auto* state = static_cast<ConnectionState*>(closure);
+  if (!state->closing && state->options.on_reconnected) state->options.on_reconnected();
+}
+
+void ConnectionState::on_connected(natsConnection*, void* closure) {
+  auto* state = static_cast<ConnectionState*>(closure);
+  if (!state->closing && state->options.on_connected) state->options.on_connected();
+}
+
+void ConnectionState::on_closed(natsConnection*, void* closure) {
+  auto* state = static_cast<ConnectionState*>(closure);
+  bool user = !state->closing && state->options.on_closed;
+  {
+    std::lock_guard lock(state->mutex);
+    fail_pending(*state, Error{ErrorKind::connection, NATS_CONNECTION_CLOSED,
+                               "the connection closed while waiting for a reply"});
+  }
+  // The user's callback first: once `closed` is set the state may be freed.
+  if (user) state->options.on_closed();
+  std::lock_guard lock(state->mutex);
+  state->closed = true;
+  state->changed.notify_all();
+}
+
+// --- Connection ------------------------------------------------------------------------------
+
+namespace {
+
+struct OptionsDeleter {
+  void operator()(natsOptions* options) const { natsOptions_Destroy(options); }
+};
+
+// Applies `credentials` to `options`.
+natsStatus set_credentials(natsOptions* options, const Credentials& credentials) {
+  return std::visit(
+      [&](const auto& kind) -> natsStatus {
+        using Kind = std::decay_t<decltype(kind)>;
+        if constexpr (std::is_same_v<Kind, UserPassword>) {
+          return natsOptions_SetUserInfo(options, kind.user.c_str(), kind.password.c_str());
+        } else if constexpr (std::is_same_v<Kind, Token>) {
+          return natsOptions_SetToken(options, kind.token.c_str());
+        } else if constexpr (std::is_same_v<Kind, CredentialsFile>) {
+          return natsOptions_SetUserCredentialsFromFiles(options, kind.path.c_str(), nullptr);
+        } else {
+          return NATS_OK;
+        }
+      },
+      credentials);
+}
+
+}  // namespace
+
+Result<Connection> Connection::connect(ConnectOptions options) {
+  auto state = std::make_unique<ConnectionState>();
+  state->options = std::move(options);
+  const ConnectOptions& o = state->options;
+  void* closure = state.get();
+
+  natsOptions* raw = nullptr;
+  natsStatus status = natsOptions_Create(&raw);
+  if (status != NATS_OK) return error_from(status, "cannot make connection options");
+  std::unique_ptr<natsOptions, OptionsDeleter> nats_options(raw);
+  natsOptions* n = nats_options.get();
+  auto step = [&](natsStatus s) {
+    if (status == NATS_OK) status = s;
+  };
+  step(natsOptions_SetURL(n, o.url.c_str()));
+  if (!o.name.empty()) step(natsOptions_SetName(n, o.name.c_str()));
+  step(set_credentials(n, o.credentials));
+  step(natsOptions_SetTimeout(n, o.connect_timeout.count()));
+  step(natsOptions_SetAllowReconnect(n, true));
+  step(natsOptions_SetMaxReconnect(n, o.max_reconnects < 0 ? -1 : o.max_reconnects));
+  step(natsOptions_SetReconnectWait(n, o.reconnect_wait.count()));
+  step(natsOptions_SetRetryOnFailedConnect(n, o.retry_on_failed_connect,
+                                           o.retry_on_failed_connect ? ConnectionState::on_connected
+                                                                     : nullptr,
+                                           closure));
+  step(natsOptions_SetSendAsap(n, true));
+  step(natsOptions_SetErrorHandler(n, ConnectionState::on_error, closure));
+  step(natsOptions_SetDisconnectedCB(n, ConnectionState::on_disconnected, closure));
+  step(natsOptions_SetReconnectedCB(n, ConnectionState::on_reconnected, closure));
+  step(natsOptions_SetClosedCB(n, ConnectionState::on_closed, closure));
+  if (status != NATS_OK) return error_from(status, "bad connection options for " + o.url);
+
+  status = natsConnection_Connect(&state->connection, n);
+  if (status == NATS_NOT_YET_CONNECTED && o.retry_on_failed_connect) status = NATS_OK;
+  if (status != NATS_OK) return error_from(status, "cannot connect to " + o.url);
+  return Connection(std::move(state));
+}
+
+Connection::Connection(std::unique_ptr<ConnectionState> state) : state_(std::move(state)) {}
+Connection::Connection(Connection&&) noexcept = default;
+
+Connection& Connection::operator=(Connection&& other) noexcept {
+  if (this != &other) {
+    if (state_ != nullptr && !state_->close()) (void)state_.release();
+    state_ = std::move(other.state_);
+  }
+  return *this;
+}
+
+Connection::~Connection() {
+  if (state_ != nullptr && !state_->close()) (void)state_.release();
+}
+
+Status Connection::publish(std::string_view subject, std::string_view data) {
+  std::string name(subject);
+  natsStatus status = natsConnection_Publish(state_->connection, name.c_str(), data.data(),
+                                             static_cast<int>(data.size()));
+  if (status != NATS_OK) return error_from(status, "cannot publish to " + name);
+  return {};
+}
+
+Status Connection::publish_confirmed(std::string_view subject, std::string_view data,
+                                     std::chrono::milliseconds timeout) {
+  std::uint64_t since = state_->error_count();
+  if (Status published = publish(subject, data); !published) return published;
+  if (Status flushed = flush(timeout); !flushed) return flushed;
+  if (auto refused = state_->publish_refused_since(since, subject)) return *refused;
+  return {};
+}
+
+Result<std::string> Connection::request(std::string_view subject, std::string_view data,
+                                        std::chrono::milliseconds timeout) {
+  ConnectionState& state = *state_;
+  if (Status ready = state.ensure_responses(); !ready) return ready.error();
+  ConnectionState::Pending request{std::string(subject), std::nullopt};
+  std::uint64_t token = 0;
+  std::uint64_t since = 0;
+  {
+    std::lock_guard lock(state.mutex);
+    token = ++state.next_token;
+    since = state.async_error_count;
+    state.pending[token] = &request;
+  }
+  std::string reply = state.inbox_prefix + std::to_string(token);
+  natsStatus status =
+      natsConnection_PublishRequest(state.connection, request.subject.c_str(), reply.c_str(),
+                                    data.data(), static_cast<int>(data.size()));
+  std::optional<Error> failed;
+  if (status != NATS_OK) failed = error_from(status, "cannot send a request to " + request.subject);
+  {
+    std::unique_lock lock(state.mutex);
+    if (!failed) state.changed.wait_for(lock, timeout, [&] { return request.outcome.has_value(); });
+    state.pending.erase(token);
+  }
+  if (failed) return *failed;
+  if (request.outcome) return std::move(*request.outcome);
+  if (auto refused = state.publish_refused_since(since, request.subject)) return *refused;
+  return Error{ErrorKind::timeout, NATS_TIMEOUT,
+               "no reply to " + request.subject + " within " + std::to_string(timeout.count()) +
+                   " ms"};
+}
+
+Result<Subscription> Connection::subscribe(std::string_view subject, MessageHandler handler) {
+  auto subscribed = subscribe_state(state_->connection, subject, std::move(handler));
+  if (!subscribed) return subscribed.error();
+  return Subscription(std::move(subscribed.value()));
+}
+
+Status Connection::flush(std::chrono::milliseconds timeout) {
+  natsStatus status = natsConnection_FlushTimeout(state_->connection, timeout.count());
+  if (status != NATS_OK) return error_from(status, "flush");
+  return {};
+}
+
+bool Connection::connected() const {
+  return natsConnection_Status(state_->connection) == NATS_CONN_STATUS_CONNECTED;
+}
+
+std::string Connection::connected_url() const {
+  char url[512] = {};
+  if (natsConnection_GetConnectedUrl(state_->connection, url, sizeof url) != NATS_OK) return {};
+  return url;
+}
+
+std::optional<Error> Connection::last_async_error() const {
+  std::lock_guard lock(state_->mutex);
+  if (state_->async_errors.empty()) return std::nullopt;
+  return state_->async_errors.back().second;
+}
+
+}  // namespace improv::net

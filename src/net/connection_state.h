@@ -1,0 +1,92 @@
+#pragma once
+// Private to the net layer: what a Connection and a Subscription hold, shared with the key-value
+// bucket (which needs the natsConnection and the record of refused subjects).
+
+#include <nats/nats.h>
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "net/connection.h"
+#include "net/status.h"
+
+namespace improv::net {
+
+struct SubscriptionState {
+  natsConnection* connection = nullptr;
+  natsSubscription* subscription = nullptr;
+  Connection::MessageHandler handler;
+
+  std::mutex mutex;
+  std::condition_variable completed;
+  bool complete = false;  // nats.c has delivered its last message to the handler
+
+  // Unsubscribes and waits until the handler is done for good (unless called from the handler);
+  // false when nats.c did not say so in time (the state must then outlive us).
+  bool stop();
+
+  // nats.c's callbacks; `closure` is the SubscriptionState.
+  static void on_message(natsConnection*, natsSubscription*, natsMsg* message, void* closure);
+  static void on_complete(void* closure);
+};
+
+// Subscribes `handler` to `subject` on `connection`.
+Result<std::unique_ptr<SubscriptionState>> subscribe_state(natsConnection* connection,
+                                                           std::string_view subject,
+                                                           Connection::MessageHandler handler);
+
+struct ConnectionState {
+  ConnectOptions options;
+  natsConnection* connection = nullptr;
+  // Set when the Connection starts closing: no user callback runs after that.
+  std::atomic<bool> closing{false};
+
+  // Guards everything below; `changed` wakes requests and the destructor.
+  mutable std::mutex mutex;
+  std::condition_variable changed;
+  bool closed = false;  // nats.c's closed callback has run (its last callback)
+  // The latest asynchronous errors (at most kKeptErrors), each with its number (from 1).
+  static constexpr std::size_t kKeptErrors = 64;
+  std::deque<std::pair<std::uint64_t, Error>> async_errors;
+  std::uint64_t async_error_count = 0;
+
+  // Requests share one subscription to INBOX_PREFIX.*; each waits for INBOX_PREFIX.TOKEN.
+  struct Pending {
+    std::string subject;
+    std::optional<Result<std::string>> outcome;
+  };
+  std::string inbox_prefix;
+  std::unique_ptr<SubscriptionState> responses;
+  std::uint64_t next_token = 0;
+  std::map<std::uint64_t, Pending*> pending;
+  std::mutex responses_mutex;  // creating `responses`, once
+
+  // The server's refusal of a publish to `subject` reported since error number `since`, if any:
+  // from the errors recorded, or from nats.c's own last error, which nats.c sets on its reading
+  // thread before it hands the error to the callback thread.
+  std::optional<Error> publish_refused_since(std::uint64_t since, std::string_view subject) const;
+  std::uint64_t error_count() const;
+
+  // Creates the shared response subscription if there is none yet.
+  Status ensure_responses();
+  // Closes the connection, waiting a bounded time for nats.c's last callback; false when it did
+  // not come (the state must then outlive us: nats.c may still call it).
+  bool close();
+
+  // nats.c's callbacks; `closure` is the ConnectionState.
+  static void on_error(natsConnection*, natsSubscription*, natsStatus status, void* closure);
+  static void on_disconnected(natsConnection*, void* closure);
+  static void on_reconnected(natsConnection*, void* closure);
+  static void on_connected(natsConnection*, void* closure);
+  static void on_closed(natsConnection*, void* closure);
+};
+
+}  // namespace improv::net
