@@ -3,6 +3,7 @@ include(GoogleTest)
 add_executable(improv_tests
   base/diagnostics_test.cpp
   base/read_file_test.cpp
+  base/stage_clock_test.cpp
   base/utf8_test.cpp
   lang/lexer_test.cpp
   lang/parser_test.cpp
@@ -12,7 +13,10 @@ add_executable(improv_tests
   apps/check_test.cpp
   apps/extension_test.cpp
   mind/decision_test.cpp
+  mind/evaluator_test.cpp
   mind/fuzzy_test.cpp
+  mind/mind_test.cpp
+  world/blackboard_test.cpp
   world/directives_test.cpp
   world/stage_test.cpp
   world/trace_test.cpp

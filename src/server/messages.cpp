@@ -29,11 +29,12 @@ std::string error_message(std::string_view message) {
   return dump({{"type", "error"}, {"message", cut(message, kMaxReply)}});
 }
 
-Messages::Messages(world::Stage& stage, lang::Scene& scene, const SourceSet* sources)
+Messages::Messages(world::Stage& stage, lang::Scene& scene, world::DirectiveCompiler& directives,
+                   const SourceSet* sources)
     : stage_(stage),
       scene_(scene),
       sources_(sources),
-      compiler_(scene),
+      compiler_(directives),
       description_(describe_scene(stage)),
       seated_(scene.actors.size(), 0) {}
 
@@ -54,10 +55,6 @@ std::string Messages::handle(Client& client, std::string_view text) {
 void Messages::leave(Client& client) {
   if (client.seated) --seated_[client.seat.actor];
   client = Client{};
-}
-
-void Messages::stepped() {
-  if (!stage_.directing()) compiler_.forget();
 }
 
 // A directive, `"Otto" "Wave_left"`, checked by the front end and applied at the next step.
@@ -90,11 +87,11 @@ std::string Messages::refusal(const Seat& seat, const world::Directive& directiv
   }
   for (std::uint32_t i = 0; i < directive.clause.count; ++i) {
     const lang::Command& c = scene_.commands[directive.clause.first + i];
-    if (c.kind == lang::CommandKind::cue) {
+    if (std::holds_alternative<lang::Command::Cue>(c.what)) {
       return fmt::format("you play \"{}\": a player's directive cues nobody", mine);
     }
-    if (c.kind == lang::CommandKind::set && c.property &&
-        c.property->owner.kind != lang::SubjectKind::me) {
+    const auto* set = std::get_if<lang::Command::Set>(&c.what);
+    if (set && set->property && set->property->owner.kind != lang::SubjectKind::me) {
       return fmt::format("you play \"{}\": a player sets only its own properties (set my …)", mine);
     }
   }
