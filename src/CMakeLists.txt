@@ -79,7 +79,9 @@ if(NOT IMPROV_FUZZ)
     net/status.cpp
     net/connection.cpp
     net/key_value.cpp
+    net/watch_queue.cpp
+    net/watcher.cpp
   )
   target_include_directories(improv_net PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(improv_net PRIVATE PkgConfig::NATS Threads::Threads)
+  target_link_libraries(improv_net PRIVATE PkgConfig::NATS Threads::Threads nlohmann_json::nlohmann_json)
 endif()

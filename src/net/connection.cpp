@@ -2,6 +2,7 @@
 
 #include <nats/nats.h>
 
+#include <algorithm>
 #include <charconv>
 #include <memory>
 #include <string>
@@ -89,8 +90,8 @@ Status Message::respond(std::string_view data) const {
 
 // --- Subscription ----------------------------------------------------------------------------
 
-void SubscriptionState::on_message(natsConnection* connection, natsSubscription*,
-                                   natsMsg* message, void* closure) {
+void SubscriptionState::on_message(natsConnection* connection, natsSubscription*, natsMsg* message,
+                                   void* closure) {
   auto* state = static_cast<SubscriptionState*>(closure);
   delivering = state;
   state->handler(Message(message, connection));
@@ -124,13 +125,11 @@ Result<std::unique_ptr<SubscriptionState>> subscribe_state(natsConnection* conne
   state->connection = connection;
   state->handler = std::move(handler);
   std::string name(subject);
-  natsStatus status =
-      natsConnection_Subscribe(&state->subscription, connection, name.c_str(),
-                               SubscriptionState::on_message, state.get());
+  natsStatus status = natsConnection_Subscribe(&state->subscription, connection, name.c_str(),
+                                               SubscriptionState::on_message, state.get());
   if (status != NATS_OK) return error_from(status, "cannot subscribe to " + name);
   if (natsSubscription_SetOnCompleteCB(state->subscription, SubscriptionState::on_complete,
-                                       state.get()) !=
-      NATS_OK) {
+                                       state.get()) != NATS_OK) {
     // Closed already (its connection closed in between): nothing is left to deliver.
     state->complete = true;
   }
@@ -225,6 +224,43 @@ Status ConnectionState::ensure_responses() {
   return {};
 }
 
+Result<std::string> ConnectionState::request(std::string_view subject, const Headers& headers,
+                                             std::string_view data,
+                                             std::chrono::milliseconds timeout) {
+  if (Status ready = ensure_responses(); !ready) return ready.error();
+  ConnectionState::Pending request{std::string(subject), std::nullopt};
+  std::uint64_t token = 0;
+  std::uint64_t since = 0;
+  {
+    std::lock_guard lock(mutex);
+    token = ++next_token;
+    since = async_error_count;
+    pending[token] = &request;
+  }
+  std::string reply = inbox_prefix + std::to_string(token);
+  natsMsg* message = nullptr;
+  natsStatus status = natsMsg_Create(&message, request.subject.c_str(), reply.c_str(), data.data(),
+                                     static_cast<int>(data.size()));
+  for (const auto& [name, value] : headers) {
+    if (status == NATS_OK) status = natsMsgHeader_Set(message, name.c_str(), value.c_str());
+  }
+  if (status == NATS_OK) status = natsConnection_PublishMsg(connection, message);
+  natsMsg_Destroy(message);
+  std::optional<Error> failed;
+  if (status != NATS_OK) failed = error_from(status, "cannot send a request to " + request.subject);
+  {
+    std::unique_lock lock(mutex);
+    if (!failed) changed.wait_for(lock, timeout, [&] { return request.outcome.has_value(); });
+    pending.erase(token);
+  }
+  if (failed) return *failed;
+  if (request.outcome) return std::move(*request.outcome);
+  if (auto refused = publish_refused_since(since, request.subject)) return *refused;
+  return Error{
+      ErrorKind::timeout, NATS_TIMEOUT,
+      "no reply to " + request.subject + " within " + std::to_string(timeout.count()) + " ms"};
+}
+
 bool ConnectionState::close() {
   closing = true;
   bool clean = true;
@@ -270,7 +306,8 @@ void ConnectionState::on_error(natsConnection* connection, natsSubscription*, na
                              error.text.find("Subscription") != std::string::npos &&
                              error.text.find(state->inbox_prefix) != std::string::npos;
       for (auto& [token, request] : state->pending) {
-        if (!request->outcome && (replies_refused || refuses_publish(error.text, request->subject))) {
+        if (!request->outcome &&
+            (replies_refused || refuses_publish(error.text, request->subject))) {
           request->outcome = error;
         }
       }
@@ -314,6 +351,16 @@ void ConnectionState::on_closed(natsConnection*, void* closure) {
   std::lock_guard lock(state->mutex);
   state->closed = true;
   state->changed.notify_all();
+}
+
+int64_t ConnectionState::reconnect_delay(natsConnection*, int attempts, void* closure) {
+  auto* state = static_cast<ConnectionState*>(closure);
+  const ConnectOptions& options = state->options;
+  std::int64_t wait = options.reconnect_wait.count();
+  for (int i = 1; i < attempts && wait < options.max_reconnect_wait.count(); ++i) wait *= 2;
+  wait = std::min(wait, options.max_reconnect_wait.count());
+  std::uniform_int_distribution<std::int64_t> jitter(0, wait / 10);
+  return wait + jitter(state->jitter);
 }
 
 // --- Connection ------------------------------------------------------------------------------
@@ -364,11 +411,10 @@ Result<Connection> Connection::connect(ConnectOptions options) {
   step(natsOptions_SetTimeout(n, o.connect_timeout.count()));
   step(natsOptions_SetAllowReconnect(n, true));
   step(natsOptions_SetMaxReconnect(n, o.max_reconnects < 0 ? -1 : o.max_reconnects));
-  step(natsOptions_SetReconnectWait(n, o.reconnect_wait.count()));
-  step(natsOptions_SetRetryOnFailedConnect(n, o.retry_on_failed_connect,
-                                           o.retry_on_failed_connect ? ConnectionState::on_connected
-                                                                     : nullptr,
-                                           closure));
+  step(natsOptions_SetCustomReconnectDelay(n, ConnectionState::reconnect_delay, closure));
+  step(natsOptions_SetRetryOnFailedConnect(
+      n, o.retry_on_failed_connect,
+      o.retry_on_failed_connect ? ConnectionState::on_connected : nullptr, closure));
   step(natsOptions_SetSendAsap(n, true));
   step(natsOptions_SetErrorHandler(n, ConnectionState::on_error, closure));
   step(natsOptions_SetDisconnectedCB(n, ConnectionState::on_disconnected, closure));
@@ -416,34 +462,7 @@ Status Connection::publish_confirmed(std::string_view subject, std::string_view 
 
 Result<std::string> Connection::request(std::string_view subject, std::string_view data,
                                         std::chrono::milliseconds timeout) {
-  ConnectionState& state = *state_;
-  if (Status ready = state.ensure_responses(); !ready) return ready.error();
-  ConnectionState::Pending request{std::string(subject), std::nullopt};
-  std::uint64_t token = 0;
-  std::uint64_t since = 0;
-  {
-    std::lock_guard lock(state.mutex);
-    token = ++state.next_token;
-    since = state.async_error_count;
-    state.pending[token] = &request;
-  }
-  std::string reply = state.inbox_prefix + std::to_string(token);
-  natsStatus status =
-      natsConnection_PublishRequest(state.connection, request.subject.c_str(), reply.c_str(),
-                                    data.data(), static_cast<int>(data.size()));
-  std::optional<Error> failed;
-  if (status != NATS_OK) failed = error_from(status, "cannot send a request to " + request.subject);
-  {
-    std::unique_lock lock(state.mutex);
-    if (!failed) state.changed.wait_for(lock, timeout, [&] { return request.outcome.has_value(); });
-    state.pending.erase(token);
-  }
-  if (failed) return *failed;
-  if (request.outcome) return std::move(*request.outcome);
-  if (auto refused = state.publish_refused_since(since, request.subject)) return *refused;
-  return Error{ErrorKind::timeout, NATS_TIMEOUT,
-               "no reply to " + request.subject + " within " + std::to_string(timeout.count()) +
-                   " ms"};
+  return state_->request(subject, {}, data, timeout);
 }
 
 Result<Subscription> Connection::subscribe(std::string_view subject, MessageHandler handler) {

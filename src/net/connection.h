@@ -53,11 +53,14 @@ struct ConnectOptions {
   std::string name;                           // how the server lists this client (may be empty)
   Credentials credentials;
   std::chrono::milliseconds connect_timeout{2000};  // per attempt to reach a server
-  // Reconnection: after losing the server, try again every reconnect_wait, at most
-  // max_reconnects times in a row (negative: for ever), keeping what is published meanwhile in a
-  // buffer (nats.c's 8 MB by default) to send once reconnected.
+  // Reconnection: after losing the server, try again at most max_reconnects times in a row
+  // (negative: for ever), first after reconnect_wait, then after twice as long each time up to
+  // max_reconnect_wait, each wait up to a tenth longer at random (so that a crowd of nodes does
+  // not come back in step). What is published meanwhile waits in a buffer (nats.c's 8 MB) and
+  // goes out once reconnected.
   int max_reconnects = -1;
   std::chrono::milliseconds reconnect_wait{250};
+  std::chrono::milliseconds max_reconnect_wait{5000};
   // When no server answers at first, connect() returns a connection that keeps trying in the
   // background (on_connected tells when it succeeds) instead of an error.
   bool retry_on_failed_connect = false;

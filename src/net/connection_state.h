@@ -5,6 +5,7 @@
 #include <nats/nats.h>
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -12,13 +13,19 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <random>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include "net/connection.h"
 #include "net/status.h"
 
 namespace improv::net {
+
+// A message's headers, name and value, in the order sent.
+using Headers = std::vector<std::pair<std::string, std::string>>;
 
 struct SubscriptionState {
   natsConnection* connection = nullptr;
@@ -77,6 +84,11 @@ struct ConnectionState {
 
   // Creates the shared response subscription if there is none yet.
   Status ensure_responses();
+  // Sends `data` with `headers` to `subject` and waits for one reply, at most `timeout`: what
+  // Connection::request promises (the key-value bucket's writes come this way too, so that a
+  // refused one fails at once).
+  Result<std::string> request(std::string_view subject, const Headers& headers,
+                              std::string_view data, std::chrono::milliseconds timeout);
   // Closes the connection, waiting a bounded time for nats.c's last callback; false when it did
   // not come (the state must then outlive us: nats.c may still call it).
   bool close();
@@ -87,6 +99,9 @@ struct ConnectionState {
   static void on_reconnected(natsConnection*, void* closure);
   static void on_connected(natsConnection*, void* closure);
   static void on_closed(natsConnection*, void* closure);
+  // The wait before reconnection attempt `attempts` (from 1), in milliseconds.
+  static int64_t reconnect_delay(natsConnection*, int attempts, void* closure);
+  std::minstd_rand jitter{std::random_device{}()};  // used on nats.c's reconnecting thread only
 };
 
 }  // namespace improv::net

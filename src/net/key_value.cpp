@@ -2,92 +2,53 @@
 
 #include <nats/nats.h>
 
-#include <atomic>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
-#include <thread>
 #include <utility>
 
 #include "net/connection_state.h"
+#include "net/entry_of.h"
 #include "net/nats_error.h"
 
 namespace improv::net {
 namespace {
 
-Entry entry_of(kvEntry* entry) {
-  Entry out;
-  const char* key = kvEntry_Key(entry);
-  out.key = key != nullptr ? key : "";
-  const void* value = kvEntry_Value(entry);
-  int length = kvEntry_ValueLen(entry);
-  if (value != nullptr && length > 0) {
-    out.value.assign(static_cast<const char*>(value), static_cast<std::size_t>(length));
+// JetStream's headers on a key's write (ADR-8, the key-value design).
+constexpr const char* kExpectedRevision = "Nats-Expected-Last-Subject-Sequence";
+constexpr const char* kOperation = "KV-Operation";
+// JetStream's error code for a write whose expected revision is not the latest.
+constexpr int kWrongLastSequence = 10071;
+
+// A key as nats.c accepts one: `-/_=.A-Za-z0-9`, neither starting nor ending with a dot.
+bool valid_key(std::string_view key) {
+  if (key.empty() || key.front() == '.' || key.back() == '.') return false;
+  for (char c : key) {
+    bool letter = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9');
+    if (!letter && std::string_view("-/_=.").find(c) == std::string_view::npos) return false;
   }
-  out.revision = kvEntry_Revision(entry);
-  switch (kvEntry_Operation(entry)) {
-    case kvOp_Delete:
-      out.operation = Operation::erase;
-      break;
-    case kvOp_Purge:
-      out.operation = Operation::purge;
-      break;
-    default:
-      out.operation = Operation::put;
-      break;
+  return true;
+}
+
+// The revision in JetStream's acknowledgement of a write (`{"stream":…,"seq":N}`), or its error
+// (`{"error":{"code":400,"err_code":10071,"description":"wrong last sequence: 3"}}`).
+Result<std::uint64_t> revision_of(const std::string& ack, const std::string& context) {
+  auto json = nlohmann::json::parse(ack, nullptr, false);
+  if (json.is_discarded() || !json.is_object()) {
+    return Error{ErrorKind::other, 0, context + ": JetStream answered `" + ack + "`"};
   }
-  return out;
+  if (auto error = json.find("error"); error != json.end() && error->is_object()) {
+    int code = error->value("err_code", 0);
+    std::string words = error->value("description", std::string("unknown error"));
+    return Error{code == kWrongLastSequence ? ErrorKind::conflict : ErrorKind::other, 0,
+                 context + ": " + words};
+  }
+  std::uint64_t revision = json.value("seq", std::uint64_t{0});
+  if (revision == 0) return Error{ErrorKind::other, 0, context + ": no revision in `" + ack + "`"};
+  return revision;
 }
 
 }  // namespace
-
-// --- Watcher ---------------------------------------------------------------------------------
-
-struct Watcher::State {
-  kvWatcher* watcher = nullptr;
-  Callback callback;
-  std::atomic<bool> stopping{false};
-  std::thread thread;
-
-  void run() {
-    bool initial_done = false;
-    while (!stopping) {
-      kvEntry* entry = nullptr;
-      // kvWatcher_Stop wakes this at once; the bound only keeps a lost wake-up from mattering.
-      natsStatus status = kvWatcher_Next(&entry, watcher, 1000);
-      if (stopping) {
-        if (entry != nullptr) kvEntry_Destroy(entry);
-        break;
-      }
-      if (status == NATS_TIMEOUT) continue;
-      if (status != NATS_OK) {
-        callback(WatchEnded{error_from(status, "the key-value watch stopped")});
-        break;
-      }
-      if (entry == nullptr) {
-        // nats.c's marker after the initial values (first of all for an empty bucket).
-        if (!initial_done) {
-          initial_done = true;
-          callback(InitialValuesDone{});
-        }
-        continue;
-      }
-      Entry update = entry_of(entry);
-      kvEntry_Destroy(entry);
-      callback(std::move(update));
-    }
-  }
-
-  ~State() {
-    stopping = true;
-    if (watcher != nullptr) kvWatcher_Stop(watcher);
-    if (thread.joinable()) thread.join();
-    if (watcher != nullptr) kvWatcher_Destroy(watcher);
-  }
-};
-
-Watcher::Watcher(std::unique_ptr<State> state) : state_(std::move(state)) {}
-Watcher::~Watcher() = default;
-
-// --- KeyValue --------------------------------------------------------------------------------
 
 struct KeyValue::State {
   ConnectionState* connection = nullptr;
@@ -101,20 +62,67 @@ struct KeyValue::State {
     if (jet_stream != nullptr) jsCtx_Destroy(jet_stream);
   }
 
-  // The error of a call about `key` that returned `status`. JetStream's answer to a refused
-  // write never comes, so the call ends in a time-out: when the server refused the key's subject
-  // meanwhile, that refusal is the error.
+  std::string subject(std::string_view key) const {
+    return "$KV." + bucket + "." + std::string(key);
+  }
+  std::string context(std::string_view what, std::string_view key) const {
+    return std::string(what) + " " + std::string(key) + " in " + bucket;
+  }
+
+  // The error of a nats.c call about `key` that returned `status`. JetStream's answer to a
+  // refused request never comes, so the call ends in a time-out: when the server refused the
+  // key's subject meanwhile, that refusal is the error.
   Error error(natsStatus status, std::string_view what, std::string_view key,
               std::uint64_t since) const {
-    Error error = error_from(status, std::string(what) + " " + std::string(key) + " in " + bucket);
+    Error error = error_from(status, context(what, key));
     if (error.kind == ErrorKind::timeout) {
       if (auto refused = connection->publish_refused_since(since, subject(key))) return *refused;
     }
     return error;
   }
 
-  std::string subject(std::string_view key) const {
-    return "$KV." + bucket + "." + std::string(key);
+  // Publishes a write of `key` as a request, JetStream's acknowledgement its reply: the new
+  // revision. Through the Connection's requests rather than nats.c's, so that a refusal ends the
+  // wait at once.
+  Result<std::uint64_t> write(std::string_view what, std::string_view key, std::string_view value,
+                              const Headers& headers) {
+    if (!valid_key(key)) {
+      return Error{ErrorKind::invalid, 0, context(what, key) + ": not a valid key"};
+    }
+    auto ack = connection->request(subject(key), headers, value, timeout);
+    if (!ack) {
+      Error error = ack.error();
+      error.text = context(what, key) + ": " + error.text;
+      return error;
+    }
+    return revision_of(*ack, context(what, key));
+  }
+
+  // nats.c's watch of `keys`.
+  Result<kvWatcher*> watch(std::string_view keys) {
+    std::string pattern(keys);
+    kvWatcher* watch = nullptr;
+    natsStatus status = kvStore_Watch(&watch, store, pattern.c_str(), nullptr);
+    if (status != NATS_OK) return error_from(status, "cannot watch " + pattern + " in " + bucket);
+    return watch;
+  }
+
+  // The revision of the key's delete or purge marker, when that is its latest write.
+  std::optional<std::uint64_t> erased_revision(std::string_view key) {
+    natsMsg* last = nullptr;
+    std::string stream = "KV_" + bucket;
+    if (js_GetLastMsg(&last, jet_stream, stream.c_str(), subject(key).c_str(), nullptr, nullptr) !=
+        NATS_OK) {
+      return std::nullopt;
+    }
+    const char* operation = nullptr;
+    std::optional<std::uint64_t> revision;
+    if (natsMsgHeader_Get(last, kOperation, &operation) == NATS_OK && operation != nullptr &&
+        (std::string_view(operation) == "DEL" || std::string_view(operation) == "PURGE")) {
+      revision = natsMsg_GetSequence(last);
+    }
+    natsMsg_Destroy(last);
+    return revision;
   }
 };
 
@@ -175,56 +183,41 @@ Result<Entry> KeyValue::get(std::string_view key) {
 }
 
 Result<std::uint64_t> KeyValue::put(std::string_view key, std::string_view value) {
-  std::string name(key);
-  std::uint64_t revision = 0;
-  std::uint64_t since = state_->connection->error_count();
-  natsStatus status = kvStore_Put(&revision, state_->store, name.c_str(), value.data(),
-                                  static_cast<int>(value.size()));
-  if (status != NATS_OK) return state_->error(status, "cannot put", key, since);
-  return revision;
+  return state_->write("cannot put", key, value, {});
 }
 
 Result<std::uint64_t> KeyValue::create(std::string_view key, std::string_view value) {
-  std::string name(key);
-  std::uint64_t revision = 0;
-  std::uint64_t since = state_->connection->error_count();
-  natsStatus status = kvStore_Create(&revision, state_->store, name.c_str(), value.data(),
-                                     static_cast<int>(value.size()));
-  if (status != NATS_OK) return state_->error(status, "cannot create", key, since);
-  return revision;
+  auto created = state_->write("cannot create", key, value, {{kExpectedRevision, "0"}});
+  if (created || created.error().kind != ErrorKind::conflict) return created;
+  // A deleted key has no value either, though its delete marker is its latest revision.
+  if (auto erased = state_->erased_revision(key)) {
+    return state_->write("cannot create", key, value,
+                         {{kExpectedRevision, std::to_string(*erased)}});
+  }
+  return created;
 }
 
 Result<std::uint64_t> KeyValue::update(std::string_view key, std::string_view value,
                                        std::uint64_t last_revision) {
-  std::string name(key);
-  std::uint64_t revision = 0;
-  std::uint64_t since = state_->connection->error_count();
-  natsStatus status = kvStore_Update(&revision, state_->store, name.c_str(), value.data(),
-                                     static_cast<int>(value.size()), last_revision);
-  if (status != NATS_OK) return state_->error(status, "cannot update", key, since);
-  return revision;
+  return state_->write("cannot update", key, value,
+                       {{kExpectedRevision, std::to_string(last_revision)}});
 }
 
 Status KeyValue::erase(std::string_view key) {
-  std::string name(key);
-  std::uint64_t since = state_->connection->error_count();
-  natsStatus status = kvStore_Delete(state_->store, name.c_str());
-  if (status != NATS_OK) return state_->error(status, "cannot delete", key, since);
-  return {};
+  return state_->write("cannot delete", key, {}, {{kOperation, "DEL"}}).status();
 }
 
 Result<std::unique_ptr<Watcher>> KeyValue::watch(std::string_view keys,
                                                  Watcher::Callback callback) {
-  auto state = std::make_unique<Watcher::State>();
-  state->callback = std::move(callback);
-  std::string pattern(keys);
-  natsStatus status = kvStore_Watch(&state->watcher, state_->store, pattern.c_str(), nullptr);
-  if (status != NATS_OK) {
-    return error_from(status, "cannot watch " + pattern + " in " + state_->bucket);
-  }
-  Watcher::State* running = state.get();
-  state->thread = std::thread([running] { running->run(); });
-  return std::unique_ptr<Watcher>(new Watcher(std::move(state)));
+  auto watch = state_->watch(keys);
+  if (!watch) return watch.error();
+  return std::unique_ptr<Watcher>(new Watcher(*watch, std::move(callback), nullptr));
+}
+
+Result<std::unique_ptr<Watcher>> KeyValue::watch(std::string_view keys, WatchQueue& queue) {
+  auto watch = state_->watch(keys);
+  if (!watch) return watch.error();
+  return std::unique_ptr<Watcher>(new Watcher(*watch, nullptr, &queue));
 }
 
 }  // namespace improv::net

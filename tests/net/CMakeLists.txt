@@ -1,7 +1,8 @@
 # The net layer (src/net) against real nats-servers each test starts on a free loopback port
 # (nats_server.h) and stops.
 find_program(NATS_SERVER nats-server PATHS /usr/sbin REQUIRED)
-add_executable(improv_net_tests connection_test.cpp key_value_test.cpp watcher_test.cpp)
+add_executable(improv_net_tests connection_test.cpp key_value_test.cpp watch_queue_test.cpp
+               watcher_test.cpp)
 target_link_libraries(improv_net_tests PRIVATE improv_net GTest::gtest_main)
 target_compile_definitions(improv_net_tests PRIVATE NATS_SERVER_BINARY="${NATS_SERVER}")
 gtest_discover_tests(improv_net_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 30)

@@ -32,7 +32,7 @@ Connection connect_to(const NatsServer& server, std::string name) {
   return std::move(connection).value();
 }
 
-TEST(NatsConnection, ARequestGetsTheReplyOfItsResponder) {
+TEST(NetConnection, ARequestGetsTheReplyOfItsResponder) {
   NatsServer server;
   Connection responder = connect_to(server, "responder");
   auto echo = responder.subscribe("improv.test.echo", [](Message message) {
@@ -52,7 +52,7 @@ TEST(NatsConnection, ARequestGetsTheReplyOfItsResponder) {
   EXPECT_EQ(*reply, "echo:" + bytes);
 }
 
-TEST(NatsConnection, ARequestNobodyAnswersFailsAtOnceWithNoResponders) {
+TEST(NetConnection, ARequestNobodyAnswersFailsAtOnceWithNoResponders) {
   NatsServer server;
   Connection requester = connect_to(server, "requester");
   auto started = std::chrono::steady_clock::now();
@@ -62,7 +62,7 @@ TEST(NatsConnection, ARequestNobodyAnswersFailsAtOnceWithNoResponders) {
   EXPECT_LT(std::chrono::steady_clock::now() - started, 1s);
 }
 
-TEST(NatsConnection, ASubscriberGetsWhatIsPublishedInOrderUntilItUnsubscribes) {
+TEST(NetConnection, ASubscriberGetsWhatIsPublishedInOrderUntilItUnsubscribes) {
   NatsServer server;
   Connection subscriber = connect_to(server, "subscriber");
   Collector<std::string> received;
@@ -88,7 +88,7 @@ TEST(NatsConnection, ASubscriberGetsWhatIsPublishedInOrderUntilItUnsubscribes) {
   EXPECT_EQ(received.size(), 3u);
 }
 
-TEST(NatsConnection, ReconnectsWhenTheServerComesBackOnTheSamePort) {
+TEST(NetConnection, ReconnectsWhenTheServerComesBackOnTheSamePort) {
   NatsServer server;
   Collector<std::string> events;
   ConnectOptions options = options_for(server, "reconnecting");
@@ -97,8 +97,8 @@ TEST(NatsConnection, ReconnectsWhenTheServerComesBackOnTheSamePort) {
   auto connection = Connection::connect(options);
   ASSERT_TRUE(connection) << describe(connection.error());
   Collector<std::string> received;
-  auto subscription =
-      connection->subscribe("improv.test.after", [&](Message m) { received.add(std::string(m.data())); });
+  auto subscription = connection->subscribe(
+      "improv.test.after", [&](Message m) { received.add(std::string(m.data())); });
   ASSERT_TRUE(subscription);
   ASSERT_TRUE(connection->flush());
   EXPECT_TRUE(connection->connected());
@@ -111,14 +111,15 @@ TEST(NatsConnection, ReconnectsWhenTheServerComesBackOnTheSamePort) {
   EXPECT_EQ(events.items(), (std::vector<std::string>{"disconnected", "reconnected"}));
   EXPECT_TRUE(connection->connected());
 
-  // Its subscription came back with it.
+  // Its subscription came back with it (once the server has read it again: a round trip).
+  ASSERT_TRUE(connection->flush());
   Connection publisher = connect_to(server, "publisher");
   ASSERT_TRUE(publisher.publish("improv.test.after", "back"));
   ASSERT_TRUE(received.wait_for(1, 3s));
   EXPECT_EQ(received.items().front(), "back");
 }
 
-TEST(NatsConnection, ARefusedPublishOrRequestIsAPermissionErrorAtOnceNotATimeOut) {
+TEST(NetConnection, ARefusedPublishOrRequestIsAPermissionErrorAtOnceNotATimeOut) {
   NatsServer server(R"(
 authorization {
   users = [
@@ -167,7 +168,7 @@ authorization {
   EXPECT_NE(viewer->last_async_error()->text.find("improv.stage.direct"), std::string::npos);
 }
 
-TEST(NatsConnection, NoServerIsAConnectionErrorUnlessItRetriesInTheBackground) {
+TEST(NetConnection, NoServerIsAConnectionErrorUnlessItRetriesInTheBackground) {
   std::uint16_t port = 0;
   {
     NatsServer server;  // a port that was just free, and is again

@@ -129,8 +129,8 @@ class NatsServer {
   bool launch() {
     std::string log_path = (folder_ / "server.log").string();
     std::size_t log_start = log().size();
-    std::vector<std::string> args = {NATS_SERVER_BINARY, "-a", "127.0.0.1", "-p",
-                                     std::to_string(port_), "-js", "-sd", store().string()};
+    std::vector<std::string> args = {NATS_SERVER_BINARY,    "-a",  "127.0.0.1", "-p",
+                                     std::to_string(port_), "-js", "-sd",       store().string()};
     if (!config_.empty()) {
       args.push_back("-c");
       args.push_back((folder_ / "server.conf").string());

@@ -2,9 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <string>
+#include <thread>
 #include <variant>
+#include <vector>
 
 #include "collector.h"
 #include "nats_server.h"
@@ -56,7 +59,7 @@ struct Watched {
   }
 };
 
-TEST(NatsWatcher, SeesTheInitialValuesThenTheEndMarkerThenLiveChanges) {
+TEST(NetWatcher, SeesTheInitialValuesThenTheEndMarkerThenLiveChanges) {
   Watched watched;
   auto gregor = watched.store.put("Gregor.mood", "0.3");
   ASSERT_TRUE(watched.store.put("Otto.mood", "0.5"));
@@ -73,7 +76,7 @@ TEST(NatsWatcher, SeesTheInitialValuesThenTheEndMarkerThenLiveChanges) {
   EXPECT_EQ(*gregor, 1u);
 }
 
-TEST(NatsWatcher, AnEmptyBucketGivesTheEndMarkerFirst) {
+TEST(NetWatcher, AnEmptyBucketGivesTheEndMarkerFirst) {
   Watched watched;
   auto watcher = watched.watch();
   ASSERT_TRUE(watched.events.wait_for(1));
@@ -82,7 +85,7 @@ TEST(NatsWatcher, AnEmptyBucketGivesTheEndMarkerFirst) {
   EXPECT_EQ(watched.events.items(), (std::vector<std::string>{"done", "Gregor.script=Walk@1"}));
 }
 
-TEST(NatsWatcher, WatchesOnlyTheKeysItsPatternMatches) {
+TEST(NetWatcher, WatchesOnlyTheKeysItsPatternMatches) {
   Watched watched;
   ASSERT_TRUE(watched.store.put("Otto.mood", "0.5"));
   auto watcher = watched.watch("Gregor.*");
@@ -93,7 +96,7 @@ TEST(NatsWatcher, WatchesOnlyTheKeysItsPatternMatches) {
   EXPECT_EQ(watched.events.items(), (std::vector<std::string>{"done", "Gregor.mood=0.1@3"}));
 }
 
-TEST(NatsWatcher, StopsPromptlyWhenDestroyedAndCallsNoMore) {
+TEST(NetWatcher, StopsPromptlyWhenDestroyedAndCallsNoMore) {
   Watched watched;
   auto watcher = watched.watch();
   ASSERT_TRUE(watched.events.wait_for(1));
@@ -103,6 +106,74 @@ TEST(NatsWatcher, StopsPromptlyWhenDestroyedAndCallsNoMore) {
   ASSERT_TRUE(watched.store.put("Gregor.mood", "0.3"));
   std::this_thread::sleep_for(100ms);
   EXPECT_EQ(watched.events.size(), 1u);
+}
+
+TEST(NetWatcher, HandsEventsToAQueueThatAnotherThreadDrains) {
+  Watched watched;
+  WatchQueue queue(4);  // fewer slots than events: the watcher waits for room
+  auto watcher = watched.store.watch(">", queue);
+  ASSERT_TRUE(watcher) << describe(watcher.error());
+  // One key each: with a history of 1, a value overwritten before the watch delivers it is gone.
+  constexpr int kPuts = 20;
+  for (int i = 0; i < kPuts; ++i) ASSERT_TRUE(watched.store.put("step." + std::to_string(i), "x"));
+  std::vector<std::string> drained;
+  auto deadline = std::chrono::steady_clock::now() + 5s;
+  while (drained.size() < kPuts + 1 && std::chrono::steady_clock::now() < deadline) {
+    if (auto event = queue.pop()) {
+      drained.push_back(text_of(*event));
+    } else {
+      std::this_thread::sleep_for(1ms);
+    }
+  }
+  ASSERT_EQ(drained.size(), kPuts + 1u) << ::testing::PrintToString(drained);
+  // The watch may start before or after the first puts: the initial values, then live ones.
+  auto done = std::find(drained.begin(), drained.end(), "done");
+  ASSERT_NE(done, drained.end());
+  EXPECT_LE(done - drained.begin(), 1);
+  drained.erase(done);
+  for (int i = 0; i < kPuts; ++i) {
+    EXPECT_EQ(drained[i], "step." + std::to_string(i) + "=x@" + std::to_string(i + 1));
+  }
+}
+
+TEST(NetWatcher, GoesOnAfterTheServerRestarts) {
+  NatsServer server;  // a file store, which outlives the server's process
+  ConnectOptions options;
+  options.url = server.url();
+  options.reconnect_wait = 20ms;
+  options.max_reconnect_wait = 100ms;
+  auto connection = Connection::connect(options);
+  ASSERT_TRUE(connection) << describe(connection.error());
+  BucketOptions bucket;
+  bucket.name = "stage";
+  auto store = KeyValue::open(*connection, bucket);
+  ASSERT_TRUE(store) << describe(store.error());
+  Collector<std::string> events;
+  auto watcher = store->watch(">", [&](WatchEvent event) { events.add(text_of(event)); });
+  ASSERT_TRUE(watcher) << describe(watcher.error());
+  ASSERT_TRUE(store->put("Gregor.mood", "0.3"));
+  ASSERT_TRUE(events.wait_for(2));
+
+  server.kill();
+  server.restart();
+  // Another node writes as soon as the server is back, before this one may have reconnected.
+  ConnectOptions other_options;
+  other_options.url = server.url();
+  auto other = Connection::connect(other_options);
+  ASSERT_TRUE(other) << describe(other.error());
+  auto other_store = KeyValue::open(*other, bucket);
+  ASSERT_TRUE(other_store) << describe(other_store.error());
+  ASSERT_TRUE(other_store->put("Otto.mood", "0.5"));
+
+  ASSERT_TRUE(events.wait_for(3, 5s)) << server.log();
+  auto deadline = std::chrono::steady_clock::now() + 3s;
+  while (!connection->connected() && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(10ms);
+  }
+  ASSERT_TRUE(store->put("Gregor.mood", "0.4"));
+  ASSERT_TRUE(events.wait_for(4));
+  EXPECT_EQ(events.items(), (std::vector<std::string>{"done", "Gregor.mood=0.3@1",
+                                                      "Otto.mood=0.5@2", "Gregor.mood=0.4@3"}));
 }
 
 }  // namespace
