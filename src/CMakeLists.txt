@@ -77,6 +77,9 @@ if(NOT IMPROV_FUZZ)
   pkg_check_modules(NATS REQUIRED IMPORTED_TARGET libnats)
   add_library(improv_net
     net/status.cpp
+    net/nats_error.cpp
+    net/message.cpp
+    net/subscription.cpp
     net/connection.cpp
     net/key_value.cpp
     net/watch_queue.cpp

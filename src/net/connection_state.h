@@ -1,6 +1,6 @@
 #pragma once
-// Private to the net layer: what a Connection and a Subscription hold, shared with the key-value
-// bucket (which needs the natsConnection and the record of refused subjects).
+// Private to the net layer: what a Connection holds, shared with the key-value bucket (which
+// needs the natsConnection, the requests and the record of refused subjects).
 
 #include <nats/nats.h>
 
@@ -21,34 +21,12 @@
 
 #include "net/connection.h"
 #include "net/status.h"
+#include "net/subscription_state.h"
 
 namespace improv::net {
 
 // A message's headers, name and value, in the order sent.
 using Headers = std::vector<std::pair<std::string, std::string>>;
-
-struct SubscriptionState {
-  natsConnection* connection = nullptr;
-  natsSubscription* subscription = nullptr;
-  Connection::MessageHandler handler;
-
-  std::mutex mutex;
-  std::condition_variable completed;
-  bool complete = false;  // nats.c has delivered its last message to the handler
-
-  // Unsubscribes and waits until the handler is done for good (unless called from the handler);
-  // false when nats.c did not say so in time (the state must then outlive us).
-  bool stop();
-
-  // nats.c's callbacks; `closure` is the SubscriptionState.
-  static void on_message(natsConnection*, natsSubscription*, natsMsg* message, void* closure);
-  static void on_complete(void* closure);
-};
-
-// Subscribes `handler` to `subject` on `connection`.
-Result<std::unique_ptr<SubscriptionState>> subscribe_state(natsConnection* connection,
-                                                           std::string_view subject,
-                                                           Connection::MessageHandler handler);
 
 struct ConnectionState {
   ConnectOptions options;
