@@ -1,6 +1,7 @@
 #pragma once
 // How to reach a NATS server and who to be there: the options of Connection::connect.
 
+#include <algorithm>
 #include <chrono>
 #include <functional>
 #include <string>
@@ -35,6 +36,12 @@ struct ConnectOptions {
   int max_reconnects = -1;
   std::chrono::milliseconds reconnect_wait{250};
   std::chrono::milliseconds max_reconnect_wait{5000};
+  // The wait before reconnection attempt `attempt` (from 1), before its jitter.
+  std::chrono::milliseconds backoff(int attempt) const {
+    std::chrono::milliseconds wait = reconnect_wait;
+    for (int i = 1; i < attempt && wait < max_reconnect_wait; ++i) wait *= 2;
+    return std::min(wait, max_reconnect_wait);
+  }
   // When no server answers at first, connect() returns a connection that keeps trying in the
   // background (on_connected tells when it succeeds) instead of an error.
   bool retry_on_failed_connect = false;

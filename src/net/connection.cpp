@@ -2,7 +2,6 @@
 
 #include <nats/nats.h>
 
-#include <algorithm>
 #include <charconv>
 #include <memory>
 #include <string>
@@ -205,10 +204,7 @@ void ConnectionState::on_closed(natsConnection*, void* closure) {
 
 int64_t ConnectionState::reconnect_delay(natsConnection*, int attempts, void* closure) {
   auto* state = static_cast<ConnectionState*>(closure);
-  const ConnectOptions& options = state->options;
-  std::int64_t wait = options.reconnect_wait.count();
-  for (int i = 1; i < attempts && wait < options.max_reconnect_wait.count(); ++i) wait *= 2;
-  wait = std::min(wait, options.max_reconnect_wait.count());
+  std::int64_t wait = state->options.backoff(attempts).count();
   std::uniform_int_distribution<std::int64_t> jitter(0, wait / 10);
   return wait + jitter(state->jitter);
 }

@@ -168,6 +168,17 @@ authorization {
   EXPECT_NE(viewer->last_async_error()->text.find("improv.stage.direct"), std::string::npos);
 }
 
+TEST(NetConnection, ReconnectionWaitsTwiceAsLongEachTimeUpToItsBound) {
+  ConnectOptions options;
+  options.reconnect_wait = 100ms;
+  options.max_reconnect_wait = 1000ms;
+  EXPECT_EQ(options.backoff(1), 100ms);
+  EXPECT_EQ(options.backoff(2), 200ms);
+  EXPECT_EQ(options.backoff(4), 800ms);
+  EXPECT_EQ(options.backoff(5), 1000ms);
+  EXPECT_EQ(options.backoff(1000), 1000ms);
+}
+
 TEST(NetConnection, NoServerIsAConnectionErrorUnlessItRetriesInTheBackground) {
   std::uint16_t port = 0;
   {
