@@ -136,6 +136,21 @@ TEST(NetWatcher, HandsEventsToAQueueThatAnotherThreadDrains) {
   }
 }
 
+TEST(NetWatcher, StopsPromptlyWhileWaitingForRoomInItsQueue) {
+  Watched watched;
+  WatchQueue queue(2);
+  for (int i = 0; i < 5; ++i) ASSERT_TRUE(watched.store.put("step." + std::to_string(i), "x"));
+  auto watcher = watched.store.watch(">", queue);
+  ASSERT_TRUE(watcher) << describe(watcher.error());
+  std::this_thread::sleep_for(100ms);  // the queue fills; the watcher's thread waits
+  auto started = std::chrono::steady_clock::now();
+  watcher->reset();
+  EXPECT_LT(std::chrono::steady_clock::now() - started, 200ms);
+  EXPECT_TRUE(queue.pop());
+  EXPECT_TRUE(queue.pop());
+  EXPECT_FALSE(queue.pop());
+}
+
 TEST(NetWatcher, GoesOnAfterTheServerRestarts) {
   NatsServer server;  // a file store, which outlives the server's process
   ConnectOptions options;
@@ -174,6 +189,28 @@ TEST(NetWatcher, GoesOnAfterTheServerRestarts) {
   ASSERT_TRUE(events.wait_for(4));
   EXPECT_EQ(events.items(), (std::vector<std::string>{"done", "Gregor.mood=0.3@1",
                                                       "Otto.mood=0.5@2", "Gregor.mood=0.4@3"}));
+}
+
+TEST(NetWatcher, EndsWithAnErrorWhenItsConnectionClosesForGood) {
+  NatsServer server;
+  ConnectOptions options;
+  options.url = server.url();
+  options.max_reconnects = 0;  // losing the server closes the connection
+  auto connection = Connection::connect(options);
+  ASSERT_TRUE(connection) << describe(connection.error());
+  BucketOptions bucket;
+  bucket.name = "stage";
+  bucket.storage = Storage::memory;
+  auto store = KeyValue::open(*connection, bucket);
+  ASSERT_TRUE(store) << describe(store.error());
+  Collector<std::string> events;
+  auto watcher = store->watch(">", [&](WatchEvent event) { events.add(text_of(event)); });
+  ASSERT_TRUE(watcher) << describe(watcher.error());
+  ASSERT_TRUE(events.wait_for(1));
+
+  server.kill();
+  ASSERT_TRUE(events.wait_for(2, 3s));
+  EXPECT_EQ(events.items()[1].rfind("ended: connection", 0), 0u) << events.items()[1];
 }
 
 }  // namespace
