@@ -63,15 +63,15 @@ void Body::apply(const SelectionEvent& event) {
   apply_selection(*state_->library, state_->body, event);
 }
 
-void Body::prefetch(int stage) const {
+void Body::prefetch(int level) const {
   const State& s = *state_;
   auto lines = [](const void* data, std::size_t bytes) {
     const char* p = static_cast<const char*>(data);
     for (std::size_t at = 0; at < bytes; at += 64) __builtin_prefetch(p + at);
   };
-  if (stage >= 2) {
+  if (level >= 2) {
     lines(&s, sizeof(State));
-  } else if (stage == 1) {
+  } else if (level == 1) {
     lines(s.body.groups.data(), s.body.groups.size() * sizeof(GroupState));
   } else {
     for (const GroupState& group : s.body.groups) {

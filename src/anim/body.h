@@ -30,13 +30,13 @@ struct SelectionEvent {
 };
 
 // The user's steering (`steer`), as the blackboard carries it: from `time` on, the actor walks
-// at `speed` m/s along its heading (negative: backwards) and turns at `turning` rad/s (positive:
+// at `speed` m/s along its heading (negative: backwards) and turns at `turn_rate` rad/s (positive:
 // to its left). Zero for both stops it where it is. Walking and turning actions (`moves to`,
 // `turns toward`) take over from steering when they start.
 struct SteeringEvent {
   double time = 0;
   double speed = 0;
-  double turning = 0;
+  double turn_rate = 0;  // rad/s
 };
 
 // How interpolants read the actor's properties (`my "energy"`): a plain function pointer with a
@@ -68,10 +68,10 @@ class Body {
   // every active action's DOF expressions, compositing back to front, locomotion, IK, FK.
   void step(double t, PropertyReader properties);
   // Hints that step() comes soon, for a stage that steps thousands of bodies in turn, each too
-  // far from the last for the caches to have it: `stage` 2 starts loading the body's own
+  // far from the last for the caches to have it: `level` 2 starts loading the body's own
   // record, 1 its arrays (which need the record), 0 the actions its groups lead (which need
   // the arrays). Issue them a few bodies apart, 2 first.
-  void prefetch(int stage) const;
+  void prefetch(int level) const;
 
   // --- what the body shows --------------------------------------------------------------------
   // Every DOF of the model in a fixed order: "R_UP_ARM.pitch" (degrees), "R_HAND.x" (metres,

@@ -44,11 +44,11 @@ lang::Vec3 Steered::position(double t) const {
   double elapsed = std::max(0.0, t - start);
   double h = heading_at(start + elapsed);
   double dx, dz;
-  if (std::abs(turning) < 1e-9) {
+  if (std::abs(turn_rate) < 1e-9) {
     dx = speed * elapsed * std::sin(heading);
     dz = speed * elapsed * std::cos(heading);
   } else {  // d/dt of these is speed · (sin h, cos h)
-    double r = speed / turning;
+    double r = speed / turn_rate;
     dx = r * (std::cos(heading) - std::cos(h));
     dz = r * (std::sin(h) - std::sin(heading));
   }

@@ -62,17 +62,17 @@ inline constexpr double kSteerBackSpeed = 0.6;                  // m/s
 inline constexpr double kSteerTurnRate = std::numbers::pi / 2;  // rad/s: a quarter turn
 
 // A steered path from `start`: walking at `speed` m/s along the heading (negative: backwards)
-// while the heading turns at `turning` rad/s (positive: to the actor's left, toward +x when it
+// while the heading turns at `turn_rate` rad/s (positive: to the actor's left, toward +x when it
 // faces +z). An arc of a circle, in closed form.
 struct Steered {
   double start = 0;
   lang::Vec3 from;
   double heading = 0;  // at `start`
   double speed = 0;
-  double turning = 0;
+  double turn_rate = 0;  // rad/s
 
-  bool moving() const { return speed != 0 || turning != 0; }
-  double heading_at(double t) const { return heading + turning * (t - start); }
+  bool moving() const { return speed != 0 || turn_rate != 0; }
+  double heading_at(double t) const { return heading + turn_rate * (t - start); }
   lang::Vec3 position(double t) const;
 };
 

@@ -25,9 +25,9 @@ void RootMotion::settle(double t) {
   steered = Steered{};
 }
 
-void RootMotion::steer(double t, double speed, double turning) {
+void RootMotion::steer(double t, double speed, double turn_rate) {
   settle(t);
-  steered = Steered{t, location, turn.to, speed, turning};
+  steered = Steered{t, location, turn.to, speed, turn_rate};
 }
 
 void RootMotion::walk(std::uint32_t slot, double t, lang::Vec3 target, double speed, double ramp) {

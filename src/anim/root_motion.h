@@ -38,7 +38,7 @@ struct RootMotion {
   // Ends steering and any walk or turn at time t, leaving the actor where it is then.
   void settle(double t);
   // From `t` on, the user steers (body.h's SteeringEvent), from wherever the actor is.
-  void steer(double t, double speed, double turning);
+  void steer(double t, double speed, double turn_rate);
   // The walk of action `slot` from where the actor is at t to `target`, turning to face the way.
   void walk(std::uint32_t slot, double t, lang::Vec3 target, double speed, double ramp);
   // The turn of action `slot` to face `target`, taking `seconds` (negative: its natural time).

@@ -212,7 +212,7 @@ void apply_selection(const ActionLibrary& library, BodyState& state, const Selec
 
 void apply_steering(const ActionLibrary& library, BodyState& state, const SteeringEvent& event) {
   advance_to(library, state, event.time);
-  state.motion.steer(event.time, event.speed, event.turning);
+  state.motion.steer(event.time, event.speed, event.turn_rate);
 }
 
 }  // namespace improv::anim

@@ -10,7 +10,7 @@ namespace improv::mind {
 
 void expand_candidates(const std::vector<lang::Candidate>& candidates, const Context& context,
                        std::vector<ObjectRef>& out, std::vector<double>& weights) {
-  const lang::Scene& scene = context.world.scene();
+  const lang::Scene& scene = context.env.scene();
   auto excluded = [&](const lang::Candidate& c, Id actor) {
     for (const lang::Subject& s : c.except) {
       ObjectRef r = resolve(s, context);
@@ -33,7 +33,7 @@ void expand_candidates(const std::vector<lang::Candidate>& candidates, const Con
         break;
       case lang::CandidateKind::others:
       case lang::CandidateKind::everyone:
-        for (Id actor : context.world.cast()) {
+        for (Id actor : context.env.cast()) {
           if (scene.actors[actor].prop) continue;
           if (c.kind == lang::CandidateKind::others && actor == context.me) continue;
           if (excluded(c, actor)) continue;
@@ -59,8 +59,8 @@ namespace {
 // truth(): what the compiled form below must always equal. For rules that were not compiled,
 // and candidates or judges the property table holds no row for.
 double section_weight(const lang::Rule& rule, ObjectRef candidate, Context& context) {
-  Context judged{context.world, context.me, candidate, context.random, context.scratch};
-  const lang::Scene& scene = context.world.scene();
+  Context judged{context.env, context.me, candidate, context.random, context.scratch};
+  const lang::Scene& scene = context.env.scene();
   auto sum = [&](const lang::RuleSection& section) {
     double total = 0;
     for (const auto& [condition, influence] : section.factors) {
@@ -160,7 +160,7 @@ inline bool number_at(const Source& source, int k, double& out) {
 // truth() of the node's condition for candidate k: the general path.
 [[gnu::noinline]] double general_truth(const lang::RuleNode& node, const Judged& judged, int k,
                                        const Reads& reads) {
-  Context one{reads.context.world, reads.context.me, judged.candidates[k], reads.context.random,
+  Context one{reads.context.env, reads.context.me, judged.candidates[k], reads.context.random,
               reads.context.scratch};
   return truth(node.condition, one);
 }
@@ -498,7 +498,7 @@ double weigh_alone(const lang::Rule& rule, ObjectRef candidate, const Value* min
   const PropertyTable& table = context.table();
   const Value* row = rule.code.slots > 0 ? row_of(table, candidate) : nullptr;
   if (rule.code.slots > 0 && !row) return section_weight(rule, candidate, context);
-  One one{{context.world, context.me, candidate, context.random, context.scratch},
+  One one{{context.env, context.me, candidate, context.random, context.scratch},
           {nullptr, mine, row},
           table};
   return weigh_one(rule, one);
@@ -576,12 +576,10 @@ std::optional<ObjectRef> choose(Id id, Context& context) {
     ~Pop() { --s.depth; }
   } pop{scratch};
 
-  const lang::Scene& scene = context.world.scene();
+  const lang::Scene& scene = context.env.scene();
   const lang::Choice& choice = scene.choices[id];
   expand_candidates(choice.candidates, context, frame.candidates, frame.weights);
-  auto warn = [&](std::string_view text) {
-    context.world.emit({context.me, Event::Warning{text}});
-  };
+  auto warn = [&](std::string_view text) { context.env.emit({context.me, Event::Warning{text}}); };
   if (frame.candidates.empty()) {
     warn("'choose from' found no candidate");
     return std::nullopt;
@@ -615,8 +613,8 @@ std::optional<ObjectRef> choose(Id id, Context& context) {
       break;
     }
   }
-  context.world.emit({context.me, Event::Choice{choice.rule, frame.candidates, weights,
-                                                frame.candidates[picked]}});
+  context.env.emit({context.me, Event::Choice{choice.rule, frame.candidates, weights,
+                                              frame.candidates[picked]}});
   return frame.candidates[picked];
 }
 

@@ -17,13 +17,13 @@ ObjectRef resolve_slow(const lang::Subject& subject, const Context& context) {
     case lang::SubjectKind::it:
       return context.it;
     case lang::SubjectKind::player:
-      return context.world.player() == kNoId
+      return context.env.player() == kNoId
                  ? ObjectRef{}
-                 : ObjectRef{lang::ObjectKind::actor, context.world.player()};
+                 : ObjectRef{lang::ObjectKind::actor, context.env.player()};
     case lang::SubjectKind::object:
       return subject.object;
     case lang::SubjectKind::current: {
-      Id script = context.world.running_script(context.me, subject.object.id);
+      Id script = context.env.running_script(context.me, subject.object.id);
       return script == kNoId ? ObjectRef{} : ObjectRef{lang::ObjectKind::script, script};
     }
   }
@@ -58,10 +58,10 @@ inline __attribute__((always_inline)) Value push(const lang::Program& program,
         ObjectRef owner = resolve(ref.owner, context);
         if (const Value* v = context.table().find(owner, ref.slot)) return *v;
       }
-      return context.world.property(key_of(ref, context), context.me);
+      return context.env.property(key_of(ref, context), context.me);
     }
     case Op::location: {
-      auto where = context.world.location(resolve(program.subjects[in.index], context));
+      auto where = context.env.location(resolve(program.subjects[in.index], context));
       return where ? Value::at(*where) : Value{};
     }
     case Op::choose: {
@@ -103,7 +103,7 @@ Value run(const lang::Program& program, Context& context) {
         break;
       case Op::divide:
         if (stack[top].as_number() == 0) {
-          context.world.divided_by_zero(context.me, program.places[in.index]);
+          context.env.divided_by_zero(context.me, program.places[in.index]);
         }
         top = apply<Op::divide>(stack, top);
         break;
@@ -155,7 +155,7 @@ namespace {
 // A position for a value that names a place or an actor, or is one.
 std::optional<lang::Vec3> position_of(const Value& v, const Context& context) {
   if (v.kind == Value::Kind::position) return v.where();
-  if (v.kind == Value::Kind::object) return context.world.location(v.object());
+  if (v.kind == Value::Kind::object) return context.env.location(v.object());
   return std::nullopt;
 }
 
@@ -251,14 +251,14 @@ double truth(Id id, Context& context) {
             if (subject.kind != Value::Kind::object) return tag_truth(0, c.negated);
             const Value* cell = context.table().find(subject.object(), c.slot);
             Value tag =
-                cell ? *cell : context.world.property({subject.object(), c.tag, {}}, context.me);
+                cell ? *cell : context.env.property({subject.object(), c.tag, {}}, context.me);
             return tag_truth(tag.as_number(), c.negated);
           },
           [&](const C::Native& c) {
-            return context.world.native_condition(c.index, context.me, context.it);
+            return context.env.native_condition(c.index, context.me, context.it);
           },
           [&](const C::Done& c) {
-            return crisp_truth(context.world.done(context.me, c.what), c.negated);
+            return crisp_truth(context.env.done(context.me, c.what), c.negated);
           },
           [&](const C::Compare& c) {
             double y;
@@ -266,7 +266,7 @@ double truth(Id id, Context& context) {
             return compare(c, context);
           },
       },
-      context.world.scene().conditions[id].what);
+      context.env.scene().conditions[id].what);
 }
 
 }  // namespace improv::mind

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "base/random.h"
-#include "mind/world.h"
+#include "mind/environment.h"
 
 namespace improv::mind {
 
@@ -23,14 +23,14 @@ struct Scratch {
 
 // Who `my`, `it` and `his/her` mean while something is evaluated.
 struct Context {
-  World& world;
+  Environment& env;
   Id me = kNoId;     // the actor running the script or making the decision
   ObjectRef it;      // the script's target, or the candidate being judged
   Random& random;    // the actor's own generator, for choices made inside expressions
   Scratch& scratch;  // the actor's buffers for choices
 
-  // The dense properties as `me` may read them (World::table).
-  const PropertyTable& table() const { return world.table(me); }
+  // The dense properties as `me` may read them (Environment::table).
+  const PropertyTable& table() const { return env.table(me); }
 };
 
 // The object a subject names now (nothing when, say, there is no player). Inline for the two

@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "base/random.h"
+#include "mind/environment.h"
 #include "mind/evaluator.h"
-#include "mind/world.h"
 
 namespace improv::mind {
 
@@ -22,18 +22,18 @@ class Mind {
   // At stage time 0, in two phases so that no actor's `starts with` reaches a mind that has not
   // started: first every mind starts the first script of each of its groups, then every mind
   // runs its actor's `starts with`.
-  void start_groups(World& world);
-  void start_with(World& world);
+  void start_groups(Environment& env);
+  void start_with(Environment& env);
 
   // One update cycle: timers that fall due, then every group's script advances.
-  void step(World& world);
+  void step(Environment& env);
 
   // Runs `what` (an action or a script) as though this actor's script had named it, with `it`
   // as its target; `by` is the actor that cued it (kNoId for a directive or this mind).
-  void run(World& world, ObjectRef what, ObjectRef it, Id by, double seconds = -1);
+  void run(Environment& env, ObjectRef what, ObjectRef it, Id by, double seconds = -1);
 
   // Runs the commands of `clause` (a user's directive) as this actor, now. Holds are ignored.
-  void run_directive(World& world, const lang::Clause& clause);
+  void run_directive(Environment& env, const lang::Clause& clause);
 
   // What runs in each of the actor's script groups, in scene order (an inspector shows it):
   // the script (kNoId while the group is idle) and the index of its current clause.
@@ -88,23 +88,23 @@ class Mind {
   };
 
   Runner* runner_for(Id group);
-  void start_script(World& world, Runner& runner, Id script, ObjectRef it, Id by);
-  void stop_script(World& world, Runner& runner, bool replaced);
-  void advance(World& world, Runner& runner);
-  bool holding(World& world, Runner& runner);
-  void execute(World& world, const lang::Command& command, Runner* runner, bool directive);
-  void select_action(World& world, Id action, ObjectRef it, double seconds);
-  double duration(World& world, const lang::DurationSpec& spec, ObjectRef it);
-  void warn(World& world, std::string text);
+  void start_script(Environment& env, Runner& runner, Id script, ObjectRef it, Id by);
+  void stop_script(Environment& env, Runner& runner, bool replaced);
+  void advance(Environment& env, Runner& runner);
+  bool holding(Environment& env, Runner& runner);
+  void execute(Environment& env, const lang::Command& command, Runner* runner, bool directive);
+  void select_action(Environment& env, Id action, ObjectRef it, double seconds);
+  double duration(Environment& env, const lang::DurationSpec& spec, ObjectRef it);
+  void warn(Environment& env, std::string text);
   // At the first call in a step: its work starts from nothing.
-  void begin_step(World& world);
+  void begin_step(Environment& env);
   // A warning that this step's work found a loop and ended it, given once for a run of steps
   // that all loop.
-  void warn_loop(World& world, std::string text);
+  void warn_loop(Environment& env, std::string text);
   // Counts one unit of this step's work (a clause, a script start, a cue) done by `doer` (a
   // script's name); false, with a warning naming it, once the actor's budget for the step is
   // spent.
-  bool spend(World& world, Symbol doer);
+  bool spend(Environment& env, Symbol doer);
 
   const lang::Scene& scene_;
   Id actor_;

@@ -82,7 +82,7 @@ Value Blackboard::property(const PropertyKey& key) const {
   return found == others_.end() ? Value{} : found->second;
 }
 
-void Blackboard::stage(const Change& change) {
+void Blackboard::write(const Change& change) {
   if (const auto* property = std::get_if<PropertyChange>(&change);
       property && property->by != kNoId) {
     wrote_[property->by] = 1;
@@ -90,7 +90,7 @@ void Blackboard::stage(const Change& change) {
   pending_.push_back(change);
 }
 
-const Value* Blackboard::staged(const PropertyKey& key, Id actor) const {
+const Value* Blackboard::pending(const PropertyKey& key, Id actor) const {
   for (auto c = pending_.rbegin(); c != pending_.rend(); ++c) {
     const auto* property = std::get_if<PropertyChange>(&*c);
     if (property && property->by == actor && property->key == key) return &property->value;

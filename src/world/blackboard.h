@@ -1,16 +1,16 @@
 #pragma once
 // The blackboard: all behaviour state of the cast, shared by every mind ("Coordination Of
 // Multiple Actors", figure 4). Minds read the committed state; what they write during a step is
-// staged as one change set and becomes visible to everyone at once when the step commits. The
-// change set is exactly what replication sends to other nodes. A mind reads its own staged
-// writes, as any sequential program does (staged()); never another mind's before the commit.
+// held as one change set and becomes visible to everyone at once when the step commits. The
+// change set is exactly what replication sends to other nodes. A mind reads its own pending
+// writes, as any sequential program does (pending()); never another mind's before the commit.
 
 #include <unordered_map>
 #include <variant>
 #include <vector>
 
 #include "anim/body.h"
-#include "mind/world.h"
+#include "mind/environment.h"
 
 namespace improv::world {
 
@@ -20,10 +20,10 @@ using mind::PropertyKey;
 using mind::Value;
 
 // One change of behaviour state, one struct per kind (Change below). The change set of a step
-// is a run of these, in the order staged; it is what replication will send.
+// is a run of these, in the order written; it is what replication will send.
 
 // A property: `by` is the actor whose mind (or directive to it) wrote it; it reads its own
-// writes before the commit (Blackboard::staged).
+// writes before the commit (Blackboard::pending).
 struct PropertyChange {
   PropertyKey key;
   Value value;
@@ -70,14 +70,14 @@ class Blackboard {
   const anim::SteeringEvent& steering(Id actor) const { return steering_[actor]; }
 
   // --- staging ------------------------------------------------------------------------------
-  void stage(const Change& change);
-  // Whether `actor` has staged a property this step (then its reads look at staged() first).
+  void write(const Change& change);
+  // Whether `actor` has written a property this step (then its reads look at pending() first).
   bool wrote(Id actor) const { return wrote_[actor] != 0; }
   const std::uint8_t* wrote_flags() const { return wrote_.data(); }  // [actor], for minds
-  // The latest value `actor` staged for `key` this step, or nullptr.
-  const Value* staged(const PropertyKey& key, Id actor) const;
+  // The latest value `actor` wrote for `key` this step, or nullptr.
+  const Value* pending(const PropertyKey& key, Id actor) const;
 
-  // Applies every staged change in the order staged; returns them (valid until the next commit).
+  // Applies every pending change in the order written; returns them (valid until the next commit).
   const std::vector<Change>& commit();
 
  private:
@@ -94,7 +94,7 @@ class Blackboard {
   std::unordered_map<PropertyKey, Value> others_;
   std::vector<Id> running_;                       // [actor][group]
   std::vector<anim::SelectionEvent> selections_;  // [actor][group]
-  std::vector<std::uint8_t> wrote_;               // [actor]: staged a property this step
+  std::vector<std::uint8_t> wrote_;               // [actor]: wrote a property this step
   std::vector<anim::SteeringEvent> steering_;     // [actor]
   std::vector<Change> pending_, committed_;
 };

@@ -6,7 +6,7 @@
 #include <string_view>
 
 #include "lang/scene.h"
-#include "mind/world.h"
+#include "mind/environment.h"
 
 namespace improv::world::json {
 

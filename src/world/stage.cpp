@@ -49,7 +49,7 @@ std::uint64_t actor_seed(std::uint64_t stage_seed, std::string_view actor_name) 
 }
 
 Stage::Stage(const lang::Scene& scene, StageOptions options)
-    : World(scene),
+    : Environment(scene),
       scene_(scene),
       rate_(options.rate > 0 ? options.rate : 60),
       extensions_(options.extensions),
@@ -140,9 +140,9 @@ void Stage::step_bodies() {
   }
   const Id actors = static_cast<Id>(scene_.actors.size());
   for (Id a = 0; a < actors; ++a) {
-    for (int stage = 0; stage < 3; ++stage) {  // the next bodies' memory, in three stages
-      const Id next = a + 1 + stage;
-      if (next < actors && bodies_[next]) bodies_[next]->prefetch(stage);
+    for (int level = 0; level < 3; ++level) {  // the next bodies' memory, three levels deep
+      const Id next = a + 1 + level;
+      if (next < actors && bodies_[next]) bodies_[next]->prefetch(level);
     }
     anim::Body* body = bodies_[a].get();
     if (!body) continue;
@@ -192,13 +192,13 @@ bool Stage::done(Id actor, lang::ObjectRef what) const {
 
 Value Stage::property(const PropertyKey& key, Id reader) const {
   if (reader != kNoId && blackboard_.wrote(reader)) {
-    if (const Value* mine = blackboard_.staged(key, reader)) return *mine;
+    if (const Value* mine = blackboard_.pending(key, reader)) return *mine;
   }
   return blackboard_.property(key);
 }
 
 void Stage::set_property(const PropertyKey& key, const Value& value, Id by) {
-  blackboard_.stage(PropertyChange{key, value, by});
+  blackboard_.write(PropertyChange{key, value, by});
 }
 
 void Stage::select_action(Id actor, Id action, std::optional<lang::ObjectRef> target) {
@@ -213,13 +213,13 @@ void Stage::select_action(Id actor, Id action, std::optional<lang::ObjectRef> ta
       // A walk or a turn takes over from the user's steering (the body settles it).
       const lang::Action& a = scene_.actions[action];
       const anim::SteeringEvent& s = steering_[actor];
-      if ((a.moves_to || a.turns_toward) && (s.speed != 0 || s.turning != 0)) {
+      if ((a.moves_to || a.turns_toward) && (s.speed != 0 || s.turn_rate != 0)) {
         steering_[actor] = {time_, 0, 0};
         report_steering(actor);
       }
     }
   }
-  blackboard_.stage(change);
+  blackboard_.write(change);
 }
 
 void Stage::release_action(Id actor, Id action) {
@@ -227,17 +227,17 @@ void Stage::release_action(Id actor, Id action) {
   change.selection.action = action;
   change.selection.time = time_;
   change.selection.release = true;
-  blackboard_.stage(change);
+  blackboard_.write(change);
 }
 
 void Stage::publish_script(Id actor, Id group, Id script) {
   if (script != kNoId) script_done_[actor * scene_.scripts.size() + script] = false;
-  blackboard_.stage(ScriptChange{actor, group, script});
+  blackboard_.write(ScriptChange{actor, group, script});
 }
 
 void Stage::finish_script(Id actor, Id script) {
   script_done_[actor * scene_.scripts.size() + script] = true;
-  blackboard_.stage(FinishedChange{actor, script});
+  blackboard_.write(FinishedChange{actor, script});
 }
 
 void Stage::cue(Id actor, lang::ObjectRef what, lang::ObjectRef it, Id by) {
@@ -268,24 +268,24 @@ void Stage::steer(Id actor, lang::Steer how) {
       s.speed = 0;
       break;
     case lang::Steer::left:
-      s.turning = anim::kSteerTurnRate;
+      s.turn_rate = anim::kSteerTurnRate;
       break;
     case lang::Steer::right:
-      s.turning = -anim::kSteerTurnRate;
+      s.turn_rate = -anim::kSteerTurnRate;
       break;
     case lang::Steer::straight:
-      s.turning = 0;
+      s.turn_rate = 0;
       break;
   }
   s.time = time_;
-  blackboard_.stage(SteeringChange{actor, s});
+  blackboard_.write(SteeringChange{actor, s});
   report_steering(actor);
 }
 
 void Stage::report_steering(Id actor) {
   const anim::SteeringEvent& s = steering_[actor];
   // Scripts that ask see the steering as properties of the actor (docs/LANGUAGE.md §8.8).
-  const double degrees = s.turning * 180 / std::numbers::pi;
+  const double degrees = s.turn_rate * 180 / std::numbers::pi;
   const lang::ObjectRef me{lang::ObjectKind::actor, actor};
   if (steering_speed_.valid()) set_property({me, steering_speed_, {}}, Value::of(s.speed), actor);
   if (steering_turn_.valid()) set_property({me, steering_turn_, {}}, Value::of(degrees), actor);

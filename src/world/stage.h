@@ -42,7 +42,7 @@ class Observer {
   virtual void on_step(const Stage& stage) { (void)stage; }
 };
 
-class Stage final : public mind::World {
+class Stage final : public mind::Environment {
  public:
   // The stage of `scene`, which must outlive it.
   Stage(const lang::Scene& scene, StageOptions options);
@@ -65,7 +65,8 @@ class Stage final : public mind::World {
   const Blackboard& blackboard() const { return blackboard_; }
   const mind::Mind& mind(Id actor) const { return minds_[actor]; }
 
-  // --- mind::World ---------------------------------------------------------------------------
+  // --- mind::Environment
+  // ---------------------------------------------------------------------------
   double time() const override { return time_; }
   Id player() const override { return scene_.player; }
   std::span<const Id> cast() const override { return cast_; }
@@ -104,7 +105,7 @@ class Stage final : public mind::World {
   std::vector<bool> done_;         // [actor][action]: its latest instance ended (by its body)
   std::vector<bool> script_done_;  // [actor][script]: its latest run finished
   std::vector<bool> can_end_;      // [action]: it lasts, walks or turns
-  std::vector<anim::SteeringEvent> steering_;  // [actor], as staged this step
+  std::vector<anim::SteeringEvent> steering_;  // [actor], as written this step
   std::vector<std::uint32_t> done_seen_;       // [actor]: its body's done_count, as seen
   Symbol steering_speed_, steering_turn_;      // the properties steer sets, if the scene names them
   std::vector<Directive> directives_;          // still to apply, sorted by time

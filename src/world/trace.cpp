@@ -171,7 +171,7 @@ std::string Trace::line(const Stage& stage, const mind::Event& e) {
                    field(out, "speed");
                    number(out, steer.speed);
                    field(out, "turning");
-                   number(out, steer.turning);
+                   number(out, steer.degrees_per_second);
                  },
                  [&](const E::Warning& warning) {
                    begin(out, stage, e.actor, "warning");

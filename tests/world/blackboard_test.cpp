@@ -1,8 +1,8 @@
 // The blackboard ("Coordination Of Multiple Actors", figure 4): the behaviour state of the whole
-// cast. What minds write in a step is staged, and becomes everyone's at once when the step
-// commits, in the order it was staged, so the later write wins; until then a mind reads its own
-// staged writes and nobody else's (docs/ARCHITECTURE.md, "The update cycle"). Writes come in as
-// minds make them, through the stage's mind::World.
+// cast. What minds write in a step is held pending, and becomes everyone's at once when the step
+// commits, in the order it was written, so the later write wins; until then a mind reads its own
+// pending writes and nobody else's (docs/ARCHITECTURE.md, "The update cycle"). Writes come in as
+// minds make them, through the stage's mind::Environment.
 
 #include "world/blackboard.h"
 
@@ -62,12 +62,12 @@ TEST(Blackboard, AWriteIsStagedAndCommittedAtTheEndOfTheStep) {
   const mind::PropertyKey n = s->key("A", "n");
   stage.set_property(n, number(1), a);
   EXPECT_EQ(stage.blackboard().property(n), number(0));
-  ASSERT_NE(stage.blackboard().staged(n, a), nullptr);
-  EXPECT_EQ(*stage.blackboard().staged(n, a), number(1));
+  ASSERT_NE(stage.blackboard().pending(n, a), nullptr);
+  EXPECT_EQ(*stage.blackboard().pending(n, a), number(1));
   EXPECT_TRUE(stage.blackboard().wrote(a));
   stage.step();
   EXPECT_EQ(stage.blackboard().property(n), number(1));
-  EXPECT_EQ(stage.blackboard().staged(n, a), nullptr);
+  EXPECT_EQ(stage.blackboard().pending(n, a), nullptr);
   EXPECT_FALSE(stage.blackboard().wrote(a));
 }
 
@@ -111,8 +111,8 @@ TEST(Blackboard, AMindSeesItsOwnStagedWritesAndNobodyElsesBeforeTheCommit) {
   EXPECT_EQ(stage.property(n, b), number(2));
   EXPECT_EQ(stage.property(n, c), number(0));  // C's own property, written by others
   EXPECT_EQ(stage.property(n, lang::kNoId), number(0));
-  EXPECT_EQ(stage.blackboard().staged(n, c), nullptr);
-  // While a mind has writes staged, its reads go through them rather than the committed table.
+  EXPECT_EQ(stage.blackboard().pending(n, c), nullptr);
+  // While a mind has writes pending, its reads go through them rather than the committed table.
   EXPECT_EQ(stage.table(a).slots, 0u);
   EXPECT_GT(stage.table(c).slots, 0u);
   stage.step();

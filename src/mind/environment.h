@@ -1,7 +1,7 @@
 #pragma once
-// What a mind may read and do. The stage implements this over its blackboard (world/): a mind
-// never sees a body, only what bodies published (locations, done actions), and every effect it
-// has goes through here so that one step's changes are committed at once.
+// A mind's environment: what a mind may read and do. The stage (world/) implements it over its
+// blackboard: a mind never sees a body, only what bodies published (locations, done actions), and
+// every effect it has goes through here so that one step's changes are committed at once.
 
 #include <cstdint>
 #include <optional>
@@ -98,7 +98,7 @@ struct PropertyKey {
 
 // Something a mind did that observers (the trace) may want to know: the actor it is about, and
 // one struct per kind of event. Names are given as scene ids; the stage turns them into text.
-// The spans and text are valid only during World::emit.
+// The spans and text are valid only during Environment::emit.
 struct Event {
   struct ScriptStart {
     Id group = kNoId;
@@ -155,8 +155,8 @@ struct Event {
   };
   // The user's steering of the actor, as it now is.
   struct Steer {
-    double speed = 0;    // m/s
-    double turning = 0;  // degrees/s (positive: to the left)
+    double speed = 0;               // m/s
+    double degrees_per_second = 0;  // its turning (positive: to the left)
   };
 
   Id actor = kNoId;
@@ -167,7 +167,7 @@ struct Event {
 
 // The dense part of the blackboard's properties, which minds read directly on their hot path
 // (decision rules judge many candidates): one row of `slots` values per actor, action, script
-// and place. The blackboard (world/) owns the storage; this is a view of it.
+// and place. The blackboard (env/) owns the storage; this is a view of it.
 struct PropertyTable {
   const Value* cells = nullptr;
   std::uint32_t slots = 0;
@@ -198,14 +198,14 @@ struct PropertyTable {
   }
 };
 
-class World {
+class Environment {
  public:
-  explicit World(const lang::Scene& scene) : scene_(scene) {}
-  virtual ~World() = default;
+  explicit Environment(const lang::Scene& scene) : scene_(scene) {}
+  virtual ~Environment() = default;
 
   const lang::Scene& scene() const { return scene_; }
   // The dense properties as `reader` may read them directly: the committed table, or, while
-  // `reader` has writes of its own staged this step, an empty one, which sends every read through
+  // `reader` has writes of its own written this step, an empty one, which sends every read through
   // property(). (An empty table, the default, always does.)
   const PropertyTable& table(Id reader) const {
     return wrote_ && reader != kNoId && wrote_[reader] ? kNoTable : table_;
@@ -241,7 +241,7 @@ class World {
 
   virtual void emit(const Event& event) = 0;
   // `actor`'s script or body divided by zero at `where` (it gave 0): a warning, once a place.
-  // Without a stage to say it to (a test's world), nothing.
+  // Without a stage to say it to (a test's env), nothing.
   virtual void divided_by_zero(Id actor, SourcePos where) { (void)actor, (void)where; }
 
   // Natives a C++ program added (lang::Natives): a command runs for `actor`, a condition says
@@ -256,7 +256,7 @@ class World {
 
  protected:
   PropertyTable table_;
-  const std::uint8_t* wrote_ = nullptr;  // [actor]: has staged a property this step
+  const std::uint8_t* wrote_ = nullptr;  // [actor]: has written a property this step
 
  private:
   static inline const PropertyTable kNoTable{};
