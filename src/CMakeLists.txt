@@ -38,8 +38,8 @@ add_library(improv_signal
 )
 target_link_libraries(improv_signal PUBLIC improv_lang)
 
-# The body and animation layers live in their own folders' CMakeLists.
-add_subdirectory(body)
+# The rig and animation layers live in their own folders' CMakeLists.
+add_subdirectory(rig)
 add_subdirectory(anim)
 
 add_library(improv_world

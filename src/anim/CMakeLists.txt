@@ -14,4 +14,4 @@ add_library(improv_anim
   tempo.cpp
   world_pass.cpp
 )
-target_link_libraries(improv_anim PUBLIC improv_body improv_signal)
+target_link_libraries(improv_anim PUBLIC improv_rig improv_signal)

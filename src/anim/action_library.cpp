@@ -21,11 +21,11 @@ std::vector<lang::Id> played_groups(const lang::Scene& scene, lang::Id actor) {
 
 // A channel of a model's action, resolved to its DOF; its `dof` is kNone when the model lacks
 // the part (the resolver warns). Sets the octaves it reads in `octaves`.
-CompiledChannel compile_channel(const body::Skeleton& skeleton, const lang::Channel& channel,
+CompiledChannel compile_channel(const rig::Skeleton& skeleton, const lang::Channel& channel,
                                 std::uint16_t& octaves) {
   CompiledChannel c;
   c.dof = skeleton.find_dof(channel.part, channel.dof);
-  if (c.dof == body::kNoIndex) return c;
+  if (c.dof == rig::kNoIndex) return c;
   c.low = static_cast<float>(channel.low);
   c.span = static_cast<float>(channel.high - channel.low);
   const lang::Program& program = channel.interpolant;
@@ -60,7 +60,7 @@ ActionLibrary::ActionLibrary(const lang::Scene& scene, lang::Id actor, const Act
   if (like && like->model == model) {
     skeleton = like->skeleton;
   } else {
-    skeleton = std::make_shared<const body::Skeleton>(scene, scene.models.at(model));
+    skeleton = std::make_shared<const rig::Skeleton>(scene, scene.models.at(model));
   }
   const std::size_t dof_count = skeleton->dof_count(), part_count = skeleton->part_count();
 
@@ -95,7 +95,7 @@ ActionLibrary::ActionLibrary(const lang::Scene& scene, lang::Id actor, const Act
       as.channel_first = static_cast<std::uint32_t>(channels.size());
       for (const lang::Channel& channel : action.channels) {
         CompiledChannel c = compile_channel(*skeleton, channel, as.octaves);
-        if (c.dof == body::kNoIndex) continue;  // a part this model lacks: the resolver warns
+        if (c.dof == rig::kNoIndex) continue;  // a part this model lacks: the resolver warns
         if (c.source == CompiledChannel::Source::program) {
           max_properties = std::max(max_properties, c.program->properties.size());
         }
@@ -103,7 +103,7 @@ ActionLibrary::ActionLibrary(const lang::Scene& scene, lang::Id actor, const Act
           marked[c.dof] = 1;
           touched.push_back(c.dof);
         }
-        if (skeleton->is_position_dof(c.dof)) positional_part[body::part_of_dof(c.dof)] = 1;
+        if (skeleton->is_position_dof(c.dof)) positional_part[rig::part_of_dof(c.dof)] = 1;
         channels.push_back(c);
       }
       as.channel_count = static_cast<std::uint32_t>(channels.size()) - as.channel_first;
@@ -128,7 +128,7 @@ ActionLibrary::ActionLibrary(const lang::Scene& scene, lang::Id actor, const Act
   }
 
   for (std::uint32_t p = 1; p < part_count; ++p) {
-    if (positional_part[p]) ik.push_back({p, body::make_chain(*skeleton, p)});
+    if (positional_part[p]) ik.push_back({p, rig::make_chain(*skeleton, p)});
   }
   for (LibraryGroup& group : groups) {
     group.cover_first = static_cast<std::uint32_t>(chain_covers.size());
@@ -136,10 +136,10 @@ ActionLibrary::ActionLibrary(const lang::Scene& scene, lang::Id actor, const Act
       marked[touched[i]] = 1;
     }
     for (std::uint32_t e = 0; e < ik.size(); ++e) {
-      const body::IkChain& chain = ik[e].chain;
+      const rig::IkChain& chain = ik[e].chain;
       for (std::uint32_t j = 0; j < chain.joint_count; ++j) {
-        for (std::uint32_t axis = 0; axis < body::kFirstPositionAxis; ++axis) {
-          std::uint32_t d = body::part_dof(chain.joints[j], axis);
+        for (std::uint32_t axis = 0; axis < rig::kFirstPositionAxis; ++axis) {
+          std::uint32_t d = rig::part_dof(chain.joints[j], axis);
           if (marked[d]) chain_covers.push_back({e, d});
         }
       }

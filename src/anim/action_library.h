@@ -14,9 +14,9 @@
 #include <memory>
 #include <vector>
 
-#include "body/ik.h"
-#include "body/skeleton.h"
 #include "lang/scene.h"
+#include "rig/ik.h"
+#include "rig/skeleton.h"
 
 namespace improv::anim {
 
@@ -63,7 +63,7 @@ struct LibraryGroup {
 // A part whose position some action sets, and the IK chain that reaches for it.
 struct IkEntry {
   std::uint32_t part = 0;
-  body::IkChain chain;
+  rig::IkChain chain;
 };
 
 // A rotational DOF of the chain of IK entry `entry` (ActionLibrary::ik).
@@ -89,7 +89,7 @@ struct ActionLibrary {
   lang::Id model = lang::kNoId;
   std::vector<lang::Id> scene_groups;  // the scene's action groups played, back to front
   // The model's skeleton, read-only: shared by the libraries of one model.
-  std::shared_ptr<const body::Skeleton> skeleton;
+  std::shared_ptr<const rig::Skeleton> skeleton;
   std::vector<std::uint32_t> slot_of_action;  // scene action id → slot, kNone
   std::vector<LibraryAction> actions;         // by slot
   std::vector<LibraryGroup> groups;           // back to front

@@ -29,8 +29,8 @@ BodyState::BodyState(const ActionLibrary& library, std::uint64_t seed, lang::Vec
   weight_sum.assign(dof_count, 0);
   dofs.assign(dof_count, 0);
   driven.assign(dof_count, 0);
-  local.assign(part_count, body::Mat3{});
-  model_space.assign(part_count, body::Transform{});
+  local.assign(part_count, rig::Mat3{});
+  model_space.assign(part_count, rig::Transform{});
   solved.assign(part_count, 0);
   matrices.assign(16 * part_count, 0);
   motion.location = location;

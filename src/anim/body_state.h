@@ -18,7 +18,7 @@
 #include "anim/ease.h"
 #include "anim/root_motion.h"
 #include "anim/tempo.h"
-#include "body/skeleton.h"
+#include "rig/skeleton.h"
 #include "signal/interpolant.h"
 #include "signal/noise.h"
 
@@ -91,8 +91,8 @@ struct BodyState {
   Array<float> value{&arena}, coverage{&arena}, sum{&arena}, weight_sum{&arena}, dofs{&arena};
   Array<std::uint8_t> driven{&arena};
   // Per part.
-  Array<body::Mat3> local{&arena};
-  Array<body::Transform> model_space{&arena};
+  Array<rig::Mat3> local{&arena};
+  Array<rig::Transform> model_space{&arena};
   Array<std::uint8_t> solved{&arena};  // its rotation came from IK this step
   Array<float> matrices{&arena};       // world matrices, 16 a part (world_pass.h)
 

@@ -39,7 +39,7 @@ void composite_pass(const ActionLibrary& library, BodyState& state) {
         w = std::max(w, std::min(1.0f, state.weight_sum[covers[i].dof]));
       }
       if (w <= 0) continue;
-      const std::size_t base = body::position_dof(library.ik[entry].part);
+      const std::size_t base = rig::position_dof(library.ik[entry].part);
       for (std::size_t axis = base; axis < base + 3; ++axis) {
         state.value[axis] *= 1 - w;
         state.coverage[axis] *= 1 - w;

@@ -1,66 +1,66 @@
 #include "anim/kinematics_pass.h"
 
-#include "body/ik.h"
-#include "body/skeleton.h"
+#include "rig/ik.h"
+#include "rig/skeleton.h"
 
 namespace improv::anim {
 
 void kinematics_pass(const ActionLibrary& library, BodyState& state) {
-  const body::Skeleton& skeleton = *library.skeleton;
+  const rig::Skeleton& skeleton = *library.skeleton;
   const std::size_t parts = skeleton.part_count();
   // Rotations, then the root's position, then forward kinematics of the rotational pose.
   for (std::size_t p = 0; p < parts; ++p) {
-    const float* angles = &state.value[body::rotation_dof(p)];
+    const float* angles = &state.value[rig::rotation_dof(p)];
     state.local[p] =
-        body::rotation_from_angles(skeleton.pitch_sign(p) * angles[0], angles[1], angles[2]);
+        rig::rotation_from_angles(skeleton.pitch_sign(p) * angles[0], angles[1], angles[2]);
     state.solved[p] = 0;
   }
   if (parts > 0) {
     // The composite of the root's positions is an offset from its rest position (skeleton.h).
-    body::Vec3f rest = skeleton.rest_offset(0);
-    const float* root = &state.value[body::position_dof(0)];
-    body::forward_kinematics(skeleton, state.local, rest + body::Vec3f{root[0], root[1], root[2]},
-                             state.model_space);
+    rig::Vec3f rest = skeleton.rest_offset(0);
+    const float* root = &state.value[rig::position_dof(0)];
+    rig::forward_kinematics(skeleton, state.local, rest + rig::Vec3f{root[0], root[1], root[2]},
+                            state.model_space);
   }
   for (const IkEntry& entry : library.ik) {
-    const std::size_t base = body::position_dof(entry.part);
+    const std::size_t base = rig::position_dof(entry.part);
     const float* cover = &state.coverage[base];
     if (cover[0] <= 0 && cover[1] <= 0 && cover[2] <= 0) continue;
     // The composite `v` holds coverage-weighted offsets from the rest position; what it does
     // not cover is where the rotations put the part (`now`).
-    body::Vec3f now = state.model_space[entry.part].translation;
-    body::Vec3f rest = skeleton.rest_position(entry.part);
+    rig::Vec3f now = state.model_space[entry.part].translation;
+    rig::Vec3f rest = skeleton.rest_position(entry.part);
     const float* v = &state.value[base];
-    body::Vec3f target{v[0] + cover[0] * rest.x + (1 - cover[0]) * now.x,
-                       v[1] + cover[1] * rest.y + (1 - cover[1]) * now.y,
-                       v[2] + cover[2] * rest.z + (1 - cover[2]) * now.z};
+    rig::Vec3f target{v[0] + cover[0] * rest.x + (1 - cover[0]) * now.x,
+                      v[1] + cover[1] * rest.y + (1 - cover[1]) * now.y,
+                      v[2] + cover[2] * rest.z + (1 - cover[2]) * now.z};
     const bool fixed[3] = {cover[0] > 0, cover[1] > 0, cover[2] > 0};
-    target = body::reachable_target(entry.chain, state.model_space, target, fixed);
-    body::solve_ik(skeleton, entry.chain, target, state.local, state.model_space);
+    target = rig::reachable_target(entry.chain, state.model_space, target, fixed);
+    rig::solve_ik(skeleton, entry.chain, target, state.local, state.model_space);
     for (std::uint32_t j = 0; j < entry.chain.joint_count; ++j) {
       const std::uint32_t joint = entry.chain.joints[j];
       state.solved[joint] = 1;
       // IK turned these joints: their angles are part of the pose now (the trace shows them).
-      const std::uint32_t first = body::rotation_dof(joint);
+      const std::uint32_t first = rig::rotation_dof(joint);
       for (std::uint32_t d = first; d < first + 3; ++d) state.driven[d] = 1;
     }
   }
 
   // What the body shows: angles (from IK where it turned a joint), positions, deformations.
   for (std::size_t p = 0; p < parts; ++p) {
-    float* angles = &state.dofs[body::rotation_dof(p)];
-    const float* composite = &state.value[body::rotation_dof(p)];
+    float* angles = &state.dofs[rig::rotation_dof(p)];
+    const float* composite = &state.value[rig::rotation_dof(p)];
     if (state.solved[p]) {
-      auto solved = body::angles_from_rotation(state.local[p]);
+      auto solved = rig::angles_from_rotation(state.local[p]);
       angles[0] = skeleton.pitch_sign(p) * solved[0], angles[1] = solved[1], angles[2] = solved[2];
     } else {
       angles[0] = composite[0], angles[1] = composite[1], angles[2] = composite[2];
     }
-    float* position = &state.dofs[body::position_dof(p)];
-    body::Vec3f offset = state.model_space[p].translation - skeleton.rest_position(p);
+    float* position = &state.dofs[rig::position_dof(p)];
+    rig::Vec3f offset = state.model_space[p].translation - skeleton.rest_position(p);
     position[0] = offset.x, position[1] = offset.y, position[2] = offset.z;
   }
-  for (std::size_t d = body::first_deform_dof(parts); d < state.dofs.size(); ++d) {
+  for (std::size_t d = rig::first_deform_dof(parts); d < state.dofs.size(); ++d) {
     state.dofs[d] = state.value[d];
   }
 }

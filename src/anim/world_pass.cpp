@@ -17,7 +17,7 @@ void world_pass(const ActionLibrary& library, BodyState& state) {
               wz = static_cast<float>(where.z);
   for (std::size_t p = 0; p < parts; ++p) {
     const auto& m = state.model_space[p].rotation.m;
-    const body::Vec3f& x = state.model_space[p].translation;
+    const rig::Vec3f& x = state.model_space[p].translation;
     float* out = &state.matrices[16 * p];  // column-major
     for (int column = 0; column < 3; ++column) {
       const float top = m[column], middle = m[3 + column], bottom = m[6 + column];

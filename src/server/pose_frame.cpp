@@ -3,7 +3,7 @@
 #include <cstdint>
 #include <span>
 
-#include "body/skeleton.h"
+#include "rig/skeleton.h"
 
 namespace improv::server {
 
@@ -30,7 +30,7 @@ void write_pose_frame(const world::Stage& stage, std::string& frame) {
     put(&parts, 4);
     put(matrices.data(), matrices.size() * sizeof(float));
     // The deformations (SMILE, BLINK, ...): the DOFs after the parts' six each.
-    const std::size_t first = body::first_deform_dof(parts);
+    const std::size_t first = rig::first_deform_dof(parts);
     const auto deforms = static_cast<std::uint32_t>(body->dof_count() - first);
     put(&deforms, 4);
     for (std::size_t d = first; d < body->dof_count(); ++d) {

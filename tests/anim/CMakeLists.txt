@@ -1,9 +1,9 @@
 # The animation engine's tests (src/body and src/anim): one executable, plus one of its own for
 # the allocation test, whose replaced global operator new must affect nothing else.
 add_executable(improv_anim_tests
-  ../body/skeleton_test.cpp
-  ../body/ik_test.cpp
-  ../body/deformation_test.cpp
+  ../rig/skeleton_test.cpp
+  ../rig/ik_test.cpp
+  ../rig/deformation_test.cpp
   action_library_test.cpp
   ease_test.cpp
   compositor_test.cpp

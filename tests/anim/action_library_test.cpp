@@ -40,7 +40,7 @@ TEST(ActionLibrary, ResolvesEveryChannelToItsDofOnce) {
   EXPECT_EQ(action.octaves, 1u << 3);
   // R_HAND's position is set, so its chain is solved by IK.
   ASSERT_EQ(library.ik.size(), 1u);
-  EXPECT_EQ(library.skeleton->dof_name(body::position_dof(library.ik[0].part)), "R_HAND.x");
+  EXPECT_EQ(library.skeleton->dof_name(rig::position_dof(library.ik[0].part)), "R_HAND.x");
   EXPECT_TRUE(library.groups[1].rhythmic);
   EXPECT_EQ(library.groups[0].rest, library.slot(scene->action("Stand")));
 }

@@ -1,10 +1,10 @@
-#include "body/deformation.h"
+#include "rig/deformation.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
-namespace improv::body {
+namespace improv::rig {
 
 DeformationTarget make_target(const Mesh& base, std::span<const Vec3f> moved, float epsilon) {
   DeformationTarget target;
@@ -89,4 +89,4 @@ Face make_face(Vec3f size) {
   return face;
 }
 
-}  // namespace improv::body
+}  // namespace improv::rig

@@ -1,6 +1,6 @@
 // The body's geometry: DOF layout, rotation order and forward kinematics (skeleton.h).
 
-#include "body/skeleton.h"
+#include "rig/skeleton.h"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 
 #include "lang/loader.h"
 
-namespace improv::body {
+namespace improv::rig {
 namespace {
 
 constexpr float kTolerance = 1e-5f;
@@ -105,4 +105,4 @@ TEST(ForwardKinematics, PlacesEveryJointFromItsParent) {
 }
 
 }  // namespace
-}  // namespace improv::body
+}  // namespace improv::rig

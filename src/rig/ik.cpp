@@ -1,9 +1,9 @@
-#include "body/ik.h"
+#include "rig/ik.h"
 
 #include <algorithm>
 #include <cmath>
 
-namespace improv::body {
+namespace improv::rig {
 
 namespace {
 
@@ -161,4 +161,4 @@ void solve_ik(const Skeleton& skeleton, const IkChain& chain, Vec3f target, std:
   }
 }
 
-}  // namespace improv::body
+}  // namespace improv::rig

@@ -34,7 +34,7 @@
 
 #include "lang/scene.h"
 
-namespace improv::body {
+namespace improv::rig {
 
 inline constexpr std::uint32_t kNoIndex = 0xffffffffu;
 inline constexpr std::uint32_t kDofsPerPart = 6;
@@ -182,4 +182,4 @@ void forward_kinematics_from(const Skeleton& skeleton, std::span<const Mat3> loc
                              std::size_t first, std::span<Transform> model_space,
                              std::size_t end = ~std::size_t{0});
 
-}  // namespace improv::body
+}  // namespace improv::rig

@@ -1,7 +1,7 @@
 // Deformation DOFs (deformation.h): targets keep only moved vertices; weights interpolate and
 // extrapolate linearly, so SMILE −1 frowns.
 
-#include "body/deformation.h"
+#include "rig/deformation.h"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 
 #include "../anim/test_scene.h"
 
-namespace improv::body {
+namespace improv::rig {
 namespace {
 
 constexpr float kTolerance = 1e-6f;
@@ -82,4 +82,4 @@ define ACTOR "Otto" { }
 }
 
 }  // namespace
-}  // namespace improv::body
+}  // namespace improv::rig

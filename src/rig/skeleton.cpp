@@ -1,11 +1,11 @@
-#include "body/skeleton.h"
+#include "rig/skeleton.h"
 
 #include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <numbers>
 
-namespace improv::body {
+namespace improv::rig {
 
 namespace {
 constexpr float kDegrees = std::numbers::pi_v<float> / 180.0f;
@@ -161,4 +161,4 @@ void forward_kinematics_from(const Skeleton& skeleton, std::span<const Mat3> loc
   }
 }
 
-}  // namespace improv::body
+}  // namespace improv::rig

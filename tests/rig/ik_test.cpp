@@ -1,6 +1,6 @@
 // Inverse kinematics (ik.h): positional DOFs reach their targets and keep the chain connected.
 
-#include "body/ik.h"
+#include "rig/ik.h"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 
 #include "lang/loader.h"
 
-namespace improv::body {
+namespace improv::rig {
 namespace {
 
 constexpr float kMillimetre = 1e-3f;
@@ -122,4 +122,4 @@ TEST(Fabrik, MeetsAReachableTargetWithinItsJointLimits) {
 }
 
 }  // namespace
-}  // namespace improv::body
+}  // namespace improv::rig

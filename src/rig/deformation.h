@@ -13,9 +13,9 @@
 #include <span>
 #include <vector>
 
-#include "body/skeleton.h"
+#include "rig/skeleton.h"
 
-namespace improv::body {
+namespace improv::rig {
 
 // A triangle mesh in its part's frame, metres.
 struct Mesh {
@@ -52,4 +52,4 @@ struct Face {
 
 Face make_face(Vec3f size);
 
-}  // namespace improv::body
+}  // namespace improv::rig

@@ -13,9 +13,9 @@
 #include <cstdint>
 #include <span>
 
-#include "body/skeleton.h"
+#include "rig/skeleton.h"
 
-namespace improv::body {
+namespace improv::rig {
 
 inline constexpr std::size_t kMaxChainJoints = 8;
 
@@ -66,4 +66,4 @@ void solve_fabrik(const Skeleton& skeleton, const IkChain& chain, Vec3f target,
                   std::span<Mat3> local, std::span<Transform> model_space,
                   const FabrikOptions& options);
 
-}  // namespace improv::body
+}  // namespace improv::rig

@@ -1,0 +1,6 @@
+add_library(improv_rig
+  skeleton.cpp
+  ik.cpp
+  deformation.cpp
+)
+target_link_libraries(improv_rig PUBLIC improv_lang)
