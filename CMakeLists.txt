@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(improv VERSION 0.1 LANGUAGES CXX)
+project(improv VERSION 0.1 LANGUAGES CXX C)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -35,6 +35,7 @@ endif()
 
 find_package(CLI11 REQUIRED)
 add_subdirectory(apps)
+add_subdirectory(clients/c)
 add_subdirectory(examples/extending)
 
 if(IMPROV_TESTS)

@@ -37,13 +37,15 @@ gtest_discover_tests(improv_tests DISCOVERY_TIMEOUT 60)
 add_subdirectory(anim)
 add_subdirectory(server)
 add_subdirectory(net)
+add_subdirectory(clients)
 
-# Style is never a review topic: every C++ file must be as clang-format (.clang-format) writes it.
+# Style is never a review topic: every C and C++ file must be as clang-format (.clang-format) writes it.
 find_program(CLANG_FORMAT clang-format REQUIRED)
 file(GLOB_RECURSE IMPROV_CXX_FILES CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/src/*.h ${PROJECT_SOURCE_DIR}/src/*.cpp
   ${PROJECT_SOURCE_DIR}/apps/*.cpp ${PROJECT_SOURCE_DIR}/tests/*.cpp
-  ${PROJECT_SOURCE_DIR}/bench/*.cpp ${PROJECT_SOURCE_DIR}/fuzz/*.cpp)
+  ${PROJECT_SOURCE_DIR}/bench/*.cpp ${PROJECT_SOURCE_DIR}/fuzz/*.cpp
+  ${PROJECT_SOURCE_DIR}/clients/*.c ${PROJECT_SOURCE_DIR}/clients/*.h)
 add_test(NAME Style.ClangFormat COMMAND ${CLANG_FORMAT} --dry-run -Werror ${IMPROV_CXX_FILES})
 
 # The stage's allocation test replaces the global allocator, so it is an executable of its own.

@@ -1,0 +1,17 @@
+# The C client library (clients/c), its source built again under AddressSanitizer and
+# UndefinedBehaviorSanitizer with its tests, against real nats-servers (tests/net/nats_server.h).
+find_program(NATS_SERVER nats-server PATHS /usr/sbin REQUIRED)
+add_executable(improv_client_tests client_test.cpp ${PROJECT_SOURCE_DIR}/clients/c/src/client.c)
+target_include_directories(improv_client_tests PRIVATE ${PROJECT_SOURCE_DIR}/clients/c/include)
+target_compile_options(improv_client_tests PRIVATE -fsanitize=address,undefined
+                       -fno-sanitize-recover=all -fno-omit-frame-pointer)
+target_link_options(improv_client_tests PRIVATE -fsanitize=address,undefined)
+target_link_libraries(improv_client_tests PRIVATE improv_net PkgConfig::IMPROV_CLIENT_NATS
+                      GTest::gtest_main)
+target_compile_definitions(improv_client_tests PRIVATE NATS_SERVER_BINARY="${NATS_SERVER}")
+gtest_discover_tests(improv_client_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 30)
+
+add_test(NAME CClient.InstallsAndBuildsWithPkgConfigAndCMake
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(CClient.InstallsAndBuildsWithPkgConfigAndCMake PROPERTIES TIMEOUT 120)

@@ -1,0 +1,213 @@
+// The C client library (clients/c) against a real nats-server on a free loopback port: what it
+// sends on docs/NETWORK.md's subjects, how it reads a stage's answers, and that no dead server,
+// missing stage, bad argument or small buffer makes it crash or wait past its timeout. A
+// responder on the direct subject stands in for the stage here, so that each answer a stage may
+// give can be given on purpose; tests/net/ runs the library against a real stage.
+
+#include <gtest/gtest.h>
+#include <improv/client.h>
+
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "../net/nats_server.h"
+#include "net/connection.h"
+
+namespace {
+
+using improv::net::Connection;
+using improv::net::ConnectOptions;
+using improv::net::describe;
+using improv::net::Message;
+using improv::net::testing::NatsServer;
+using Clock = std::chrono::steady_clock;
+
+// A stand-in for a stage's direct subject: answers each directive as `answer` says, and keeps
+// what it was sent.
+class Responder {
+ public:
+  Responder(const NatsServer& server, std::string subject,
+            std::function<std::string(std::string_view)> answer)
+      : answer_(std::move(answer)) {
+    ConnectOptions options;
+    options.url = server.url();
+    auto connected = Connection::connect(options);
+    if (!connected) throw std::runtime_error(describe(connected.error()));
+    connection_.emplace(std::move(connected).value());
+    auto subscribed = connection_->subscribe(subject, [this](Message message) {
+      std::string directive(message.data());
+      {
+        std::lock_guard lock(mutex_);
+        received_.push_back(directive);
+      }
+      (void)message.respond(answer_(directive));
+    });
+    if (!subscribed) throw std::runtime_error(describe(subscribed.error()));
+    subscription_.emplace(std::move(subscribed).value());
+    (void)connection_->flush();
+  }
+  std::vector<std::string> received() {
+    std::lock_guard lock(mutex_);
+    return received_;
+  }
+  Connection& connection() { return *connection_; }
+
+ private:
+  std::function<std::string(std::string_view)> answer_;
+  std::optional<Connection> connection_;
+  std::optional<improv::net::Subscription> subscription_;
+  std::mutex mutex_;
+  std::vector<std::string> received_;
+};
+
+struct Client {
+  improv_client* c = nullptr;
+  ~Client() { improv_close(c); }
+};
+
+TEST(CClient, SendsADirectiveAndReadsTheStagesAnswer) {
+  NatsServer server;
+  Responder stage(server, "improv.lobby.direct", [](std::string_view d) {
+    return d.starts_with("Gregor") ? std::string(R"({"ok":true})")
+                                   : std::string(R"({"error":"<directive>:1:1: error: unknown )"
+                                                 R"(actor \"Grgor\"; did you mean \"Gregor\"?"})");
+  });
+  Client client;
+  ASSERT_EQ(improv_connect(server.url().c_str(), "lobby", &client.c), 0) << improv_error(client.c);
+  EXPECT_EQ(improv_send(client.c, "Gregor \"Sit\""), 0) << improv_error(client.c);
+  EXPECT_EQ(improv_send(client.c, "Grgor \"Sit\""), IMPROV_EREFUSED);
+  EXPECT_STREQ(improv_error(client.c),
+               "<directive>:1:1: error: unknown actor \"Grgor\"; did you mean \"Gregor\"?");
+  EXPECT_EQ(stage.received(), (std::vector<std::string>{"Gregor \"Sit\"", "Grgor \"Sit\""}));
+}
+
+TEST(CClient, ReceivesEveryActorsEventsOrOneActorsAsTraceJson) {
+  NatsServer server;
+  Responder stage(server, "improv.lobby.direct", [](std::string_view) { return "{\"ok\":true}"; });
+  Client all, otto;
+  ASSERT_EQ(improv_connect(server.url().c_str(), "lobby", &all.c), 0) << improv_error(all.c);
+  const std::string url = server.url();
+  improv_options options;
+  improv_options_init(&options);
+  options.url = url.c_str();
+  options.stage = "lobby";
+  options.actor = "Otto the Bold";  // encoded: Otto=20the=20Bold
+  ASSERT_EQ(improv_connect_with(&options, &otto.c), 0) << improv_error(otto.c);
+  const std::string gregor = R"({"t":0.5,"actor":"Gregor","event":"action.select"})";
+  const std::string bold = R"({"t":1,"actor":"Otto the Bold","event":"say","text":"hi"})";
+  ASSERT_TRUE(stage.connection().publish("improv.lobby.events.Gregor", gregor));
+  ASSERT_TRUE(stage.connection().publish("improv.lobby.events.Otto=20the=20Bold", bold));
+  ASSERT_TRUE(stage.connection().flush());
+  char buffer[256];
+  ASSERT_EQ(improv_receive(all.c, 2000, buffer, sizeof buffer), static_cast<int>(gregor.size()));
+  EXPECT_EQ(std::string(buffer), gregor);
+  ASSERT_EQ(improv_receive(all.c, 2000, buffer, sizeof buffer), static_cast<int>(bold.size()));
+  EXPECT_EQ(std::string(buffer), bold);
+  ASSERT_EQ(improv_receive(otto.c, 2000, buffer, sizeof buffer), static_cast<int>(bold.size()));
+  EXPECT_EQ(std::string(buffer), bold);
+  EXPECT_EQ(improv_receive(otto.c, 100, buffer, sizeof buffer), 0);  // Gregor's is not Otto's
+}
+
+TEST(CClient, ABufferTooSmallIsAnErrorThatLosesNoEvent) {
+  NatsServer server;
+  Responder stage(server, "improv.lobby.direct", [](std::string_view) { return "{\"ok\":true}"; });
+  Client client;
+  ASSERT_EQ(improv_connect(server.url().c_str(), "lobby", &client.c), 0);
+  const std::string event = R"({"t":2,"actor":"Izzy","event":"say","text":"A man walks in"})";
+  ASSERT_TRUE(stage.connection().publish("improv.lobby.events.Izzy", event));
+  ASSERT_TRUE(stage.connection().flush());
+  char small[8];
+  EXPECT_EQ(improv_receive(client.c, 2000, small, sizeof small), IMPROV_EBUFFER);
+  EXPECT_EQ(improv_pending_size(client.c), event.size() + 1);
+  EXPECT_NE(std::string(improv_error(client.c)).find(std::to_string(event.size() + 1)),
+            std::string::npos);
+  char exact[128];
+  ASSERT_EQ(improv_receive(client.c, 0, exact, event.size() + 1), static_cast<int>(event.size()));
+  EXPECT_EQ(std::string(exact), event);
+  EXPECT_EQ(improv_pending_size(client.c), 0u);
+}
+
+TEST(CClient, NoServerIsAConnectErrorWithinItsTimeout) {
+  // A port nobody listens on: the server's, after it has gone.
+  std::string url;
+  {
+    NatsServer server;
+    url = server.url();
+  }
+  improv_options options;
+  improv_options_init(&options);
+  options.url = url.c_str();
+  options.stage = "lobby";
+  options.timeout_ms = 500;
+  Client client;
+  const auto start = Clock::now();
+  EXPECT_EQ(improv_connect_with(&options, &client.c), IMPROV_ECONNECT);
+  EXPECT_LT(Clock::now() - start, std::chrono::seconds(5));
+  EXPECT_NE(std::string(improv_error(client.c)).find(url), std::string::npos)
+      << improv_error(client.c);
+  // Every call on a client that did not connect is an error, never a crash.
+  char buffer[16];
+  EXPECT_EQ(improv_send(client.c, "Otto \"Wave\""), IMPROV_ECONNECT);
+  EXPECT_EQ(improv_receive(client.c, 10, buffer, sizeof buffer), IMPROV_ECONNECT);
+  EXPECT_EQ(improv_property(client.c, "Otto", "mood", buffer, sizeof buffer), IMPROV_ECONNECT);
+}
+
+TEST(CClient, AStageThatIsNotRunningOrDoesNotAnswerIsSaidSo) {
+  NatsServer server;
+  Client client;
+  const std::string url = server.url();
+  improv_options options;
+  improv_options_init(&options);
+  options.url = url.c_str();
+  options.stage = "lobby";
+  options.timeout_ms = 300;
+  ASSERT_EQ(improv_connect_with(&options, &client.c), 0) << improv_error(client.c);
+  EXPECT_EQ(improv_send(client.c, "Otto \"Wave\""), IMPROV_ENOSTAGE);
+  EXPECT_NE(std::string(improv_error(client.c)).find("lobby"), std::string::npos);
+  // A stage that hears but never answers: the send ends at its timeout.
+  ConnectOptions silent_options;
+  silent_options.url = server.url();
+  auto silent = Connection::connect(silent_options);
+  ASSERT_TRUE(silent);
+  auto hears = silent->subscribe("improv.lobby.direct", [](Message) {});
+  ASSERT_TRUE(hears);
+  ASSERT_TRUE(silent->flush());
+  const auto start = Clock::now();
+  EXPECT_EQ(improv_send(client.c, "Otto \"Wave\""), IMPROV_ETIMEOUT);
+  EXPECT_LT(Clock::now() - start, std::chrono::seconds(3));
+  // A stage whose answer is not what NETWORK.md says.
+  Responder odd(server, "improv.other.direct", [](std::string_view) { return "\x01garbage"; });
+  Client other;
+  ASSERT_EQ(improv_connect(server.url().c_str(), "other", &other.c), 0);
+  EXPECT_EQ(improv_send(other.c, "Otto \"Wave\""), IMPROV_EOTHER);
+}
+
+TEST(CClient, BadArgumentsAreErrorsThatSendNothing) {
+  NatsServer server;
+  Responder stage(server, "improv.lobby.direct", [](std::string_view) { return "{\"ok\":true}"; });
+  EXPECT_EQ(improv_connect(server.url().c_str(), "lobby", nullptr), IMPROV_EARGUMENT);
+  EXPECT_NE(std::string(improv_error(nullptr)), "");
+  for (const char* stage_name : {static_cast<const char*>(nullptr), "", "a.b", "a b", "a>"}) {
+    Client bad;
+    EXPECT_EQ(improv_connect(server.url().c_str(), stage_name, &bad.c), IMPROV_EARGUMENT);
+    EXPECT_NE(std::string(improv_error(bad.c)).find("stage"), std::string::npos);
+  }
+  Client client;
+  ASSERT_EQ(improv_connect(server.url().c_str(), "lobby", &client.c), 0);
+  EXPECT_EQ(improv_send(client.c, nullptr), IMPROV_EARGUMENT);
+  EXPECT_EQ(improv_send(client.c, ""), IMPROV_EARGUMENT);
+  EXPECT_EQ(improv_send(client.c, "Otto \xff\xfe"), IMPROV_EARGUMENT);
+  const std::string huge(IMPROV_MAX_DIRECTIVE + 1, 'x');
+  EXPECT_EQ(improv_send(client.c, huge.c_str()), IMPROV_EARGUMENT);
+  EXPECT_EQ(improv_send(nullptr, "Otto \"Wave\""), IMPROV_EARGUMENT);
+  EXPECT_EQ(improv_receive(client.c, 10, nullptr, 10), IMPROV_EARGUMENT);
+  EXPECT_EQ(improv_receive(client.c, -1, nullptr, 0), IMPROV_EARGUMENT);
+  EXPECT_EQ(improv_receive(nullptr, 10, nullptr, 0), IMPROV_EARGUMENT);
+  EXPECT_TRUE(stage.received().empty());
+  improv_close(nullptr);
+}
+
+}  // namespace
