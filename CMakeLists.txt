@@ -48,3 +48,16 @@ if(IMPROV_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+
+# `cpack --config build/CPackConfig.cmake` makes a .deb of what `cmake --install` installs; its
+# Depends come from the libraries the binaries link (dpkg-shlibdeps).
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME improv)
+set(CPACK_PACKAGE_CONTACT "The Improv founders")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+    "Scripting interactive actors: english-style scripts for the minds and bodies of animated actors")
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_GENERATE_SHLIBS ON)
+set(CPACK_DEBIAN_PACKAGE_SECTION graphics)
+include(CPack)

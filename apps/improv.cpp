@@ -18,6 +18,7 @@
 #include "lang/loader.h"
 #include "plot.h"
 #include "report.h"
+#include "share.h"
 #include "server/viewer_server.h"
 #include "world/directives.h"
 #include "world/live_stage.h"
@@ -218,7 +219,7 @@ int serve(const ServeCommand& options) {
     serve_options.hosts = options.hosts;
     serve_options.origins = options.origins;
     serve_options.port = options.port;
-    serve_options.web_root = IMPROV_WEB_ROOT;
+    serve_options.web_root = improv::apps::web_root();
     serve_options.sources = &sources;
     try {
       server = std::make_unique<improv::server::ViewerServer>(live, serve_options);
@@ -264,6 +265,7 @@ int serve(const ServeCommand& options) {
 int main(int argc, char** argv) {
   CLI::App app{"Improv: scripting interactive actors (Perlin & Goldberg, SIGGRAPH 1996)"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", "improv " IMPROV_VERSION " (" IMPROV_COMMIT ")");
   // The options several subcommands share, each with its check.
   auto add_seconds = [](CLI::App* command, double& seconds) {
     command->add_option("--seconds", seconds, "Stage seconds to run, 0 to 1000000 (default 10)")

@@ -59,3 +59,8 @@ find_program(NODE node REQUIRED)
 add_test(NAME Browser.Page COMMAND ${NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/browser/page.test.mjs)
 set_tests_properties(Browser.Page PROPERTIES TIMEOUT 180 ENVIRONMENT
   "IMPROV_SOURCE_DIR=${PROJECT_SOURCE_DIR};IMPROV_BINARY=$<TARGET_FILE:improv>;IMPROV_BINARY_DIR=${PROJECT_BINARY_DIR}")
+
+# Improv installed into a temporary prefix and run from another folder (tests/apps).
+add_test(NAME Install.TheInstalledCommandRunsFromAnyFolder
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/apps/install_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(Install.TheInstalledCommandRunsFromAnyFolder PROPERTIES TIMEOUT 120)
