@@ -15,3 +15,14 @@ add_test(NAME CClient.InstallsAndBuildsWithPkgConfigAndCMake
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR}
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(CClient.InstallsAndBuildsWithPkgConfigAndCMake PROPERTIES TIMEOUT 120)
+
+# The Python module over the library (clients/python): it loads the library, and a stage it
+# cannot reach is an ImprovError with the library's reason.
+find_program(PYTHON3 python3 REQUIRED)
+add_test(NAME CClient.ThePythonModuleReportsTheLibrarysErrors
+         COMMAND ${PYTHON3} ${PROJECT_SOURCE_DIR}/clients/python/examples/researcher.py
+                 nats://127.0.0.1:1 lobby)
+set_tests_properties(CClient.ThePythonModuleReportsTheLibrarysErrors PROPERTIES
+  ENVIRONMENT "IMPROV_CLIENT_LIBRARY=$<TARGET_FILE:improv-client>"
+  WILL_FAIL FALSE PASS_REGULAR_EXPRESSION "researcher: no NATS server answers at nats://127.0.0.1:1"
+  TIMEOUT 30)
