@@ -185,6 +185,39 @@ TEST(CClient, AStageThatIsNotRunningOrDoesNotAnswerIsSaidSo) {
   EXPECT_EQ(improv_send(other.c, "Otto \"Wave\""), IMPROV_EOTHER);
 }
 
+// Whatever a stage (or an impostor on its subject) answers, the library reads it or says it
+// cannot, within the buffer it has.
+TEST(CClient, AnyAnswerIsReadOrRefusedNeverOverrun) {
+  NatsServer server;
+  const std::string long_reason(5000, 'r');
+  const std::vector<std::pair<std::string, std::string>> answers = {
+      {"escaped", R"({"error":"a \"quoted\" name\nand a tab\t\u0041\u00e9"})"},
+      {"unterminated", R"({"error":"no end)"},
+      {"bad escape", R"({"error":"\q"})"},
+      {"short unicode", R"({"error":"\u00"})"},
+      {"long", "{\"error\":\"" + long_reason + "\"}"},
+      {"empty", ""},
+      {"ok with more", R"({"ok":true,"extra":1})"},
+  };
+  Responder stage(server, "improv.lobby.direct", [&](std::string_view d) {
+    for (const auto& [directive, answer] : answers) {
+      if (d == directive) return answer;
+    }
+    return std::string("?");
+  });
+  Client client;
+  ASSERT_EQ(improv_connect(server.url().c_str(), "lobby", &client.c), 0);
+  EXPECT_EQ(improv_send(client.c, "escaped"), IMPROV_EREFUSED);
+  EXPECT_STREQ(improv_error(client.c), "a \"quoted\" name\nand a tab\tA?");
+  EXPECT_EQ(improv_send(client.c, "unterminated"), IMPROV_EOTHER);
+  EXPECT_EQ(improv_send(client.c, "bad escape"), IMPROV_EOTHER);
+  EXPECT_EQ(improv_send(client.c, "short unicode"), IMPROV_EOTHER);
+  EXPECT_EQ(improv_send(client.c, "long"), IMPROV_EREFUSED);  // the reason, cut to fit
+  EXPECT_GT(std::string(improv_error(client.c)).size(), 1000u);
+  EXPECT_EQ(improv_send(client.c, "empty"), IMPROV_EOTHER);
+  EXPECT_EQ(improv_send(client.c, "ok with more"), 0);
+}
+
 TEST(CClient, BadArgumentsAreErrorsThatSendNothing) {
   NatsServer server;
   Responder stage(server, "improv.lobby.direct", [](std::string_view) { return "{\"ok\":true}"; });

@@ -178,11 +178,15 @@ static bool json_string(const char *s, const char *end, char *out, size_t size) 
   return s < end;
 }
 
-/* The stage's reply to a directive: {"ok":true} or {"error":"MESSAGE"}. */
+/* The stage's reply to a directive (docs/NETWORK.md): {"ok":true} or {"error":"MESSAGE"}. */
 static int read_reply(improv_client *client, const char *data, int length) {
   const char *end = data + length;
-  static const char ok[] = "{\"ok\":true}";
-  if ((size_t)length >= sizeof ok - 1 && memcmp(data, ok, sizeof ok - 1) == 0) return 0;
+  /* {"ok":true}, perhaps with more fields after it. */
+  static const char ok[] = "{\"ok\":true";
+  if ((size_t)length > sizeof ok - 1 && memcmp(data, ok, sizeof ok - 1) == 0 &&
+      (data[sizeof ok - 1] == '}' || data[sizeof ok - 1] == ',')) {
+    return 0;
+  }
   static const char error[] = "\"error\":\"";
   for (const char *p = data; p + sizeof error - 1 <= end; ++p) {
     if (memcmp(p, error, sizeof error - 1) != 0) continue;
