@@ -15,6 +15,7 @@
 
 #include "../net/nats_server.h"
 #include "net/connection.h"
+#include "net/key_value.h"
 
 namespace {
 
@@ -216,6 +217,35 @@ TEST(CClient, AnyAnswerIsReadOrRefusedNeverOverrun) {
   EXPECT_GT(std::string(improv_error(client.c)).size(), 1000u);
   EXPECT_EQ(improv_send(client.c, "empty"), IMPROV_EOTHER);
   EXPECT_EQ(improv_send(client.c, "ok with more"), 0);
+}
+
+TEST(CClient, ReadsAPropertyFromTheStagesBucket) {
+  NatsServer server;
+  Responder stage(server, "improv.lobby.direct", [](std::string_view) { return "{\"ok\":true}"; });
+  improv::net::BucketOptions bucket_options;
+  bucket_options.name = "improv_lobby";
+  auto bucket = improv::net::KeyValue::open(stage.connection(), bucket_options);
+  ASSERT_TRUE(bucket) << describe(bucket.error());
+  ASSERT_TRUE(bucket->put("actor.Otto=20the=20Bold.property.mood", R"({"value":0.7})"));
+  ASSERT_TRUE(
+      bucket->put("actor.Otto=20the=20Bold.property.friend", R"({"value":{"actor":"Izzy"}})"));
+  ASSERT_TRUE(bucket->put("actor.Izzy.property.mood", "not json"));
+  Client client;
+  ASSERT_EQ(improv_connect(server.url().c_str(), "lobby", &client.c), 0);
+  char buffer[64];
+  ASSERT_EQ(improv_property(client.c, "Otto the Bold", "mood", buffer, sizeof buffer), 3)
+      << improv_error(client.c);
+  EXPECT_STREQ(buffer, "0.7");
+  ASSERT_GT(improv_property(client.c, "Otto the Bold", "friend", buffer, sizeof buffer), 0);
+  EXPECT_STREQ(buffer, R"({"actor":"Izzy"})");
+  EXPECT_EQ(improv_property(client.c, "Otto the Bold", "hunger", buffer, sizeof buffer),
+            IMPROV_ENOTFOUND);
+  EXPECT_EQ(improv_property(client.c, "Izzy", "mood", buffer, sizeof buffer), IMPROV_EOTHER);
+  EXPECT_EQ(improv_property(client.c, "Otto the Bold", "friend", buffer, 4), IMPROV_EBUFFER);
+  // A stage with no bucket on this server.
+  Client elsewhere;
+  ASSERT_EQ(improv_connect(server.url().c_str(), "nowhere", &elsewhere.c), 0);
+  EXPECT_EQ(improv_property(elsewhere.c, "Otto", "mood", buffer, sizeof buffer), IMPROV_ENOSTAGE);
 }
 
 TEST(CClient, BadArgumentsAreErrorsThatSendNothing) {

@@ -368,13 +368,24 @@ int improv_property(improv_client *c, const char *owner, const char *name, char 
     return fail(c, IMPROV_ENOTFOUND, "%s has no property \"%s\"", owner, name);
   }
   if (s != NATS_OK) return fail_nats(c, s, "reading the blackboard");
-  int length = kvEntry_ValueLen(entry);
-  int code = length;
-  if (size <= (size_t)length) {
-    code = fail(c, IMPROV_EBUFFER, "the value needs a buffer of %d bytes", length + 1);
+  /* The key holds {"value":V}: V is the answer. */
+  static const char head[] = "{\"value\":";
+  const int head_length = (int)sizeof head - 1;
+  const char *held = kvEntry_Value(entry);
+  const int held_length = kvEntry_ValueLen(entry);
+  int code;
+  if (held_length <= head_length || memcmp(held, head, (size_t)head_length) != 0 ||
+      held[held_length - 1] != '}') {
+    code = fail(c, IMPROV_EOTHER, "the blackboard holds a value this library cannot read");
   } else {
-    memcpy(buffer, kvEntry_Value(entry), (size_t)length);
-    buffer[length] = '\0';
+    const int length = held_length - head_length - 1;
+    if (size <= (size_t)length) {
+      code = fail(c, IMPROV_EBUFFER, "the value needs a buffer of %d bytes", length + 1);
+    } else {
+      memcpy(buffer, held + head_length, (size_t)length);
+      buffer[length] = '\0';
+      code = length;
+    }
   }
   kvEntry_Destroy(entry);
   return code;

@@ -85,9 +85,10 @@ IMPROV_API int improv_receive(improv_client *client, int timeout_ms, char *buffe
 /* The bytes (with the NUL) the event kept by a buffer too small needs; 0 when none is kept. */
 IMPROV_API size_t improv_pending_size(const improv_client *client);
 
-/* The blackboard's current value of OWNER's property NAME (OWNER an actor's name), as the JSON
-   docs/NETWORK.md gives it (a number, a "text", true/false or null), NUL-terminated. Returns its
-   length, IMPROV_ENOTFOUND when the property has no value, < 0 on another error. */
+/* The blackboard's current value of OWNER's property NAME (OWNER an actor's name) as JSON,
+   NUL-terminated: the V of docs/NETWORK.md's {"value":V} (a number, a "text", {"actor":"Izzy"},
+   {"position":[x,y,z]} or null). Returns its length, IMPROV_ENOTFOUND when the blackboard has
+   no such key, < 0 on another error. */
 IMPROV_API int improv_property(improv_client *client, const char *owner, const char *name,
                                char *buffer, size_t size);
 
