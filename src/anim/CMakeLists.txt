@@ -4,7 +4,6 @@ add_library(improv_anim
   body_state.cpp
   clock_pass.cpp
   composite_pass.cpp
-  compositor.cpp
   ease.cpp
   kinematics_pass.cpp
   locomotion.cpp

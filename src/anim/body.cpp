@@ -5,8 +5,8 @@
 //   selection       the groups' state machines: selections, releases, ends, buffered hops
 // and a step made of passes, in order —
 //   clock_pass      every action's weight (ease) and clock (its instance's, or the tempo's)
-//   sample_pass     the noise gather, then every showing action's channel values
-//   composite_pass  each group's weighted sum, composited back to front per DOF
+//   sample_pass     the noise gather; each showing action's channel values (sample_action)
+//   composite_pass  each group's weighted sum of those, composited back to front per DOF
 //   kinematics_pass FK of the rotations, IK over them, the DOFs the body shows
 //   world_pass      (when a viewer asks) the parts' world matrices, placed by the root motion.
 // Everything a step touches is sized in the constructor.
@@ -86,8 +86,8 @@ void Body::step(double t, PropertyReader properties) {
   advance_to(library, body, t);
   body.time = t;
   clock_pass(library, body, t);
-  sample_pass(library, body, properties);
-  composite_pass(library, body);
+  sample_pass(library, body);
+  composite_pass(library, body, properties);  // samples each action's channels as it sums them
   kinematics_pass(library, body);
   // World matrices are for viewers: computed when asked for (part_matrices), not every step.
   body.matrices_time = -1;

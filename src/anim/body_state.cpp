@@ -14,6 +14,7 @@ BodyState::BodyState(const ActionLibrary& library, std::uint64_t seed, lang::Vec
   actions.assign(library.actions.size(), ActionState{});
   groups.assign(library.groups.size(), GroupState{});
   showing.assign(std::max<std::size_t>(library.actions.size(), 1), kNone);
+  showing_first.assign(library.groups.size() + 1, 0);
   const std::size_t points = std::max<std::size_t>(library.noise_points, 1);
   gather_octaves.assign(points, 0);
   gather_times.assign(points, 0.0);
@@ -22,7 +23,6 @@ BodyState::BodyState(const ActionLibrary& library, std::uint64_t seed, lang::Vec
     scratch->assign(points, 0.0f);
   }
   property_values.assign(std::max<std::size_t>(library.max_properties, 1), 0.0);
-  samples.assign(std::max<std::size_t>(library.channels.size(), 1), 0.0f);
   value.assign(dof_count, 0);
   coverage.assign(dof_count, 0);
   sum.assign(dof_count, 0);

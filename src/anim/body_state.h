@@ -73,18 +73,19 @@ struct BodyState {
   using Array = std::pmr::vector<T>;
   Array<ActionState> actions{&arena};  // by slot
   Array<GroupState> groups{&arena};    // back to front
-  // The actions that show this step (weight > 0, some channel), back to front (clock pass).
+  // The actions that show this step (weight > 0, some channel), back to front (clock pass):
+  // group g's are showing[showing_first[g]] up to showing[showing_first[g + 1]].
   Array<std::uint32_t> showing{&arena};
+  Array<std::uint32_t> showing_first{&arena};  // one a group, and one past the last
   std::uint32_t showing_count = 0;
-  // Scratch of the sample pass: the step's noise points (signal::interpolant_gather), one
-  // program's properties, and every showing action's channel values (by channel).
+  // Scratch of the sample pass: the step's noise points (signal::interpolant_gather) and one
+  // program's properties.
   Array<std::uint8_t> gather_octaves{&arena};
   Array<double> gather_times{&arena};
   Array<signal::NoiseSeed> gather_seeds{&arena};
   Array<float> gather_x{&arena}, gather_y{&arena}, gather_z{&arena}, gather_out{&arena};
   Array<double> property_values{&arena};
   signal::InterpolantFault fault;  // of this step's interpolants (sample_pass)
-  Array<float> samples{&arena};
 
   // Per DOF: the composite so far (value, coverage), one group's layer (sum, weight_sum), what
   // the body shows (dofs), whether any action or IK has moved it.

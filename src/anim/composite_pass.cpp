@@ -4,30 +4,33 @@
 #include <span>
 
 #include "anim/compositor.h"
+#include "anim/sample_pass.h"
 
 namespace improv::anim {
 
-void composite_pass(const ActionLibrary& library, BodyState& state) {
-  std::fill(state.value.begin(), state.value.end(), 0.0f);
-  std::fill(state.coverage.begin(), state.coverage.end(), 0.0f);
+void composite_pass(const ActionLibrary& library, BodyState& state, PropertyReader properties) {
+  // The buffers by pointer, held in registers: `driven` is bytes, which may alias anything, so
+  // each store to it would otherwise reload every vector's data pointer from the state.
+  float* const value = state.value.data();
+  float* const coverage = state.coverage.data();
+  float* const sum = state.sum.data();
+  float* const weight_sum = state.weight_sum.data();
+  std::uint8_t* const driven = state.driven.data();
+  std::fill(value, value + state.value.size(), 0.0f);
+  std::fill(coverage, coverage + state.coverage.size(), 0.0f);
   for (std::uint32_t g = 0; g < library.groups.size(); ++g) {
     const LibraryGroup& group = library.groups[g];
-    const GroupState& group_state = state.groups[g];
     std::span<const std::uint32_t> dofs(library.touched.data() + group.dof_first, group.dof_count);
-    for (std::uint32_t d : dofs) state.sum[d] = state.weight_sum[d] = 0;
-    for (std::uint32_t i = 0; i < group.member_count; ++i) {
-      const std::uint32_t m = library.members[group.member_first + i];
-      if (group_state.settled && m != group_state.leader) continue;  // weighs 0
-      const LibraryAction& action = library.actions[m];
+    for (std::uint32_t d : dofs) sum[d] = weight_sum[d] = 0;
+    const std::uint32_t last = state.showing_first[g + 1];
+    for (std::uint32_t i = state.showing_first[g]; i < last; ++i) {
+      const std::uint32_t m = state.showing[i];
       const float w = state.actions[m].weight;
-      if (w <= 0 || action.channel_count == 0) continue;
-      for (std::uint32_t c = action.channel_first; c < action.channel_first + action.channel_count;
-           ++c) {
-        const std::uint32_t dof = library.channels[c].dof;
-        state.sum[dof] += w * state.samples[c];
-        state.weight_sum[dof] += w;
-        state.driven[dof] = 1;
-      }
+      sample_action(library, state, m, properties, [&](std::uint32_t dof, float sample) {
+        sum[dof] += w * sample;
+        weight_sum[dof] += w;
+        driven[dof] = 1;
+      });
     }
     // A group that turns the joints of an IK chain obscures the positional DOFs behind it on
     // that chain, by the weight it turns them with: a head scratch in front of a reach wins.
@@ -36,17 +39,16 @@ void composite_pass(const ActionLibrary& library, BodyState& state) {
       const std::uint32_t entry = covers[i].entry;
       float w = 0;
       for (; i < group.cover_count && covers[i].entry == entry; ++i) {
-        w = std::max(w, std::min(1.0f, state.weight_sum[covers[i].dof]));
+        w = std::max(w, std::min(1.0f, weight_sum[covers[i].dof]));
       }
       if (w <= 0) continue;
       const std::size_t base = body::position_dof(library.ik[entry].part);
       for (std::size_t axis = base; axis < base + 3; ++axis) {
-        state.value[axis] *= 1 - w;
-        state.coverage[axis] *= 1 - w;
+        value[axis] *= 1 - w;
+        coverage[axis] *= 1 - w;
       }
     }
-    composite_layer(dofs, state.sum.data(), state.weight_sum.data(), state.value.data(),
-                    state.coverage.data());
+    composite_layer(dofs, sum, weight_sum, value, coverage);
   }
 }
 

@@ -28,8 +28,20 @@
 namespace improv::anim {
 
 // One group's layer over the composite so far, for the DOFs the group moves (`dofs`); `sum` and
-// `weight` are indexed by DOF. No allocation.
-void composite_layer(std::span<const std::uint32_t> dofs, const float* sum, const float* weight,
-                     float* value, float* coverage);
+// `weight` are indexed by DOF. No allocation. Inline: the composite pass runs it a group a step.
+inline void composite_layer(std::span<const std::uint32_t> dofs, const float* sum,
+                            const float* weight, float* value, float* coverage) {
+  for (std::uint32_t d : dofs) {
+    float w = weight[d];
+    if (w <= 0) continue;
+    float s = sum[d];
+    if (w > 1) {
+      s /= w;
+      w = 1;
+    }
+    value[d] = value[d] * (1 - w) + s;
+    coverage[d] = coverage[d] * (1 - w) + w;
+  }
+}
 
 }  // namespace improv::anim

@@ -8,17 +8,21 @@ namespace improv::anim {
 void kinematics_pass(const ActionLibrary& library, BodyState& state) {
   const body::Skeleton& skeleton = *library.skeleton;
   const std::size_t parts = skeleton.part_count();
+  // The per-part buffers by pointer, held in registers: `solved` is bytes, which may alias
+  // anything, so each store to it would otherwise reload the others' data pointers.
+  const float* const value = state.value.data();
+  body::Mat3* const local = state.local.data();
+  std::uint8_t* const solved = state.solved.data();
   // Rotations, then the root's position, then forward kinematics of the rotational pose.
   for (std::size_t p = 0; p < parts; ++p) {
-    const float* angles = &state.value[body::rotation_dof(p)];
-    state.local[p] =
-        body::rotation_from_angles(skeleton.pitch_sign(p) * angles[0], angles[1], angles[2]);
-    state.solved[p] = 0;
+    const float* angles = &value[body::rotation_dof(p)];
+    local[p] = body::rotation_from_angles(skeleton.pitch_sign(p) * angles[0], angles[1], angles[2]);
+    solved[p] = 0;
   }
   if (parts > 0) {
     // The composite of the root's positions is an offset from its rest position (skeleton.h).
     body::Vec3f rest = skeleton.rest_offset(0);
-    const float* root = &state.value[body::position_dof(0)];
+    const float* root = &value[body::position_dof(0)];
     body::forward_kinematics(skeleton, state.local, rest + body::Vec3f{root[0], root[1], root[2]},
                              state.model_space);
   }
@@ -30,7 +34,7 @@ void kinematics_pass(const ActionLibrary& library, BodyState& state) {
     // not cover is where the rotations put the part (`now`).
     body::Vec3f now = state.model_space[entry.part].translation;
     body::Vec3f rest = skeleton.rest_position(entry.part);
-    const float* v = &state.value[base];
+    const float* v = &value[base];
     body::Vec3f target{v[0] + cover[0] * rest.x + (1 - cover[0]) * now.x,
                        v[1] + cover[1] * rest.y + (1 - cover[1]) * now.y,
                        v[2] + cover[2] * rest.z + (1 - cover[2]) * now.z};
@@ -39,7 +43,7 @@ void kinematics_pass(const ActionLibrary& library, BodyState& state) {
     body::solve_ik(skeleton, entry.chain, target, state.local, state.model_space);
     for (std::uint32_t j = 0; j < entry.chain.joint_count; ++j) {
       const std::uint32_t joint = entry.chain.joints[j];
-      state.solved[joint] = 1;
+      solved[joint] = 1;
       // IK turned these joints: their angles are part of the pose now (the trace shows them).
       const std::uint32_t first = body::rotation_dof(joint);
       for (std::uint32_t d = first; d < first + 3; ++d) state.driven[d] = 1;
@@ -47,21 +51,23 @@ void kinematics_pass(const ActionLibrary& library, BodyState& state) {
   }
 
   // What the body shows: angles (from IK where it turned a joint), positions, deformations.
+  float* const dofs = state.dofs.data();
+  const body::Transform* const model_space = state.model_space.data();
   for (std::size_t p = 0; p < parts; ++p) {
-    float* angles = &state.dofs[body::rotation_dof(p)];
-    const float* composite = &state.value[body::rotation_dof(p)];
-    if (state.solved[p]) {
-      auto solved = body::angles_from_rotation(state.local[p]);
-      angles[0] = skeleton.pitch_sign(p) * solved[0], angles[1] = solved[1], angles[2] = solved[2];
+    float* angles = &dofs[body::rotation_dof(p)];
+    const float* composite = &value[body::rotation_dof(p)];
+    if (solved[p]) {
+      auto turned = body::angles_from_rotation(local[p]);
+      angles[0] = skeleton.pitch_sign(p) * turned[0], angles[1] = turned[1], angles[2] = turned[2];
     } else {
       angles[0] = composite[0], angles[1] = composite[1], angles[2] = composite[2];
     }
-    float* position = &state.dofs[body::position_dof(p)];
-    body::Vec3f offset = state.model_space[p].translation - skeleton.rest_position(p);
+    float* position = &dofs[body::position_dof(p)];
+    body::Vec3f offset = model_space[p].translation - skeleton.rest_position(p);
     position[0] = offset.x, position[1] = offset.y, position[2] = offset.z;
   }
   for (std::size_t d = body::first_deform_dof(parts); d < state.dofs.size(); ++d) {
-    state.dofs[d] = state.value[d];
+    dofs[d] = value[d];
   }
 }
 

@@ -1,16 +1,55 @@
 #pragma once
 // The second pass of a body's step: the noise every showing action reads, gathered in one batch
-// (signal::interpolant_gather, each action's octaves at its clock with its instance's seed),
-// then each showing action's channels evaluated — low + span · interpolant — into
-// BodyState::samples, by channel. Interpolants read the actor's properties through
-// `properties`. No allocation, no lookup by name.
+// (signal::interpolant_gather, each action's octaves at its clock with its instance's seed).
+// Then each showing action's channels — low + span · interpolant — are sampled by
+// sample_action as the composite pass (composite_pass.h) sums them: inline and handed over one
+// by one, so the values never go through a buffer between the two. Interpolants read the
+// actor's properties through `properties`. No allocation, no lookup by name.
+
+#include <bit>
+#include <cstdint>
 
 #include "anim/action_library.h"
 #include "anim/body.h"
 #include "anim/body_state.h"
+#include "signal/interpolant.h"
 
 namespace improv::anim {
 
-void sample_pass(const ActionLibrary& library, BodyState& state, PropertyReader properties);
+// Gathers the noise of every action the clock pass found showing; clears BodyState::fault.
+void sample_pass(const ActionLibrary& library, BodyState& state);
+
+// Samples the channels of showing action `slot` (after sample_pass) in the library's order,
+// calling use(dof, value) for each. An interpolant that divides by zero notes where in
+// BodyState::fault.
+template <typename Use>
+inline void sample_action(const ActionLibrary& library, BodyState& state, std::uint32_t slot,
+                          PropertyReader properties, Use&& use) {
+  const LibraryAction& def = library.actions[slot];
+  const ActionState& action = state.actions[slot];
+  float noise[signal::kOctaveCount] = {};  // the octaves it does not read stay 0
+  const float* gathered = state.gather_out.data() + action.noise_first;
+  for (std::uint16_t bits = def.octaves; bits != 0; bits &= bits - 1) {
+    noise[std::countr_zero(bits)] = *gathered++;
+  }
+  double* const property_values = state.property_values.data();
+  const signal::InterpolantInputs inputs{action.local_time, noise, property_values};
+  const CompiledChannel* const end =
+      library.channels.data() + def.channel_first + def.channel_count;
+  for (const CompiledChannel* channel = end - def.channel_count; channel != end; ++channel) {
+    float v = channel->constant;
+    if (channel->source == CompiledChannel::Source::noise) {
+      v = noise[channel->octave];
+    } else if (channel->source == CompiledChannel::Source::program) {
+      const lang::Program& program = *channel->program;
+      for (std::size_t k = 0; k < program.properties.size(); ++k) {
+        property_values[k] =
+            properties.read ? properties.read(properties.context, program.properties[k]) : 0;
+      }
+      v = static_cast<float>(signal::evaluate_interpolant(program, inputs, &state.fault));
+    }
+    use(channel->dof, channel->low + channel->span * v);
+  }
+}
 
 }  // namespace improv::anim
