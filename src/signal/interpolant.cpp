@@ -12,8 +12,12 @@ static_assert(!lang::info(lang::Op::text).in_interpolant &&
               !lang::info(lang::Op::location).in_interpolant &&
               !lang::info(lang::Op::choose).in_interpolant);
 
-double evaluate_interpolant(const lang::Program& program, const InterpolantInputs& inputs,
-                            InterpolantFault* fault) {
+// Aligned to a cache line: its dispatch loop is the body step's hottest indirect branch, and
+// left at whatever offset the link gives it, it measured up to 20 % slower a step from a change
+// elsewhere in the program (bench/README.md, "Animation engine").
+[[gnu::aligned(64)]] double evaluate_interpolant(const lang::Program& program,
+                                                 const InterpolantInputs& inputs,
+                                                 InterpolantFault* fault) {
   using lang::Op;
   if (program.max_stack > lang::kMaxInterpolantStack || program.code.empty()) return 0;
   double stack[lang::kMaxInterpolantStack];
