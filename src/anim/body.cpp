@@ -109,6 +109,26 @@ float Body::weight(lang::Id action) const {
 
 std::uint32_t Body::done_count() const { return state_->body.done_count; }
 
+std::uint64_t Body::instances() const { return state_->body.instances; }
+
+InstanceRecord Body::instance(lang::Id action) const {
+  const std::uint32_t slot = state_->library->slot(action);
+  if (slot == kNone) return {0, 0, state_->body.instances};
+  const ActionState& a = state_->body.actions[slot];
+  return {a.instance_start, a.instance, state_->body.instances};
+}
+
+void Body::take_on(lang::Id action, const InstanceRecord& instance) {
+  BodyState& body = state_->body;
+  body.instances = instance.begun;
+  const std::uint32_t slot = state_->library->slot(action);
+  if (slot == kNone) return;
+  ActionState& a = body.actions[slot];
+  a.instance_start = instance.start;
+  a.instance = instance.number;
+  a.seed = signal::seed_for(body.seed, instance.number);
+}
+
 const SourcePos* Body::divided_by_zero() const { return state_->body.fault.divided_by_zero; }
 
 bool Body::done(lang::Id action) const {

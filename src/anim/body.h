@@ -29,6 +29,13 @@ struct SelectionEvent {
   bool release = false;
 };
 
+// An action instance as a body began it (Body::instance).
+struct InstanceRecord {
+  double start = 0;          // stage seconds at which it began
+  std::uint64_t number = 0;  // which of the body's instances it is: its noise seed is drawn from it
+  std::uint64_t begun = 0;   // how many instances the body had begun by then, in all
+};
+
 // The user's steering (`steer`), as the blackboard carries it: from `time` on, the actor walks
 // at `speed` m/s along its heading (negative: backwards) and turns at `turn_rate` rad/s (positive:
 // to its left). Zero for both stops it where it is. Walking and turning actions (`moves to`,
@@ -95,6 +102,15 @@ class Body {
   // Counts the times an action has become done: while it stays the same, done() has turned
   // true for no action (so a stage need not ask about each).
   std::uint32_t done_count() const;
+  // How many action instances the body has begun (each one's noise seed is drawn from its
+  // number in this count).
+  std::uint64_t instances() const;
+  // The current instance of `action` (begun: instances() now). A body that follows another
+  // node's (net replication) takes on, after each selection it is sent, the instance the other
+  // body gave it, so that both show it with the same start and noise — a body that joined late,
+  // too, which never saw the selection that began it.
+  InstanceRecord instance(lang::Id action) const;
+  void take_on(lang::Id action, const InstanceRecord& instance);
 
   // Where the actor stands (the root's ground position, metres) and which way it faces
   // (radians about +y; 0 faces +z).

@@ -30,8 +30,9 @@ inline constexpr double kNever = std::numeric_limits<double>::infinity();
 // One action's state, by slot (ActionLibrary::actions).
 struct ActionState {
   WeightCurve curve;
-  double instance_start = 0;  // stage seconds at which its instance began
-  signal::NoiseSeed seed;     // its instance's noise
+  double instance_start = 0;   // stage seconds at which its instance began
+  signal::NoiseSeed seed;      // its instance's noise
+  std::uint64_t instance = 0;  // which of the body's instances it is (the seed is drawn from it)
   bool done = false;
   float weight = 0;               // at the last step
   double local_time = 0;          // the action's clock at the last step

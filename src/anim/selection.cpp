@@ -72,6 +72,7 @@ void Machine::lead(std::uint32_t g, std::uint32_t a, double t, bool has_target, 
   // leader selected again, or one fading out and selected back) goes on, so no DOF jumps.
   if (action.curve.at(t) <= 0) {
     action.instance_start = t;
+    action.instance = state.instances;
     action.seed = signal::seed_for(state.seed, state.instances++);
   }
   if (def.tempo > 0) {
@@ -187,6 +188,7 @@ void start_at_rest(const ActionLibrary& library, BodyState& state) {
     group.leader = rest;
     action.curve = constant_weight(1);
     action.instance_start = 0;
+    action.instance = state.instances;
     action.seed = signal::seed_for(state.seed, state.instances++);
     if (library.actions[rest].tempo > 0) group.clock.restart(0, library.actions[rest].tempo);
   }

@@ -5,6 +5,7 @@
 // change set is exactly what replication sends to other nodes. A mind reads its own pending
 // writes, as any sequential program does (pending()); never another mind's before the commit.
 
+#include <optional>
 #include <unordered_map>
 #include <variant>
 #include <vector>
@@ -40,6 +41,9 @@ struct SelectionChange {
   Id actor = kNoId;
   Id group = kNoId;
   anim::SelectionEvent selection;
+  // From another node (Stage::apply_remote): the instance of the action that the body there
+  // gave it, which a body here takes on (anim::Body::take_on) so that both show the same.
+  std::optional<anim::InstanceRecord> instance;
 };
 // A script of the actor ran to its end (for other nodes: the stage keeps who has finished what).
 struct FinishedChange {
@@ -79,6 +83,8 @@ class Blackboard {
 
   // Applies every pending change in the order written; returns them (valid until the next commit).
   const std::vector<Change>& commit();
+  // What the last commit applied, as commit() returned it (valid until the next commit).
+  const std::vector<Change>& committed() const { return committed_; }
 
  private:
   // The cell of a property without an argument in the dense table, or nullptr when it has an

@@ -20,15 +20,25 @@ LiveStage::LiveStage(Stage& stage, lang::Scene& scene)
 
 LiveStage::~LiveStage() = default;
 
+void LiveStage::set_epoch(StageClock::WallClock::time_point epoch, bool join) {
+  epoch_ = epoch;
+  join_ = join;
+}
+
 void LiveStage::run(double seconds) {
-  clock_ = std::make_unique<StageClock>(StageClock::WallClock::now(), stage_.rate());
+  clock_ =
+      std::make_unique<StageClock>(epoch_.value_or(StageClock::WallClock::now()), stage_.rate());
   if (std::isfinite(seconds)) {
     last_step_ = static_cast<std::uint64_t>(std::llround(std::max(0.0, seconds) * stage_.rate()));
   }
-  stage_.start();
+  if (join_) {
+    stage_.start_at(clock_->step_at(StageClock::Monotonic::now()));
+  } else {
+    stage_.start();
+  }
   if (!stage_.directing()) compiler_.forget();
   for (Adapter* adapter : adapters_) adapter->stepped();
-  if (std::isfinite(seconds) && last_step_ == 0) {
+  if (std::isfinite(seconds) && stage_.steps() >= last_step_) {
     finish();
   } else {
     tick();

@@ -16,6 +16,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "base/stage_clock.h"
@@ -49,6 +50,12 @@ class LiveStage {
   DirectiveCompiler& directives() { return compiler_; }
   boost::asio::io_context& io() { return *io_; }
 
+  // Before run(): stage time 0 is `epoch` (the stage's, shared by every node of a stage on the
+  // network) instead of the moment run() starts. With `join`, the stage starts at the step due
+  // when run() starts (a node joining a stage that runs elsewhere); without, at step 0, catching
+  // up from there.
+  void set_epoch(StageClock::WallClock::time_point epoch, bool join);
+
   // Adapters are told in the order they were plugged in. Plug in before run().
   void plug(Adapter* adapter) { adapters_.push_back(adapter); }
 
@@ -73,6 +80,8 @@ class LiveStage {
   std::unique_ptr<Timer> timer_;
   std::vector<Adapter*> adapters_;
   std::unique_ptr<StageClock> clock_;
+  std::optional<StageClock::WallClock::time_point> epoch_;
+  bool join_ = false;
   std::uint64_t last_step_ = 0;  // the step at which to stop; 0: none
   bool stopped_ = false;
 };

@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "anim/locomotion.h"
+#include "base/overloaded.h"
 #include "base/random.h"
 
 namespace improv::world {
@@ -58,7 +59,12 @@ Stage::Stage(const lang::Scene& scene, StageOptions options)
       done_(scene.actors.size() * scene.actions.size(), false),
       script_done_(scene.actors.size() * scene.scripts.size(), false),
       steering_(scene.actors.size()),
-      done_seen_(scene.actors.size(), 0) {
+      done_seen_(scene.actors.size(), 0),
+      mind_here_(scene.actors.size(), 1),
+      begun_(scene.actors.size() * scene.groups.size(), 0) {
+  for (Id a = 0; a < options.minds_here.size() && a < scene.actors.size(); ++a) {
+    mind_here_[a] = options.minds_here[a] ? 1 : 0;
+  }
   table_ = blackboard_.table();
   wrote_ = blackboard_.wrote_flags();
   steering_speed_ = scene.names.find("steering speed");
@@ -91,9 +97,14 @@ void Stage::direct(Directive directive) {
   directives_.insert(at, std::move(directive));
 }
 
+void Stage::start_at(std::uint64_t step) {
+  steps_ = step;
+  time_ = static_cast<double>(step) / rate_;
+  start();
+}
+
 void Stage::start() {
   started_ = true;
-  time_ = 0;
   // Every body starts in the rest action of each of its groups.
   for (Id a = 0; a < scene_.actors.size(); ++a) {
     if (!bodies_[a]) continue;
@@ -104,8 +115,13 @@ void Stage::start() {
       }
     }
   }
-  for (mind::Mind& m : minds_) m.start_groups(*this);
-  for (mind::Mind& m : minds_) m.start_with(*this);
+  for (Id a = 0; a < minds_.size(); ++a) {
+    if (mind_here_[a]) minds_[a].start_groups(*this);
+  }
+  for (Id a = 0; a < minds_.size(); ++a) {
+    if (mind_here_[a]) minds_[a].start_with(*this);
+  }
+  apply_remote_changes();
   apply_directives();
   step_bodies();
 }
@@ -114,8 +130,11 @@ void Stage::step() {
   if (!started_) start();
   ++steps_;
   time_ = static_cast<double>(steps_) / rate_;
+  apply_remote_changes();
   apply_directives();
-  for (mind::Mind& m : minds_) m.step(*this);
+  for (Id a = 0; a < minds_.size(); ++a) {
+    if (mind_here_[a]) minds_[a].step(*this);
+  }
   step_bodies();
 }
 
@@ -123,19 +142,60 @@ void Stage::apply_directives() {
   std::size_t applied = 0;
   while (applied < directives_.size() && directives_[applied].time <= time_ + kTimeEpsilon) {
     const Directive& d = directives_[applied++];
-    minds_[d.actor].run_directive(*this, d.clause);
+    if (mind_here_[d.actor]) minds_[d.actor].run_directive(*this, d.clause);
   }
   // Applied directives are forgotten: a long-running stage keeps only those still to come.
   directives_.erase(directives_.begin(),
                     directives_.begin() + static_cast<std::ptrdiff_t>(applied));
 }
 
+void Stage::apply_remote(const Change& change) { remote_.push_back(change); }
+
+void Stage::apply_remote_changes() {
+  for (Change& change : remote_) {
+    std::visit(
+        Overloaded{
+            [&](PropertyChange& c) { c.by = kNoId; },
+            [&](const ScriptChange& c) {
+              if (c.script != kNoId) {
+                script_done_[c.actor * scene_.scripts.size() + c.script] = false;
+              }
+            },
+            [&](const SelectionChange& c) {
+              const Id group = scene_.actions[c.selection.action].group;
+              if (c.selection.release) {
+                emit({c.actor, mind::Event::ActionRelease{group, c.selection.action}});
+              } else {
+                done_[c.actor * scene_.actions.size() + c.selection.action] = false;
+                emit({c.actor, mind::Event::ActionSelect{group, c.selection.action}});
+              }
+            },
+            [&](const FinishedChange& c) {
+              script_done_[c.actor * scene_.scripts.size() + c.script] = true;
+            },
+            [&](const SteeringChange& c) {
+              steering_[c.actor] = c.steering;
+              emit({c.actor, mind::Event::Steer{c.steering.speed,
+                                                c.steering.turn_rate * 180 / std::numbers::pi}});
+            },
+        },
+        change);
+    blackboard_.write(change);
+  }
+  remote_.clear();
+}
+
 void Stage::step_bodies() {
+  const std::size_t groups = scene_.groups.size();
   for (const Change& change : blackboard_.commit()) {
     if (const auto* steering = std::get_if<SteeringChange>(&change)) {
       if (bodies_[steering->actor]) bodies_[steering->actor]->apply(steering->steering);
     } else if (const auto* selection = std::get_if<SelectionChange>(&change)) {
-      if (bodies_[selection->actor]) bodies_[selection->actor]->apply(selection->selection);
+      anim::Body* body = bodies_[selection->actor].get();
+      if (!body) continue;
+      body->apply(selection->selection);
+      if (selection->instance) body->take_on(selection->selection.action, *selection->instance);
+      begun_[selection->actor * groups + selection->group] = body->instances();
     }
   }
   const Id actors = static_cast<Id>(scene_.actors.size());
@@ -164,6 +224,15 @@ void Stage::step_bodies() {
     }
   }
   for (Observer* observer : observers_) observer->on_step(*this);
+}
+
+std::optional<anim::InstanceRecord> Stage::instance_of(Id actor, Id group) const {
+  const anim::Body* body = bodies_[actor].get();
+  const Id action = blackboard_.selection(actor, group).action;
+  if (!body || action == kNoId) return std::nullopt;
+  anim::InstanceRecord instance = body->instance(action);
+  instance.begun = begun_[actor * scene_.groups.size() + group];
+  return instance;
 }
 
 void Stage::divided_by_zero(Id actor, SourcePos where) {
@@ -202,7 +271,7 @@ void Stage::set_property(const PropertyKey& key, const Value& value, Id by) {
 }
 
 void Stage::select_action(Id actor, Id action, std::optional<lang::ObjectRef> target) {
-  SelectionChange change{actor, scene_.actions[action].group, {}};
+  SelectionChange change{actor, scene_.actions[action].group, {}, {}};
   change.selection.action = action;
   change.selection.time = time_;
   done_[actor * scene_.actions.size() + action] = false;  // this instance has just begun
@@ -223,7 +292,7 @@ void Stage::select_action(Id actor, Id action, std::optional<lang::ObjectRef> ta
 }
 
 void Stage::release_action(Id actor, Id action) {
-  SelectionChange change{actor, scene_.actions[action].group, {}};
+  SelectionChange change{actor, scene_.actions[action].group, {}, {}};
   change.selection.action = action;
   change.selection.time = time_;
   change.selection.release = true;
@@ -250,6 +319,7 @@ void Stage::cue(Id actor, lang::ObjectRef what, lang::ObjectRef it, Id by) {
           mind::Event::Warning{"cues cue each other too deeply in one step; this one is dropped"}});
     return;
   }
+  if (!mind_here_[actor]) return;  // its mind runs on another node, which this one cannot cue
   ++cue_depth_;
   minds_[actor].run(*this, what, it, by);
   --cue_depth_;

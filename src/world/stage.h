@@ -22,6 +22,9 @@ struct StageOptions {
   std::uint64_t seed = 0;  // with the actor's name, seeds each actor's random generator and noise
   bool bodies = true;      // step the bodies (the animation engine)
   const Extensions* extensions = nullptr;  // the natives the scene was loaded with (not owned)
+  // [actor]: whether the actor's mind runs on this stage; empty: every actor's. An actor whose
+  // mind runs elsewhere (another node's) changes only by apply_remote(); its body runs here.
+  std::vector<bool> minds_here = {};
 };
 
 // A command a user (or an outside program) gives an actor: `2.5 Otto "Wave_left"`.
@@ -56,7 +59,26 @@ class Stage final : public mind::Environment {
 
   // Time 0: the minds start (first scripts, `starts with`); then steps.
   void start();
+  // Instead of start(): starts at step `step` (time step / rate), for a node that joins a stage
+  // running elsewhere; its bodies start at rest, its minds start then.
+  void start_at(std::uint64_t step);
   void step();
+  bool runs_mind(Id actor) const { return mind_here_[actor] != 0; }
+
+  // A change another node's mind made (docs/NETWORK.md): applied, in the order given, at the
+  // start of the next step — to the blackboard's committed state, and to the bodies, as if a
+  // mind here had made it — and told to observers as its event (action.select, action.release,
+  // steer). A property change's `by` is taken as kNoId. A change keeps its own stage times (a
+  // selection's, a steering's), usually a step or two before the step that applies it: the
+  // bodies ease from then, so they show what the other node's show once the ease is over. The
+  // stage's thread only.
+  void apply_remote(const Change& change);
+  // What the last step committed, in the order made (valid until the next step): for an
+  // observer's on_step, such as a replicator.
+  const std::vector<Change>& committed() const { return blackboard_.committed(); }
+  // The instance of the action of the actor's latest selection in `group`, as its body began
+  // it (nothing without a body): what a body elsewhere takes on to show the same.
+  std::optional<anim::InstanceRecord> instance_of(Id actor, Id group) const;
   std::uint64_t steps() const { return steps_; }
   double rate() const { return rate_; }
 
@@ -90,6 +112,7 @@ class Stage final : public mind::Environment {
 
  private:
   void apply_directives();
+  void apply_remote_changes();
   // The actor's steering as it now is: its properties for scripts, and the trace's event.
   void report_steering(Id actor);
   void step_bodies();
@@ -109,6 +132,9 @@ class Stage final : public mind::Environment {
   std::vector<std::uint32_t> done_seen_;       // [actor]: its body's done_count, as seen
   Symbol steering_speed_, steering_turn_;      // the properties steer sets, if the scene names them
   std::vector<Directive> directives_;          // still to apply, sorted by time
+  std::vector<std::uint8_t> mind_here_;        // [actor]
+  std::vector<Change> remote_;                 // from apply_remote(), for the next step
+  std::vector<std::uint64_t> begun_;           // [actor][group]: instances() after its selection
   std::vector<Observer*> observers_;
   std::uint64_t steps_ = 0;
   double time_ = 0;
