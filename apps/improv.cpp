@@ -16,6 +16,12 @@
 #include "base/read_file.h"
 #include "lang/aliasing.h"
 #include "lang/loader.h"
+#include "net/body_node.h"
+#include "net/connection.h"
+#include "net/key_value.h"
+#include "net/mind_node.h"
+#include "net/stage_keys.h"
+#include "net/stage_record.h"
 #include "plot.h"
 #include "report.h"
 #include "server/viewer_server.h"
@@ -151,6 +157,79 @@ struct ServeCommand {
   double seconds = improv::world::LiveStage::kForever;
   std::string trace;  // "" for none, "-" for standard output
   bool dofs = false;
+  std::string nats;     // a NATS server's URL: the stage on NATS (docs/NETWORK.md); "" for none
+  std::string stage;    // the stage's name there
+  bool bodies = false;  // run no minds: show what the stage's bucket says
+};
+
+// How long a node that shows bodies waits for a node that runs minds to start the stage.
+constexpr auto kStageWait = std::chrono::seconds(10);
+
+// The stage on NATS, for `serve --nats`: the connection, the stage's bucket and its record.
+struct Network {
+  std::optional<improv::net::Connection> connection;
+  std::optional<improv::net::KeyValue> bucket;
+  improv::net::StageRecord record;
+  bool joined = false;  // the stage had begun before this node came
+
+  // Connects and fixes the stage (a node that runs minds) or reads it (one that shows bodies);
+  // false, with the reason on standard error, when it cannot.
+  bool open(const ServeCommand& options, const improv::SourceSet& sources) {
+    using namespace improv::net;
+    if (!valid_stage_name(options.stage)) {
+      fmt::print(stderr, "error: --stage \"{}\": a stage's name is 1 to 64 of A-Z a-z 0-9 _ -\n",
+                 options.stage);
+      return false;
+    }
+    ConnectOptions connect;
+    connect.url = options.nats;
+    connect.name = fmt::format("improv {} {}", options.stage, options.bodies ? "bodies" : "minds");
+    Result<Connection> made = Connection::connect(connect);
+    if (!made) {
+      fmt::print(stderr, "error: cannot connect to {}: {}\n", options.nats, describe(made.error()));
+      return false;
+    }
+    connection.emplace(std::move(*made));
+    BucketOptions bucket_options;
+    bucket_options.name = bucket_name(options.stage);
+    bucket_options.storage = Storage::memory;
+    Result<KeyValue> opened = KeyValue::open(*connection, bucket_options);
+    if (!opened) {
+      fmt::print(stderr, "error: cannot open the bucket {}: {}\n", bucket_options.name,
+                 describe(opened.error()));
+      return false;
+    }
+    bucket.emplace(std::move(*opened));
+    const std::string digest = scene_digest(sources);
+    Result<StageRecord> found = Error{};
+    if (options.bodies) {
+      found = await_stage(*bucket, kStageWait);
+      joined = true;
+    } else {
+      StageRecord proposed{std::chrono::system_clock::now(), options.rate, options.seed, digest};
+      found = claim_stage(*bucket, proposed);
+      joined = found && found->epoch != proposed.epoch;
+      if (found && (found->rate != options.rate || found->seed != options.seed)) {
+        fmt::print(stderr,
+                   "error: the stage {} runs at rate {} with seed {}; give the same --rate and "
+                   "--seed to run minds on it\n",
+                   options.stage, found->rate, found->seed);
+        return false;
+      }
+    }
+    if (!found) {
+      fmt::print(stderr, "error: the stage {}: {}\n", options.stage, describe(found.error()));
+      return false;
+    }
+    if (found->scene != digest) {
+      fmt::print(stderr,
+                 "error: the stage {} runs another scene (its files hash to {}, these to {})\n",
+                 options.stage, found->scene, digest);
+      return false;
+    }
+    record = *found;
+    return true;
+  }
 };
 
 // A trace of the live stage that stops it when the trace can no longer be written.
@@ -195,9 +274,41 @@ int serve(const ServeCommand& options) {
     }
     players.push_back(actor);
   }
-  // The program owns the stage; the page's server and the trace plug into it.
-  improv::world::Stage stage(*scene, {options.rate, options.seed, true});
+  Network network;
+  const bool networked = !options.nats.empty();
+  if (networked && !network.open(options, sources)) return 1;
+  // The program owns the stage; the page's server, the trace and the replication plug into it.
+  improv::world::StageOptions stage_options{options.rate, options.seed, true};
+  if (networked) {
+    stage_options.rate = network.record.rate;
+    stage_options.seed = network.record.seed;
+    if (options.bodies) stage_options.minds_here.assign(scene->actors.size(), false);
+  }
+  improv::world::Stage stage(*scene, stage_options);
   improv::world::LiveStage live(stage, *scene);
+  std::unique_ptr<improv::net::MindNode> minds;
+  std::unique_ptr<improv::net::BodyNode> bodies;
+  if (networked) {
+    live.set_epoch(network.record.epoch, network.joined);
+    if (options.bodies) {
+      auto node = improv::net::BodyNode::start(live, *network.bucket);
+      if (node) bodies = std::move(*node);
+      if (!node) {
+        fmt::print(stderr, "error: cannot watch the stage {}: {}\n", options.stage,
+                   improv::net::describe(node.error()));
+        return 1;
+      }
+    } else {
+      auto node =
+          improv::net::MindNode::start(live, *network.connection, *network.bucket, options.stage);
+      if (node) minds = std::move(*node);
+      if (!node) {
+        fmt::print(stderr, "error: cannot direct the stage {}: {}\n", options.stage,
+                   improv::net::describe(node.error()));
+        return 1;
+      }
+    }
+  }
   TraceFile file;
   std::unique_ptr<improv::world::Trace> trace;
   std::unique_ptr<LiveTrace> trace_stopper;
@@ -254,6 +365,8 @@ int serve(const ServeCommand& options) {
   pthread_kill(waiter.native_handle(), SIGTERM);  // if run() ended otherwise, end the waiter
   waiter.join();
   server.reset();
+  minds.reset();  // sends what the last steps changed
+  bodies.reset();
   if (trace && !file.close(*trace)) return 1;
   fmt::print(say, "stopped\n");
   return 0;
@@ -361,6 +474,18 @@ int main(int argc, char** argv) {
                  "With --trace, also a pose event per actor every step")
       ->needs(serve_trace);
   add_max_errors(serve_command, serve_options.max_errors);
+  auto* serve_nats = serve_command->add_option(
+      "--nats", serve_options.nats,
+      "Put the stage on this NATS server (nats://HOST:PORT, with JetStream): docs/NETWORK.md");
+  serve_command
+      ->add_option("--stage", serve_options.stage,
+                   "With --nats, the stage's name (1 to 64 of A-Z a-z 0-9 _ -)")
+      ->needs(serve_nats);
+  serve_nats->needs(serve_command->get_option("--stage"));
+  serve_command
+      ->add_flag("--bodies", serve_options.bodies,
+                 "With --nats, run no minds: show the actors the stage's minds run elsewhere")
+      ->needs(serve_nats);
 
   CLI11_PARSE(app, argc, argv);
   int code = 0;

@@ -87,4 +87,16 @@ if(NOT IMPROV_FUZZ)
   )
   target_include_directories(improv_net PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(improv_net PRIVATE PkgConfig::NATS Threads::Threads nlohmann_json::nlohmann_json)
+
+  # A stage on NATS (docs/NETWORK.md): the bucket's keys, the node that runs minds and the node
+  # that shows them, as adapters of a live stage.
+  add_library(improv_replication
+    net/stage_keys.cpp
+    net/stage_record.cpp
+    net/outbox.cpp
+    net/mind_node.cpp
+    net/body_node.cpp
+  )
+  target_link_libraries(improv_replication PUBLIC improv_net improv_world
+                        PRIVATE Threads::Threads nlohmann_json::nlohmann_json fmt::fmt)
 endif()

@@ -1,0 +1,207 @@
+#include "net/mind_node.h"
+
+#include <nlohmann/json.hpp>
+
+#include "base/overloaded.h"
+#include "base/utf8.h"
+#include "world/trace.h"
+
+namespace improv::net {
+namespace {
+
+std::string error_reply(std::string_view why) {
+  return nlohmann::json{{"error", why}}.dump(-1, ' ', false,
+                                             nlohmann::json::error_handler_t::replace);
+}
+
+const std::string kOk = R"({"ok":true})";
+
+}  // namespace
+
+MindNode::MindNode(world::LiveStage& live, Connection& connection, KeyValue& bucket,
+                   std::string stage)
+    : live_(live),
+      stage_(live.stage()),
+      name_(std::move(stage)),
+      keys_(live.scene()),
+      outbox_(connection, bucket),
+      groups_(live.scene().groups.size()),
+      scripts_(live.scene().scripts.size()) {
+  const lang::Scene& scene = live.scene();
+  const std::size_t actors = scene.actors.size();
+  for (lang::Id a = 0; a < actors; ++a) {
+    event_subjects_.push_back(events_subject(name_, scene.names.text(scene.actors[a].name)));
+  }
+  event_subjects_.push_back(events_subject(name_, ""));
+  selection_dirty_.assign(actors * groups_, 0);
+  script_dirty_.assign(actors * groups_, 0);
+  steering_dirty_.assign(actors, 0);
+  finished_dirty_.assign(actors * scripts_, 0);
+  finished_time_.assign(actors * scripts_, 0);
+  dirty_.reserve(256);
+}
+
+Result<std::unique_ptr<MindNode>> MindNode::start(world::LiveStage& live, Connection& connection,
+                                                  KeyValue& bucket, std::string stage) {
+  std::unique_ptr<MindNode> node(new MindNode(live, connection, bucket, std::move(stage)));
+  MindNode* self = node.get();
+  Result<Subscription> subscription = connection.subscribe(
+      direct_subject(self->name_), [self](Message message) { self->received(std::move(message)); });
+  if (!subscription) return subscription.error();
+  node->directives_ = std::move(*subscription);
+  live.stage().observe(self);
+  live.plug(self);
+  return node;
+}
+
+MindNode::~MindNode() { directives_.unsubscribe(); }
+
+void MindNode::received(Message message) {
+  if (message.reply().empty()) return;  // nobody to answer: docs/NETWORK.md ignores it
+  auto request = std::make_shared<const Message>(std::move(message));
+  std::string_view text = request->data();
+  std::string why;
+  if (text.size() > kMaxDirectiveBytes) {
+    why = "a directive is at most 4096 bytes";
+  } else if (utf8::find_invalid(text) != std::string_view::npos) {
+    why = "a directive must be UTF-8 text";
+  } else if (text.find_first_of(std::string_view("\n\r\0", 3)) != std::string_view::npos) {
+    why = "a directive is one line, without line breaks or NUL bytes";
+  }
+  if (!why.empty()) {
+    outbox_.send(Outbox::Reply{request, error_reply(why)});
+    return;
+  }
+  live_.post([this, request, line = std::string(text)] {
+    outbox_.send(Outbox::Reply{request, direct(line)});
+  });
+}
+
+std::string MindNode::direct(const std::string& text) {
+  SourceSet sources;  // this directive's only
+  Diagnostics diagnostics;
+  std::optional<world::Directive> directive =
+      live_.directives().compile(text, stage_.time(), sources, diagnostics);
+  if (!directive || diagnostics.has_errors()) {
+    std::string rendered = diagnostics.render(sources, {.max_per_file = 3, .more_hint = {}});
+    return error_reply(rendered.empty() ? "not a directive" : rendered);
+  }
+  if (!stage_.runs_mind(directive->actor)) {
+    live_.directives().withdraw();
+    return error_reply("that actor's mind runs on another node");
+  }
+  stage_.direct(std::move(*directive));
+  return kOk;
+}
+
+void MindNode::on_event(const world::Stage& stage, const mind::Event& event) {
+  const bool none = event.actor == lang::kNoId;
+  if (!none && !stage.runs_mind(event.actor)) return;  // another node's mind: it tells
+  batch_.push_back(Outbox::Publish{event_subjects_[none ? event_subjects_.size() - 1 : event.actor],
+                                   world::Trace::line(stage, event)});
+}
+
+void MindNode::mark(Kind kind, std::uint32_t index, std::vector<std::uint8_t>& flags) {
+  if (flags[index]) return;
+  flags[index] = 1;
+  dirty_.push_back({kind, index});
+}
+
+void MindNode::on_step(const world::Stage& stage) {
+  for (const world::Change& change : stage.committed()) {
+    std::visit(Overloaded{
+                   [&](const world::PropertyChange& c) {
+                     if (c.by == lang::kNoId || !stage.runs_mind(c.by))
+                       return;  // lang::kNoId: a remote change
+                     auto [at, fresh] = property_index_.try_emplace(
+                         c.key, static_cast<std::uint32_t>(properties_.size()));
+                     if (fresh) {
+                       properties_.push_back(c.key);
+                       property_dirty_.push_back(0);
+                     }
+                     mark(Kind::property, at->second, property_dirty_);
+                   },
+                   [&](const world::ScriptChange& c) {
+                     if (stage.runs_mind(c.actor)) {
+                       mark(Kind::script, static_cast<std::uint32_t>(c.actor * groups_ + c.group),
+                            script_dirty_);
+                     }
+                   },
+                   [&](const world::SelectionChange& c) {
+                     if (stage.runs_mind(c.actor)) {
+                       mark(Kind::selection,
+                            static_cast<std::uint32_t>(c.actor * groups_ + c.group),
+                            selection_dirty_);
+                     }
+                   },
+                   [&](const world::FinishedChange& c) {
+                     if (!stage.runs_mind(c.actor)) return;
+                     const auto index = static_cast<std::uint32_t>(c.actor * scripts_ + c.script);
+                     finished_time_[index] = stage.time();
+                     mark(Kind::finished, index, finished_dirty_);
+                   },
+                   [&](const world::SteeringChange& c) {
+                     if (stage.runs_mind(c.actor)) mark(Kind::steering, c.actor, steering_dirty_);
+                   },
+               },
+               change);
+  }
+}
+
+void MindNode::stepped() {
+  const world::Blackboard& board = stage_.blackboard();
+  for (const Dirty& d : dirty_) {
+    // The actor of a selection, script, steering or finished script (not of a property).
+    auto actor_of = [&](std::size_t per_actor) {
+      return static_cast<lang::Id>(d.index / per_actor);
+    };
+    switch (d.kind) {
+      case Kind::selection: {
+        const lang::Id actor = actor_of(groups_), group = static_cast<lang::Id>(d.index % groups_);
+        selection_dirty_[d.index] = 0;
+        batch_.push_back(Outbox::Put{keys_.selection_key(actor, group),
+                                     keys_.selection_value(board.selection(actor, group),
+                                                           stage_.instance_of(actor, group))});
+        break;
+      }
+      case Kind::script: {
+        const lang::Id actor = actor_of(groups_), group = static_cast<lang::Id>(d.index % groups_);
+        script_dirty_[d.index] = 0;
+        batch_.push_back(Outbox::Put{keys_.script_key(actor, group),
+                                     keys_.script_value(board.running_script(actor, group))});
+        break;
+      }
+      case Kind::steering: {
+        const lang::Id actor = actor_of(1);
+        steering_dirty_[d.index] = 0;
+        batch_.push_back(
+            Outbox::Put{keys_.steering_key(actor), keys_.steering_value(board.steering(actor))});
+        break;
+      }
+      case Kind::finished: {
+        const lang::Id actor = actor_of(scripts_),
+                       script = static_cast<lang::Id>(d.index % scripts_);
+        finished_dirty_[d.index] = 0;
+        batch_.push_back(Outbox::Put{keys_.finished_key(actor, script),
+                                     keys_.finished_value(finished_time_[d.index])});
+        break;
+      }
+      case Kind::property: {
+        property_dirty_[d.index] = 0;
+        const mind::PropertyKey& key = properties_[d.index];
+        batch_.push_back(
+            Outbox::Put{keys_.property_key(key), keys_.property_value(board.property(key))});
+        break;
+      }
+    }
+  }
+  dirty_.clear();
+  outbox_.send(batch_);
+}
+
+void MindNode::stopping() {
+  stepped();  // what the last steps changed
+  directives_.unsubscribe();
+}
+
+}  // namespace improv::net

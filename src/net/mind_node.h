@@ -1,0 +1,80 @@
+#pragma once
+// The node that runs minds (docs/NETWORK.md): an adapter of a live stage that writes the
+// behaviour state the minds here commit into the stage's bucket, publishes their trace events
+// on improv.<stage>.events.<A>, and answers directives sent to improv.<stage>.direct.
+//
+// Threads. The stage's thread only notes what each step changed (flags and indices: no string,
+// no allocation once every key has been seen) and, once a tick, turns what changed into one
+// write per key and hands the batch to an Outbox, whose thread talks to the server. A directive
+// arrives on a nats.c thread, is checked there (size, UTF-8, one line) and posted to the stage's
+// thread, which compiles it with the live stage's DirectiveCompiler; the reply goes out through
+// the outbox.
+
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "net/connection.h"
+#include "net/key_value.h"
+#include "net/outbox.h"
+#include "net/stage_keys.h"
+#include "net/subscription.h"
+#include "world/live_stage.h"
+
+namespace improv::net {
+
+class MindNode final : public world::LiveStage::Adapter, public world::Observer {
+ public:
+  static constexpr std::size_t kMaxDirectiveBytes = 4096;
+
+  // Plugs into `live` and observes its stage (not started yet), and answers directives from
+  // now on. `live`, `connection` and `bucket` (the stage's, bucket_name(stage)) must outlive it.
+  static Result<std::unique_ptr<MindNode>> start(world::LiveStage& live, Connection& connection,
+                                                 KeyValue& bucket, std::string stage);
+  ~MindNode() override;
+
+  // --- world::Observer (the stage's thread)
+  void on_event(const world::Stage& stage, const mind::Event& event) override;
+  void on_step(const world::Stage& stage) override;
+  // --- world::LiveStage::Adapter (the stage's thread)
+  void stepped() override;
+  void stopping() override;
+
+  Outbox& outbox() { return outbox_; }
+
+ private:
+  MindNode(world::LiveStage& live, Connection& connection, KeyValue& bucket, std::string stage);
+  // A directive received (a nats.c thread).
+  void received(Message message);
+  // The reply to directive `text`, compiled and given to the stage (the stage's thread).
+  std::string direct(const std::string& text);
+
+  enum class Kind : std::uint8_t { selection, script, steering, finished, property };
+  struct Dirty {
+    Kind kind;
+    std::uint32_t index;  // into the table of its kind
+  };
+  void mark(Kind kind, std::uint32_t index, std::vector<std::uint8_t>& flags);
+
+  world::LiveStage& live_;
+  world::Stage& stage_;
+  std::string name_;
+  StageKeys keys_;
+  Outbox outbox_;
+  Subscription directives_;
+  std::size_t groups_, scripts_;
+  std::vector<std::string> event_subjects_;  // [actor], and the last: events about no actor
+  // What the steps since the last tick changed, each piece once.
+  std::vector<Dirty> dirty_;
+  std::vector<std::uint8_t> selection_dirty_, script_dirty_;  // [actor * groups + group]
+  std::vector<std::uint8_t> steering_dirty_;                  // [actor]
+  std::vector<std::uint8_t> finished_dirty_;                  // [actor * scripts + script]
+  std::vector<double> finished_time_;                         // [actor * scripts + script]
+  std::unordered_map<mind::PropertyKey, std::uint32_t> property_index_;
+  std::vector<mind::PropertyKey> properties_;  // by property_index_
+  std::vector<std::uint8_t> property_dirty_;
+  std::vector<Outbox::Item> batch_;  // events of this tick, then its writes
+};
+
+}  // namespace improv::net

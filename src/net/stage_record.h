@@ -1,0 +1,41 @@
+#pragma once
+// The `stage` key of a stage's bucket (docs/NETWORK.md): the epoch, rate, seed and scene that
+// every node of the stage shares. The first node that runs minds fixes it with a create-only
+// write; every other node reads it.
+
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "base/source.h"
+#include "net/key_value.h"
+#include "net/status.h"
+
+namespace improv::net {
+
+inline constexpr std::string_view kStageKey = "stage";
+
+struct StageRecord {
+  std::chrono::system_clock::time_point epoch;  // stage time 0
+  double rate = 60;                             // steps per second
+  std::uint64_t seed = 0;
+  std::string scene;  // scene_digest() of the scene's files
+
+  std::string to_json() const;
+  // Nothing when `text` is not a record of docs/NETWORK.md.
+  static std::optional<StageRecord> parse(std::string_view text);
+};
+
+// 16 lowercase hex digits: FNV-1a (64 bits) over the bytes of every file in `sources`, in order.
+std::string scene_digest(const SourceSet& sources);
+
+// Creates the `stage` key with `proposed` if it has none: `proposed` then. Otherwise the record
+// another node wrote (which may differ from `proposed`; the caller decides whether to follow).
+Result<StageRecord> claim_stage(KeyValue& bucket, const StageRecord& proposed);
+
+// The record of a stage, waiting at most `timeout` for a node to write it.
+Result<StageRecord> await_stage(KeyValue& bucket, std::chrono::milliseconds timeout);
+
+}  // namespace improv::net

@@ -1,0 +1,239 @@
+// A stage on NATS end to end (docs/NETWORK.md): `improv serve --nats` processes against a real
+// nats-server — a node that runs the minds, a node that joins late and shows the bodies, and
+// directives sent by a plain NATS request.
+
+#include <gtest/gtest.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+#include <tuple>
+#include <vector>
+
+#include "collector.h"
+#include "nats_server.h"
+#include "net/connection.h"
+
+extern char** environ;
+
+namespace improv::net {
+namespace {
+
+using namespace std::chrono_literals;
+using nlohmann::json;
+using testing::Collector;
+using testing::NatsServer;
+
+const std::string kScene = IMPROV_SOURCE_DIR "/examples/joke.improv";
+
+// An `improv` process, waited for (at most a bound, then killed).
+class Improv {
+ public:
+  explicit Improv(std::vector<std::string> args) {
+    args.insert(args.begin(), IMPROV_BINARY);
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+    if (posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), environ) != 0) pid_ = -1;
+    posix_spawn_file_actions_destroy(&actions);
+  }
+  ~Improv() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+  }
+  // Its exit status, or -1 when it was still running after `bound` (then it is killed).
+  int wait(std::chrono::milliseconds bound) {
+    const auto deadline = std::chrono::steady_clock::now() + bound;
+    while (pid_ > 0) {
+      int status = 0;
+      if (waitpid(pid_, &status, WNOHANG) == pid_) {
+        pid_ = -1;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+      }
+      if (std::chrono::steady_clock::now() > deadline) break;
+      std::this_thread::sleep_for(20ms);
+    }
+    return -1;
+  }
+
+ private:
+  pid_t pid_ = -1;
+};
+
+std::vector<json> read_trace(const std::string& path) {
+  std::vector<json> events;
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);) events.push_back(json::parse(line));
+  return events;
+}
+
+std::string temp_path(const std::string& name) {
+  return (std::filesystem::temp_directory_path() /
+          (name + "-" + std::to_string(getpid()) + ".jsonl"))
+      .string();
+}
+
+// A selection as the test compares them: actor, group, action.
+using Selection = std::tuple<std::string, std::string, std::string>;
+
+// The paper's "one mind, many bodies": a body node that joins 3 s after the mind node shows the
+// same selections (a few steps later: the network's latency) and, once its first transitions
+// are over, the same poses at the same stage times. Away from transitions a body is a pure
+// function of its selections and the stage time, so the poses must agree to the trace's own
+// rounding (1e-4) except on the few steps where a selection reached the body node late
+// (its transition then begins a step or two behind the mind node's).
+TEST(NetReplication, ALateBodyNodeShowsTheMindNodesSelectionsAndPoses) {
+  NatsServer server;
+  const std::string minds_trace = temp_path("improv-minds"),
+                    bodies_trace = temp_path("improv-bodies");
+  const std::string seconds = "8";
+  Improv minds({"serve", kScene, "--no-page", "--seconds", seconds, "--seed", "5", "--dofs",
+                "--trace", minds_trace, "--nats", server.url(), "--stage", "late"});
+  std::this_thread::sleep_for(3s);
+  Improv bodies({"serve", kScene, "--no-page", "--seconds", seconds, "--dofs", "--trace",
+                 bodies_trace, "--nats", server.url(), "--stage", "late", "--bodies"});
+  ASSERT_EQ(minds.wait(10s), 0);
+  ASSERT_EQ(bodies.wait(10s), 0);
+  const std::vector<json> mind_events = read_trace(minds_trace);
+  const std::vector<json> body_events = read_trace(bodies_trace);
+  std::remove(minds_trace.c_str());
+  std::remove(bodies_trace.c_str());
+  ASSERT_FALSE(body_events.empty());
+  const double joined = body_events.front()["t"].get<double>();
+  EXPECT_GT(joined, 2.5);
+  EXPECT_LT(joined, 4.5);
+
+  // Selections made after the body node had caught up (its first step's are the bucket's
+  // current values): the same, in the same order, each a little later.
+  constexpr double kLatency = 0.5;  // seconds: far more than a loopback server takes
+  std::vector<Selection> made, shown;
+  std::vector<double> made_at, shown_at;
+  for (const json& e : mind_events) {
+    const double t = e["t"].get<double>();
+    if (e["event"] == "action.select" && t > joined + kLatency && t < 8 - kLatency) {
+      made.emplace_back(e["actor"], e["group"], e["action"]);
+      made_at.push_back(t);
+    }
+  }
+  for (const json& e : body_events) {
+    const double t = e["t"].get<double>();
+    if (e["event"] == "action.select" && t > joined + kLatency) {
+      shown.emplace_back(e["actor"], e["group"], e["action"]);
+      shown_at.push_back(t);
+    }
+  }
+  ASSERT_FALSE(made.empty());
+  ASSERT_GE(shown.size(), made.size());
+  shown.resize(made.size());
+  EXPECT_EQ(shown, made);
+  for (std::size_t i = 0; i < made.size(); ++i) {
+    EXPECT_GE(shown_at[i], made_at[i]) << i;
+    EXPECT_LE(shown_at[i], made_at[i] + kLatency) << i;
+  }
+
+  // Poses at the same steps, from 0.5 s after the join on. A DOF that one trace lists and the
+  // other does not (never driven there) is at rest, 0.
+  std::map<std::pair<long, std::string>, const json*> mind_poses;
+  for (const json& e : mind_events) {
+    if (e["event"] == "pose") {
+      mind_poses[{std::lround(e["t"].get<double>() * 60), e["actor"]}] = &e;
+    }
+  }
+  constexpr double kTolerance = 2e-4;  // degrees or metres: the trace's rounding, twice
+  std::size_t compared = 0, differing = 0;
+  for (const json& e : body_events) {
+    if (e["event"] != "pose" || e["t"].get<double>() < joined + kLatency) continue;
+    auto found = mind_poses.find({std::lround(e["t"].get<double>() * 60), e["actor"]});
+    if (found == mind_poses.end()) continue;
+    ++compared;
+    const json& a = e["dofs"];
+    const json& b = (*found->second)["dofs"];
+    double worst = 0;
+    for (const auto& [dof, value] : a.items()) {
+      worst = std::max(worst, std::abs(value.get<double>() - b.value(dof, 0.0)));
+    }
+    for (const auto& [dof, value] : b.items()) {
+      worst = std::max(worst, std::abs(value.get<double>() - a.value(dof, 0.0)));
+    }
+    if (worst > kTolerance) ++differing;
+  }
+  EXPECT_GT(compared, 500u);
+  // The steps a late transition touches: a step or two for each selection, no more.
+  EXPECT_LE(differing, 2 * made.size() + 3) << "of " << compared << " poses compared";
+}
+
+// Directing a stage with nothing but a NATS client: a directive is answered {"ok":true} and
+// shows on the events subject; every kind of bad one gets an error and changes nothing.
+TEST(NetDirect, ADirectiveByAPlainRequestIsAnsweredAndItsEventsPublished) {
+  NatsServer server;
+  const std::string trace = temp_path("improv-directed");
+  Improv minds({"serve", kScene, "--no-page", "--seconds", "6", "--seed", "5", "--trace", trace,
+                "--nats", server.url(), "--stage", "directed"});
+  ConnectOptions options;
+  options.url = server.url();
+  Result<Connection> connection = Connection::connect(options);
+  ASSERT_TRUE(connection) << describe(connection.error());
+  Collector<std::string> otto;
+  auto subscription = connection->subscribe("improv.directed.events.Otto",
+                                            [&](Message m) { otto.add(std::string(m.data())); });
+  ASSERT_TRUE(subscription);
+  ASSERT_TRUE(connection->flush());
+
+  auto direct = [&](std::string_view line) -> std::string {
+    // Until the node subscribes, nobody answers: ask again, for a bounded time.
+    for (int attempt = 0; attempt < 100; ++attempt) {
+      Result<std::string> reply = connection->request("improv.directed.direct", line, 2s);
+      if (reply) return *reply;
+      if (reply.error().kind != ErrorKind::no_responders) return describe(reply.error());
+      std::this_thread::sleep_for(50ms);
+    }
+    return "no node answered";
+  };
+
+  auto error_of = [](const std::string& reply) {
+    json doc = json::parse(reply, nullptr, false);
+    return doc.is_object() && doc.contains("error") ? doc["error"].get<std::string>() : "";
+  };
+  // Each refused one would make Otto wave right, which nothing else in the scene does.
+  EXPECT_NE(error_of(direct("Otto \"Wave_rihgt\"")), "");                       // no such action
+  EXPECT_NE(error_of(direct("Nobody \"Wave_right\"")), "");                     // no such actor
+  EXPECT_NE(error_of(direct("Otto \"Wave_right\" \xff\xfe")), "");              // not UTF-8
+  EXPECT_NE(error_of(direct("Otto \"Wave_right\"\nOtto \"Wave_right\"")), "");  // two lines
+  const std::string too_long = error_of(direct("Otto \"Wave_right\"" + std::string(5000, ' ')));
+  EXPECT_NE(too_long.find("4096"), std::string::npos) << too_long;
+  EXPECT_NE(error_of(direct("Otto \"Wave_right")), "");  // malformed
+  const std::string unknown = error_of(direct("Nobody \"Wave_right\""));
+  EXPECT_NE(unknown.find("Nobody"), std::string::npos) << unknown;
+
+  EXPECT_EQ(direct("Otto \"Wave_left\""), R"({"ok":true})");
+  EXPECT_TRUE(otto.wait_until(
+      [](const std::string& text) {
+        json e = json::parse(text, nullptr, false);
+        return e.is_object() && e["event"] == "action.select" && e["action"] == "Wave_left";
+      },
+      3s));
+  ASSERT_EQ(minds.wait(10s), 0);
+  const std::vector<json> events = read_trace(trace);
+  std::remove(trace.c_str());
+  int waved_left = 0;
+  for (const json& e : events) {
+    if (e["event"] != "action.select") continue;
+    EXPECT_NE(e["action"], "Wave_right");
+    if (e["actor"] == "Otto" && e["action"] == "Wave_left") ++waved_left;
+  }
+  EXPECT_EQ(waved_left, 1);
+}
+
+}  // namespace
+}  // namespace improv::net

@@ -1,0 +1,140 @@
+// The names of a stage on NATS (net/stage_keys.h, docs/NETWORK.md), without a server.
+
+#include "net/stage_keys.h"
+
+#include <gtest/gtest.h>
+
+#include "base/diagnostics.h"
+#include "lang/loader.h"
+#include "net/stage_record.h"
+
+namespace improv::net {
+namespace {
+
+TEST(NetKeys, NamesAreEncodedSoThatAnyNameFitsAKey) {
+  EXPECT_EQ(encode_name("Otto"), "Otto");
+  EXPECT_EQ(encode_name("Walk To Door"), "Walk=20To=20Door");
+  EXPECT_EQ(encode_name("mood.level"), "mood=2Elevel");
+  EXPECT_EQ(encode_name("Caf\xC3\xA9"), "Caf=C3=A9");
+  EXPECT_EQ(encode_name(""), "=");
+  for (std::string name : {"Otto", "Walk To Door", "a=b", "", "x.y>z*", "\xC3\xA9 _-"}) {
+    EXPECT_EQ(decode_name(encode_name(name)), name) << name;
+  }
+}
+
+TEST(NetKeys, ATokenThatIsNoEncodingIsRefused) {
+  for (std::string bad : {"", "a b", "=2", "=zz", "=20=2", "=41", "=2e", "a.b"}) {
+    EXPECT_FALSE(decode_name(bad).has_value()) << bad;
+  }
+}
+
+TEST(NetKeys, StageNamesAreKeyAndSubjectSafe) {
+  EXPECT_TRUE(valid_stage_name("joke_2-b"));
+  EXPECT_FALSE(valid_stage_name(""));
+  EXPECT_FALSE(valid_stage_name("a.b"));
+  EXPECT_FALSE(valid_stage_name("a b"));
+  EXPECT_FALSE(valid_stage_name(std::string(65, 'a')));
+  EXPECT_EQ(bucket_name("joke"), "improv_joke");
+  EXPECT_EQ(direct_subject("joke"), "improv.joke.direct");
+  EXPECT_EQ(events_subject("joke", "Walk Er"), "improv.joke.events.Walk=20Er");
+}
+
+TEST(NetKeys, TheStageRecordReadsBackAsWritten) {
+  StageRecord record;
+  record.epoch = std::chrono::system_clock::time_point(std::chrono::seconds(1717171717));
+  record.rate = 30;
+  record.seed = 18446744073709551615ull;
+  record.scene = "0123456789abcdef";
+  std::optional<StageRecord> back = StageRecord::parse(record.to_json());
+  ASSERT_TRUE(back.has_value());
+  EXPECT_EQ(back->epoch, record.epoch);
+  EXPECT_EQ(back->rate, 30);
+  EXPECT_EQ(back->seed, record.seed);
+  EXPECT_EQ(back->scene, record.scene);
+  EXPECT_FALSE(StageRecord::parse(R"({"epoch":1,"rate":0,"seed":"1","scene":""})"));
+  EXPECT_FALSE(StageRecord::parse(R"({"epoch":1,"rate":60,"seed":1,"scene":""})"));
+  EXPECT_FALSE(StageRecord::parse("not json"));
+}
+
+class NetKeysOfAScene : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    scene = lang::load_scene({IMPROV_SOURCE_DIR "/examples/joke.improv"}, sources, diagnostics);
+    ASSERT_TRUE(scene.has_value());
+    keys.emplace(*scene);
+  }
+  lang::Id action(std::string_view name) const {
+    for (lang::Id i = 0; i < scene->actions.size(); ++i) {
+      if (scene->names.text(scene->actions[i].name) == name) return i;
+    }
+    return lang::kNoId;
+  }
+
+  SourceSet sources;
+  Diagnostics diagnostics;
+  std::optional<lang::Scene> scene;
+  std::optional<StageKeys> keys;
+};
+
+TEST_F(NetKeysOfAScene, EveryChangeReadsBackAsTheChangeWritten) {
+  const lang::Id otto = scene->actor_named("Otto"), izzy = scene->actor_named("Izzy");
+  const lang::Id wave = action("Wave_left");
+  ASSERT_NE(otto, lang::kNoId);
+  ASSERT_NE(wave, lang::kNoId);
+  const lang::Id group = scene->actions[wave].group;
+
+  anim::SelectionEvent selection{wave, 3.5, true, {1, 0, -2.25}, false};
+  anim::InstanceRecord instance{2.0, 7, 9};
+  const std::string key = keys->selection_key(otto, group);
+  EXPECT_EQ(key, "actor.Otto.selection.Waving");
+  auto change = keys->decode(key, keys->selection_value(selection, instance));
+  ASSERT_TRUE(change.has_value());
+  const auto& back = std::get<world::SelectionChange>(*change);
+  EXPECT_EQ(back.actor, otto);
+  EXPECT_EQ(back.group, group);
+  EXPECT_EQ(back.selection.action, wave);
+  EXPECT_EQ(back.selection.time, 3.5);
+  EXPECT_TRUE(back.selection.has_target);
+  EXPECT_EQ(back.selection.target, (lang::Vec3{1, 0, -2.25}));
+  ASSERT_TRUE(back.instance.has_value());
+  EXPECT_EQ(back.instance->number, 7u);
+  EXPECT_EQ(back.instance->begun, 9u);
+  EXPECT_EQ(back.instance->start, 2.0);
+
+  anim::SteeringEvent steering{1.5, 1.2, 0.5};
+  change = keys->decode(keys->steering_key(otto), keys->steering_value(steering));
+  ASSERT_TRUE(change.has_value());
+  const auto& steer = std::get<world::SteeringChange>(*change);
+  EXPECT_EQ(steer.actor, otto);
+  EXPECT_NEAR(steer.steering.turn_rate, 0.5, 1e-12);
+  EXPECT_EQ(steer.steering.speed, 1.2);
+
+  // A property with an argument, holding an object; then one holding a text no one had written.
+  mind::PropertyKey sympathy{{lang::ObjectKind::actor, otto},
+                             scene->names.intern("sympathy toward"),
+                             {lang::ObjectKind::actor, izzy}};
+  EXPECT_EQ(keys->property_key(sympathy), "actor.Otto.property.sympathy=20toward.actor.Izzy");
+  change = keys->decode(
+      keys->property_key(sympathy),
+      keys->property_value(mind::Value::of(lang::ObjectRef{lang::ObjectKind::actor, izzy})));
+  ASSERT_TRUE(change.has_value());
+  const auto& property = std::get<world::PropertyChange>(*change);
+  EXPECT_EQ(property.key, sympathy);
+  EXPECT_EQ(property.value, mind::Value::of(lang::ObjectRef{lang::ObjectKind::actor, izzy}));
+  change = keys->decode("actor.Otto.property.mood", R"({"value":"gr\u00e4mlich"})");
+  ASSERT_TRUE(change.has_value());
+  EXPECT_EQ(scene->names.text(std::get<world::PropertyChange>(*change).value.text()),
+            "gr\xC3\xA4mlich");
+}
+
+TEST_F(NetKeysOfAScene, KeysOfOtherScenesOrMalformedValuesAreNotChanges) {
+  EXPECT_FALSE(keys->decode("stage", "{}"));
+  EXPECT_FALSE(keys->decode("actor.Nobody.steering", R"({"t":1,"speed":0,"turning":0})"));
+  EXPECT_FALSE(keys->decode("actor.Otto.steering", R"({"t":1,"speed":"fast","turning":0})"));
+  EXPECT_FALSE(keys->decode("actor.Otto.selection.Waving", R"({"t":1,"action":"Stand"})"));
+  EXPECT_FALSE(keys->decode("actor.Otto.selection.Waving", "not json"));
+  EXPECT_FALSE(keys->decode("actor.Otto.script.BEHAVIOR", R"({"script":"No Such Script"})"));
+}
+
+}  // namespace
+}  // namespace improv::net
