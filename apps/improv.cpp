@@ -302,7 +302,10 @@ int serve(const ServeCommand& options) {
     } else {
       auto node =
           improv::net::MindNode::start(live, *network.connection, *network.bucket, options.stage);
-      if (node) minds = std::move(*node);
+      if (node) {
+        minds = std::move(*node);
+        if (!network.joined) minds->publish_scene_properties();
+      }
       if (!node) {
         fmt::print(stderr, "error: cannot direct the stage {}: {}\n", options.stage,
                    improv::net::describe(node.error()));
@@ -366,6 +369,12 @@ int serve(const ServeCommand& options) {
   pthread_kill(waiter.native_handle(), SIGTERM);  // if run() ended otherwise, end the waiter
   waiter.join();
   server.reset();
+  if (minds && minds->outbox().dropped() > 0) {
+    fmt::print(stderr,
+               "warning: {} writes to the stage's bucket were dropped: the NATS server did not "
+               "keep up (each key was written again at its next change)\n",
+               minds->outbox().dropped());
+  }
   minds.reset();  // sends what the last steps changed
   bodies.reset();
   if (trace && !file.close(*trace)) return 1;

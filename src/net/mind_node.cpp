@@ -107,19 +107,42 @@ void MindNode::mark(Kind kind, std::uint32_t index, std::vector<std::uint8_t>& f
   dirty_.push_back({kind, index});
 }
 
+void MindNode::mark_property(const mind::PropertyKey& key) {
+  auto [at, fresh] =
+      property_index_.try_emplace(key, static_cast<std::uint32_t>(properties_.size()));
+  if (fresh) {
+    properties_.push_back(key);
+    property_dirty_.push_back(0);
+  }
+  mark(Kind::property, at->second, property_dirty_);
+}
+
+void MindNode::publish_scene_properties() {
+  const lang::Scene& scene = live_.scene();
+  auto mark_all = [&](lang::ObjectKind kind, lang::Id id,
+                      const std::vector<lang::PropertyInit>& inits) {
+    for (const lang::PropertyInit& init : inits) {
+      mark_property({{kind, id}, init.name, init.argument.value_or(lang::ObjectRef{})});
+    }
+  };
+  for (lang::Id a = 0; a < scene.actors.size(); ++a) {
+    if (stage_.runs_mind(a)) mark_all(lang::ObjectKind::actor, a, scene.actors[a].properties);
+  }
+  for (lang::Id i = 0; i < scene.actions.size(); ++i) {
+    mark_all(lang::ObjectKind::action, i, scene.actions[i].properties);
+  }
+  for (lang::Id i = 0; i < scene.scripts.size(); ++i) {
+    mark_all(lang::ObjectKind::script, i, scene.scripts[i].properties);
+  }
+}
+
 void MindNode::on_step(const world::Stage& stage) {
   for (const world::Change& change : stage.committed()) {
     std::visit(Overloaded{
                    [&](const world::PropertyChange& c) {
                      if (c.by == lang::kNoId || !stage.runs_mind(c.by))
                        return;  // lang::kNoId: a remote change
-                     auto [at, fresh] = property_index_.try_emplace(
-                         c.key, static_cast<std::uint32_t>(properties_.size()));
-                     if (fresh) {
-                       properties_.push_back(c.key);
-                       property_dirty_.push_back(0);
-                     }
-                     mark(Kind::property, at->second, property_dirty_);
+                     mark_property(c.key);
                    },
                    [&](const world::ScriptChange& c) {
                      if (stage.runs_mind(c.actor)) {

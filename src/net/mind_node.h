@@ -43,6 +43,11 @@ class MindNode final : public world::LiveStage::Adapter, public world::Observer 
 
   Outbox& outbox() { return outbox_; }
 
+  // For a stage this node began: writes, with the first tick's changes, every property the
+  // scene gives its actors whose minds run here, and its actions and scripts, so that the
+  // bucket holds each property a client may read (docs/NETWORK.md), not only those set since.
+  void publish_scene_properties();
+
  private:
   MindNode(world::LiveStage& live, Connection& connection, KeyValue& bucket, std::string stage);
   // A directive received (a nats.c thread).
@@ -56,6 +61,7 @@ class MindNode final : public world::LiveStage::Adapter, public world::Observer 
     std::uint32_t index;  // into the table of its kind
   };
   void mark(Kind kind, std::uint32_t index, std::vector<std::uint8_t>& flags);
+  void mark_property(const mind::PropertyKey& key);
 
   world::LiveStage& live_;
   world::Stage& stage_;

@@ -8,7 +8,8 @@ target_compile_options(improv_client_tests PRIVATE -fsanitize=address,undefined
 target_link_options(improv_client_tests PRIVATE -fsanitize=address,undefined)
 target_link_libraries(improv_client_tests PRIVATE improv_net PkgConfig::IMPROV_CLIENT_NATS
                       GTest::gtest_main)
-target_compile_definitions(improv_client_tests PRIVATE NATS_SERVER_BINARY="${NATS_SERVER}")
+target_compile_definitions(improv_client_tests PRIVATE NATS_SERVER_BINARY="${NATS_SERVER}"
+  IMPROV_BINARY="$<TARGET_FILE:improv>" IMPROV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(improv_client_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 30)
 
 add_test(NAME CClient.InstallsAndBuildsWithPkgConfigAndCMake

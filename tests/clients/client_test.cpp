@@ -4,18 +4,25 @@
 // responder on the direct subject stands in for the stage here, so that each answer a stage may
 // give can be given on purpose; tests/net/ runs the library against a real stage.
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <improv/client.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
 
 #include <atomic>
 #include <chrono>
 #include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "../net/nats_server.h"
 #include "net/connection.h"
 #include "net/key_value.h"
+
+extern char** environ;
 
 namespace {
 
@@ -246,6 +253,79 @@ TEST(CClient, ReadsAPropertyFromTheStagesBucket) {
   Client elsewhere;
   ASSERT_EQ(improv_connect(server.url().c_str(), "nowhere", &elsewhere.c), 0);
   EXPECT_EQ(improv_property(elsewhere.c, "Otto", "mood", buffer, sizeof buffer), IMPROV_ENOSTAGE);
+}
+
+// `improv serve SCENE --nats URL --stage NAME --no-page`, killed when it goes.
+class Stage {
+ public:
+  Stage(const NatsServer& server, const std::string& name) {
+    std::vector<std::string> args = {
+        IMPROV_BINARY, "serve",     IMPROV_SOURCE_DIR "/examples/joke.improv",
+        "--no-page",   "--seconds", "30",
+        "--seed",      "5",         "--nats",
+        server.url(),  "--stage",   name};
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+    if (posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), environ) != 0) pid_ = -1;
+    posix_spawn_file_actions_destroy(&actions);
+  }
+  ~Stage() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+  }
+
+ private:
+  pid_t pid_ = -1;
+};
+
+// The paper's outside program against a real stage: it directs two actors, sees their
+// selections among the events, reads a mood from the blackboard, and is told why a directive
+// it got wrong was refused.
+TEST(CClient, DirectsARealStageAndHearsItsEvents) {
+  NatsServer server;
+  Stage stage(server, "joke");
+  Client client;
+  ASSERT_EQ(improv_connect(server.url().c_str(), "joke", &client.c), 0) << improv_error(client.c);
+  int sent = IMPROV_ENOSTAGE;
+  for (int attempt = 0; attempt < 200 && sent == IMPROV_ENOSTAGE; ++attempt) {
+    sent = improv_send(client.c, "Otto \"Wave_left\"");
+    if (sent == IMPROV_ENOSTAGE) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_EQ(sent, 0) << improv_error(client.c);
+  ASSERT_EQ(improv_send(client.c, "Elli \"Wave_right\""), 0) << improv_error(client.c);
+  EXPECT_EQ(improv_send(client.c, "Elli \"Wave_rihgt\""), IMPROV_EREFUSED);
+  EXPECT_NE(std::string(improv_error(client.c)).find("Wave_right"), std::string::npos)
+      << improv_error(client.c);  // did you mean "Wave_right"?
+  bool otto_waved = false, elli_waved = false;
+  char event[8192];
+  const auto end = Clock::now() + std::chrono::seconds(10);
+  while (Clock::now() < end && !(otto_waved && elli_waved)) {
+    const int n = improv_receive(client.c, 500, event, sizeof event);
+    ASSERT_GE(n, 0) << improv_error(client.c);
+    const std::string e(event, n > 0 ? static_cast<std::size_t>(n) : 0);
+    if (e.find("\"event\":\"action.select\"") == std::string::npos) continue;
+    otto_waved |= e.find("\"actor\":\"Otto\"") != std::string::npos &&
+                  e.find("\"action\":\"Wave_left\"") != std::string::npos;
+    elli_waved |= e.find("\"actor\":\"Elli\"") != std::string::npos &&
+                  e.find("\"action\":\"Wave_right\"") != std::string::npos;
+  }
+  EXPECT_TRUE(otto_waved);
+  EXPECT_TRUE(elli_waved);
+  // Izzy's mood, as the scene gives it (.7), once the mind node has written it.
+  char mood[64] = "";
+  int n = IMPROV_ENOTFOUND;
+  for (int attempt = 0; attempt < 100 && n < 0; ++attempt) {
+    n = improv_property(client.c, "Izzy", "mood", mood, sizeof mood);
+    if (n < 0) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_GT(n, 0) << improv_error(client.c);
+  EXPECT_EQ(std::stod(mood), 0.7) << mood;
 }
 
 TEST(CClient, BadArgumentsAreErrorsThatSendNothing) {
