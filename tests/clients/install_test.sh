@@ -48,4 +48,33 @@ cmake --build "$work/cmake-user/build" >/dev/null
 if echo 'Otto "Wave"' | "$work/cmake-user/build/puppeteer" nats://127.0.0.1:1 lobby \
   >out.txt 2>&1; then echo "connected to nothing?"; exit 1; fi
 grep -q "no NATS server answers" out.txt || { cat out.txt; exit 1; }
-echo "installed, built with pkg-config and with CMake, ran"
+# Against a live stage on a real nats-server: the installed researcher (C) and the Python
+# module direct actors and hear their selections; a bad directive is refused with its reason.
+nats=$(command -v nats-server || echo /usr/sbin/nats-server)
+port=$(node -e 'const s=require("net").createServer().listen(0,"127.0.0.1",()=>{console.log(s.address().port);s.close()})')
+"$nats" -a 127.0.0.1 -p "$port" -js -sd "$work/store" >"$work/nats.log" 2>&1 &
+nats_pid=$!
+stage_pid=""
+trap 'kill $nats_pid ${stage_pid:-} 2>/dev/null; rm -rf "$work"' EXIT
+url=nats://127.0.0.1:$port
+for _ in $(seq 100); do grep -q "Server is ready" "$work/nats.log" && break; sleep 0.1; done
+"$build/improv" serve "$source/examples/joke.improv" --no-page --seconds 60 --nats "$url" \
+  --stage installed >"$work/stage.txt" 2>&1 &
+stage_pid=$!
+for _ in $(seq 100); do
+  ./researcher "$url" installed 'Otto "Wave_left"' 2 >researcher.txt 2>&1 &
+  researcher_pid=$!
+  sleep 0.3
+  if grep -q "no node of stage" researcher.txt; then wait $researcher_pid || true; continue; fi
+  wait $researcher_pid || true
+  break
+done
+grep -q '"actor":"Otto","event":"action.select".*"action":"Wave_left"' researcher.txt ||
+  { echo "researcher:"; head -20 researcher.txt; exit 1; }
+echo 'Otto "Wave_lfet"' | "$work/cmake-user/build/puppeteer" "$url" installed >out.txt 2>&1 || true
+grep -q 'did you mean "Wave_left"' out.txt || { cat out.txt; exit 1; }
+IMPROV_CLIENT_LIBRARY=$library python3 "$source/clients/python/examples/researcher.py" "$url" \
+  installed 'Elli "Wave_right"' 2 >python.txt 2>&1
+grep -q "'actor': 'Elli', 'event': 'action.select'.*'action': 'Wave_right'" python.txt ||
+  { echo "python:"; head -20 python.txt; exit 1; }
+echo "installed, built with pkg-config and with CMake, ran against a live stage, in C and Python"

@@ -1,15 +1,18 @@
 /* The paper's researcher: knowing only the names of actors and actions, make Gregor sit and
- * print what everyone on the stage does, for ten seconds.
+ * print what everyone on the stage does, for ten seconds (or SECONDS).
  *
- *     improv-researcher [nats://127.0.0.1:4222] [STAGE] [DIRECTIVE]
+ *     improv-researcher [nats://127.0.0.1:4222] [STAGE] [DIRECTIVE] [SECONDS]
  */
 #include <improv/client.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
 
 int main(int argc, char **argv) {
   const char *url = argc > 1 ? argv[1] : "nats://127.0.0.1:4222";
   const char *stage = argc > 2 ? argv[2] : "improv";
   const char *directive = argc > 3 ? argv[3] : "Gregor \"Sit\"";
+  const double seconds = argc > 4 ? atof(argv[4]) : 10;
   improv_client *client = NULL;
   if (improv_connect(url, stage, &client) != 0) {
     fprintf(stderr, "improv-researcher: %s\n", improv_error(client));
@@ -20,13 +23,12 @@ int main(int argc, char **argv) {
     fprintf(stderr, "improv-researcher: %s\n", improv_error(client));
   }
   char event[8192];
-  for (int waited = 0; waited < 10;) {
-    int n = improv_receive(client, 1000, event, sizeof event);
+  const time_t end = time(NULL) + (time_t)seconds;
+  while (time(NULL) < end) {
+    int n = improv_receive(client, 200, event, sizeof event);
     if (n > 0) {
       puts(event); /* {"t":1.5,"actor":"Gregor","event":"action.select",...} */
-    } else if (n == 0) {
-      ++waited;
-    } else {
+    } else if (n < 0) {
       fprintf(stderr, "improv-researcher: %s\n", improv_error(client));
       if (n != IMPROV_ESLOW) break;
     }
