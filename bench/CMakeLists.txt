@@ -12,3 +12,10 @@ target_link_libraries(improv_bench PRIVATE improv_world PkgConfig::LUA benchmark
 
 # The animation engine's benchmarks (bench/anim/CMakeLists.txt).
 add_subdirectory(anim)
+
+# The C client library against a live stage (a nats-server and `improv serve --nats` it starts).
+find_program(NATS_SERVER nats-server PATHS /usr/sbin REQUIRED)
+add_executable(improv_client_bench client_bench.cpp)
+target_link_libraries(improv_client_bench PRIVATE improv-client improv_net benchmark::benchmark_main)
+target_compile_definitions(improv_client_bench PRIVATE NATS_SERVER_BINARY="${NATS_SERVER}"
+  IMPROV_BINARY="$<TARGET_FILE:improv>" IMPROV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
