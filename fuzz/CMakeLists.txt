@@ -16,3 +16,8 @@ foreach(target http_fuzzer messages_fuzzer)
   target_compile_definitions(${target} PRIVATE IMPROV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
 endforeach()
+
+# The C client library's reader of events from the network.
+add_executable(client_event_fuzzer client_event_fuzzer.cpp ${PROJECT_SOURCE_DIR}/clients/c/src/event.c)
+target_include_directories(client_event_fuzzer PRIVATE ${PROJECT_SOURCE_DIR}/clients/c/include)
+target_link_options(client_event_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)

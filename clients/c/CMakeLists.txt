@@ -6,7 +6,7 @@ include(CMakePackageConfigHelpers)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IMPROV_CLIENT_NATS REQUIRED IMPORTED_TARGET GLOBAL libnats)
 
-add_library(improv-client SHARED src/client.c)
+add_library(improv-client SHARED src/client.c src/event.c)
 add_library(ImprovClient::improv-client ALIAS improv-client)
 set_target_properties(improv-client PROPERTIES
   C_STANDARD 11

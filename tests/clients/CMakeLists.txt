@@ -1,7 +1,8 @@
 # The C client library (clients/c), its source built again under AddressSanitizer and
 # UndefinedBehaviorSanitizer with its tests, against real nats-servers (tests/net/nats_server.h).
 find_program(NATS_SERVER nats-server PATHS /usr/sbin REQUIRED)
-add_executable(improv_client_tests client_test.cpp ${PROJECT_SOURCE_DIR}/clients/c/src/client.c)
+add_executable(improv_client_tests client_test.cpp ${PROJECT_SOURCE_DIR}/clients/c/src/client.c
+               ${PROJECT_SOURCE_DIR}/clients/c/src/event.c)
 target_include_directories(improv_client_tests PRIVATE ${PROJECT_SOURCE_DIR}/clients/c/include)
 target_compile_options(improv_client_tests PRIVATE -fsanitize=address,undefined
                        -fno-sanitize-recover=all -fno-omit-frame-pointer)

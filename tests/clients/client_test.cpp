@@ -328,6 +328,83 @@ TEST(CClient, DirectsARealStageAndHearsItsEvents) {
   EXPECT_EQ(std::stod(mood), 0.7) << mood;
 }
 
+TEST(CClient, TheCallbackFormHearsEveryEventUntilItIsStopped) {
+  NatsServer server;
+  Responder stage(server, "improv.lobby.direct", [](std::string_view) { return "{\"ok\":true}"; });
+  Client client;
+  ASSERT_EQ(improv_connect(server.url().c_str(), "lobby", &client.c), 0);
+  struct Heard {
+    std::mutex mutex;
+    std::vector<std::string> events;
+  } heard;
+  auto handler = [](const char* event, std::size_t length, void* user) {
+    auto* h = static_cast<Heard*>(user);
+    std::lock_guard lock(h->mutex);
+    h->events.emplace_back(event, length);
+  };
+  ASSERT_EQ(improv_on_event(client.c, handler, &heard), 0) << improv_error(client.c);
+  char buffer[64];
+  EXPECT_EQ(improv_receive(client.c, 10, buffer, sizeof buffer), IMPROV_EARGUMENT);
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_TRUE(stage.connection().publish("improv.lobby.events.Otto",
+                                           R"({"t":)" + std::to_string(i) + "}"));
+  }
+  ASSERT_TRUE(stage.connection().flush());
+  const auto end = Clock::now() + std::chrono::seconds(5);
+  for (;;) {
+    {
+      std::lock_guard lock(heard.mutex);
+      if (heard.events.size() == 3 || Clock::now() > end) break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_EQ(improv_on_event(client.c, nullptr, nullptr), 0);  // back to improv_receive
+  EXPECT_EQ(heard.events, (std::vector<std::string>{R"({"t":0})", R"({"t":1})", R"({"t":2})"}));
+  ASSERT_TRUE(stage.connection().publish("improv.lobby.events.Otto", R"({"t":3})"));
+  ASSERT_TRUE(stage.connection().flush());
+  EXPECT_EQ(improv_receive(client.c, 2000, buffer, sizeof buffer), 7);
+  EXPECT_STREQ(buffer, R"({"t":3})");
+  std::lock_guard lock(heard.mutex);
+  EXPECT_EQ(heard.events.size(), 3u);
+}
+
+TEST(CClientEvent, ReadsAFieldsTextOrNumber) {
+  const char* e = R"({"t":3.5,"actor":"Otto the Bold","event":"choice","weights":[1,{"a":"}"}],)"
+                  R"("text":"say \"hi\"\n\u00e9\ud83d\ude00","n":-2e3})";
+  char text[64];
+  double number = 0;
+  EXPECT_EQ(improv_event_number(e, "t", &number), 0);
+  EXPECT_EQ(number, 3.5);
+  EXPECT_EQ(improv_event_text(e, "actor", text, sizeof text), 13);
+  EXPECT_STREQ(text, "Otto the Bold");
+  EXPECT_EQ(improv_event_text(e, "text", text, sizeof text), 15);
+  EXPECT_STREQ(text, "say \"hi\"\n\xc3\xa9\xf0\x9f\x98\x80");
+  EXPECT_EQ(improv_event_number(e, "n", &number), 0);  // after a nested array and object
+  EXPECT_EQ(number, -2000);
+  EXPECT_EQ(improv_event_text(e, "missing", text, sizeof text), IMPROV_ENOTFOUND);
+  EXPECT_EQ(improv_event_text(e, "t", text, sizeof text), IMPROV_ENOTFOUND);  // not a text
+  EXPECT_EQ(improv_event_number(e, "actor", &number), IMPROV_ENOTFOUND);      // not a number
+  EXPECT_EQ(improv_event_text(e, "actor", text, 5), IMPROV_EBUFFER);
+  EXPECT_STREQ(text, "Otto");  // cut, and terminated
+}
+
+TEST(CClientEvent, AnythingThatIsNotAnEventIsAnErrorNotACrash) {
+  char text[16];
+  double number;
+  for (const char* bad : {"", "[]", "\"x\"", "{", "{\"t\"", "{\"t\":", "{\"a\":\"\\u12\"}",
+                          "{\"a\":\"\\ud800\",\"t\":1}", "{\"a\":[[[[[[[[[", "{\"a\":1 \"t\":2}",
+                          "{\"a\":\"unterminated", "{\"a\":}", "{\"a\":x,\"t\":1}"}) {
+    EXPECT_LT(improv_event_number(bad, "t", &number), 0) << bad;
+    EXPECT_LT(improv_event_text(bad, "a", text, sizeof text), 0) << bad;
+  }
+  EXPECT_EQ(improv_event_number("{}", "t", &number), IMPROV_ENOTFOUND);
+  EXPECT_EQ(improv_event_text(nullptr, "t", text, sizeof text), IMPROV_EARGUMENT);
+  EXPECT_EQ(improv_event_text("{}", nullptr, text, sizeof text), IMPROV_EARGUMENT);
+  EXPECT_EQ(improv_event_number("{}", "t", nullptr), IMPROV_EARGUMENT);
+  const std::string deep = "{\"a\":" + std::string(100000, '[') + ",\"t\":1}";
+  EXPECT_LT(improv_event_number(deep.c_str(), "t", &number), 0);
+}
+
 TEST(CClient, BadArgumentsAreErrorsThatSendNothing) {
   NatsServer server;
   Responder stage(server, "improv.lobby.direct", [](std::string_view) { return "{\"ok\":true}"; });

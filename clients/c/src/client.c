@@ -18,6 +18,10 @@
 struct improv_client {
   natsConnection *connection;
   natsSubscription *events;
+  natsSubscription *handled; /* improv_on_event's */
+  improv_event_handler handler;
+  void *user;
+  char events_subject[MAX_STAGE + 3 * MAX_NAME + 32];
   jsCtx *jetstream;
   kvStore *bucket;
   natsMsg *kept; /* an event a buffer was too small for */
@@ -264,9 +268,8 @@ int improv_connect_with(const improv_options *o, improv_client **client) {
   }
   int code = open_connection(c, o);
   if (code != 0) return code;
-  char subject[MAX_STAGE + 3 * MAX_NAME + 32];
-  snprintf(subject, sizeof subject, "improv.%s.events.%s", c->stage, actor);
-  natsStatus s = natsConnection_SubscribeSync(&c->events, c->connection, subject);
+  snprintf(c->events_subject, sizeof c->events_subject, "improv.%s.events.%s", c->stage, actor);
+  natsStatus s = natsConnection_SubscribeSync(&c->events, c->connection, c->events_subject);
   /* Keep up to 64k events (64 MB) for a program that reads slowly; past that, new ones are
      dropped, and improv_receive says so once (IMPROV_ESLOW). */
   if (s == NATS_OK) s = natsSubscription_SetPendingLimits(c->events, 65536, 64 << 20);
@@ -306,6 +309,7 @@ int improv_send(improv_client *c, const char *directive) {
 
 int improv_receive(improv_client *c, int timeout_ms, char *buffer, size_t size) {
   if (!c) return IMPROV_EARGUMENT;
+  if (c->handled) return fail(c, IMPROV_EARGUMENT, "events go to the improv_on_event handler");
   if (!c->events) return fail(c, IMPROV_ECONNECT, "not connected");
   if (!buffer && size > 0) return fail(c, IMPROV_EARGUMENT, "no buffer");
   if (timeout_ms < 0 || timeout_ms > MAX_TIMEOUT_MS) {
@@ -329,6 +333,50 @@ int improv_receive(improv_client *c, int timeout_ms, char *buffer, size_t size) 
   natsMsg_Destroy(c->kept);
   c->kept = NULL;
   return length;
+}
+
+static void on_message(natsConnection *connection, natsSubscription *subscription, natsMsg *message,
+                       void *closure) {
+  (void)connection, (void)subscription;
+  improv_client *c = closure;
+  const int length = natsMsg_GetDataLength(message);
+  char *copy = malloc((size_t)length + 1);
+  if (copy) {
+    memcpy(copy, natsMsg_GetData(message), (size_t)length);
+    copy[length] = '\0';
+    c->handler(copy, (size_t)length, c->user);
+    free(copy);
+  }
+  natsMsg_Destroy(message);
+}
+
+/* Stops improv_on_event's handler: once this returns, it runs no more (a drain waits for the
+   call that runs, bounded by the client's timeout). */
+static void stop_handler(improv_client *c) {
+  if (!c->handled) return;
+  if (natsSubscription_Drain(c->handled) == NATS_OK) {
+    natsSubscription_WaitForDrainCompletion(c->handled, c->timeout_ms);
+  }
+  natsSubscription_Destroy(c->handled);
+  c->handled = NULL;
+}
+
+int improv_on_event(improv_client *c, improv_event_handler handler, void *user) {
+  if (!c) return IMPROV_EARGUMENT;
+  if (!c->connection) return fail(c, IMPROV_ECONNECT, "not connected");
+  stop_handler(c);
+  natsSubscription_Unsubscribe(c->events);
+  natsSubscription_Destroy(c->events);
+  c->events = NULL;
+  c->handler = handler;
+  c->user = user;
+  natsStatus s =
+      handler
+          ? natsConnection_Subscribe(&c->handled, c->connection, c->events_subject, on_message, c)
+          : natsConnection_SubscribeSync(&c->events, c->connection, c->events_subject);
+  if (s == NATS_OK) s = natsConnection_FlushTimeout(c->connection, c->timeout_ms);
+  if (s != NATS_OK) return fail_nats(c, s, "listening to the stage");
+  return 0;
 }
 
 size_t improv_pending_size(const improv_client *c) {
@@ -402,6 +450,7 @@ void improv_close(improv_client *c) {
   kvStore_Destroy(c->bucket);
   jsCtx_Destroy(c->jetstream);
   natsSubscription_Destroy(c->events);
+  stop_handler(c);
   if (c->connection) natsConnection_Close(c->connection);
   natsConnection_Destroy(c->connection);
   free(c);

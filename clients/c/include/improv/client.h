@@ -85,6 +85,20 @@ IMPROV_API int improv_receive(improv_client *client, int timeout_ms, char *buffe
 /* The bytes (with the NUL) the event kept by a buffer too small needs; 0 when none is kept. */
 IMPROV_API size_t improv_pending_size(const improv_client *client);
 
+/* The callback form: HANDLER(event, length, user) is called for every event from now on, on a
+   thread of the library, one event at a time, EVENT NUL-terminated and valid during the call
+   only (events it receives are not also given to improv_receive). A NULL HANDLER stops it. */
+typedef void (*improv_event_handler)(const char *event, size_t length, void *user);
+IMPROV_API int improv_on_event(improv_client *client, improv_event_handler handler, void *user);
+
+/* One field of an event, by name ("actor", "event", "action", "t", ...: docs/TRACE.md). The text
+   of a field that holds one, NUL-terminated into BUFFER: its length, IMPROV_ENOTFOUND when the
+   event has no such field or it holds no text, IMPROV_EBUFFER when it does not fit, and
+   IMPROV_EARGUMENT when EVENT is not a JSON object. */
+IMPROV_API int improv_event_text(const char *event, const char *field, char *buffer, size_t size);
+/* The number of a field that holds one, into *NUMBER: 0, or the codes of improv_event_text. */
+IMPROV_API int improv_event_number(const char *event, const char *field, double *number);
+
 /* The blackboard's current value of OWNER's property NAME (OWNER an actor's name) as JSON,
    NUL-terminated: the V of docs/NETWORK.md's {"value":V} (a number, a "text", {"actor":"Izzy"},
    {"position":[x,y,z]} or null). Returns its length, IMPROV_ENOTFOUND when the blackboard has
