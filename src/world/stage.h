@@ -87,8 +87,7 @@ class Stage final : public mind::Environment {
   const Blackboard& blackboard() const { return blackboard_; }
   const mind::Mind& mind(Id actor) const { return minds_[actor]; }
 
-  // --- mind::Environment
-  // ---------------------------------------------------------------------------
+  // --- mind::Environment -------------------------------------------------------------------------
   double time() const override { return time_; }
   Id player() const override { return scene_.player; }
   std::span<const Id> cast() const override { return cast_; }
