@@ -6,11 +6,7 @@
 // on 127.0.0.1 and stops them.
 
 #include <benchmark/benchmark.h>
-#include <fcntl.h>
 #include <improv/client.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <chrono>
@@ -20,10 +16,9 @@
 #include <thread>
 #include <vector>
 
+#include "../tests/net/improv_process.h"
 #include "../tests/net/nats_server.h"
 #include "net/connection.h"
-
-extern char** environ;
 
 namespace {
 
@@ -31,31 +26,12 @@ using Clock = std::chrono::steady_clock;
 using improv::net::testing::NatsServer;
 
 // One nats-server and one mind node for the whole run.
-struct LiveStage {
+struct BenchStage {
   NatsServer server;
-  pid_t stage = -1;
+  improv::net::testing::ImprovProcess stage{{"serve", IMPROV_SOURCE_DIR "/examples/joke.improv",
+                                             "--no-page", "--seconds", "600", "--nats",
+                                             server.url(), "--stage", "bench"}};
 
-  LiveStage() {
-    std::vector<std::string> args = {
-        IMPROV_BINARY, "serve",      IMPROV_SOURCE_DIR "/examples/joke.improv",
-        "--no-page",   "--seconds",  "600",
-        "--nats",      server.url(), "--stage",
-        "bench"};
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-    posix_spawn(&stage, argv[0], &actions, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
-  }
-  ~LiveStage() {
-    if (stage > 0) {
-      kill(stage, SIGKILL);
-      waitpid(stage, nullptr, 0);
-    }
-  }
   // A client whose first directive has been answered (the node is up).
   improv_client* client() {
     improv_client* c = nullptr;
@@ -67,8 +43,8 @@ struct LiveStage {
   }
 };
 
-LiveStage& live() {
-  static LiveStage stage;
+BenchStage& live() {
+  static BenchStage stage;
   return stage;
 }
 

@@ -18,11 +18,10 @@
 #include <thread>
 #include <vector>
 
+#include "../net/improv_process.h"
 #include "../net/nats_server.h"
 #include "net/connection.h"
 #include "net/key_value.h"
-
-extern char** environ;
 
 namespace {
 
@@ -255,41 +254,14 @@ TEST(CClient, ReadsAPropertyFromTheStagesBucket) {
   EXPECT_EQ(improv_property(elsewhere.c, "Otto", "mood", buffer, sizeof buffer), IMPROV_ENOSTAGE);
 }
 
-// `improv serve SCENE --nats URL --stage NAME --no-page`, killed when it goes.
-class Stage {
- public:
-  Stage(const NatsServer& server, const std::string& name) {
-    std::vector<std::string> args = {
-        IMPROV_BINARY, "serve",     IMPROV_SOURCE_DIR "/examples/joke.improv",
-        "--no-page",   "--seconds", "30",
-        "--seed",      "5",         "--nats",
-        server.url(),  "--stage",   name};
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-    if (posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), environ) != 0) pid_ = -1;
-    posix_spawn_file_actions_destroy(&actions);
-  }
-  ~Stage() {
-    if (pid_ > 0) {
-      ::kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-  }
-
- private:
-  pid_t pid_ = -1;
-};
-
 // The paper's outside program against a real stage: it directs two actors, sees their
 // selections among the events, reads a mood from the blackboard, and is told why a directive
 // it got wrong was refused.
 TEST(CClient, DirectsARealStageAndHearsItsEvents) {
   NatsServer server;
-  Stage stage(server, "joke");
+  improv::net::testing::ImprovProcess stage({"serve", IMPROV_SOURCE_DIR "/examples/joke.improv",
+                                             "--no-page", "--seconds", "30", "--seed", "5",
+                                             "--nats", server.url(), "--stage", "joke"});
   Client client;
   ASSERT_EQ(improv_connect(server.url().c_str(), "joke", &client.c), 0) << improv_error(client.c);
   int sent = IMPROV_ENOSTAGE;

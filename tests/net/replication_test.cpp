@@ -3,8 +3,6 @@
 // directives sent by a plain NATS request.
 
 #include <gtest/gtest.h>
-#include <spawn.h>
-#include <sys/wait.h>
 
 #include <chrono>
 #include <cmath>
@@ -17,10 +15,9 @@
 #include <vector>
 
 #include "collector.h"
+#include "improv_process.h"
 #include "nats_server.h"
 #include "net/connection.h"
-
-extern char** environ;
 
 namespace improv::net {
 namespace {
@@ -32,44 +29,7 @@ using testing::NatsServer;
 
 const std::string kScene = IMPROV_SOURCE_DIR "/examples/joke.improv";
 
-// An `improv` process, waited for (at most a bound, then killed).
-class Improv {
- public:
-  explicit Improv(std::vector<std::string> args) {
-    args.insert(args.begin(), IMPROV_BINARY);
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-    if (posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), environ) != 0) pid_ = -1;
-    posix_spawn_file_actions_destroy(&actions);
-  }
-  ~Improv() {
-    if (pid_ > 0) {
-      ::kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-  }
-  // Its exit status, or -1 when it was still running after `bound` (then it is killed).
-  int wait(std::chrono::milliseconds bound) {
-    const auto deadline = std::chrono::steady_clock::now() + bound;
-    while (pid_ > 0) {
-      int status = 0;
-      if (waitpid(pid_, &status, WNOHANG) == pid_) {
-        pid_ = -1;
-        return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-      }
-      if (std::chrono::steady_clock::now() > deadline) break;
-      std::this_thread::sleep_for(20ms);
-    }
-    return -1;
-  }
-
- private:
-  pid_t pid_ = -1;
-};
+using Improv = testing::ImprovProcess;
 
 std::vector<json> read_trace(const std::string& path) {
   std::vector<json> events;

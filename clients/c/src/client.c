@@ -71,15 +71,17 @@ static int fail_nats(improv_client *client, natsStatus status, const char *doing
 
 /* --- names ------------------------------------------------------------------------------------ */
 
+/* The bytes a stage's name, a subject token or a key part keeps as they are (docs/NETWORK.md). */
+static bool plain_byte(unsigned char c) {
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' ||
+         c == '_';
+}
+
 static bool valid_stage(const char *stage) {
   size_t n = stage ? strlen(stage) : 0;
   if (n == 0 || n > MAX_STAGE) return false;
   for (size_t i = 0; i < n; ++i) {
-    char c = stage[i];
-    if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' ||
-          c == '_')) {
-      return false;
-    }
+    if (!plain_byte((unsigned char)stage[i])) return false;
   }
   return true;
 }
@@ -92,8 +94,7 @@ static bool encode_name(const char *name, char *out, size_t size) {
   size_t at = 0;
   for (const unsigned char *p = (const unsigned char *)name; *p; ++p) {
     unsigned char c = *p;
-    bool plain = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-                 c == '-' || c == '_';
+    bool plain = plain_byte(c);
     size_t need = plain ? 1 : 3;
     if (at + need >= size) return false;
     if (plain) {
@@ -339,14 +340,8 @@ static void on_message(natsConnection *connection, natsSubscription *subscriptio
                        void *closure) {
   (void)connection, (void)subscription;
   improv_client *c = closure;
-  const int length = natsMsg_GetDataLength(message);
-  char *copy = malloc((size_t)length + 1);
-  if (copy) {
-    memcpy(copy, natsMsg_GetData(message), (size_t)length);
-    copy[length] = '\0';
-    c->handler(copy, (size_t)length, c->user);
-    free(copy);
-  }
+  /* nats.c ends every payload it receives with a NUL: the handler reads it in place. */
+  c->handler(natsMsg_GetData(message), (size_t)natsMsg_GetDataLength(message), c->user);
   natsMsg_Destroy(message);
 }
 
