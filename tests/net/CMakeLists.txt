@@ -9,3 +9,9 @@ target_compile_definitions(improv_net_tests PRIVATE NATS_SERVER_BINARY="${NATS_S
   IMPROV_SOURCE_DIR="${PROJECT_SOURCE_DIR}" IMPROV_BINARY="$<TARGET_FILE:improv>")
 add_dependencies(improv_net_tests improv)
 gtest_discover_tests(improv_net_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 30)
+
+# The stage directed and watched by nats.js (web/node_modules/nats), none of this project's code.
+find_program(NODE node REQUIRED)
+add_test(NAME Net.NatsJs COMMAND ${NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/nats_js.test.mjs)
+set_tests_properties(Net.NatsJs PROPERTIES TIMEOUT 60 ENVIRONMENT
+  "IMPROV_BINARY=$<TARGET_FILE:improv>;NATS_SERVER=${NATS_SERVER};IMPROV_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
