@@ -10,18 +10,14 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <limits>
 #include <thread>
 
 #include "base/read_file.h"
 #include "lang/aliasing.h"
 #include "lang/loader.h"
-#include "net/body_node.h"
-#include "net/connection.h"
-#include "net/key_value.h"
-#include "net/mind_node.h"
-#include "net/stage_keys.h"
-#include "net/stage_record.h"
+#include "net/stage_node.h"
 #include "plot.h"
 #include "report.h"
 #include "server/viewer_server.h"
@@ -158,80 +154,33 @@ struct ServeCommand {
   double seconds = improv::world::LiveStage::kForever;
   std::string trace;  // "" for none, "-" for standard output
   bool dofs = false;
-  std::string nats;     // a NATS server's URL: the stage on NATS (docs/NETWORK.md); "" for none
-  std::string stage;    // the stage's name there
-  bool bodies = false;  // run no minds: show what the stage's bucket says
+  std::string nats;   // a NATS server's URL: the stage on NATS (docs/NETWORK.md); "" for none
+  std::string stage;  // the stage's name there; "": the first scene file's stem
+  std::string minds = "all";  // the actors whose minds this node asks for: all, none or A,B,…
+  bool bodies = false;        // --bodies: --minds none
 };
 
-// How long a node that shows bodies waits for a node that runs minds to start the stage.
-constexpr auto kStageWait = std::chrono::seconds(10);
-
-// The stage on NATS, for `serve --nats`: the connection, the stage's bucket and its record.
-struct Network {
-  std::optional<improv::net::Connection> connection;
-  std::optional<improv::net::KeyValue> bucket;
-  improv::net::StageRecord record;
-  bool joined = false;  // the stage had begun before this node came
-
-  // Connects and fixes the stage (a node that runs minds) or reads it (one that shows bodies);
-  // false, with the reason on standard error, when it cannot.
-  bool open(const ServeCommand& options, const improv::SourceSet& sources) {
-    using namespace improv::net;
-    if (!valid_stage_name(options.stage)) {
-      fmt::print(stderr, "error: --stage \"{}\": a stage's name is 1 to 64 of A-Z a-z 0-9 _ -\n",
-                 options.stage);
-      return false;
+// The actors whose minds `--minds` asks for ([actor]), or nothing, with the reason on standard
+// error, when it names an actor the scene lacks. `bodies`: --bodies, the same as `--minds none`.
+std::optional<std::vector<bool>> wanted_minds(const improv::lang::Scene& scene,
+                                              const std::string& minds, bool bodies) {
+  if (bodies || minds == "none") return std::vector<bool>(scene.actors.size(), false);
+  if (minds == "all") return std::vector<bool>(scene.actors.size(), true);
+  std::vector<bool> wanted(scene.actors.size(), false);
+  std::string_view rest = minds;
+  while (!rest.empty()) {
+    const std::size_t comma = rest.find(',');
+    const std::string name(rest.substr(0, comma));
+    const improv::lang::Id actor = scene.actor_named(name);
+    if (actor == improv::lang::kNoId) {
+      fmt::print(stderr, "error: --minds: the scene has no actor \"{}\"\n", name);
+      return std::nullopt;
     }
-    ConnectOptions connect;
-    connect.url = options.nats;
-    connect.name = fmt::format("improv {} {}", options.stage, options.bodies ? "bodies" : "minds");
-    Result<Connection> made = Connection::connect(connect);
-    if (!made) {
-      fmt::print(stderr, "error: cannot connect to {}: {}\n", options.nats, describe(made.error()));
-      return false;
-    }
-    connection.emplace(std::move(*made));
-    BucketOptions bucket_options;
-    bucket_options.name = bucket_name(options.stage);
-    bucket_options.storage = Storage::memory;
-    Result<KeyValue> opened = KeyValue::open(*connection, bucket_options);
-    if (!opened) {
-      fmt::print(stderr, "error: cannot open the bucket {}: {}\n", bucket_options.name,
-                 describe(opened.error()));
-      return false;
-    }
-    bucket.emplace(std::move(*opened));
-    const std::string digest = scene_digest(sources);
-    Result<StageRecord> found = Error{};
-    if (options.bodies) {
-      found = await_stage(*bucket, kStageWait);
-      joined = true;
-    } else {
-      StageRecord proposed{std::chrono::system_clock::now(), options.rate, options.seed, digest};
-      found = claim_stage(*bucket, proposed);
-      joined = found && found->epoch != proposed.epoch;
-      if (found && (found->rate != options.rate || found->seed != options.seed)) {
-        fmt::print(stderr,
-                   "error: the stage {} runs at rate {} with seed {}; give the same --rate and "
-                   "--seed to run minds on it\n",
-                   options.stage, found->rate, found->seed);
-        return false;
-      }
-    }
-    if (!found) {
-      fmt::print(stderr, "error: the stage {}: {}\n", options.stage, describe(found.error()));
-      return false;
-    }
-    if (found->scene != digest) {
-      fmt::print(stderr,
-                 "error: the stage {} runs another scene (its files hash to {}, these to {})\n",
-                 options.stage, found->scene, digest);
-      return false;
-    }
-    record = *found;
-    return true;
+    wanted[actor] = true;
+    rest = comma == std::string_view::npos ? std::string_view() : rest.substr(comma + 1);
   }
-};
+  return wanted;
+}
 
 // A trace of the live stage that stops it when the trace can no longer be written.
 class LiveTrace final : public improv::world::LiveStage::Adapter {
@@ -275,42 +224,43 @@ int serve(const ServeCommand& options) {
     }
     players.push_back(actor);
   }
-  Network network;
   const bool networked = !options.nats.empty();
-  if (networked && !network.open(options, sources)) return 1;
+  std::unique_ptr<improv::net::StageNode> node;
+  std::optional<std::vector<bool>> wanted;
+  if (networked) {
+    wanted = wanted_minds(*scene, options.minds, options.bodies);
+    if (!wanted) return 1;
+    improv::net::NodeOptions node_options;
+    node_options.connect.url = options.nats;
+    node_options.stage = options.stage.empty()
+                             ? std::filesystem::path(options.files.front()).stem().string()
+                             : options.stage;
+    node_options.connect.name = fmt::format("improv {}", node_options.stage);
+    node_options.minds = std::find(wanted->begin(), wanted->end(), true) != wanted->end();
+    node_options.proposed = {std::chrono::system_clock::now(), options.rate, options.seed,
+                             improv::net::scene_digest(sources)};
+    auto opened = improv::net::StageNode::open(std::move(node_options));
+    if (!opened) {
+      fmt::print(stderr, "error: cannot join the stage on {}: {}\n", options.nats,
+                 improv::net::describe(opened.error()));
+      return 1;
+    }
+    node = std::move(*opened);
+  }
   // The program owns the stage; the page's server, the trace and the replication plug into it.
   improv::world::StageOptions stage_options{options.rate, options.seed, true};
-  if (networked) {
-    stage_options.rate = network.record.rate;
-    stage_options.seed = network.record.seed;
-    if (options.bodies) stage_options.minds_here.assign(scene->actors.size(), false);
+  if (node) {
+    stage_options.rate = node->record().rate;
+    stage_options.seed = node->record().seed;
+    stage_options.minds_here.assign(scene->actors.size(), false);  // attach() claims them
   }
   improv::world::Stage stage(*scene, stage_options);
   improv::world::LiveStage live(stage, *scene);
-  std::unique_ptr<improv::net::MindNode> minds;
-  std::unique_ptr<improv::net::BodyNode> bodies;
-  if (networked) {
-    live.set_epoch(network.record.epoch, network.joined);
-    if (options.bodies) {
-      auto node = improv::net::BodyNode::start(live, *network.bucket);
-      if (node) bodies = std::move(*node);
-      if (!node) {
-        fmt::print(stderr, "error: cannot watch the stage {}: {}\n", options.stage,
-                   improv::net::describe(node.error()));
-        return 1;
-      }
-    } else {
-      auto node =
-          improv::net::MindNode::start(live, *network.connection, *network.bucket, options.stage);
-      if (node) {
-        minds = std::move(*node);
-        if (!network.joined) minds->publish_scene_properties();
-      }
-      if (!node) {
-        fmt::print(stderr, "error: cannot direct the stage {}: {}\n", options.stage,
-                   improv::net::describe(node.error()));
-        return 1;
-      }
+  if (node) {
+    if (improv::net::Status attached = node->attach(live, *wanted); !attached) {
+      fmt::print(stderr, "error: cannot join the stage on {}: {}\n", options.nats,
+                 improv::net::describe(attached.error()));
+      return 1;
     }
   }
   TraceFile file;
@@ -369,14 +319,13 @@ int serve(const ServeCommand& options) {
   pthread_kill(waiter.native_handle(), SIGTERM);  // if run() ended otherwise, end the waiter
   waiter.join();
   server.reset();
-  if (minds && minds->outbox().dropped() > 0) {
+  if (node && node->dropped_writes() > 0) {
     fmt::print(stderr,
                "warning: {} writes to the stage's bucket were dropped: the NATS server did not "
                "keep up (each key was written again at its next change)\n",
-               minds->outbox().dropped());
+               node->dropped_writes());
   }
-  minds.reset();  // sends what the last steps changed
-  bodies.reset();
+  node.reset();  // sends what the last steps changed, then frees the minds it ran
   if (trace && !file.close(*trace)) return 1;
   fmt::print(say, "stopped\n");
   return 0;
@@ -490,13 +439,18 @@ int main(int argc, char** argv) {
       "Put the stage on this NATS server (nats://HOST:PORT, with JetStream): docs/NETWORK.md");
   serve_command
       ->add_option("--stage", serve_options.stage,
-                   "With --nats, the stage's name (1 to 64 of A-Z a-z 0-9 _ -)")
+                   "With --nats, the stage's name (1 to 64 of A-Z a-z 0-9 _ -; default: the "
+                   "first scene file's name without .improv)")
       ->needs(serve_nats);
-  serve_nats->needs(serve_command->get_option("--stage"));
-  serve_command
-      ->add_flag("--bodies", serve_options.bodies,
-                 "With --nats, run no minds: show the actors the stage's minds run elsewhere")
-      ->needs(serve_nats);
+  auto* serve_minds = serve_command
+                          ->add_option("--minds", serve_options.minds,
+                                       "With --nats, the actors whose minds this node runs: "
+                                       "all (default: every one no other node runs), none, or "
+                                       "names separated by commas")
+                          ->needs(serve_nats);
+  serve_command->add_flag("--bodies", serve_options.bodies, "With --nats, the same as --minds none")
+      ->needs(serve_nats)
+      ->excludes(serve_minds);
 
   CLI11_PARSE(app, argc, argv);
   int code = 0;

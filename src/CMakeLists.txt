@@ -96,6 +96,8 @@ if(NOT IMPROV_FUZZ)
     net/outbox.cpp
     net/mind_node.cpp
     net/body_node.cpp
+    net/claims.cpp
+    net/stage_node.cpp
   )
   target_link_libraries(improv_replication PUBLIC improv_net improv_world
                         PRIVATE Threads::Threads nlohmann_json::nlohmann_json fmt::fmt)

@@ -102,6 +102,25 @@ void Mind::start_with(Environment& env) {
   }
 }
 
+void Mind::resume(Environment& env) {
+  for (Runner& runner : runners_) {
+    const Id script = env.running_script(actor_, runner.group);
+    if (script != kNoId) start_script(env, runner, script, {}, kNoId);
+  }
+}
+
+void Mind::forget() {
+  for (Runner& runner : runners_) {
+    const Id group = runner.group;
+    runner = Runner();
+    runner.group = group;
+  }
+  std::fill(selected_.begin(), selected_.end(), kNoId);
+  timers_.clear();
+  widgets_.clear();
+  looping_ = was_looping_ = false;
+}
+
 void Mind::step(Environment& env) {
   double now = env.time();
   for (std::size_t i = 0; i < timers_.size();) {

@@ -24,6 +24,13 @@ class Mind {
   // runs its actor's `starts with`.
   void start_groups(Environment& env);
   void start_with(Environment& env);
+  // Instead of both, for a mind that another node ran until now (docs/NETWORK.md, "Who runs a
+  // mind"): each group starts again the script the blackboard says it runs, from its first
+  // clause; a group the blackboard says idles stays idle.
+  void resume(Environment& env);
+  // The mind stops running here (another node runs it now): every group idles, every timer and
+  // widget is forgotten, as if it had never run.
+  void forget();
 
   // One update cycle: timers that fall due, then every group's script advances.
   void step(Environment& env);

@@ -1,5 +1,7 @@
 #include "net/body_node.h"
 
+#include <thread>
+
 #include "base/overloaded.h"
 #include "net/stage_record.h"
 
@@ -7,8 +9,10 @@ namespace improv::net {
 
 BodyNode::BodyNode(world::LiveStage& live) : live_(live), keys_(live.scene()), queue_(4096) {}
 
-Result<std::unique_ptr<BodyNode>> BodyNode::start(world::LiveStage& live, KeyValue& bucket) {
+Result<std::unique_ptr<BodyNode>> BodyNode::start(world::LiveStage& live, KeyValue& bucket,
+                                                  std::string node_name) {
   std::unique_ptr<BodyNode> node(new BodyNode(live));
+  node->keys_.set_node(std::move(node_name));
   Result<std::unique_ptr<Watcher>> watcher = bucket.watch(">", node->queue_);
   if (!watcher) return watcher.error();
   node->watcher_ = std::move(*watcher);
@@ -21,22 +25,37 @@ BodyNode::~BodyNode() = default;
 void BodyNode::stepped() {
   world::Stage& stage = live_.stage();
   while (std::optional<WatchEvent> event = queue_.pop()) {
-    std::visit(
-        Overloaded{
-            [&](Entry& entry) {
-              if (entry.operation != Operation::put || entry.key == kStageKey) return;
-              if (std::optional<world::Change> change = keys_.decode(entry.key, entry.value)) {
-                stage.apply_remote(*change);
-                ++applied_;
-              } else {
-                ++unreadable_;
-              }
-            },
-            [&](InitialValuesDone&) { caught_up_ = true; },
-            [&](WatchEnded& end) { ended_ = end.error; },
-        },
-        *event);
+    std::visit(Overloaded{
+                   [&](Entry& entry) {
+                     if (entry.operation != Operation::put || entry.key == kStageKey ||
+                         entry.key.starts_with("claim.") || entry.key.starts_with("node.")) {
+                       return;
+                     }
+                     bool here = false;
+                     if (std::optional<world::Change> change =
+                             keys_.decode(entry.key, entry.value, &here)) {
+                       if (here) return;  // this node's own write, come back
+                       stage.apply_remote(*change);
+                       ++applied_;
+                     } else {
+                       ++unreadable_;
+                     }
+                   },
+                   [&](InitialValuesDone&) { caught_up_ = true; },
+                   [&](WatchEnded& end) { ended_ = end.error; },
+               },
+               *event);
   }
+}
+
+bool BodyNode::catch_up(std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!caught_up_ && !ended_) {
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    stepped();
+    if (!caught_up_) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return caught_up_;
 }
 
 void BodyNode::stopping() { watcher_.reset(); }

@@ -6,6 +6,7 @@
 // Threads. A Watcher pulls the bucket on a thread of its own into a WatchQueue; the stage's
 // thread drains the queue after each tick without a lock.
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -20,8 +21,10 @@ namespace improv::net {
 
 class BodyNode final : public world::LiveStage::Adapter {
  public:
-  // Watches `bucket` (the stage's, which must outlive this) and plugs into `live`.
-  static Result<std::unique_ptr<BodyNode>> start(world::LiveStage& live, KeyValue& bucket);
+  // Watches `bucket` (the stage's, which must outlive this) and plugs into `live`. Values that
+  // node `node` wrote (this one's own, Claims::node(); "" for none) are not taken again.
+  static Result<std::unique_ptr<BodyNode>> start(world::LiveStage& live, KeyValue& bucket,
+                                                 std::string node);
   ~BodyNode() override;
 
   // --- world::LiveStage::Adapter (the stage's thread)
@@ -33,6 +36,10 @@ class BodyNode final : public world::LiveStage::Adapter {
   bool caught_up() const { return caught_up_; }
   std::uint64_t applied() const { return applied_; }
   std::uint64_t unreadable() const { return unreadable_; }
+  // Before the stage starts: gives the stage the bucket's values as they are (what a node that
+  // joins a running stage starts from), waiting at most `timeout` for them; false when they did
+  // not all come in time.
+  bool catch_up(std::chrono::milliseconds timeout);
   // Why the watch stopped, if it did.
   const std::optional<Error>& ended() const { return ended_; }
 

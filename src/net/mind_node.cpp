@@ -19,9 +19,10 @@ const std::string kOk = R"({"ok":true})";
 }  // namespace
 
 MindNode::MindNode(world::LiveStage& live, Connection& connection, KeyValue& bucket,
-                   std::string stage)
+                   std::string stage, const Claims& claims)
     : live_(live),
       stage_(live.stage()),
+      claims_(claims),
       name_(std::move(stage)),
       keys_(live.scene()),
       outbox_(connection, bucket),
@@ -39,11 +40,13 @@ MindNode::MindNode(world::LiveStage& live, Connection& connection, KeyValue& buc
   finished_dirty_.assign(actors * scripts_, 0);
   finished_time_.assign(actors * scripts_, 0);
   dirty_.reserve(256);
+  keys_.set_node(claims.node());
 }
 
 Result<std::unique_ptr<MindNode>> MindNode::start(world::LiveStage& live, Connection& connection,
-                                                  KeyValue& bucket, std::string stage) {
-  std::unique_ptr<MindNode> node(new MindNode(live, connection, bucket, std::move(stage)));
+                                                  KeyValue& bucket, std::string stage,
+                                                  const Claims& claims) {
+  std::unique_ptr<MindNode> node(new MindNode(live, connection, bucket, std::move(stage), claims));
   MindNode* self = node.get();
   Result<Subscription> subscription = connection.subscribe(
       direct_subject(self->name_), [self](Message message) { self->received(std::move(message)); });
@@ -73,11 +76,13 @@ void MindNode::received(Message message) {
     return;
   }
   live_.post([this, request, line = std::string(text)] {
-    outbox_.send(Outbox::Reply{request, direct(line)});
+    if (std::optional<std::string> reply = direct(line)) {
+      outbox_.send(Outbox::Reply{request, std::move(*reply)});
+    }
   });
 }
 
-std::string MindNode::direct(const std::string& text) {
+std::optional<std::string> MindNode::direct(const std::string& text) {
   SourceSet sources;  // this directive's only
   Diagnostics diagnostics;
   std::optional<world::Directive> directive =
@@ -88,7 +93,8 @@ std::string MindNode::direct(const std::string& text) {
   }
   if (!stage_.runs_mind(directive->actor)) {
     live_.directives().withdraw();
-    return error_reply("that actor's mind runs on another node");
+    if (claims_.elsewhere(directive->actor)) return std::nullopt;  // that node answers
+    return error_reply("no node runs that actor's mind");
   }
   stage_.direct(std::move(*directive));
   return kOk;

@@ -11,10 +11,12 @@
 // the outbox.
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <unordered_map>
 #include <vector>
 
+#include "net/claims.h"
 #include "net/connection.h"
 #include "net/key_value.h"
 #include "net/outbox.h"
@@ -29,9 +31,12 @@ class MindNode final : public world::LiveStage::Adapter, public world::Observer 
   static constexpr std::size_t kMaxDirectiveBytes = 4096;
 
   // Plugs into `live` and observes its stage (not started yet), and answers directives from
-  // now on. `live`, `connection` and `bucket` (the stage's, bucket_name(stage)) must outlive it.
+  // now on, writing as node `node` (Claims::node()). `claims` says which minds run on other
+  // nodes: a directive to one of those is theirs to answer. `live`, `connection`, `bucket` (the
+  // stage's, bucket_name(stage)) and `claims` must outlive it.
   static Result<std::unique_ptr<MindNode>> start(world::LiveStage& live, Connection& connection,
-                                                 KeyValue& bucket, std::string stage);
+                                                 KeyValue& bucket, std::string stage,
+                                                 const Claims& claims);
   ~MindNode() override;
 
   // --- world::Observer (the stage's thread)
@@ -49,11 +54,13 @@ class MindNode final : public world::LiveStage::Adapter, public world::Observer 
   void publish_scene_properties();
 
  private:
-  MindNode(world::LiveStage& live, Connection& connection, KeyValue& bucket, std::string stage);
+  MindNode(world::LiveStage& live, Connection& connection, KeyValue& bucket, std::string stage,
+           const Claims& claims);
   // A directive received (a nats.c thread).
   void received(Message message);
-  // The reply to directive `text`, compiled and given to the stage (the stage's thread).
-  std::string direct(const std::string& text);
+  // The reply to directive `text`, compiled and given to the stage (the stage's thread), or
+  // nothing when another node runs the actor's mind (that node answers).
+  std::optional<std::string> direct(const std::string& text);
 
   enum class Kind : std::uint8_t { selection, script, steering, finished, property };
   struct Dirty {
@@ -65,6 +72,7 @@ class MindNode final : public world::LiveStage::Adapter, public world::Observer 
 
   world::LiveStage& live_;
   world::Stage& stage_;
+  const Claims& claims_;
   std::string name_;
   StageKeys keys_;
   Outbox outbox_;

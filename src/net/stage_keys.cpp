@@ -292,14 +292,22 @@ std::string StageKeys::property_value(const mind::Value& value) const {
       v = json{{"position", {value.position.x, value.position.y, value.position.z}}};
       break;
   }
-  return json{{"value", v}}.dump(-1, ' ', false, json::error_handler_t::replace);
+  json out = {{"value", v}};
+  if (!node_.empty()) out["node"] = node_;
+  return out.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
-std::optional<world::Change> StageKeys::decode(std::string_view key, std::string_view value) {
+std::optional<world::Change> StageKeys::decode(std::string_view key, std::string_view value,
+                                               bool* here) {
+  if (here) *here = false;
   const std::vector<std::string_view> parts = split(key);
   if (parts.size() < 3) return std::nullopt;
   const json doc = json::parse(value, nullptr, false);
   if (!doc.is_object()) return std::nullopt;
+  if (here && !node_.empty()) {
+    auto node = doc.find("node");
+    *here = node != doc.end() && node->is_string() && node->get_ref<const std::string&>() == node_;
+  }
   const std::optional<lang::ObjectKind> owner_kind = kind_of(parts[0]);
   const std::optional<std::string> owner_name = decode_name(parts[1]);
   if (!owner_kind || !owner_name) return std::nullopt;

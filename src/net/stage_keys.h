@@ -39,6 +39,10 @@ class StageKeys {
   // by decode().
   explicit StageKeys(lang::Scene& scene);
 
+  // The node these keys are written by (docs/NETWORK.md, "node"): a property's value names it,
+  // so that the node knows its own writes when its watch brings them back. "" names none.
+  void set_node(std::string node) { node_ = std::move(node); }
+
   // --- writing: one key and value for a piece of committed state ---------------------------
   std::string selection_key(lang::Id actor, lang::Id group) const;
   std::string script_key(lang::Id actor, lang::Id group) const;
@@ -57,8 +61,10 @@ class StageKeys {
   // --- reading ------------------------------------------------------------------------------
   // The change that `key` holding `value` stands for, or nothing when the key is not one of
   // docs/NETWORK.md's (the `stage` key among them), names something the scene lacks, or its value
-  // is malformed. May intern a new name in the scene (a property's, a text's).
-  std::optional<world::Change> decode(std::string_view key, std::string_view value);
+  // is malformed. May intern a new name in the scene (a property's, a text's). `here`, when
+  // given, is set to whether this node (set_node) wrote the value.
+  std::optional<world::Change> decode(std::string_view key, std::string_view value,
+                                      bool* here = nullptr);
 
   const std::string& encoded_actor(lang::Id actor) const { return actors_[actor]; }
 
@@ -68,6 +74,7 @@ class StageKeys {
   lang::Id lookup(lang::ObjectKind kind, const std::string& name) const;
 
   lang::Scene& scene_;
+  std::string node_;
   // [id]: the encoded name of each actor, group, script, action, place.
   std::vector<std::string> actors_, groups_, scripts_, actions_, places_;
   // By plain name: the id of each.

@@ -149,7 +149,33 @@ void Stage::apply_directives() {
                     directives_.begin() + static_cast<std::ptrdiff_t>(applied));
 }
 
-void Stage::apply_remote(const Change& change) { remote_.push_back(change); }
+void Stage::take_mind(Id actor, bool resume) {
+  if (mind_here_[actor]) return;
+  mind_here_[actor] = 1;
+  if (!started_) return;  // start() starts it
+  if (resume) {
+    minds_[actor].resume(*this);
+  } else {
+    minds_[actor].start_groups(*this);
+    minds_[actor].start_with(*this);
+  }
+}
+
+void Stage::give_up_mind(Id actor) {
+  if (!mind_here_[actor]) return;
+  mind_here_[actor] = 0;
+  minds_[actor].forget();
+}
+
+void Stage::apply_remote(const Change& change) {
+  const Id about = std::visit(Overloaded{
+                                  [](const PropertyChange&) { return kNoId; },
+                                  [](const auto& c) { return c.actor; },
+                              },
+                              change);
+  if (about != kNoId && mind_here_[about]) return;
+  remote_.push_back(change);
+}
 
 void Stage::apply_remote_changes() {
   for (Change& change : remote_) {

@@ -64,6 +64,14 @@ class Stage final : public mind::Environment {
   void start_at(std::uint64_t step);
   void step();
   bool runs_mind(Id actor) const { return mind_here_[actor] != 0; }
+  // Between steps (the stage's thread), once started: the actor's mind runs here from now on —
+  // from the blackboard's state when `resume` (its mind ran on another node until now:
+  // Mind::resume), else from its beginning (its first scripts, `starts with`). No-op if it runs
+  // here already.
+  void take_mind(Id actor, bool resume);
+  // Between steps: the actor's mind stops running here (another node runs it now); its state
+  // here is dropped, and from now on it changes only by apply_remote().
+  void give_up_mind(Id actor);
 
   // A change another node's mind made (docs/NETWORK.md): applied, in the order given, at the
   // start of the next step — to the blackboard's committed state, and to the bodies, as if a
@@ -71,7 +79,8 @@ class Stage final : public mind::Environment {
   // steer). A property change's `by` is taken as kNoId. A change keeps its own stage times (a
   // selection's, a steering's), usually a step or two before the step that applies it: the
   // bodies ease from then, so they show what the other node's show once the ease is over. The
-  // stage's thread only.
+  // stage's thread only. A change about an actor whose mind runs here — its selection, script,
+  // steering or finished script — is not taken: this stage is where those are made.
   void apply_remote(const Change& change);
   // What the last step committed, in the order made (valid until the next step): for an
   // observer's on_step, such as a replicator.

@@ -121,6 +121,14 @@ function check(key, text) {
   const tokens = key.split('.');
   const names = tokens.map(decodeToken);
   if (names.some((n) => n === null)) return 'a token that is not an encoded name';
+  if (tokens[0] === 'node' && tokens.length === 2) {
+    if (!/^[0-9a-f]{16}$/.test(tokens[1])) return 'node: not 16 hexadecimal digits';
+    return /^\{"until":\d+\}$/.test(text) ? null : 'node: until is not an integer';
+  }
+  if (tokens[0] === 'claim' && tokens.length === 2) {
+    if (!actors.has(names[1])) return `a claim of an actor the scene does not have: ${names[1]}`;
+    return typeof value.node === 'string' && /^[0-9a-f]{16}$/.test(value.node) ? null : 'claim: node';
+  }
   if (tokens[0] === 'actor' && !actors.has(names[1])) return `an actor the scene does not have: ${names[1]}`;
   const shape = tokens.slice(2).map((t, i) => (i % 2 === 0 ? t : '*')).join('.');
   if (tokens[0] === 'actor' && shape === 'selection.*') {
@@ -145,6 +153,7 @@ function check(key, text) {
   if (['actor', 'action', 'script', 'place'].includes(tokens[0]) && tokens[2] === 'property' &&
       (tokens.length === 4 || (tokens.length === 6 && objectKinds.includes(tokens[4])))) {
     if (!('value' in value)) return 'property: no value';
+    if ('node' in value && !/^[0-9a-f]{16}$/.test(value.node)) return 'property: node';
     const v = value.value;
     if (v === null || isNumber(v) || typeof v === 'string') return null;
     if (typeof v === 'object' && !Array.isArray(v) && Object.keys(v).length === 1) {
@@ -242,8 +251,8 @@ test('the bucket holds the stage and the scene as NETWORK.md describes', { timeo
   assert.equal(value.rate, 60);
   assert.equal(value.seed, '0');
   assert.ok(BigInt(first.string().match(/"epoch":(\d+)/)[1]) > 1_600_000_000_000_000_000n, 'epoch in ns');
-  assert.deepEqual((await kv.get('actor.Otto.property.mood')).json(), { value: 0.3 });
-  assert.deepEqual((await kv.get('actor.Elli.property.sympathy=20toward.actor.Otto')).json(), { value: 0.2 });
+  assert.equal((await kv.get('actor.Otto.property.mood')).json().value, 0.3);
+  assert.equal((await kv.get('actor.Elli.property.sympathy=20toward.actor.Otto')).json().value, 0.2);
   assert.deepEqual((await kv.get('actor.Izzy.script.BEHAVIOR')).json(), { script: 'Tell Joke' });
   assert.deepEqual((await kv.get('actor.Otto.script.Offer=20the=20player=20a=20say')).json(),
                    { script: 'Offer the player a say' });
@@ -302,7 +311,7 @@ test('a malformed, oversized, binary or unknown-actor directive is refused with 
   assert.deepEqual(ottoKeys(after), ottoKeys(before), "no key of Otto's came or went");
   assert.equal(after.has('actor.Otto.selection.Waving'), false, 'Otto has never waved');
   assert.equal(after.get('actor.Otto.property.mood'), mood.revision, "Otto's mood was not written");
-  assert.deepEqual((await kv.get('actor.Otto.property.mood')).json(), { value: 0.3 });
+  assert.equal((await kv.get('actor.Otto.property.mood')).json().value, 0.3);
   assert.deepEqual([...after.keys()].filter((k) => !before.has(k) && !/^actor\.(Izzy|Elli)\./.test(k)), [],
                    'no key of anyone else');
   for (const [key, revision] of before) {

@@ -10,6 +10,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "json_field.h"
+
 #define MAX_STAGE 64            /* a stage's name, in bytes */
 #define MAX_NAME 1024           /* an actor's or a property's name, in bytes */
 #define DEFAULT_TIMEOUT_MS 2000 /* connecting, and each directive's answer */
@@ -411,21 +413,17 @@ int improv_property(improv_client *c, const char *owner, const char *name, char 
     return fail(c, IMPROV_ENOTFOUND, "%s has no property \"%s\"", owner, name);
   }
   if (s != NATS_OK) return fail_nats(c, s, "reading the blackboard");
-  /* The key holds {"value":V}: V is the answer. */
-  static const char head[] = "{\"value\":";
-  const int head_length = (int)sizeof head - 1;
-  const char *held = kvEntry_Value(entry);
-  const int held_length = kvEntry_ValueLen(entry);
+  /* The key holds {"value":V, …}: V is the answer (other fields, such as "node", are not). */
+  const char *start = NULL, *end = NULL;
   int code;
-  if (held_length <= head_length || memcmp(held, head, (size_t)head_length) != 0 ||
-      held[held_length - 1] != '}') {
+  if (improv__json_field(kvEntry_ValueString(entry), "value", &start, &end) != 0) {
     code = fail(c, IMPROV_EOTHER, "the blackboard holds a value this library cannot read");
   } else {
-    const int length = held_length - head_length - 1;
+    const int length = (int)(end - start);
     if (size <= (size_t)length) {
       code = fail(c, IMPROV_EBUFFER, "the value needs a buffer of %d bytes", length + 1);
     } else {
-      memcpy(buffer, held + head_length, (size_t)length);
+      memcpy(buffer, start, (size_t)length);
       buffer[length] = '\0';
       code = length;
     }

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "improv/client.h"
+#include "json_field.h"
 
 static const char *skip_space(const char *p) {
   while (*p == ' ' || *p == '\t' || *p == '\n' || *p == '\r') ++p;
@@ -182,6 +183,18 @@ static const char *find_field(const char *event, const char *field, int *error) 
     if (*p != ',') return NULL;
     p = skip_space(p + 1);
   }
+}
+
+int improv__json_field(const char *object, const char *field, const char **start,
+                       const char **end) {
+  int error;
+  const char *value = find_field(object, field, &error);
+  if (!value) return error;
+  const char *after = skip_value(value);
+  if (!after) return IMPROV_EARGUMENT;
+  *start = value;
+  *end = after;
+  return 0;
 }
 
 int improv_event_text(const char *event, const char *field, char *buffer, size_t size) {

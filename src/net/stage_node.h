@@ -1,0 +1,71 @@
+#pragma once
+// One node of a stage on NATS (docs/NETWORK.md), as `improv serve --nats` runs it: the
+// connection, the stage's bucket and record, and the adapters it plugs into the live stage —
+// the watch that gives the stage what other nodes' minds do (BodyNode), the claims of the minds
+// it runs (Claims), and the writer of what they do, which also answers directives (MindNode).
+//
+// Two phases, since the stage's rate and seed come from the bucket: open() joins the stage
+// before the program makes its Stage; attach() plugs into the live stage made with them.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "net/body_node.h"
+#include "net/claims.h"
+#include "net/connection.h"
+#include "net/key_value.h"
+#include "net/mind_node.h"
+#include "net/stage_record.h"
+#include "world/live_stage.h"
+
+namespace improv::net {
+
+struct NodeOptions {
+  ConnectOptions connect;
+  std::string stage;     // its name (valid_stage_name)
+  bool minds = true;     // this node asks for minds (then it may begin the stage)
+  StageRecord proposed;  // the stage it begins if none has begun: now, rate, seed, scene
+  Claims::Timing claims = {};
+  // How long a node that asks for no minds waits for one that does to begin the stage.
+  std::chrono::milliseconds stage_wait{10000};
+};
+
+class StageNode {
+ public:
+  // Connects, opens the stage's bucket, and begins the stage (proposed) or reads the one begun.
+  // Refused (as invalid, with the reason) when the stage runs another scene, or — for a node that
+  // asks for minds — another rate or seed.
+  static Result<std::unique_ptr<StageNode>> open(NodeOptions options);
+  ~StageNode();
+
+  // The stage's record: its epoch, rate, seed and scene. `joined`: it had begun before.
+  const StageRecord& record() const { return record_; }
+  bool joined() const { return joined_; }
+
+  // Plugs into `live` (its stage made with record()'s rate and seed, every mind elsewhere:
+  // StageOptions::minds_here all false, and not started): takes on the bucket's state as it is,
+  // claims the minds of the actors `wanted` ([actor]) that no living node runs, then runs them
+  // and follows the others. `live` must outlive this.
+  Status attach(world::LiveStage& live, const std::vector<bool>& wanted);
+
+  // Writes to the bucket dropped because the server did not keep up.
+  std::uint64_t dropped_writes() const;
+
+ private:
+  explicit StageNode(NodeOptions options) : options_(std::move(options)) {}
+
+  NodeOptions options_;
+  std::optional<Connection> connection_;
+  std::optional<KeyValue> bucket_;
+  StageRecord record_;
+  bool joined_ = false;
+  // In the order they are destroyed last to first: the minds' writer sends its last writes
+  // before the claims are given up.
+  std::unique_ptr<BodyNode> follower_;
+  std::unique_ptr<Claims> claims_;
+  std::unique_ptr<MindNode> minds_;
+};
+
+}  // namespace improv::net
