@@ -1,5 +1,6 @@
 #include "net/mind_node.h"
 
+#include <boost/asio/steady_timer.hpp>
 #include <nlohmann/json.hpp>
 
 #include "base/overloaded.h"
@@ -76,13 +77,24 @@ void MindNode::received(Message message) {
     return;
   }
   live_.post([this, request, line = std::string(text)] {
-    if (std::optional<std::string> reply = direct(line)) {
+    bool unclaimed = false;
+    std::optional<std::string> reply = direct(line, unclaimed);
+    if (!reply) return;
+    if (!unclaimed) {
       outbox_.send(Outbox::Reply{request, std::move(*reply)});
+      return;
     }
+    // No node is known to run the actor's mind; but one that claimed it a moment ago, which
+    // this node has not heard of yet, may: its answer should come first.
+    auto timer = std::make_shared<boost::asio::steady_timer>(live_.io(), kUnclaimedReplyDelay);
+    timer->async_wait([this, timer, request,
+                       reply = std::move(*reply)](const boost::system::error_code& error) mutable {
+      if (!error) outbox_.send(Outbox::Reply{request, std::move(reply)});
+    });
   });
 }
 
-std::optional<std::string> MindNode::direct(const std::string& text) {
+std::optional<std::string> MindNode::direct(const std::string& text, bool& unclaimed) {
   SourceSet sources;  // this directive's only
   Diagnostics diagnostics;
   std::optional<world::Directive> directive =
@@ -94,6 +106,7 @@ std::optional<std::string> MindNode::direct(const std::string& text) {
   if (!stage_.runs_mind(directive->actor)) {
     live_.directives().withdraw();
     if (claims_.elsewhere(directive->actor)) return std::nullopt;  // that node answers
+    unclaimed = true;
     return error_reply("no node runs that actor's mind");
   }
   stage_.direct(std::move(*directive));

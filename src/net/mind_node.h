@@ -10,6 +10,7 @@
 // thread, which compiles it with the live stage's DirectiveCompiler; the reply goes out through
 // the outbox.
 
+#include <chrono>
 #include <memory>
 #include <optional>
 #include <string>
@@ -29,6 +30,9 @@ namespace improv::net {
 class MindNode final : public world::LiveStage::Adapter, public world::Observer {
  public:
   static constexpr std::size_t kMaxDirectiveBytes = 4096;
+  // How long the refusal of a directive to a mind no node runs waits, so that the answer of a
+  // node that has just claimed it comes first.
+  static constexpr std::chrono::milliseconds kUnclaimedReplyDelay{500};
 
   // Plugs into `live` and observes its stage (not started yet), and answers directives from
   // now on, writing as node `node` (Claims::node()). `claims` says which minds run on other
@@ -59,8 +63,9 @@ class MindNode final : public world::LiveStage::Adapter, public world::Observer 
   // A directive received (a nats.c thread).
   void received(Message message);
   // The reply to directive `text`, compiled and given to the stage (the stage's thread), or
-  // nothing when another node runs the actor's mind (that node answers).
-  std::optional<std::string> direct(const std::string& text);
+  // nothing when another node runs the actor's mind (that node answers). `unclaimed` is set
+  // when no node is known to run it (the reply says so).
+  std::optional<std::string> direct(const std::string& text, bool& unclaimed);
 
   enum class Kind : std::uint8_t { selection, script, steering, finished, property };
   struct Dirty {

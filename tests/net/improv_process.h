@@ -40,6 +40,14 @@ class ImprovProcess {
   ImprovProcess(const ImprovProcess&) = delete;
   ImprovProcess& operator=(const ImprovProcess&) = delete;
 
+  // Kills it at once (SIGKILL: a node that dies without a word) and waits for it.
+  void kill() {
+    if (pid_ <= 0) return;
+    ::kill(pid_, SIGKILL);
+    waitpid(pid_, nullptr, 0);
+    pid_ = -1;
+  }
+
   // Its exit status, or -1 when it was still running after `bound` (then it is killed).
   int wait(std::chrono::milliseconds bound) {
     const auto deadline = std::chrono::steady_clock::now() + bound;

@@ -1,0 +1,193 @@
+// Who runs each mind (docs/NETWORK.md, "Who runs a mind"): `improv serve --nats --minds` nodes
+// against a real nats-server — two nodes that split the cast, and a node that takes over the
+// minds of one that dies.
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "improv_process.h"
+#include "nats_server.h"
+#include "net/connection.h"
+#include "net/key_value.h"
+#include "net/stage_keys.h"
+#include "net/stage_record.h"
+
+namespace improv::net {
+namespace {
+
+using namespace std::chrono_literals;
+using nlohmann::json;
+using testing::NatsServer;
+using Improv = testing::ImprovProcess;
+
+const std::string kScene = IMPROV_SOURCE_DIR "/examples/joke.improv";
+
+std::vector<json> read_trace(const std::string& path) {
+  std::vector<json> events;
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);) {
+    json e = json::parse(line, nullptr, false);
+    if (e.is_object()) events.push_back(std::move(e));  // a killed node's last line may be cut
+  }
+  return events;
+}
+
+std::string temp_path(const std::string& name) {
+  return (std::filesystem::temp_directory_path() /
+          (name + "-" + std::to_string(getpid()) + ".jsonl"))
+      .string();
+}
+
+// A stage's client: directs it, and reads its bucket.
+struct Client {
+  explicit Client(const NatsServer& server, std::string stage) : stage(std::move(stage)) {
+    ConnectOptions options;
+    options.url = server.url();
+    Result<Connection> made = Connection::connect(options);
+    if (!made) throw std::runtime_error(describe(made.error()));
+    connection.emplace(std::move(*made));
+  }
+  // The reply to `line`, asking again (for a bounded time) while no node answers.
+  std::string direct(std::string_view line) {
+    for (int attempt = 0; attempt < 100; ++attempt) {
+      Result<std::string> reply = connection->request("improv." + stage + ".direct", line, 2s);
+      if (reply) return *reply;
+      if (reply.error().kind != ErrorKind::no_responders &&
+          reply.error().kind != ErrorKind::timeout) {
+        return describe(reply.error());
+      }
+      std::this_thread::sleep_for(50ms);
+    }
+    return "no node answered";
+  }
+  // The stage's bucket, once a node has begun the stage.
+  KeyValue& bucket() {
+    for (int attempt = 0; !kv && attempt < 100; ++attempt) {
+      BucketOptions options;
+      options.name = bucket_name(stage);
+      Result<Entry> begun = Error{};
+      if (Result<KeyValue> opened = KeyValue::open(*connection, options)) {
+        if ((begun = opened->get(kStageKey))) kv.emplace(std::move(*opened));
+      }
+      if (!kv) std::this_thread::sleep_for(50ms);
+    }
+    if (!kv) throw std::runtime_error("the stage did not begin");
+    return *kv;
+  }
+  // Stage seconds now, by the stage's epoch.
+  double stage_time() {
+    std::optional<StageRecord> record = StageRecord::parse(bucket().get(kStageKey)->value);
+    return std::chrono::duration<double>(std::chrono::system_clock::now() - record->epoch).count();
+  }
+
+  std::string stage;
+  std::optional<Connection> connection;
+  std::optional<KeyValue> kv;
+};
+
+// The actors each script.start of a trace is about: a node tells only of the minds it runs.
+std::set<std::string> starters(const std::vector<json>& events) {
+  std::set<std::string> actors;
+  for (const json& e : events) {
+    if (e["event"] == "script.start") actors.insert(e["actor"].get<std::string>());
+  }
+  return actors;
+}
+
+TEST(NetClaims, TwoNodesSplitTheCastAndEachAnswersForItsOwn) {
+  NatsServer server;
+  const std::string first_trace = temp_path("improv-split-1"),
+                    second_trace = temp_path("improv-split-2");
+  Improv first({"serve", kScene, "--no-page", "--seconds", "5", "--trace", first_trace, "--nats",
+                server.url(), "--stage", "split", "--minds", "Izzy,Elli"});
+  Client client(server, "split");
+  client.bucket();  // the first node has begun the stage
+  Improv second({"serve", kScene, "--no-page", "--seconds", "5", "--trace", second_trace, "--nats",
+                 server.url(), "--stage", "split", "--minds", "Otto"});
+  for (int i = 0; i < 100 && !client.bucket().get("claim.Otto"); ++i)
+    std::this_thread::sleep_for(50ms);
+  ASSERT_TRUE(client.bucket().get("claim.Otto"));
+  const std::string izzy = json::parse(client.bucket().get("claim.Izzy")->value)["node"];
+  const std::string otto = json::parse(client.bucket().get("claim.Otto")->value)["node"];
+  EXPECT_NE(izzy, otto);
+  EXPECT_EQ(json::parse(client.bucket().get("claim.Elli")->value)["node"], izzy);
+
+  // Each directive is answered once, by the node that runs that mind.
+  EXPECT_EQ(client.direct("Otto \"Wave_left\""), R"({"ok":true})");
+  EXPECT_EQ(client.direct("Izzy \"Wave_left\""), R"({"ok":true})");
+  ASSERT_EQ(first.wait(10s), 0);
+  ASSERT_EQ(second.wait(10s), 0);
+  const std::vector<json> first_events = read_trace(first_trace),
+                          second_events = read_trace(second_trace);
+  std::remove(first_trace.c_str());
+  std::remove(second_trace.c_str());
+  EXPECT_EQ(starters(first_events), (std::set<std::string>{"Izzy", "Elli"}));
+  EXPECT_EQ(starters(second_events), (std::set<std::string>{"Otto"}));
+  // Yet each shows every actor: the other node's selections come through the bucket.
+  auto waved = [](const std::vector<json>& events, const std::string& actor) {
+    for (const json& e : events) {
+      if (e["event"] == "action.select" && e["actor"] == actor && e["action"] == "Wave_left") {
+        return true;
+      }
+    }
+    return false;
+  };
+  EXPECT_TRUE(waved(first_events, "Otto"));
+  EXPECT_TRUE(waved(second_events, "Izzy"));
+  // A node that stops gives its minds up at once.
+  EXPECT_FALSE(client.bucket().get("claim.Otto"));
+}
+
+TEST(NetClaims, TheMindsOfANodeThatDiesAreTakenOverAndGoOnFromTheBlackboard) {
+  NatsServer server;
+  const std::string trace = temp_path("improv-takeover");
+  auto first = std::make_unique<Improv>(
+      std::vector<std::string>{"serve", kScene, "--no-page", "--seconds", "30", "--nats",
+                               server.url(), "--stage", "takeover"});
+  Client client(server, "takeover");
+  client.bucket();
+  Improv second({"serve", kScene, "--no-page", "--seconds", "14", "--trace", trace, "--nats",
+                 server.url(), "--stage", "takeover"});
+  std::this_thread::sleep_for(3s);
+  EXPECT_EQ(client.direct("\"Izzy\" set my \"mood\" to .25"), R"({"ok":true})");
+  std::this_thread::sleep_for(500ms);
+  first->kill();
+  const double killed = client.stage_time();
+  // What the blackboard says Izzy was doing when her node died.
+  const std::string behaving = json::parse(client.bucket().get("actor.Izzy.script.BEHAVIOR")->value)
+                                   .value("script", json())
+                                   .get<std::string>();
+
+  ASSERT_NE(behaving, "Idle");  // else a mind started afresh would look the same
+  ASSERT_EQ(second.wait(20s), 0);
+  const std::vector<json> events = read_trace(trace);
+  std::remove(trace.c_str());
+  // The second node ran no mind until the first died; then, within a few seconds, every one.
+  double taken = -1;
+  std::set<std::string> resumed;
+  for (const json& e : events) {
+    if (e["event"] != "script.start") continue;
+    const double t = e["t"].get<double>();
+    EXPECT_GT(t, killed) << e.dump();
+    if (taken < 0) taken = t;
+    if (e["actor"] == "Izzy" && e["group"] == "BEHAVIOR") resumed.insert(e["script"]);
+  }
+  ASSERT_GT(taken, 0) << "no mind was taken over";
+  EXPECT_LT(taken - killed, 5.0);
+  // Izzy goes on with the script the blackboard said she ran (not the group's first again).
+  ASSERT_FALSE(resumed.empty());
+  EXPECT_TRUE(resumed.contains(behaving)) << behaving;
+  // and the mood set on the first node stays: the new node does not write the scene's first
+  // values over the blackboard's.
+  EXPECT_EQ(json::parse(client.bucket().get("actor.Izzy.property.mood")->value)["value"], 0.25);
+}
+
+}  // namespace
+}  // namespace improv::net
