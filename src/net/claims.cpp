@@ -137,10 +137,17 @@ bool Claims::drain() {
 
 void Claims::renew() {
   const auto until = std::chrono::system_clock::now() + timing_.lease;
+  const auto now = std::chrono::steady_clock::now();
   if (bucket_.put(node_key_, nlohmann::json{{"until", unix_ns(until)}}.dump())) {
     leases_[node_] = unix_ns(until);
+    // Back after the server or the link was lost: every other node's lease may have run out
+    // meanwhile, for no fault of theirs. Give them a lease's time to renew before taking theirs.
+    if (lost_) quiet_until_ = now + timing_.lease + timing_.renew;
+    lost_ = false;
+  } else {
+    lost_ = true;
   }
-  next_renew_ = std::chrono::steady_clock::now() + timing_.renew;
+  next_renew_ = now + timing_.renew;
 }
 
 bool Claims::live_node(const std::string& node) const {
@@ -169,6 +176,7 @@ void Claims::claim_all(bool starting) {
       post([this, a, there] { elsewhere_[a] = there; });
     }
     if (!wanted_[a] || claim.node == node_ || live_node(claim.node)) continue;
+    if (!claim.node.empty() && std::chrono::steady_clock::now() < quiet_until_) continue;
     Result<std::uint64_t> won = claim.node.empty() && !claim.written
                                     ? bucket_.create(claim_keys_[a], claim_value())
                                     : bucket_.update(claim_keys_[a], claim_value(), claim.revision);

@@ -111,6 +111,8 @@ class Claims final : public world::LiveStage::Adapter {
   std::unordered_map<std::string, std::int64_t> leases_;  // node → until (Unix ns)
   std::vector<bool> held_;                                // [actor]
   std::chrono::steady_clock::time_point next_renew_{};
+  bool lost_ = false;                                    // the last renewal failed
+  std::chrono::steady_clock::time_point quiet_until_{};  // no take-over before then
 
   std::vector<bool> held_at_start_, resume_at_start_;
   std::vector<std::uint8_t> elsewhere_;  // [actor], the stage's thread's

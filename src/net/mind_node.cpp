@@ -155,6 +155,24 @@ void MindNode::publish_scene_properties() {
   }
 }
 
+void MindNode::rewrite() {
+  const lang::Scene& scene = live_.scene();
+  for (lang::Id a = 0; a < scene.actors.size(); ++a) {
+    if (!stage_.runs_mind(a)) continue;
+    for (lang::Id g : scene.actors[a].groups) {
+      const auto index = static_cast<std::uint32_t>(a * groups_ + g);
+      if (scene.groups[g].kind == lang::GroupKind::actions) {
+        mark(Kind::selection, index, selection_dirty_);
+      } else {
+        mark(Kind::script, index, script_dirty_);
+      }
+    }
+    mark(Kind::steering, a, steering_dirty_);
+  }
+  for (std::uint32_t i = 0; i < properties_.size(); ++i) mark(Kind::property, i, property_dirty_);
+  publish_scene_properties();
+}
+
 void MindNode::on_step(const world::Stage& stage) {
   for (const world::Change& change : stage.committed()) {
     std::visit(Overloaded{

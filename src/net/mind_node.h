@@ -56,6 +56,10 @@ class MindNode final : public world::LiveStage::Adapter, public world::Observer 
   // scene gives its actors whose minds run here, and its actions and scripts, so that the
   // bucket holds each property a client may read (docs/NETWORK.md), not only those set since.
   void publish_scene_properties();
+  // Writes, with the next tick's changes, every key of the minds that run here — their
+  // selections, scripts, steering and every property this node has written: after the server
+  // or the link was lost, so that the bucket holds what these minds hold.
+  void rewrite();
 
  private:
   MindNode(world::LiveStage& live, Connection& connection, KeyValue& bucket, std::string stage,

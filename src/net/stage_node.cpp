@@ -13,13 +13,25 @@ Result<std::unique_ptr<StageNode>> StageNode::open(NodeOptions options) {
         fmt::format("\"{}\" is not a stage's name: 1 to 64 of A-Z a-z 0-9 _ -", options.stage)};
   }
   std::unique_ptr<StageNode> node(new StageNode(std::move(options)));
+  // After the link or the server comes back, what the minds here hold is written again: writes
+  // made while it was gone failed, and a server that crashed may have lost its latest ones.
+  StageNode* self = node.get();
+  std::function<void()> reconnected = std::move(node->options_.connect.on_reconnected);
+  node->options_.connect.on_reconnected = [self, reconnected] {
+    if (reconnected) reconnected();
+    if (world::LiveStage* live = self->live_.load()) {
+      live->post([self] {
+        if (self->minds_) self->minds_->rewrite();
+      });
+    }
+  };
   const NodeOptions& o = node->options_;
   Result<Connection> connection = Connection::connect(o.connect);
   if (!connection) return connection.error();
   node->connection_.emplace(std::move(*connection));
   BucketOptions bucket;
   bucket.name = bucket_name(o.stage);
-  bucket.storage = Storage::memory;
+  bucket.storage = Storage::file;  // the stage outlives a restart of its server
   Result<KeyValue> opened = KeyValue::open(*node->connection_, bucket);
   if (!opened) return opened.error();
   node->bucket_.emplace(std::move(*opened));
@@ -43,6 +55,7 @@ Result<std::unique_ptr<StageNode>> StageNode::open(NodeOptions options) {
 }
 
 StageNode::~StageNode() {
+  live_ = nullptr;
   minds_.reset();  // its last writes first
   claims_.reset();
   follower_.reset();
@@ -73,6 +86,7 @@ Status StageNode::attach(world::LiveStage& live, const std::vector<bool>& wanted
   if (!minds) return minds.error();
   minds_ = std::move(*minds);
   if (!joined_) minds_->publish_scene_properties();
+  live_ = &live;
   return {};
 }
 

@@ -7,6 +7,7 @@
 // Two phases, since the stage's rate and seed come from the bucket: open() joins the stage
 // before the program makes its Stage; attach() plugs into the live stage made with them.
 
+#include <atomic>
 #include <memory>
 #include <optional>
 #include <string>
@@ -57,6 +58,7 @@ class StageNode {
   explicit StageNode(NodeOptions options) : options_(std::move(options)) {}
 
   NodeOptions options_;
+  std::atomic<world::LiveStage*> live_{nullptr};  // once attached: for nats.c's threads
   std::optional<Connection> connection_;
   std::optional<KeyValue> bucket_;
   StageRecord record_;

@@ -6,7 +6,9 @@
 
 #include <chrono>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <string>
 #include <thread>
@@ -187,6 +189,69 @@ TEST(NetClaims, TheMindsOfANodeThatDiesAreTakenOverAndGoOnFromTheBlackboard) {
   // and the mood set on the first node stays: the new node does not write the scene's first
   // values over the blackboard's.
   EXPECT_EQ(json::parse(client.bucket().get("actor.Izzy.property.mood")->value)["value"], 0.25);
+}
+
+// The server dies under a running stage and comes back: every node steps its bodies all the
+// while, reconnects, and the bucket ends up holding what the minds did, outage or not.
+TEST(NetRestart, NodesKeepSteppingThroughAServerRestartAndResynchronise) {
+  NatsServer server;  // a file store, which outlives the server's process
+  const std::string minds_trace = temp_path("improv-restart-minds"),
+                    bodies_trace = temp_path("improv-restart-bodies");
+  Improv minds({"serve", kScene, "--no-page", "--seconds", "12", "--trace", minds_trace, "--nats",
+                server.url(), "--stage", "restart"});
+  std::optional<Client> client(std::in_place, server, "restart");
+  client->bucket();
+  Improv bodies({"serve", kScene, "--no-page", "--seconds", "10", "--dofs", "--trace", bodies_trace,
+                 "--nats", server.url(), "--stage", "restart", "--minds", "none"});
+  std::this_thread::sleep_for(2500ms);
+  const double killed = client->stage_time();
+  client.reset();
+  server.kill();
+  std::this_thread::sleep_for(2s);
+  server.restart();
+  client.emplace(server, "restart");
+  const double restarted = client->stage_time();
+  EXPECT_EQ(client->direct("Otto \"Wave_left\""), R"({"ok":true})");
+  ASSERT_EQ(bodies.wait(15s), 0);
+  ASSERT_EQ(minds.wait(15s), 0);
+  const std::vector<json> mind_events = read_trace(minds_trace),
+                          body_events = read_trace(bodies_trace);
+  std::remove(minds_trace.c_str());
+  std::remove(bodies_trace.c_str());
+
+  // The body node posed its actors at every step, through the outage too.
+  double last = -1, widest = 0;
+  for (const json& e : body_events) {
+    if (e["event"] != "pose") continue;
+    const double t = e["t"].get<double>();
+    if (last >= 0) widest = std::max(widest, t - last);
+    last = t;
+  }
+  EXPECT_LT(widest, 3.5 / 60) << "a gap in the poses";
+  EXPECT_GT(last, restarted + 2);
+  // The directive given after the restart reached it through the bucket.
+  bool waved = false;
+  for (const json& e : body_events) {
+    waved |= e["event"] == "action.select" && e["actor"] == "Otto" && e["action"] == "Wave_left" &&
+             e["t"].get<double>() > killed;
+  }
+  EXPECT_TRUE(waved);
+  // The bucket holds each group's latest selection as the mind node made it.
+  std::map<std::string, std::string> latest;  // actor.group → action
+  for (const json& e : mind_events) {
+    if (e["event"] == "action.select") {
+      latest[e["actor"].get<std::string>() + "." + e["group"].get<std::string>()] = e["action"];
+    }
+  }
+  ASSERT_FALSE(latest.empty());
+  for (const auto& [where, action] : latest) {
+    const std::string actor = where.substr(0, where.find('.')),
+                      group = where.substr(where.find('.') + 1);
+    Result<Entry> entry =
+        client->bucket().get("actor." + encode_name(actor) + ".selection." + encode_name(group));
+    ASSERT_TRUE(entry) << where;
+    EXPECT_EQ(json::parse(entry->value)["action"], action) << where;
+  }
 }
 
 }  // namespace
