@@ -55,30 +55,80 @@ std::optional<Error> Outbox::last_error() const {
   return last_error_;
 }
 
+namespace {
+
+// Whether a write that failed so may succeed later, once the link or the server is back.
+bool for_want_of_a_link(const Error& error) {
+  return error.kind == ErrorKind::timeout || error.kind == ErrorKind::connection ||
+         error.kind == ErrorKind::no_responders;
+}
+
+}  // namespace
+
+bool Outbox::put(const Put& item) {
+  Status status = bucket_.put(item.key, item.value).status();
+  if (status.ok()) return true;
+  if (for_want_of_a_link(status.error())) return false;
+  ++failed_;  // refused for good: not written again
+  std::lock_guard lock(mutex_);
+  last_error_ = status.error();
+  return true;
+}
+
+void Outbox::retry() {
+  while (!retry_.empty() && !abandon_) {
+    if (!put(retry_.front())) return;  // still no link
+    retry_.pop_front();
+  }
+  if (abandon_) {
+    dropped_ += retry_.size();
+    retry_.clear();
+  }
+}
+
 void Outbox::write() {
   std::vector<Item> taken;
   while (true) {
     {
       std::unique_lock lock(mutex_);
-      in_flight_ = 0;
+      in_flight_ = retry_.size();
       drained_.notify_all();
-      wake_.wait(lock, [&] { return stopping_ || !waiting_.empty(); });
-      if (waiting_.empty()) return;  // stopping, and nothing waits
+      const auto ready = [&] { return stopping_ || !waiting_.empty(); };
+      if (retry_.empty()) {
+        wake_.wait(lock, ready);
+      } else {
+        wake_.wait_for(lock, kRetryWait, ready);
+      }
+      if (waiting_.empty() && (retry_.empty() || stopping_)) {
+        if (stopping_) return;  // stopping, and nothing waits (or the final drain ran out)
+      }
       taken.swap(waiting_);
-      in_flight_ = taken.size();
+      in_flight_ = taken.size() + retry_.size();
     }
+    retry();
     for (Item& item : taken) {
       if (abandon_) {
         ++dropped_;
         continue;
       }
+      if (const Put* p = std::get_if<Put>(&item)) {
+        // In order: a put waits behind those still to be retried.
+        if (!retry_.empty() || !put(*p)) {
+          if (retry_.size() >= capacity_) {
+            retry_.pop_front();
+            ++dropped_;
+          }
+          retry_.push_back(std::move(*p));
+        }
+        continue;
+      }
       Status status =
           std::visit(Overloaded{
-                         [&](const Put& put) { return bucket_.put(put.key, put.value).status(); },
                          [&](const Publish& publish) {
                            return connection_.publish(publish.subject, publish.data);
                          },
                          [&](const Reply& reply) { return reply.to->respond(reply.data); },
+                         [](const Put&) { return Status(); },
                      },
                      item);
       if (!status.ok()) {

@@ -3,11 +3,17 @@
 // of its own, so that a slow or absent server never holds up a step: key-value writes,
 // publishes and replies, sent in the order handed over. Bounded: while `capacity` items wait,
 // more are dropped and counted (the next write of the same key repairs a dropped one).
+//
+// A write that fails for want of a link (a time-out, no connection: the server or the link to
+// it is down) is kept and tried again every kRetryWait, in order, with every write after it,
+// until the link is back; publishes and replies go on meanwhile. At most `capacity` writes are
+// kept so; past that the oldest is dropped and counted.
 
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <deque>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -45,6 +51,7 @@ class Outbox {
   Outbox& operator=(const Outbox&) = delete;
 
   static constexpr std::chrono::milliseconds kFinalDrain{3000};
+  static constexpr std::chrono::milliseconds kRetryWait{250};
 
   // Hands every item of `batch` to the writer, and empties it; one lock for the batch.
   void send(std::vector<Item>& batch);
@@ -59,6 +66,10 @@ class Outbox {
 
  private:
   void write();
+  // The writer's: writes `item`; false when it failed for want of a link (to be tried again).
+  bool put(const Put& item);
+  // Tries again the writes kept in retry_, in order, up to the first that fails again.
+  void retry();
 
   Connection& connection_;
   KeyValue& bucket_;
@@ -66,6 +77,7 @@ class Outbox {
   mutable std::mutex mutex_;
   std::condition_variable wake_, drained_;
   std::vector<Item> waiting_;
+  std::deque<Put> retry_;      // the writer's: writes to try again once the link is back
   std::size_t in_flight_ = 0;  // taken by the writer, not yet sent
   bool stopping_ = false;
   std::optional<Error> last_error_;
