@@ -14,12 +14,14 @@
 #include <thread>
 
 #include "base/read_file.h"
+#include "creds.h"
 #include "lang/aliasing.h"
 #include "lang/loader.h"
 #include "net/body_node.h"
 #include "net/connection.h"
 #include "net/key_value.h"
 #include "net/mind_node.h"
+#include "net/permissions.h"
 #include "net/stage_keys.h"
 #include "net/stage_record.h"
 #include "plot.h"
@@ -161,6 +163,7 @@ struct ServeCommand {
   std::string nats;     // a NATS server's URL: the stage on NATS (docs/NETWORK.md); "" for none
   std::string stage;    // the stage's name there
   bool bodies = false;  // run no minds: show what the stage's bucket says
+  std::string creds;    // a credentials file of `improv creds`; "" for none
 };
 
 // How long a node that shows bodies waits for a node that runs minds to start the stage.
@@ -185,6 +188,20 @@ struct Network {
     ConnectOptions connect;
     connect.url = options.nats;
     connect.name = fmt::format("improv {} {}", options.stage, options.bodies ? "bodies" : "minds");
+    if (!options.creds.empty()) {
+      improv::Diagnostics diagnostics;
+      auto text = improv::read_file(options.creds, {}, diagnostics);
+      Result<UserPassword> credentials =
+          text
+              ? parse_credentials(*text)
+              : Result<UserPassword>(Error{ErrorKind::invalid, 0,
+                                           std::string("cannot read it: ") + std::strerror(errno)});
+      if (!credentials) {
+        fmt::print(stderr, "error: --creds {}: {}\n", options.creds, credentials.error().text);
+        return false;
+      }
+      connect.credentials = std::move(*credentials);
+    }
     Result<Connection> made = Connection::connect(connect);
     if (!made) {
       fmt::print(stderr, "error: cannot connect to {}: {}\n", options.nats, describe(made.error()));
@@ -497,6 +514,28 @@ int main(int argc, char** argv) {
       ->add_flag("--bodies", serve_options.bodies,
                  "With --nats, run no minds: show the actors the stage's minds run elsewhere")
       ->needs(serve_nats);
+  serve_command
+      ->add_option("--creds", serve_options.creds,
+                   "With --nats, connect as the user of this credentials file of `improv creds`")
+      ->needs(serve_nats);
+
+  improv::apps::CredsOptions creds_options;
+  auto* creds_command = app.add_subcommand(
+      "creds",
+      "Write a stage's NATS account (for nats-server) and a credentials file per role: director, "
+      "viewer, each --player, each --mind-node (docs/NETWORK.md, \"Security\")");
+  creds_command->add_option("files", creds_options.files, "Scene files (.improv)")->required();
+  creds_command
+      ->add_option("--stage", creds_options.stage, "The stage's name (1 to 64 of A-Z a-z 0-9 _ -)")
+      ->required();
+  creds_command->add_option("--out", creds_options.out,
+                            "The folder to write them to (default: the current one)");
+  creds_command->add_option("--player", creds_options.players,
+                            "Also a credential that directs only this actor (repeatable)");
+  creds_command->add_option("--mind-node", creds_options.minds,
+                            "Also a credential NAME that runs the minds of these actors, given as "
+                            "NAME=ACTOR,ACTOR,... (repeatable)");
+  add_max_errors(creds_command, creds_options.max_errors);
 
   CLI11_PARSE(app, argc, argv);
   int code = 0;
@@ -504,6 +543,7 @@ int main(int argc, char** argv) {
   if (plot_command->parsed()) code = improv::apps::plot(plot_options);
   if (check_command->parsed()) code = check(check_files, check_rate, check_max_errors);
   if (run_command->parsed()) code = run(run_options);
+  if (creds_command->parsed()) code = improv::apps::creds(creds_options);
   // What was printed must have gone out: a full disk or a closed standard output is a failure.
   if (code == 0 && (std::fflush(stdout) != 0 || std::ferror(stdout))) {
     fmt::print(stderr, "error: cannot write to standard output: {}\n", std::strerror(errno));

@@ -93,6 +93,7 @@ if(NOT IMPROV_FUZZ)
   add_library(improv_replication
     net/stage_keys.cpp
     net/stage_record.cpp
+    net/permissions.cpp
     net/outbox.cpp
     net/mind_node.cpp
     net/body_node.cpp

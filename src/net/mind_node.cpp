@@ -4,6 +4,7 @@
 
 #include "base/overloaded.h"
 #include "base/utf8.h"
+#include "world/directives.h"
 #include "world/trace.h"
 
 namespace improv::net {
@@ -45,18 +46,32 @@ Result<std::unique_ptr<MindNode>> MindNode::start(world::LiveStage& live, Connec
                                                   KeyValue& bucket, std::string stage) {
   std::unique_ptr<MindNode> node(new MindNode(live, connection, bucket, std::move(stage)));
   MindNode* self = node.get();
-  Result<Subscription> subscription = connection.subscribe(
-      direct_subject(self->name_), [self](Message message) { self->received(std::move(message)); });
-  if (!subscription) return subscription.error();
-  node->directives_ = std::move(*subscription);
+  auto listen = [&](const std::string& subject, lang::Id player) -> Status {
+    Result<Subscription> subscription = connection.subscribe(
+        subject, [self, player](Message message) { self->received(std::move(message), player); });
+    if (!subscription) return subscription.error();
+    self->directives_.push_back(std::move(*subscription));
+    return {};
+  };
+  if (Status listening = listen(direct_subject(self->name_), lang::kNoId); !listening) {
+    return listening.error();
+  }
+  const lang::Scene& scene = live.scene();
+  for (lang::Id a = 0; a < scene.actors.size(); ++a) {
+    if (!live.stage().runs_mind(a)) continue;
+    const std::string subject = direct_subject(self->name_, scene.names.text(scene.actors[a].name));
+    if (Status listening = listen(subject, a); !listening) return listening.error();
+  }
   live.stage().observe(self);
   live.plug(self);
   return node;
 }
 
-MindNode::~MindNode() { directives_.unsubscribe(); }
+MindNode::~MindNode() {
+  for (Subscription& s : directives_) s.unsubscribe();
+}
 
-void MindNode::received(Message message) {
+void MindNode::received(Message message, lang::Id player) {
   if (message.reply().empty()) return;  // nobody to answer: docs/NETWORK.md ignores it
   auto request = std::make_shared<const Message>(std::move(message));
   std::string_view text = request->data();
@@ -72,12 +87,12 @@ void MindNode::received(Message message) {
     outbox_.send(Outbox::Reply{request, error_reply(why)});
     return;
   }
-  live_.post([this, request, line = std::string(text)] {
-    outbox_.send(Outbox::Reply{request, direct(line)});
+  live_.post([this, request, player, line = std::string(text)] {
+    outbox_.send(Outbox::Reply{request, direct(line, player)});
   });
 }
 
-std::string MindNode::direct(const std::string& text) {
+std::string MindNode::direct(const std::string& text, lang::Id player) {
   SourceSet sources;  // this directive's only
   Diagnostics diagnostics;
   std::optional<world::Directive> directive =
@@ -89,6 +104,12 @@ std::string MindNode::direct(const std::string& text) {
   if (!stage_.runs_mind(directive->actor)) {
     live_.directives().withdraw();
     return error_reply("that actor's mind runs on another node");
+  }
+  if (player != lang::kNoId) {
+    if (std::string why = world::player_refusal(live_.scene(), player, *directive); !why.empty()) {
+      live_.directives().withdraw();
+      return error_reply(why);
+    }
   }
   stage_.direct(std::move(*directive));
   return kOk;
@@ -224,7 +245,7 @@ void MindNode::stepped() {
 
 void MindNode::stopping() {
   stepped();  // what the last steps changed
-  directives_.unsubscribe();
+  for (Subscription& s : directives_) s.unsubscribe();
 }
 
 }  // namespace improv::net

@@ -1,7 +1,9 @@
 #pragma once
 // The node that runs minds (docs/NETWORK.md): an adapter of a live stage that writes the
 // behaviour state the minds here commit into the stage's bucket, publishes their trace events
-// on improv.<stage>.events.<A>, and answers directives sent to improv.<stage>.direct.
+// on improv.<stage>.events.<A>, and answers directives sent to improv.<stage>.direct (a
+// director's: any actor, any command) and to improv.<stage>.direct.<A> for each actor A whose
+// mind runs here (a player's: A only, by the player's rules of docs/PROTOCOL.md "Roles").
 //
 // Threads. The stage's thread only notes what each step changed (flags and indices: no string,
 // no allocation once every key has been seen) and, once a tick, turns what changed into one
@@ -50,10 +52,12 @@ class MindNode final : public world::LiveStage::Adapter, public world::Observer 
 
  private:
   MindNode(world::LiveStage& live, Connection& connection, KeyValue& bucket, std::string stage);
-  // A directive received (a nats.c thread).
-  void received(Message message);
-  // The reply to directive `text`, compiled and given to the stage (the stage's thread).
-  std::string direct(const std::string& text);
+  // A directive received (a nats.c thread) on the director's subject (`player` kNoId) or on
+  // the subject of actor `player`.
+  void received(Message message, lang::Id player);
+  // The reply to directive `text`, compiled and given to the stage (the stage's thread); one
+  // sent on actor `player`'s subject must obey the player's rules.
+  std::string direct(const std::string& text, lang::Id player);
 
   enum class Kind : std::uint8_t { selection, script, steering, finished, property };
   struct Dirty {
@@ -68,7 +72,7 @@ class MindNode final : public world::LiveStage::Adapter, public world::Observer 
   std::string name_;
   StageKeys keys_;
   Outbox outbox_;
-  Subscription directives_;
+  std::vector<Subscription> directives_;  // the director's subject, then each actor's here
   std::size_t groups_, scripts_;
   std::vector<std::string> event_subjects_;  // [actor], and the last: events about no actor
   // What the steps since the last tick changed, each piece once.

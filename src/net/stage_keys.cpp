@@ -116,6 +116,10 @@ std::string direct_subject(std::string_view stage) {
   return "improv." + std::string(stage) + ".direct";
 }
 
+std::string direct_subject(std::string_view stage, std::string_view actor) {
+  return direct_subject(stage) + "." + encode_name(actor);
+}
+
 std::string events_subject(std::string_view stage, std::string_view actor) {
   return "improv." + std::string(stage) + ".events." + encode_name(actor);
 }

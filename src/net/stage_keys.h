@@ -24,6 +24,8 @@ namespace improv::net {
 bool valid_stage_name(std::string_view stage);
 std::string bucket_name(std::string_view stage);     // improv_<stage>
 std::string direct_subject(std::string_view stage);  // improv.<stage>.direct
+// improv.<stage>.direct.<encoded actor>: directives for that actor only, as a player gives them
+std::string direct_subject(std::string_view stage, std::string_view actor);
 // improv.<stage>.events.<encoded actor>
 std::string events_subject(std::string_view stage, std::string_view actor);
 

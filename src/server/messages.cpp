@@ -81,21 +81,7 @@ std::string Messages::direct(const Client& client, std::string_view text) {
 
 std::string Messages::refusal(const Seat& seat, const world::Directive& directive) const {
   if (seat.role == Role::director) return "";
-  const std::string& mine = scene_.names.text(scene_.actors[seat.actor].name);
-  if (directive.actor != seat.actor) {
-    return fmt::format("you play \"{}\": you may direct \"{}\" only", mine, mine);
-  }
-  for (std::uint32_t i = 0; i < directive.clause.count; ++i) {
-    const lang::Command& c = scene_.commands[directive.clause.first + i];
-    if (std::holds_alternative<lang::Command::Cue>(c.what)) {
-      return fmt::format("you play \"{}\": a player's directive cues nobody", mine);
-    }
-    const auto* set = std::get_if<lang::Command::Set>(&c.what);
-    if (set && set->property && set->property->owner.kind != lang::SubjectKind::me) {
-      return fmt::format("you play \"{}\": a player sets only its own properties (set my …)", mine);
-    }
-  }
-  return "";
+  return world::player_refusal(scene_, seat.actor, directive);
 }
 
 // A request of the protocol (a JSON object), not a directive.

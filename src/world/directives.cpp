@@ -142,4 +142,22 @@ void DirectiveCompiler::withdraw() {
   last_name_bytes_ = 0;
 }
 
+std::string player_refusal(const lang::Scene& scene, Id actor, const Directive& directive) {
+  const std::string& mine = scene.names.text(scene.actors[actor].name);
+  if (directive.actor != actor) {
+    return fmt::format("you play \"{}\": you may direct \"{}\" only", mine, mine);
+  }
+  for (std::uint32_t i = 0; i < directive.clause.count; ++i) {
+    const lang::Command& c = scene.commands[directive.clause.first + i];
+    if (std::holds_alternative<lang::Command::Cue>(c.what)) {
+      return fmt::format("you play \"{}\": a player's directive cues nobody", mine);
+    }
+    const auto* set = std::get_if<lang::Command::Set>(&c.what);
+    if (set && set->property && set->property->owner.kind != lang::SubjectKind::me) {
+      return fmt::format("you play \"{}\": a player sets only its own properties (set my …)", mine);
+    }
+  }
+  return "";
+}
+
 }  // namespace improv::world

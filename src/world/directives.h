@@ -28,6 +28,12 @@ std::optional<std::vector<Directive>> parse_directives(const std::string& path, 
 std::optional<Directive> parse_directive_line(std::string line, double time, lang::Scene& scene,
                                               SourceSet& sources, Diagnostics& diagnostics);
 
+// Why a player of `actor` may not give `directive` (docs/PROTOCOL.md, "Roles": a player directs
+// its own actor only, cues nobody and sets only its own properties), or "" when it may. The
+// page's player seats and the NATS subject improv.<stage>.direct.<actor> (docs/NETWORK.md) both
+// hold their directives to this rule.
+std::string player_refusal(const lang::Scene& scene, Id actor, const Directive& directive);
+
 // The directives of a long-running stage (a page's, an outside program's), compiled one line at
 // a time without growing the scene for good: each one's commands go at the end of the scene's
 // compiled lists, and forget() takes them all back once the stage has applied them. A directive
