@@ -13,7 +13,10 @@
 
 #include <atomic>
 #include <chrono>
+#include <filesystem>
+#include <fstream>
 #include <mutex>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -403,3 +406,54 @@ TEST(CClient, BadArgumentsAreErrorsThatSendNothing) {
 }
 
 }  // namespace
+
+// On a stage secured by `improv creds` (docs/NETWORK.md, "Security"), the library connects with
+// a credentials file of the command, and a directive its user may not send is refused at once
+// as IMPROV_EDENIED with the server's reason, long before the directive's timeout.
+TEST(CClient, ADirectiveTheCredentialsDoNotAllowIsDeniedAtOnce) {
+  char pattern[] = "/tmp/improv-client-creds-XXXXXX";
+  ASSERT_NE(mkdtemp(pattern), nullptr);
+  const std::string folder = pattern;
+  improv::net::testing::ImprovProcess creds({"creds", IMPROV_SOURCE_DIR "/examples/joke.improv",
+                                             "--stage", "lobby", "--out", folder, "--player",
+                                             "Otto"});
+  ASSERT_EQ(creds.wait(std::chrono::seconds(30)), 0);
+  std::ifstream in(folder + "/lobby.accounts.conf");
+  std::stringstream account;
+  account << in.rdbuf();
+  NatsServer server("accounts {\n" + account.str() + "}\n");
+  const std::string url = server.url();
+  for (const char* role : {"viewer", "player-Otto"}) {
+    const std::string file = folder + "/lobby." + role + ".creds";
+    improv_options options;
+    improv_options_init(&options);
+    options.url = url.c_str();
+    options.stage = "lobby";
+    options.credentials_file = file.c_str();
+    options.timeout_ms = 5000;
+    Client client;
+    ASSERT_EQ(improv_connect_with(&options, &client.c), 0)
+        << role << ": " << improv_error(client.c);
+    const auto start = Clock::now();
+    EXPECT_EQ(improv_send(client.c, "Otto \"Wave_left\""), IMPROV_EDENIED) << role;
+    EXPECT_LT(Clock::now() - start, std::chrono::milliseconds(500)) << role;
+    const std::string why = improv_error(client.c);
+    EXPECT_NE(why.find("permission denied"), std::string::npos) << why;
+    EXPECT_NE(why.find("improv.lobby.direct"), std::string::npos) << why;
+    // And again: the refusal is kept, not only the first time.
+    EXPECT_EQ(improv_send(client.c, "Otto \"Wave_left\""), IMPROV_EDENIED) << role;
+  }
+  // The wrong password is no connection.
+  {
+    std::ofstream(folder + "/wrong.creds") << "user: lobby.viewer\npassword: wrong\n";
+    const std::string file = folder + "/wrong.creds";
+    improv_options options;
+    improv_options_init(&options);
+    options.url = url.c_str();
+    options.stage = "lobby";
+    options.credentials_file = file.c_str();
+    Client client;
+    EXPECT_EQ(improv_connect_with(&options, &client.c), IMPROV_EDENIED) << improv_error(client.c);
+  }
+  std::filesystem::remove_all(folder);
+}

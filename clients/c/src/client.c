@@ -24,7 +24,10 @@ struct improv_client {
   char events_subject[MAX_STAGE + 3 * MAX_NAME + 32];
   jsCtx *jetstream;
   kvStore *bucket;
-  natsMsg *kept; /* an event a buffer was too small for */
+  natsMsg *kept;                 /* an event a buffer was too small for */
+  natsSubscription *replies;     /* the stage's answers to directives: INBOX.* */
+  char reply_prefix[64];         /* INBOX */
+  unsigned long long directives; /* sent so far: the last one's answer comes to INBOX.N */
   char stage[MAX_STAGE + 1];
   int timeout_ms;
   char error[1024];
@@ -218,6 +221,34 @@ int improv_connect(const char *url, const char *stage, improv_client **client) {
   return improv_connect_with(&options, client);
 }
 
+/* The user and password of a credentials file of `improv creds` (docs/NETWORK.md, "Security"):
+   comment lines (#), `user: NAME` and `password: WORDS`. False when the file is not one (a
+   NATS .creds file, say) or cannot be read. */
+static bool improv_credentials(const char *path, char *user, char *password, size_t size) {
+  FILE *file = fopen(path, "r");
+  if (!file) return false;
+  char line[512];
+  bool ok = true;
+  user[0] = password[0] = '\0';
+  while (ok && fgets(line, sizeof line, file)) {
+    line[strcspn(line, "\r\n")] = '\0';
+    if (line[0] == '\0' || line[0] == '#') continue;
+    char *into = strncmp(line, "user:", 5) == 0       ? user
+                 : strncmp(line, "password:", 9) == 0 ? password
+                                                      : NULL;
+    if (!into) {
+      ok = false;
+      break;
+    }
+    const char *value = line + (into == user ? 5 : 9);
+    while (*value == ' ') ++value;
+    ok = strlen(value) < size;
+    if (ok) strcpy(into, value);
+  }
+  fclose(file);
+  return ok && user[0] && password[0];
+}
+
 static int open_connection(improv_client *c, const improv_options *o) {
   natsOptions *options = NULL;
   natsStatus s = natsOptions_Create(&options);
@@ -228,8 +259,14 @@ static int open_connection(improv_client *c, const improv_options *o) {
   if (s == NATS_OK) s = natsOptions_SetSendAsap(options, true);
   /* Reconnect for a while when the server restarts; a request in the meantime fails at once. */
   if (s == NATS_OK) s = natsOptions_SetMaxReconnect(options, 60);
+  char user[256], password[256];
   if (s == NATS_OK && o->credentials_file) {
-    s = natsOptions_SetUserCredentialsFromFiles(options, o->credentials_file, NULL);
+    /* A file of `improv creds` holds a user and password; any other is a NATS .creds file. */
+    if (improv_credentials(o->credentials_file, user, password, sizeof user)) {
+      s = natsOptions_SetUserInfo(options, user, password);
+    } else {
+      s = natsOptions_SetUserCredentialsFromFiles(options, o->credentials_file, NULL);
+    }
   }
   if (s == NATS_OK && o->user) s = natsOptions_SetUserInfo(options, o->user, o->password);
   if (s == NATS_OK && o->token) s = natsOptions_SetToken(options, o->token);
@@ -279,6 +316,79 @@ int improv_connect_with(const improv_options *o, improv_client **client) {
   return 0;
 }
 
+/* Whether the server has refused this user's publishes to SUBJECT: nats.c keeps the latest
+   refusal (`Permissions Violation for Publish to "SUBJECT"`) as the connection's error. */
+static bool refused(improv_client *c, const char *subject) {
+  const char *text = NULL;
+  if (natsConnection_GetLastError(c->connection, &text) != NATS_NOT_PERMITTED || !text)
+    return false;
+  char quoted[MAX_STAGE + 40];
+  snprintf(quoted, sizeof quoted, "\"%s\"", subject);
+  return strstr(text, "Publish") && strstr(text, quoted);
+}
+
+/* Sends DATA to SUBJECT as a request and waits for its answer, at most the client's timeout.
+   Not nats.c's request, which would wait out its timeout when the server refuses the subject:
+   the server reads a publish before the PING of the flush that follows it, so once the flush
+   is answered a refusal has come too, and the directive fails at once (IMPROV_EDENIED). */
+static int request(improv_client *c, const char *subject, const char *data, size_t n,
+                   natsMsg **reply) {
+  natsStatus s = NATS_OK;
+  if (!c->replies) {
+    natsInbox *inbox = NULL;
+    char pattern[sizeof c->reply_prefix + 2];
+    s = natsInbox_Create(&inbox);
+    if (s == NATS_OK) {
+      snprintf(c->reply_prefix, sizeof c->reply_prefix, "%s", (const char *)inbox);
+      snprintf(pattern, sizeof pattern, "%s.*", c->reply_prefix);
+      s = natsConnection_SubscribeSync(&c->replies, c->connection, pattern);
+    }
+    natsInbox_Destroy(inbox);
+    if (s != NATS_OK) return fail_nats(c, s, "sending a directive");
+  }
+  char reply_subject[sizeof c->reply_prefix + 24];
+  snprintf(reply_subject, sizeof reply_subject, "%s.%llu", c->reply_prefix, ++c->directives);
+  const int64_t deadline = nats_Now() + c->timeout_ms;
+  s = natsConnection_PublishRequest(c->connection, subject, reply_subject, data, (int)n);
+  if (s == NATS_OK) s = natsConnection_FlushTimeout(c->connection, c->timeout_ms);
+  if (s == NATS_OK && refused(c, subject)) {
+    return fail(c, IMPROV_EDENIED,
+                "permission denied: the server refuses this user's directives to stage %s "
+                "(its credentials do not allow %s)",
+                c->stage, subject);
+  }
+  while (s == NATS_OK) {
+    int64_t left = deadline - nats_Now();
+    if (left <= 0) {
+      s = NATS_TIMEOUT;
+      break;
+    }
+    natsMsg *message = NULL;
+    s = natsSubscription_NextMsg(&message, c->replies, left);
+    if (s != NATS_OK) break;
+    /* A late answer to an earlier directive that timed out is not this one's. */
+    if (strcmp(natsMsg_GetSubject(message), reply_subject) != 0) {
+      natsMsg_Destroy(message);
+      continue;
+    }
+    if (natsMsg_IsNoResponders(message)) {
+      natsMsg_Destroy(message);
+      s = NATS_NO_RESPONDERS;
+      break;
+    }
+    *reply = message;
+    return 0;
+  }
+  if (s == NATS_NO_RESPONDERS) {
+    return fail(c, IMPROV_ENOSTAGE, "no node of stage %s is running", c->stage);
+  }
+  if (s == NATS_TIMEOUT) {
+    return fail(c, IMPROV_ETIMEOUT, "stage %s did not answer within %d ms", c->stage,
+                c->timeout_ms);
+  }
+  return fail_nats(c, s, "sending a directive");
+}
+
 int improv_send(improv_client *c, const char *directive) {
   if (!c) return IMPROV_EARGUMENT;
   if (!c->connection) return fail(c, IMPROV_ECONNECT, "not connected");
@@ -293,17 +403,9 @@ int improv_send(improv_client *c, const char *directive) {
   char subject[MAX_STAGE + 32];
   snprintf(subject, sizeof subject, "improv.%s.direct", c->stage);
   natsMsg *reply = NULL;
-  natsStatus s =
-      natsConnection_Request(&reply, c->connection, subject, directive, (int)n, c->timeout_ms);
-  if (s == NATS_NO_RESPONDERS) {
-    return fail(c, IMPROV_ENOSTAGE, "no node of stage %s is running", c->stage);
-  }
-  if (s == NATS_TIMEOUT) {
-    return fail(c, IMPROV_ETIMEOUT, "stage %s did not answer within %d ms", c->stage,
-                c->timeout_ms);
-  }
-  if (s != NATS_OK) return fail_nats(c, s, "sending a directive");
-  int code = read_reply(c, natsMsg_GetData(reply), natsMsg_GetDataLength(reply));
+  int code = request(c, subject, directive, n, &reply);
+  if (code != 0) return code;
+  code = read_reply(c, natsMsg_GetData(reply), natsMsg_GetDataLength(reply));
   natsMsg_Destroy(reply);
   return code;
 }
@@ -445,6 +547,7 @@ void improv_close(improv_client *c) {
   kvStore_Destroy(c->bucket);
   jsCtx_Destroy(c->jetstream);
   natsSubscription_Destroy(c->events);
+  natsSubscription_Destroy(c->replies);
   stop_handler(c);
   if (c->connection) natsConnection_Close(c->connection);
   natsConnection_Destroy(c->connection);
