@@ -392,6 +392,11 @@ int serve(const ServeCommand& options) {
                "keep up (each key was written again at its next change)\n",
                minds->outbox().dropped());
   }
+  if (minds && minds->outbox().failed() > 0) {
+    auto last = minds->outbox().last_error();
+    fmt::print(stderr, "warning: {} writes to the stage were refused or failed; the last: {}\n",
+               minds->outbox().failed(), last ? improv::net::describe(*last) : "unknown");
+  }
   minds.reset();  // sends what the last steps changed
   bodies.reset();
   if (trace && !file.close(*trace)) return 1;
