@@ -57,14 +57,13 @@ enum {
 /* How to connect, for improv_connect_with(). Zero it (or use improv_options_init) and set what
  * you need; every pointer may be NULL. */
 typedef struct improv_options {
-  const char *url;   /* "nats://host:port"; NULL: nats://127.0.0.1:4222 */
-  const char *stage; /* the stage's name: letters, digits, '-' and '_' */
-  const char
-      *credentials_file;       /* for a secured stage: a file of `improv creds`, or a NATS .creds */
-  const char *user, *password; /* or a user and password */
-  const char *token;           /* or a token */
-  const char *actor;           /* receive only this actor's events; NULL: every actor's */
-  int timeout_ms;              /* for connecting and for each directive's answer; 0: 2000 */
+  const char *url;              /* "nats://host:port"; NULL: nats://127.0.0.1:4222 */
+  const char *stage;            /* the stage's name: letters, digits, '-' and '_' */
+  const char *credentials_file; /* a file of `improv creds`, or a NATS .creds file */
+  const char *user, *password;  /* or a user and password */
+  const char *token;            /* or a token */
+  const char *actor;            /* receive only this actor's events; NULL: every actor's */
+  int timeout_ms;               /* for connecting and for each directive's answer; 0: 2000 */
 } improv_options;
 
 IMPROV_API void improv_options_init(improv_options *options);
