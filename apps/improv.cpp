@@ -15,8 +15,10 @@
 #include <thread>
 
 #include "base/read_file.h"
+#include "creds.h"
 #include "lang/aliasing.h"
 #include "lang/loader.h"
+#include "net/permissions.h"
 #include "net/stage_node.h"
 #include "plot.h"
 #include "report.h"
@@ -158,6 +160,7 @@ struct ServeCommand {
   std::string stage;  // the stage's name there; "": the first scene file's stem
   std::string minds = "all";  // the actors whose minds this node asks for: all, none or A,B,…
   bool bodies = false;        // --bodies: --minds none
+  std::string creds;          // a credentials file of `improv creds`; "" for none
 };
 
 // The actors whose minds `--minds` asks for ([actor]), or nothing, with the reason on standard
@@ -236,6 +239,19 @@ int serve(const ServeCommand& options) {
                              ? std::filesystem::path(options.files.front()).stem().string()
                              : options.stage;
     node_options.connect.name = fmt::format("improv {}", node_options.stage);
+    if (!options.creds.empty()) {
+      improv::Diagnostics diagnostics;
+      auto text = improv::read_file(options.creds, {}, diagnostics);
+      auto credentials = text ? improv::net::parse_credentials(*text)
+                              : improv::net::Result<improv::net::UserPassword>(improv::net::Error{
+                                    improv::net::ErrorKind::invalid, 0,
+                                    std::string("cannot read it: ") + std::strerror(errno)});
+      if (!credentials) {
+        fmt::print(stderr, "error: --creds {}: {}\n", options.creds, credentials.error().text);
+        return 1;
+      }
+      node_options.connect.credentials = std::move(*credentials);
+    }
     node_options.minds = std::find(wanted->begin(), wanted->end(), true) != wanted->end();
     node_options.proposed = {std::chrono::system_clock::now(), options.rate, options.seed,
                              improv::net::scene_digest(sources)};
@@ -324,6 +340,11 @@ int serve(const ServeCommand& options) {
                "warning: {} writes to the stage's bucket were dropped: the NATS server did not "
                "keep up (each key was written again at its next change)\n",
                node->dropped_writes());
+  }
+  if (node && node->failed_writes() > 0) {
+    std::optional<improv::net::Error> last = node->last_write_error();
+    fmt::print(stderr, "warning: {} writes to the stage were refused or failed; the last: {}\n",
+               node->failed_writes(), last ? improv::net::describe(*last) : "unknown");
   }
   node.reset();  // sends what the last steps changed, then frees the minds it ran
   if (trace && !file.close(*trace)) return 1;
@@ -451,6 +472,28 @@ int main(int argc, char** argv) {
   serve_command->add_flag("--bodies", serve_options.bodies, "With --nats, the same as --minds none")
       ->needs(serve_nats)
       ->excludes(serve_minds);
+  serve_command
+      ->add_option("--creds", serve_options.creds,
+                   "With --nats, connect as the user of this credentials file of `improv creds`")
+      ->needs(serve_nats);
+
+  improv::apps::CredsOptions creds_options;
+  auto* creds_command = app.add_subcommand(
+      "creds",
+      "Write a stage's NATS account (for nats-server) and a credentials file per role: director, "
+      "viewer, each --player, each --mind-node (docs/NETWORK.md, \"Security\")");
+  creds_command->add_option("files", creds_options.files, "Scene files (.improv)")->required();
+  creds_command
+      ->add_option("--stage", creds_options.stage, "The stage's name (1 to 64 of A-Z a-z 0-9 _ -)")
+      ->required();
+  creds_command->add_option("--out", creds_options.out,
+                            "The folder to write them to (default: the current one)");
+  creds_command->add_option("--player", creds_options.players,
+                            "Also a credential that directs only this actor (repeatable)");
+  creds_command->add_option("--mind-node", creds_options.minds,
+                            "Also a credential NAME that runs the minds of these actors, given as "
+                            "NAME=ACTOR,ACTOR,... (repeatable)");
+  add_max_errors(creds_command, creds_options.max_errors);
 
   CLI11_PARSE(app, argc, argv);
   int code = 0;
@@ -458,6 +501,7 @@ int main(int argc, char** argv) {
   if (plot_command->parsed()) code = improv::apps::plot(plot_options);
   if (check_command->parsed()) code = check(check_files, check_rate, check_max_errors);
   if (run_command->parsed()) code = run(run_options);
+  if (creds_command->parsed()) code = improv::apps::creds(creds_options);
   // What was printed must have gone out: a full disk or a closed standard output is a failure.
   if (code == 0 && (std::fflush(stdout) != 0 || std::ferror(stdout))) {
     fmt::print(stderr, "error: cannot write to standard output: {}\n", std::strerror(errno));

@@ -5,6 +5,7 @@
 
 #include "base/overloaded.h"
 #include "base/utf8.h"
+#include "world/directives.h"
 #include "world/trace.h"
 
 namespace improv::net {
@@ -16,6 +17,16 @@ std::string error_reply(std::string_view why) {
 }
 
 const std::string kOk = R"({"ok":true})";
+
+// Why the bytes of a directive are not one, before it is compiled; "" when they may be.
+std::string refusal_of(std::string_view text) {
+  if (text.size() > MindNode::kMaxDirectiveBytes) return "a directive is at most 4096 bytes";
+  if (utf8::find_invalid(text) != std::string_view::npos) return "a directive must be UTF-8 text";
+  if (text.find_first_of(std::string_view("\n\r\0", 3)) != std::string_view::npos) {
+    return "a directive is one line, without line breaks or NUL bytes";
+  }
+  return {};
+}
 
 }  // namespace
 
@@ -49,36 +60,46 @@ Result<std::unique_ptr<MindNode>> MindNode::start(world::LiveStage& live, Connec
                                                   const Claims& claims) {
   std::unique_ptr<MindNode> node(new MindNode(live, connection, bucket, std::move(stage), claims));
   MindNode* self = node.get();
-  Result<Subscription> subscription = connection.subscribe(
-      direct_subject(self->name_), [self](Message message) { self->received(std::move(message)); });
+  Result<Subscription> subscription =
+      connection.subscribe(direct_subject(self->name_),
+                           [self](Message message) { self->received(std::move(message), false); });
   if (!subscription) return subscription.error();
   node->directives_ = std::move(*subscription);
+  subscription = connection.subscribe(direct_subject(self->name_) + ".*", [self](Message message) {
+    self->received(std::move(message), true);
+  });
+  if (!subscription) return subscription.error();
+  node->player_directives_ = std::move(*subscription);
   live.stage().observe(self);
   live.plug(self);
   return node;
 }
 
-MindNode::~MindNode() { directives_.unsubscribe(); }
+MindNode::~MindNode() {
+  directives_.unsubscribe();
+  player_directives_.unsubscribe();
+}
 
-void MindNode::received(Message message) {
+void MindNode::received(Message message, bool player) {
   if (message.reply().empty()) return;  // nobody to answer: docs/NETWORK.md ignores it
   auto request = std::make_shared<const Message>(std::move(message));
   std::string_view text = request->data();
-  std::string why;
-  if (text.size() > kMaxDirectiveBytes) {
-    why = "a directive is at most 4096 bytes";
-  } else if (utf8::find_invalid(text) != std::string_view::npos) {
-    why = "a directive must be UTF-8 text";
-  } else if (text.find_first_of(std::string_view("\n\r\0", 3)) != std::string_view::npos) {
-    why = "a directive is one line, without line breaks or NUL bytes";
+  lang::Id actor = lang::kNoId;  // on a player's subject: its actor
+  if (player) {
+    const std::string_view subject = request->subject();
+    const std::optional<std::string> name = decode_name(subject.substr(subject.rfind('.') + 1));
+    actor = name ? live_.scene().actor_named(*name) : lang::kNoId;
   }
+  const std::string why = player && actor == lang::kNoId
+                              ? "no such actor: the subject is improv.<stage>.direct.<actor>"
+                              : refusal_of(text);
   if (!why.empty()) {
     outbox_.send(Outbox::Reply{request, error_reply(why)});
     return;
   }
-  live_.post([this, request, line = std::string(text)] {
+  live_.post([this, request, actor, line = std::string(text)] {
     bool unclaimed = false;
-    std::optional<std::string> reply = direct(line, unclaimed);
+    std::optional<std::string> reply = direct(line, actor, unclaimed);
     if (!reply) return;
     if (!unclaimed) {
       outbox_.send(Outbox::Reply{request, std::move(*reply)});
@@ -94,7 +115,8 @@ void MindNode::received(Message message) {
   });
 }
 
-std::optional<std::string> MindNode::direct(const std::string& text, bool& unclaimed) {
+std::optional<std::string> MindNode::direct(const std::string& text, lang::Id player,
+                                            bool& unclaimed) {
   SourceSet sources;  // this directive's only
   Diagnostics diagnostics;
   std::optional<world::Directive> directive =
@@ -108,6 +130,12 @@ std::optional<std::string> MindNode::direct(const std::string& text, bool& uncla
     if (claims_.elsewhere(directive->actor)) return std::nullopt;  // that node answers
     unclaimed = true;
     return error_reply("no node runs that actor's mind");
+  }
+  if (player != lang::kNoId) {
+    if (std::string why = world::player_refusal(live_.scene(), player, *directive); !why.empty()) {
+      live_.directives().withdraw();
+      return error_reply(why);
+    }
   }
   stage_.direct(std::move(*directive));
   return kOk;
@@ -262,6 +290,7 @@ void MindNode::stepped() {
 void MindNode::stopping() {
   stepped();  // what the last steps changed
   directives_.unsubscribe();
+  player_directives_.unsubscribe();
 }
 
 }  // namespace improv::net

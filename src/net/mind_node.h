@@ -1,7 +1,9 @@
 #pragma once
 // The node that runs minds (docs/NETWORK.md): an adapter of a live stage that writes the
 // behaviour state the minds here commit into the stage's bucket, publishes their trace events
-// on improv.<stage>.events.<A>, and answers directives sent to improv.<stage>.direct.
+// on improv.<stage>.events.<A>, and answers directives sent to improv.<stage>.direct (a
+// director's: any actor, any command) and to improv.<stage>.direct.<A> (a player's: A only, by
+// the player's rules of docs/PROTOCOL.md "Roles") for the actors whose minds run here.
 //
 // Threads. The stage's thread only notes what each step changed (flags and indices: no string,
 // no allocation once every key has been seen) and, once a tick, turns what changed into one
@@ -64,12 +66,14 @@ class MindNode final : public world::LiveStage::Adapter, public world::Observer 
  private:
   MindNode(world::LiveStage& live, Connection& connection, KeyValue& bucket, std::string stage,
            const Claims& claims);
-  // A directive received (a nats.c thread).
-  void received(Message message);
+  // A directive received (a nats.c thread) on the director's subject (`player` false) or on an
+  // actor's.
+  void received(Message message, bool player);
   // The reply to directive `text`, compiled and given to the stage (the stage's thread), or
   // nothing when another node runs the actor's mind (that node answers). `unclaimed` is set
   // when no node is known to run it (the reply says so).
-  std::optional<std::string> direct(const std::string& text, bool& unclaimed);
+  // One sent on actor `player`'s subject (kNoId: the director's) must obey the player's rules.
+  std::optional<std::string> direct(const std::string& text, lang::Id player, bool& unclaimed);
 
   enum class Kind : std::uint8_t { selection, script, steering, finished, property };
   struct Dirty {
@@ -85,7 +89,7 @@ class MindNode final : public world::LiveStage::Adapter, public world::Observer 
   std::string name_;
   StageKeys keys_;
   Outbox outbox_;
-  Subscription directives_;
+  Subscription directives_, player_directives_;  // improv.<stage>.direct and .direct.*
   std::size_t groups_, scripts_;
   std::vector<std::string> event_subjects_;  // [actor], and the last: events about no actor
   // What the steps since the last tick changed, each piece once.

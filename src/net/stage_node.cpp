@@ -92,4 +92,10 @@ Status StageNode::attach(world::LiveStage& live, const std::vector<bool>& wanted
 
 std::uint64_t StageNode::dropped_writes() const { return minds_ ? minds_->outbox().dropped() : 0; }
 
+std::uint64_t StageNode::failed_writes() const { return minds_ ? minds_->outbox().failed() : 0; }
+
+std::optional<Error> StageNode::last_write_error() const {
+  return minds_ ? minds_->outbox().last_error() : std::nullopt;
+}
+
 }  // namespace improv::net

@@ -51,8 +51,11 @@ class StageNode {
   // and follows the others. `live` must outlive this.
   Status attach(world::LiveStage& live, const std::vector<bool>& wanted);
 
-  // Writes to the bucket dropped because the server did not keep up.
+  // Writes to the bucket dropped because the server did not keep up; refused or failed for
+  // good (a permission, say), and the last such error.
   std::uint64_t dropped_writes() const;
+  std::uint64_t failed_writes() const;
+  std::optional<Error> last_write_error() const;
 
  private:
   explicit StageNode(NodeOptions options) : options_(std::move(options)) {}

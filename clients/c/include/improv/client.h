@@ -59,7 +59,7 @@ enum {
 typedef struct improv_options {
   const char *url;              /* "nats://host:port"; NULL: nats://127.0.0.1:4222 */
   const char *stage;            /* the stage's name: letters, digits, '-' and '_' */
-  const char *credentials_file; /* a NATS .creds file, for a secured stage */
+  const char *credentials_file; /* a file of `improv creds`, or a NATS .creds file */
   const char *user, *password;  /* or a user and password */
   const char *token;            /* or a token */
   const char *actor;            /* receive only this actor's events; NULL: every actor's */
