@@ -21,6 +21,7 @@ add_executable(improv_tests
   world/directives_test.cpp
   world/remote_test.cpp
   world/stage_test.cpp
+  world/take_test.cpp
   world/trace_test.cpp
   signal/interpolant_gather_test.cpp
   signal/interpolant_test.cpp

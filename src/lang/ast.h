@@ -76,6 +76,7 @@ enum class ConditionKind {
   compare,   // a equals b [to within s], a is greater than b, a is between x and y, ...
   is_tag,    // it is "reactive", current "Joke" is "completed"
   is_done,   // "turn to camera" is done
+  is_held,   // "Tray" is held [by me], "Tray" is not held: who holds a prop (take, drop)
   value,     // a plain value: his/her "Charisma" (its value is the truth)
   both,      // a and b
   either,    // a or b
@@ -99,8 +100,8 @@ struct Condition {
   Comparison comparison = Comparison::equals;
   bool negated = false;  // compare / is_tag: not equals, is not greater than, is not "x"
   Wording wording = Wording::plain;
-  ExprPtr left;        // compare, is_tag subject, value
-  ExprPtr right;       // compare target (or range low for between)
+  ExprPtr left;        // compare, is_tag subject, value; is_held: the prop
+  ExprPtr right;       // compare target (or range low for between); is_held: by whom, if said
   ExprPtr right_high;  // between: range high
   Spread spread;
   Name tag;                            // is_tag; is_done names the action
@@ -159,6 +160,8 @@ enum class CommandKind {
   show,    // show button "Label" to COMMAND; show slider "Label" for my "mood" [from A to B]
   hide,    // hide "Label"
   steer,   // steer forward | back | stop | left | right | straight
+  take,    // take "Tray" [otherwise COMMAND | otherwise { COMMANDS }]
+  drop,    // drop "Tray"
 };
 
 enum class HoldWord { wait, continue_ };
@@ -175,9 +178,11 @@ struct Command {
   SourcePos pos;
   // run / cue: the action or script; show/hide: the widget label; say: the text
   Name name;
-  bool explicit_do = false;                // run: written `do "X"`
-  std::shared_ptr<Choice> choice;          // choose
-  ExprPtr target;                          // run/choose: to T; cue: to T (the cuees' `it`)
+  bool explicit_do = false;        // run: written `do "X"`
+  std::shared_ptr<Choice> choice;  // choose
+  ExprPtr target;                  // run/choose: to T; cue: to T (the cuees' `it`);
+                                   // take/drop: the prop
+
   bool toward = false;                     // run: written `toward T`
   std::optional<Duration> duration;        // run/choose: for N seconds; hold: for ...
   HoldWord hold_word = HoldWord::wait;     // hold
@@ -186,7 +191,8 @@ struct Command {
   ExprPtr value;                           // set: the new value
   ItemList recipients;                     // cue
   WidgetKind widget = WidgetKind::button;  // show
-  std::vector<CommandPtr> body;            // show button/choice: the command(s) it runs
+  std::vector<CommandPtr> body;            // show button: the command(s) it runs; take: what
+                                           // it does when refused (`otherwise`)
   ExprPtr low, high;                       // slider range
   std::vector<Name> options;               // choice list options
   Steer steer = Steer::stop;               // steer

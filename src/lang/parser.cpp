@@ -771,6 +771,27 @@ class Parser {
           command->kind = ast::CommandKind::steer;
           command->steer = parse_steer();
           return command;
+        case K::take:
+        case K::drop:
+          advance();
+          command->kind =
+              first.keyword == K::take ? ast::CommandKind::take : ast::CommandKind::drop;
+          if (!at_subject_word() && !at(K::choose)) {
+            fail_expected(first.keyword == K::take ? "the prop to take, such as: take \"Tray\""
+                                                   : "the prop to drop, such as: drop \"Tray\"");
+          }
+          command->target = parse_target();
+          if (first.keyword == K::take && accept(K::otherwise)) {
+            if (accept(T::lbrace)) {
+              while (!accept(T::rbrace)) {
+                if (at(T::end)) fail_expected("'}' to close what to do otherwise");
+                command->body.push_back(parse_command());
+              }
+            } else {
+              command->body.push_back(parse_command());
+            }
+          }
+          return command;
         case K::if_:
           fail(peek(),
                "'if' is reserved for a later version of the language; to act on a condition, "
@@ -782,7 +803,7 @@ class Parser {
     if (!at_name()) {
       fail_expected(
           "a command (an action or script name, do, choose, wait, continue, repeat, "
-          "set, cue, say, show, hide or steer)");
+          "set, cue, say, show, hide, steer, take or drop)");
     }
     command->name = parse_name("an action or script name");
     parse_run_modifiers(*command);
@@ -1076,9 +1097,16 @@ class Parser {
       node->tag = left->kind == ExprKind::text ? left->name : left->owner;
       return node;
     }
+    if (accept(K::held)) {
+      auto node = make_condition(ConditionKind::is_held, pos);
+      node->negated = negated;
+      node->left = std::move(left);
+      if (accept(K::by)) node->right = parse_primary();
+      return node;
+    }
     if (at(T::string)) return parse_tag_run(std::move(left), negated);
     fail_expected(
-        "'greater than', 'less than', 'equal to', 'between', 'done' or a quoted tag "
+        "'greater than', 'less than', 'equal to', 'between', 'done', 'held' or a quoted tag "
         "after 'is'");
   }
 

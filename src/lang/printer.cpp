@@ -232,6 +232,14 @@ class Printer {
         name(c.tag);
         out += c.negated ? " is not done" : " is done";
         return;
+      case ConditionKind::is_held:
+        value_operand(*c.left);
+        out += c.negated ? " is not held" : " is held";
+        if (c.right) {
+          out += " by ";
+          value_operand(*c.right);
+        }
+        return;
       case ConditionKind::is_tag:
         value_operand(*c.left);
         out += c.negated ? " is not " : " is ";
@@ -432,6 +440,20 @@ class Printer {
       case CommandKind::hide:
         out += "hide ";
         name(c.name);
+        return;
+      case CommandKind::take:
+      case CommandKind::drop:
+        out += c.kind == CommandKind::take ? "take " : "drop ";
+        expr(*c.target);
+        if (!c.body.empty()) {
+          // Always braced, so that the commands after it in the clause stay the clause's.
+          out += " otherwise {";
+          for (const auto& b : c.body) {
+            out += ' ';
+            command(*b);
+          }
+          out += " }";
+        }
         return;
       case CommandKind::steer: {
         static constexpr std::string_view kWords[] = {"forward", "back",  "stop",

@@ -30,6 +30,7 @@ class Resolver {
       : scene_(scene), d_(diagnostics), natives_(natives) {}
 
   void run(const std::vector<ast::File>& files) {
+    scene_.holder = scene_.names.intern("holder");
     for (const ast::File& file : files) {
       broken_.insert(broken_.end(), file.broken.begin(), file.broken.end());
     }
@@ -547,6 +548,7 @@ class Resolver {
     for (const auto& decl : decls) {
       PropertyInit init;
       init.name = property_name(decl.name);
+      if (init.name == scene_.holder) d_.error(decl.name.pos, holder_is_not_set());
       give(init.name);
       init.pos = decl.pos;
       if (decl.argument) {
@@ -932,6 +934,36 @@ class Resolver {
       case ast::ConditionKind::is_done:
         out.what = Condition::Done{c.negated, find_runnable(c.tag)};
         break;
+      case ast::ConditionKind::is_held: {
+        // `P is held by X` is `"holder" of P equals X`; `P is held`, `"holder" of P` as a
+        // plain value (an actor is 1, nothing 0).
+        Program prop = compile_holdable(*c.left, "held");
+        Program holder;
+        if (prop.code.size() == 1 && prop.code[0].op == Op::subject) {
+          PropertyRef ref{prop.subjects[prop.code[0].index], scene_.holder, std::nullopt,
+                          scene_.slot_of(scene_.holder)};
+          holder.code.push_back({Op::property, push(holder.properties, ref)});
+          holder.max_stack = stack_depth(holder);
+        } else if (!prop.code.empty()) {
+          d_.error(c.left->pos, "'is held' needs a prop or an actor, such as: \"Tray\" is held");
+        }
+        if (c.right) {
+          Condition::Compare compare;
+          compare.negated = c.negated;
+          compare.left = std::move(holder);
+          compare.right = compile_value(*c.right);
+          compare.fast_left = operand_of(compare.left);
+          compare.fast_right = operand_of(compare.right);
+          out.what = std::move(compare);
+        } else if (c.negated) {
+          Condition plain;
+          plain.what = Condition::Plain{std::move(holder)};
+          out.what = Condition::Not{push(scene_.conditions, std::move(plain))};
+        } else {
+          out.what = Condition::Plain{std::move(holder)};
+        }
+        break;
+      }
       case ast::ConditionKind::compare: {
         Condition::Compare compare;
         compare.negated = c.negated;
@@ -1032,8 +1064,56 @@ class Resolver {
     Program program;
     compile_expr(e, program, Context::value);
     if (program.properties.size() != 1) return std::nullopt;
+    if (program.properties[0].name == scene_.holder) {
+      d_.error(e.pos, holder_is_not_set());
+      return std::nullopt;
+    }
     give(program.properties[0].name);
     return program.properties[0];
+  }
+
+  static std::string holder_is_not_set() {
+    return "who holds something changes only by 'take' and 'drop': \"holder\" cannot be set";
+  }
+
+  // The holder property, with its slot: the scene takes, drops or asks who holds something.
+  Symbol holder_property() {
+    ast::Name name;
+    name.text = "holder";
+    return property_name(name);
+  }
+
+  // What `take P`, `drop P` and `P is held` name: an actor or a prop, when the scene can tell.
+  Program compile_holdable(const ast::Expr& e, std::string_view verb) {
+    holder_property();
+    Program program = compile_target(e);
+    if (program.code.size() == 1 && program.code[0].op == Op::subject) {
+      const Subject& subject = program.subjects[program.code[0].index];
+      if (subject.kind == SubjectKind::object && subject.object.kind != ObjectKind::actor) {
+        static constexpr std::string_view kKinds[] = {"nothing",  "an action", "a script",
+                                                      "a group",  "a rule",    "a subset",
+                                                      "an actor", "a place",   "a model"};
+        d_.error(e.pos, fmt::format("only a prop or an actor can be {}, and {} is {}", verb,
+                                    quoted(text(name_of_object(subject.object))),
+                                    kKinds[static_cast<int>(subject.object.kind)]));
+      }
+    }
+    return program;
+  }
+
+  Symbol name_of_object(ObjectRef object) const {
+    switch (object.kind) {
+      case ObjectKind::actor:
+        return scene_.actors[object.id].name;
+      case ObjectKind::place:
+        return scene_.places[object.id].name;
+      case ObjectKind::action:
+        return scene_.actions[object.id].name;
+      case ObjectKind::script:
+        return scene_.scripts[object.id].name;
+      default:
+        return {};
+    }
   }
 
   // An actor runs only what is in the groups it plays: a script it plays (or its `starts
@@ -1103,7 +1183,7 @@ class Resolver {
   // extension or a directive may still set it: a warning, not an error.)
   void check_property_reads() {
     if (natives_ && !natives_->commands.empty()) return;
-    for (std::string_view builtin : {"completed", "steering speed", "steering turn"}) {
+    for (std::string_view builtin : {"completed", "steering speed", "steering turn", "holder"}) {
       give(scene_.names.intern(builtin));
     }
     std::vector<std::string_view> known;
@@ -1241,6 +1321,16 @@ class Resolver {
         break;
       case ast::CommandKind::steer:
         out.what = Command::Steer{static_cast<Steer>(c.steer)};
+        break;
+      case ast::CommandKind::take: {
+        Command::Take take;
+        take.prop = compile_holdable(*c.target, "taken");
+        std::tie(take.otherwise_first, take.otherwise_count) = compile_commands(c.body);
+        out.what = std::move(take);
+        break;
+      }
+      case ast::CommandKind::drop:
+        out.what = Command::Drop{compile_holdable(*c.target, "dropped")};
         break;
     }
     return out;

@@ -293,9 +293,21 @@ struct Command {
   struct Steer {
     lang::Steer how = lang::Steer::stop;
   };
+  // `take P [otherwise …]`: asks prop (or actor) P to be held by this actor. The clause holds
+  // until P answers; when it refuses, the `otherwise` commands run as though they stood in the
+  // clause.
+  struct Take {
+    Program prop;                                            // an actor or prop, at run time
+    std::uint32_t otherwise_first = 0, otherwise_count = 0;  // in Scene::commands
+  };
+  // `drop P`: this actor no longer holds P.
+  struct Drop {
+    Program prop;
+  };
 
   SourcePos pos;
-  std::variant<Run, Choose, HoldFor, HoldUntil, Repeat, Set, Cue, Say, Show, Hide, Native, Steer>
+  std::variant<Run, Choose, HoldFor, HoldUntil, Repeat, Set, Cue, Say, Show, Hide, Native, Steer,
+               Take, Drop>
       what;
 };
 static_assert(std::is_default_constructible_v<Command>, "Scene::truncate resizes the commands");
@@ -490,6 +502,9 @@ struct Scene {
   std::vector<Condition> conditions;
   std::vector<Choice> choices;
   Id player = kNoId;  // the actor controlled by the user, if any
+  // The property every actor and prop has: who holds it (`take`, `drop`), an actor or nothing.
+  // Interned in every scene; it has a slot only when the scene names it or takes anything.
+  Symbol holder;
 
   // Every name used as a property gets a slot, so that the blackboard can keep properties in
   // dense tables: property_slot[symbol.id] is the slot of that name, or kNoSlot.

@@ -159,9 +159,19 @@ struct Event {
     double degrees_per_second = 0;  // its turning (positive: to the left)
   };
 
+  // The prop (or actor) answered the actor's `take`: it is now held by the actor, or refused.
+  struct Take {
+    Id prop = kNoId;
+    bool granted = false;
+  };
+  // The actor let go of what it held (`drop`).
+  struct Drop {
+    Id prop = kNoId;
+  };
+
   Id actor = kNoId;
   std::variant<ScriptStart, ScriptStop, ActionSelect, ActionRelease, ActionDone, Choice,
-               PropertySet, Cue, Say, Warning, WidgetShow, WidgetHide, Steer>
+               PropertySet, Cue, Say, Warning, WidgetShow, WidgetHide, Steer, Take, Drop>
       what;
 };
 
@@ -238,6 +248,19 @@ class Environment {
   // The user's steering of `actor` (`steer forward`, `steer left`, ...): one of its two axes,
   // walking or turning, changes; the other stays.
   virtual void steer(Id actor, lang::Steer how) = 0;
+
+  // Holding (`take`, `drop`; docs/LANGUAGE.md §8.9). Who holds `prop` (an actor or prop) as the
+  // actor that asks may know it: the committed holder, less what that actor dropped this step;
+  // kNoId for nobody.
+  virtual Id holder(Id prop) const {
+    (void)prop;
+    return kNoId;
+  }
+  // `actor` asks `prop` to be held by it. The answer comes later (Mind::answer_take), at the
+  // commit of this step or, with a network arbiter, of a later one. Without a stage, none comes.
+  virtual void take(Id actor, Id prop) { (void)actor, (void)prop; }
+  // `actor`, which holds `prop`, lets it go: nobody holds it from the commit on.
+  virtual void drop(Id actor, Id prop) { (void)actor, (void)prop; }
 
   virtual void emit(const Event& event) = 0;
   // `actor`'s script or body divided by zero at `where` (it gave 0): a warning, once a place.

@@ -184,7 +184,9 @@ bool Mind::holding(Environment& env, Runner& runner) {
   if (!runner.untimed) return env.time() + kTimeEpsilon < runner.until;
   Context context{env, actor_, runner.it, random_, scratch_};
   for (const Hold& hold : runner.holds) {
-    if (hold.speech != kNoId) {
+    if (hold.take != kNoId) {
+      if (hold.answer == Hold::Answer::asked) return true;
+    } else if (hold.speech != kNoId) {
       if (env.time() + kTimeEpsilon < hold.until) return true;
       // Committed: other scripts waiting for "completed" see it while this one runs.
       if (env.property({{lang::ObjectKind::script, hold.speech}, completed_, {}}, kNoId)
@@ -237,10 +239,38 @@ void Mind::advance(Environment& env, Runner& runner) {
         if (runner.generation != generation) return;
       }
     }
+    if (!react_to_refusals(env, runner)) return;
     if (holding(env, runner)) return;
     runner.clause = runner.repeat ? 0 : runner.clause + 1;
     runner.entered = false;
   }
+}
+
+void Mind::answer_take(Id prop, bool granted) {
+  for (Runner& runner : runners_) {
+    for (Hold& hold : runner.holds) {
+      if (hold.take == prop && hold.answer == Hold::Answer::asked) {
+        hold.answer = granted ? Hold::Answer::granted : Hold::Answer::refused;
+      }
+    }
+  }
+}
+
+bool Mind::react_to_refusals(Environment& env, Runner& runner) {
+  if (!runner.untimed) return true;
+  const std::uint32_t generation = runner.generation;
+  // By index: the commands may add holds to the clause (`otherwise wait 2 seconds`).
+  for (std::size_t i = 0; i < runner.holds.size(); ++i) {
+    Hold& hold = runner.holds[i];
+    if (hold.answer != Hold::Answer::refused) continue;
+    hold.answer = Hold::Answer::reacted;
+    const std::uint32_t first = hold.otherwise_first, count = hold.otherwise_count;
+    for (std::uint32_t k = 0; k < count; ++k) {
+      execute(env, scene_.commands[first + k], &runner, false);
+      if (runner.generation != generation) return false;
+    }
+  }
+  return true;
 }
 
 double Mind::duration(Environment& env, const lang::DurationSpec& spec, ObjectRef it) {
@@ -433,6 +463,42 @@ void Mind::execute(Environment& env, const lang::Command& command, Runner* runne
             env.native_command(c.index, actor_, to.kind != lang::ObjectKind::none ? to : it);
           },
           [&](const C::Steer& c) { env.steer(actor_, c.how); },
+          [&](const C::Take& c) {
+            ObjectRef prop = target(c.prop);
+            if (prop.kind != lang::ObjectKind::actor || prop.id == actor_) {
+              warn(env, prop.kind == lang::ObjectKind::actor
+                            ? "an actor cannot take itself"
+                            : "'take' found no prop or actor to take; nothing is taken");
+              return;
+            }
+            if (env.holder(prop.id) == actor_) {  // held already: granted at once
+              env.emit({actor_, Event::Take{prop.id, true}});
+              return;
+            }
+            env.take(actor_, prop.id);
+            // The clause holds until the prop answers (a directive's take asks all the same,
+            // but nothing waits for it).
+            if (runner && !directive) {
+              Hold hold;
+              hold.take = prop.id;
+              hold.answer = Hold::Answer::asked;
+              hold.otherwise_first = c.otherwise_first;
+              hold.otherwise_count = c.otherwise_count;
+              runner->add_hold(hold);
+            }
+          },
+          [&](const C::Drop& c) {
+            ObjectRef prop = target(c.prop);
+            if (prop.kind != lang::ObjectKind::actor || env.holder(prop.id) != actor_) {
+              warn(env, prop.kind == lang::ObjectKind::actor
+                            ? "\"" + scene_.names.text(scene_.actors[prop.id].name) +
+                                  "\" is not held by this actor, so it cannot drop it"
+                            : "'drop' found no prop or actor to drop; nothing is dropped");
+              return;
+            }
+            env.drop(actor_, prop.id);
+            env.emit({actor_, Event::Drop{prop.id}});
+          },
           [&](const C::Show& c) {
             if (std::find(widgets_.begin(), widgets_.end(), c.label) == widgets_.end()) {
               if (widgets_.size() >= kMaxWidgets) {

@@ -35,6 +35,10 @@ class Mind {
   // Runs the commands of `clause` (a user's directive) as this actor, now. Holds are ignored.
   void run_directive(Environment& env, const lang::Clause& clause);
 
+  // `prop` answered this actor's `take`: every clause holding on it goes on at its next advance,
+  // a refused one after its `otherwise` commands. From the stage, at a commit.
+  void answer_take(Id prop, bool granted);
+
   // What runs in each of the actor's script groups, in scene order (an inspector shows it):
   // the script (kNoId while the group is idle) and the index of its current clause.
   struct Running {
@@ -53,6 +57,11 @@ class Mind {
     double until = 0;      // stage time the hold ends (time holds)
     Id condition = kNoId;  // else: holds while this condition is less than half true
     Id speech = kNoId;     // say: also holds until this script's "completed" is committed true
+    // take: holds until the prop answers; a refusal runs the command's `otherwise` once.
+    enum class Answer : std::uint8_t { none, asked, granted, refused, reacted };
+    Id take = kNoId;
+    Answer answer = Answer::none;
+    std::uint32_t otherwise_first = 0, otherwise_count = 0;  // take: in Scene::commands
   };
   struct Runner {
     Id group = kNoId;
@@ -71,7 +80,7 @@ class Mind {
     double until = 0;      // the latest time hold's end
     void add_hold(const Hold& hold) {
       holds.push_back(hold);
-      if (hold.condition != kNoId || hold.speech != kNoId) untimed = true;
+      if (hold.condition != kNoId || hold.speech != kNoId || hold.take != kNoId) untimed = true;
       if (hold.until > until) until = hold.until;
     }
     void clear_holds() {
@@ -92,6 +101,9 @@ class Mind {
   void stop_script(Environment& env, Runner& runner, bool replaced);
   void advance(Environment& env, Runner& runner);
   bool holding(Environment& env, Runner& runner);
+  // Runs the `otherwise` of each take of the clause that was refused; false when that started a
+  // script in the runner's group (the clause is over).
+  bool react_to_refusals(Environment& env, Runner& runner);
   void execute(Environment& env, const lang::Command& command, Runner* runner, bool directive);
   void select_action(Environment& env, Id action, ObjectRef it, double seconds);
   double duration(Environment& env, const lang::DurationSpec& spec, ObjectRef it);

@@ -38,6 +38,8 @@ MindNode::MindNode(world::LiveStage& live, Connection& connection, KeyValue& buc
   steering_dirty_.assign(actors, 0);
   finished_dirty_.assign(actors * scripts_, 0);
   finished_time_.assign(actors * scripts_, 0);
+  holder_dirty_.assign(actors, 0);
+  holder_time_.assign(actors, 0);
   dirty_.reserve(256);
 }
 
@@ -166,6 +168,13 @@ void MindNode::on_step(const world::Stage& stage) {
                    [&](const world::SteeringChange& c) {
                      if (stage.runs_mind(c.actor)) mark(Kind::steering, c.actor, steering_dirty_);
                    },
+                   // A take granted or a drop here; a holder change from elsewhere (by kNoId),
+                   // or a network arbiter's answer, is written by whoever settled it.
+                   [&](const world::HolderChange& c) {
+                     if (c.by == lang::kNoId || !stage.runs_mind(c.by)) return;
+                     holder_time_[c.prop] = c.time;
+                     mark(Kind::holder, c.prop, holder_dirty_);
+                   },
                },
                change);
   }
@@ -207,6 +216,13 @@ void MindNode::stepped() {
         finished_dirty_[d.index] = 0;
         batch_.push_back(Outbox::Put{keys_.finished_key(actor, script),
                                      keys_.finished_value(finished_time_[d.index])});
+        break;
+      }
+      case Kind::holder: {
+        holder_dirty_[d.index] = 0;
+        batch_.push_back(
+            Outbox::Put{keys_.holder_key(d.index),
+                        keys_.holder_value(board.holder(d.index), holder_time_[d.index])});
         break;
       }
       case Kind::property: {

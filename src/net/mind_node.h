@@ -55,7 +55,7 @@ class MindNode final : public world::LiveStage::Adapter, public world::Observer 
   // The reply to directive `text`, compiled and given to the stage (the stage's thread).
   std::string direct(const std::string& text);
 
-  enum class Kind : std::uint8_t { selection, script, steering, finished, property };
+  enum class Kind : std::uint8_t { selection, script, steering, finished, property, holder };
   struct Dirty {
     Kind kind;
     std::uint32_t index;  // into the table of its kind
@@ -77,6 +77,8 @@ class MindNode final : public world::LiveStage::Adapter, public world::Observer 
   std::vector<std::uint8_t> steering_dirty_;                  // [actor]
   std::vector<std::uint8_t> finished_dirty_;                  // [actor * scripts + script]
   std::vector<double> finished_time_;                         // [actor * scripts + script]
+  std::vector<std::uint8_t> holder_dirty_;                    // [prop]
+  std::vector<double> holder_time_;                           // [prop]: its latest change's
   std::unordered_map<mind::PropertyKey, std::uint32_t> property_index_;
   std::vector<mind::PropertyKey> properties_;  // by property_index_
   std::vector<std::uint8_t> property_dirty_;

@@ -240,6 +240,8 @@ std::string StageKeys::property_key(const mind::PropertyKey& key) const {
   return out;
 }
 
+std::string StageKeys::holder_key(lang::Id prop) const { return "holder." + actors_[prop]; }
+
 std::string StageKeys::selection_value(const anim::SelectionEvent& selection,
                                        const std::optional<anim::InstanceRecord>& instance) const {
   json out = {{"t", selection.time},
@@ -295,11 +297,34 @@ std::string StageKeys::property_value(const mind::Value& value) const {
   return json{{"value", v}}.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
+std::string StageKeys::holder_value(lang::Id holder, double time) const {
+  json out = {{"holder", nullptr}, {"t", time}};
+  if (holder != lang::kNoId) out["holder"] = scene_.names.text(scene_.actors[holder].name);
+  return out.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
 std::optional<world::Change> StageKeys::decode(std::string_view key, std::string_view value) {
   const std::vector<std::string_view> parts = split(key);
-  if (parts.size() < 3) return std::nullopt;
+  if (parts.size() < 2) return std::nullopt;
   const json doc = json::parse(value, nullptr, false);
   if (!doc.is_object()) return std::nullopt;
+  if (parts[0] == "holder") {
+    const std::optional<std::string> prop_name = decode_name(parts[1]);
+    const auto t = number(doc, "t");
+    auto holder = doc.find("holder");
+    if (parts.size() != 2 || !prop_name || !t || holder == doc.end()) return std::nullopt;
+    world::HolderChange change{lookup(lang::ObjectKind::actor, *prop_name), lang::kNoId, *t,
+                               lang::kNoId};
+    if (change.prop == lang::kNoId) return std::nullopt;
+    if (holder->is_string()) {
+      change.holder = lookup(lang::ObjectKind::actor, holder->get<std::string>());
+      if (change.holder == lang::kNoId) return std::nullopt;
+    } else if (!holder->is_null()) {
+      return std::nullopt;
+    }
+    return change;
+  }
+  if (parts.size() < 3) return std::nullopt;
   const std::optional<lang::ObjectKind> owner_kind = kind_of(parts[0]);
   const std::optional<std::string> owner_name = decode_name(parts[1]);
   if (!owner_kind || !owner_name) return std::nullopt;

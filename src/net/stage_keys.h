@@ -45,6 +45,7 @@ class StageKeys {
   std::string steering_key(lang::Id actor) const;
   std::string finished_key(lang::Id actor, lang::Id script) const;
   std::string property_key(const mind::PropertyKey& key) const;
+  std::string holder_key(lang::Id prop) const;  // holder.<P>
   // `instance`: the selected action's instance as the actor's body began it (nothing without a
   // body).
   std::string selection_value(const anim::SelectionEvent& selection,
@@ -53,6 +54,8 @@ class StageKeys {
   std::string steering_value(const anim::SteeringEvent& steering) const;
   std::string finished_value(double time) const;
   std::string property_value(const mind::Value& value) const;
+  // {"holder":"Otto","t":2.5}, or {"holder":null,"t":…} when nobody holds the prop.
+  std::string holder_value(lang::Id holder, double time) const;
 
   // --- reading ------------------------------------------------------------------------------
   // The change that `key` holding `value` stands for, or nothing when the key is not one of

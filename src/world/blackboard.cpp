@@ -26,7 +26,8 @@ Blackboard::Blackboard(const lang::Scene& scene)
       running_(scene.actors.size() * scene.groups.size(), kNoId),
       selections_(scene.actors.size() * scene.groups.size()),
       wrote_(scene.actors.size(), 0),
-      steering_(scene.actors.size()) {
+      steering_(scene.actors.size()),
+      holders_(scene.actors.size(), kNoId) {
   slots_ = scene.property_slots;
   row_base_[0] = 0;
   row_base_[1] = row_base_[0] + scene.actors.size();
@@ -101,27 +102,46 @@ const Value* Blackboard::pending(const PropertyKey& key, Id actor) const {
 const std::vector<Change>& Blackboard::commit() {
   committed_.swap(pending_);
   pending_.clear();
-  for (const Change& change : committed_) {
-    std::visit(Overloaded{
-                   [&](const PropertyChange& c) {
-                     if (c.by != kNoId) wrote_[c.by] = 0;
-                     if (Value* v = cell(c.key)) {
-                       *v = c.value;
-                     } else {
-                       others_[c.key] = c.value;
-                     }
-                   },
-                   [&](const ScriptChange& c) { running_[c.actor * groups_ + c.group] = c.script; },
-                   [&](const SelectionChange& c) {
-                     selections_[c.actor * groups_ + c.group] = c.selection;
-                   },
-                   // For other nodes; the stage keeps who has finished what.
-                   [](const FinishedChange&) {},
-                   [&](const SteeringChange& c) { steering_[c.actor] = c.steering; },
-               },
-               change);
-  }
+  for (const Change& change : committed_) apply(change);
   return committed_;
+}
+
+void Blackboard::settle(const Change& change) {
+  apply(change);
+  committed_.push_back(change);
+}
+
+void Blackboard::apply(const Change& change) {
+  std::visit(
+      Overloaded{
+          [&](const PropertyChange& c) {
+            if (c.by != kNoId) wrote_[c.by] = 0;
+            if (Value* v = cell(c.key)) {
+              *v = c.value;
+            } else {
+              others_[c.key] = c.value;
+            }
+          },
+          [&](const ScriptChange& c) { running_[c.actor * groups_ + c.group] = c.script; },
+          [&](const SelectionChange& c) { selections_[c.actor * groups_ + c.group] = c.selection; },
+          // For other nodes; the stage keeps who has finished what.
+          [](const FinishedChange&) {},
+          [&](const SteeringChange& c) { steering_[c.actor] = c.steering; },
+          [&](const HolderChange& c) {
+            holders_[c.prop] = c.holder;
+            // Scripts and rules read it as the prop's property "holder".
+            const PropertyKey key{{lang::ObjectKind::actor, c.prop}, scene_.holder, {}};
+            const Value value = c.holder == kNoId
+                                    ? Value{}
+                                    : Value::of(lang::ObjectRef{lang::ObjectKind::actor, c.holder});
+            if (Value* v = cell(key)) {
+              *v = value;
+            } else if (scene_.holder.valid()) {
+              others_[key] = value;
+            }
+          },
+      },
+      change);
 }
 
 }  // namespace improv::world

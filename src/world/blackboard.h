@@ -55,8 +55,17 @@ struct SteeringChange {
   Id actor = kNoId;
   anim::SteeringEvent steering;
 };
-using Change =
-    std::variant<PropertyChange, ScriptChange, SelectionChange, FinishedChange, SteeringChange>;
+// Who holds a prop (or actor) from now on (`take`, `drop`): `holder` kNoId for nobody. `by` is
+// the actor whose take was granted or who dropped it, on this node; kNoId for a change from
+// elsewhere (another node, a network arbiter's answer), which this node does not send on.
+struct HolderChange {
+  Id prop = kNoId;
+  Id holder = kNoId;
+  double time = 0;  // stage seconds of the step that made it
+  Id by = kNoId;
+};
+using Change = std::variant<PropertyChange, ScriptChange, SelectionChange, FinishedChange,
+                            SteeringChange, HolderChange>;
 
 class Blackboard {
  public:
@@ -72,6 +81,8 @@ class Blackboard {
     return selections_[actor * groups_ + group];
   }
   const anim::SteeringEvent& steering(Id actor) const { return steering_[actor]; }
+  // Who holds `prop` (an actor or prop), kNoId for nobody; also its property "holder".
+  Id holder(Id prop) const { return holders_[prop]; }
 
   // --- staging ------------------------------------------------------------------------------
   void write(const Change& change);
@@ -83,12 +94,16 @@ class Blackboard {
 
   // Applies every pending change in the order written; returns them (valid until the next commit).
   const std::vector<Change>& commit();
+  // Applies `change` to the committed state now and adds it to what the last commit applied:
+  // the stage's answers to the takes of a step, made at its commit, once the step's drops are in.
+  void settle(const Change& change);
   // What the last commit applied, as commit() returned it (valid until the next commit).
   const std::vector<Change>& committed() const { return committed_; }
 
  private:
   // The cell of a property without an argument in the dense table, or nullptr when it has an
   // argument or a name that got no slot at load (those live in `others_`).
+  void apply(const Change& change);
   Value* cell(const PropertyKey& key);
   const Value* cell(const PropertyKey& key) const;
 
@@ -102,6 +117,7 @@ class Blackboard {
   std::vector<anim::SelectionEvent> selections_;  // [actor][group]
   std::vector<std::uint8_t> wrote_;               // [actor]: wrote a property this step
   std::vector<anim::SteeringEvent> steering_;     // [actor]
+  std::vector<Id> holders_;                       // [actor]: who holds it (kNoId: nobody)
   std::vector<Change> pending_, committed_;
 };
 

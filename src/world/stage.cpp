@@ -61,7 +61,8 @@ Stage::Stage(const lang::Scene& scene, StageOptions options)
       steering_(scene.actors.size()),
       done_seen_(scene.actors.size(), 0),
       mind_here_(scene.actors.size(), 1),
-      begun_(scene.actors.size() * scene.groups.size(), 0) {
+      begun_(scene.actors.size() * scene.groups.size(), 0),
+      dropped_(scene.actors.size(), 0) {
   for (Id a = 0; a < options.minds_here.size() && a < scene.actors.size(); ++a) {
     mind_here_[a] = options.minds_here[a] ? 1 : 0;
   }
@@ -173,6 +174,8 @@ void Stage::apply_remote_changes() {
             [&](const FinishedChange& c) {
               script_done_[c.actor * scene_.scripts.size() + c.script] = true;
             },
+            // Who holds a prop, as another node (or the arbiter there) settled it.
+            [](const HolderChange&) {},
             [&](const SteeringChange& c) {
               steering_[c.actor] = c.steering;
               emit({c.actor, mind::Event::Steer{c.steering.speed,
@@ -187,7 +190,9 @@ void Stage::apply_remote_changes() {
 
 void Stage::step_bodies() {
   const std::size_t groups = scene_.groups.size();
-  for (const Change& change : blackboard_.commit()) {
+  blackboard_.commit();
+  settle_takes();
+  for (const Change& change : blackboard_.committed()) {
     if (const auto* steering = std::get_if<SteeringChange>(&change)) {
       if (bodies_[steering->actor]) bodies_[steering->actor]->apply(steering->steering);
     } else if (const auto* selection = std::get_if<SelectionChange>(&change)) {
@@ -360,6 +365,48 @@ void Stage::report_steering(Id actor) {
   if (steering_speed_.valid()) set_property({me, steering_speed_, {}}, Value::of(s.speed), actor);
   if (steering_turn_.valid()) set_property({me, steering_turn_, {}}, Value::of(degrees), actor);
   emit({actor, mind::Event::Steer{s.speed, degrees}});
+}
+
+Id Stage::holder(Id prop) const { return dropped_[prop] ? kNoId : blackboard_.holder(prop); }
+
+void Stage::take(Id actor, Id prop) {
+  for (const TakeRequest& r : requests_) {
+    if (r.actor == actor && r.prop == prop) return;  // asked already this step: one answer
+  }
+  requests_.push_back({actor, prop});
+}
+
+void Stage::drop(Id actor, Id prop) {
+  if (!dropped_[prop]) drops_.push_back(prop);
+  dropped_[prop] = 1;
+  blackboard_.write(HolderChange{prop, kNoId, time_, actor});
+}
+
+void Stage::settle_takes() {
+  for (Id prop : drops_) dropped_[prop] = 0;
+  drops_.clear();
+  for (const TakeAnswer& a : answers_) answer(a.actor, a.prop, a.granted, kNoId);
+  answers_.clear();
+  if (requests_.empty()) return;
+  if (arbiter_) {
+    arbiter_->requested(*this, requests_);
+  } else {
+    // Compare-and-set, first come first served: the step's drops are in, so a prop let go in
+    // this step can be taken in it.
+    for (const TakeRequest& r : requests_) {
+      const Id holder = blackboard_.holder(r.prop);
+      answer(r.actor, r.prop, holder == kNoId || holder == r.actor, r.actor);
+    }
+  }
+  requests_.clear();
+}
+
+void Stage::answer(Id actor, Id prop, bool granted, Id by) {
+  if (granted && blackboard_.holder(prop) != actor) {
+    blackboard_.settle(HolderChange{prop, actor, time_, by});
+  }
+  emit({actor, mind::Event::Take{prop, granted}});
+  if (mind_here_[actor]) minds_[actor].answer_take(prop, granted);
 }
 
 void Stage::emit(const mind::Event& event) {

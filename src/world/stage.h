@@ -10,6 +10,7 @@
 
 #include "anim/body.h"
 #include "mind/mind.h"
+#include "world/arbiter.h"
 #include "world/blackboard.h"
 
 namespace improv {
@@ -79,6 +80,13 @@ class Stage final : public mind::Environment {
   // The instance of the action of the actor's latest selection in `group`, as its body began
   // it (nothing without a body): what a body elsewhere takes on to show the same.
   std::optional<anim::InstanceRecord> instance_of(Id actor, Id group) const;
+  // Takes are answered by `arbiter` (not owned; nullptr: by the stage itself, the default), given
+  // each step's takes after its commit (world/arbiter.h).
+  void arbitrate_with(Arbiter* arbiter) { arbiter_ = arbiter; }
+  // The arbiter's answer to `actor`'s take of `prop`: applied at the next step's commit — the
+  // holder change (a remote one: HolderChange::by is kNoId), the trace's `take` event, and the
+  // answer to the actor's mind. The stage's thread only.
+  void answer_take(Id prop, Id actor, bool granted) { answers_.push_back({actor, prop, granted}); }
   std::uint64_t steps() const { return steps_; }
   double rate() const { return rate_; }
 
@@ -104,6 +112,9 @@ class Stage final : public mind::Environment {
   void finish_script(Id actor, Id script) override;
   void cue(Id actor, lang::ObjectRef what, lang::ObjectRef it, Id by) override;
   void steer(Id actor, lang::Steer how) override;
+  Id holder(Id prop) const override;
+  void take(Id actor, Id prop) override;
+  void drop(Id actor, Id prop) override;
   void emit(const mind::Event& event) override;
   void divided_by_zero(Id actor, SourcePos where) override;
   void native_command(Id index, Id actor, lang::ObjectRef it) override;
@@ -115,6 +126,9 @@ class Stage final : public mind::Environment {
   // The actor's steering as it now is: its properties for scripts, and the trace's event.
   void report_steering(Id actor);
   void step_bodies();
+  // At the commit: the arbiter's answers, then this step's takes, answered or handed on.
+  void settle_takes();
+  void answer(Id actor, Id prop, bool granted, Id by);
 
   const lang::Scene& scene_;
   double rate_;
@@ -135,6 +149,15 @@ class Stage final : public mind::Environment {
   std::vector<Change> remote_;                 // from apply_remote(), for the next step
   std::vector<std::uint64_t> begun_;           // [actor][group]: instances() after its selection
   std::vector<Observer*> observers_;
+  struct TakeAnswer {
+    Id actor = kNoId, prop = kNoId;
+    bool granted = false;
+  };
+  Arbiter* arbiter_ = nullptr;
+  std::vector<TakeRequest> requests_;  // this step's takes, in the order asked
+  std::vector<TakeAnswer> answers_;    // from answer_take(), for the next commit
+  std::vector<Id> drops_;              // what this step dropped
+  std::vector<std::uint8_t> dropped_;  // [actor]: dropped this step (its holder reads as nobody)
   std::uint64_t steps_ = 0;
   double time_ = 0;
   bool started_ = false;

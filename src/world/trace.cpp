@@ -189,6 +189,16 @@ std::string Trace::line(const Stage& stage, const mind::Event& e) {
                    field(out, "label");
                    quote(out, hide.label);
                  },
+                 [&](const E::Take& take) {
+                   begin(out, stage, e.actor, "take");
+                   named("prop", lang::ObjectKind::actor, take.prop);
+                   field(out, "granted");
+                   out += take.granted ? "true" : "false";
+                 },
+                 [&](const E::Drop& drop) {
+                   begin(out, stage, e.actor, "drop");
+                   named("prop", lang::ObjectKind::actor, drop.prop);
+                 },
              },
              e.what);
   out += '}';

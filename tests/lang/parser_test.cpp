@@ -330,5 +330,53 @@ TEST(Parser, ParsesDirectiveCommands) {
   EXPECT_EQ(commands[1]->name.text, "Wave_left");
 }
 
+// Holding a prop (docs/LANGUAGE.md §8.9): `take P [otherwise …]`, `drop P`, `P is held [by X]`.
+TEST(Parser, ReadsTakeWithWhatToDoOtherwiseAndDrop) {
+  EXPECT_EQ(clause("take \"Tray\""), "take \"Tray\"");
+  EXPECT_EQ(clause("TAKE it DROP Tray"), "take it | drop Tray");
+  // One command after `otherwise`, or several in braces; printed braced, so that the clause's
+  // next command stays the clause's.
+  EXPECT_EQ(clause("take \"Tray\" otherwise \"Shrug\" \"Wave\""),
+            "take \"Tray\" otherwise { \"Shrug\" } | \"Wave\"");
+  EXPECT_EQ(clause("take \"Tray\" otherwise { \"Shrug\" wait 2 seconds repeat }"),
+            "take \"Tray\" otherwise { \"Shrug\" wait 2 seconds repeat }");
+  EXPECT_EQ(clause("take choose from { \"Tray\" \"Cup\" }"),
+            "take choose from { \"Tray\" \"Cup\" }");
+  EXPECT_EQ(clause("show button \"Grab\" to take \"Tray\" otherwise \"Shrug\""),
+            "show button \"Grab\" to take \"Tray\" otherwise { \"Shrug\" }");
+}
+
+TEST(Parser, ReadsIsHeldWithAndWithoutBy) {
+  EXPECT_EQ(clause("wait until { \"Tray\" is held }"), "wait until { \"Tray\" is held }");
+  EXPECT_EQ(clause("wait until { \"Tray\" is not held }"), "wait until { \"Tray\" is not held }");
+  EXPECT_EQ(clause("wait until { \"Tray\" is held by me and it is not held by player }"),
+            "wait until { \"Tray\" is held by me and it is not held by player }");
+}
+
+TEST(Parser, TakeAndDropRoundTripThroughThePrinter) {
+  auto p = parse(
+      "define SCRIPT \"Serve\" { { take \"Tray\" otherwise { \"Shrug\" do \"Wait\" } } "
+      "{ wait until { not \"Tray\" is held by me } } { drop \"Tray\" } }");
+  ASSERT_FALSE(p->diagnostics.has_errors()) << p->errors();
+  std::string printed = print(p->file);
+  auto again = parse(printed);
+  ASSERT_FALSE(again->diagnostics.has_errors()) << again->errors() << printed;
+  EXPECT_EQ(print(again->file), printed);
+}
+
+TEST(Parser, ATakeWithoutAPropIsAnErrorAtWhatFollows) {
+  auto p = parse("define SCRIPT \"s\" { { take } }");
+  EXPECT_NE(p->errors().find("t.improv:1:28: error: expected the prop to take, such as: take "
+                             "\"Tray\", found '}'"),
+            std::string::npos)
+      << p->errors();
+  auto q = parse("define SCRIPT \"s\" { { drop 3 } }");
+  EXPECT_NE(q->errors().find("t.improv:1:28: error: expected the prop to drop"), std::string::npos)
+      << q->errors();
+  auto r = parse("define SCRIPT \"s\" { { take \"Tray\" otherwise { \"Shrug\" } }");
+  EXPECT_NE(r->errors().find("error: expected '}' to close the script"), std::string::npos)
+      << r->errors();
+}
+
 }  // namespace
 }  // namespace improv::lang

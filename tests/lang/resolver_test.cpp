@@ -570,5 +570,63 @@ TEST(Resolver, ActorsWithoutAtEachStandOnASpotOfTheirOwn) {
   }
 }
 
+// Only a prop or an actor can be taken, dropped or held; who holds one is not for `set`.
+TEST(Resolver, TakingWhatIsNoPropIsAnErrorAtTheName) {
+  auto l = load(
+      "define PLACE \"pass\" at 0 0 0\n"
+      "define ACTION \"Wave\" { }\n"
+      "define PROP \"Tray\" { }\n"
+      "define SCRIPT \"s\" { { take pass } { drop \"Wave\" } { wait until { pass is held } } }\n"
+      "define SCRIPT \"t\" { { take \"Tray\" otherwise { \"Wave\" } } { drop \"Tray\" } }\n"
+      "define SCRIPT \"u\" { { wait until { \"Tray\" is held by me } } }\n");
+  EXPECT_FALSE(l->scene.has_value());
+  const std::string errors = l->errors();
+  EXPECT_NE(errors.find("t.improv:4:28: error: only a prop or an actor can be taken, and "
+                        "\"pass\" is a place"),
+            std::string::npos)
+      << errors;
+  EXPECT_NE(errors.find("t.improv:4:42: error: only a prop or an actor can be dropped, and "
+                        "\"Wave\" is an action"),
+            std::string::npos)
+      << errors;
+  EXPECT_NE(errors.find("t.improv:4:66: error: only a prop or an actor can be held, and "
+                        "\"pass\" is a place"),
+            std::string::npos)
+      << errors;
+  EXPECT_EQ(l->diagnostics.error_count(), 3) << errors;
+}
+
+TEST(Resolver, TheHolderIsSetOnlyByTakeAndDrop) {
+  auto l = load(
+      "define PROP \"Tray\" { \"holder\" is \"Otto\" }\n"
+      "define ACTOR \"Otto\" { }\n"
+      "define SCRIPT \"s\" { { set \"holder\" of \"Tray\" to me } }\n");
+  EXPECT_FALSE(l->scene.has_value());
+  const std::string errors = l->errors();
+  EXPECT_NE(errors.find("t.improv:1:22: error: who holds something changes only by 'take' and "
+                        "'drop': \"holder\" cannot be set"),
+            std::string::npos)
+      << errors;
+  EXPECT_NE(errors.find("t.improv:3:27: error: who holds something"), std::string::npos) << errors;
+}
+
+TEST(Resolver, TakeCompilesItsOtherwiseAndTheHolderGetsASlot) {
+  auto l = load(
+      "define PROP \"Tray\" { }\n"
+      "define ACTION \"Shrug\" { }\n"
+      "define SCRIPT \"s\" { { take \"Tray\" otherwise { \"Shrug\" wait 1 second } } "
+      "{ wait until { \"holder\" of \"Tray\" equals me } } }\n");
+  const Scene& scene = ok(*l);
+  EXPECT_EQ(l->errors().find("warning"), std::string::npos) << l->errors();  // the system's
+  ASSERT_TRUE(scene.holder.valid());
+  EXPECT_NE(scene.slot_of(scene.holder), Scene::kNoSlot);
+  const Script& s = scene.scripts[find(scene, scene.scripts, "s")];
+  const auto& take = std::get<Command::Take>(scene.commands[s.clauses[0].first].what);
+  EXPECT_EQ(take.otherwise_count, 2u);
+  EXPECT_TRUE(std::holds_alternative<Command::Run>(scene.commands[take.otherwise_first].what));
+  EXPECT_TRUE(
+      std::holds_alternative<Command::HoldFor>(scene.commands[take.otherwise_first + 1].what));
+}
+
 }  // namespace
 }  // namespace improv::lang

@@ -127,6 +127,29 @@ TEST_F(NetKeysOfAScene, EveryChangeReadsBackAsTheChangeWritten) {
             "gr\xC3\xA4mlich");
 }
 
+// Who holds a prop (take, drop): holder.<P>, {"holder":"Otto","t":…} or {"holder":null,…}.
+TEST_F(NetKeysOfAScene, AHolderReadsBackAsTheHolderChangeWritten) {
+  const lang::Id otto = scene->actor_named("Otto"), izzy = scene->actor_named("Izzy");
+  EXPECT_EQ(keys->holder_key(izzy), "holder.Izzy");
+  EXPECT_EQ(keys->holder_value(otto, 2.5), R"({"holder":"Otto","t":2.5})");
+  EXPECT_EQ(keys->holder_value(lang::kNoId, 3), R"({"holder":null,"t":3.0})");
+  auto change = keys->decode(keys->holder_key(izzy), keys->holder_value(otto, 2.5));
+  ASSERT_TRUE(change.has_value());
+  const auto& held = std::get<world::HolderChange>(*change);
+  EXPECT_EQ(held.prop, izzy);
+  EXPECT_EQ(held.holder, otto);
+  EXPECT_EQ(held.time, 2.5);
+  EXPECT_EQ(held.by, lang::kNoId);  // from elsewhere: not to be sent on
+  change = keys->decode("holder.Izzy", R"({"holder":null,"t":3})");
+  ASSERT_TRUE(change.has_value());
+  EXPECT_EQ(std::get<world::HolderChange>(*change).holder, lang::kNoId);
+  EXPECT_FALSE(keys->decode("holder.Nobody", R"({"holder":null,"t":3})"));
+  EXPECT_FALSE(keys->decode("holder.Izzy", R"({"holder":"Nobody","t":3})"));
+  EXPECT_FALSE(keys->decode("holder.Izzy", R"({"holder":1,"t":3})"));
+  EXPECT_FALSE(keys->decode("holder.Izzy", R"({"holder":null})"));
+  EXPECT_FALSE(keys->decode("holder.Izzy.x", R"({"holder":null,"t":3})"));
+}
+
 TEST_F(NetKeysOfAScene, KeysOfOtherScenesOrMalformedValuesAreNotChanges) {
   EXPECT_FALSE(keys->decode("stage", "{}"));
   EXPECT_FALSE(keys->decode("actor.Nobody.steering", R"({"t":1,"speed":0,"turning":0})"));
