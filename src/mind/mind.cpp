@@ -251,13 +251,15 @@ void Mind::answer_take(Id prop, bool granted) {
     for (Hold& hold : runner.holds) {
       if (hold.take == prop && hold.answer == Hold::Answer::asked) {
         hold.answer = granted ? Hold::Answer::granted : Hold::Answer::refused;
+        if (!granted) runner.refused = true;
       }
     }
   }
 }
 
 bool Mind::react_to_refusals(Environment& env, Runner& runner) {
-  if (!runner.untimed) return true;
+  if (!runner.refused) return true;
+  runner.refused = false;
   const std::uint32_t generation = runner.generation;
   // By index: the commands may add holds to the clause (`otherwise wait 2 seconds`).
   for (std::size_t i = 0; i < runner.holds.size(); ++i) {

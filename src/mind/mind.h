@@ -76,7 +76,8 @@ class Mind {
     std::vector<Hold> holds;
     // While every hold is a time hold, the clause holds until the latest of them: holding()
     // then needs no look at `holds` (a crowd's minds touch less memory a step).
-    bool untimed = false;  // some hold waits for a condition or for speech
+    bool untimed = false;  // some hold waits for a condition, for speech or for a take's answer
+    bool refused = false;  // some take of the clause was refused, and its `otherwise` has not run
     double until = 0;      // the latest time hold's end
     void add_hold(const Hold& hold) {
       holds.push_back(hold);
@@ -86,6 +87,7 @@ class Mind {
     void clear_holds() {
       holds.clear();
       untimed = false;
+      refused = false;
       until = 0;
     }
   };
