@@ -385,7 +385,12 @@ void Stage::drop(Id actor, Id prop) {
 void Stage::settle_takes() {
   for (Id prop : drops_) dropped_[prop] = 0;
   drops_.clear();
-  for (const TakeAnswer& a : answers_) answer(a.actor, a.prop, a.granted, kNoId);
+  for (const TakeAnswer& a : answers_) {
+    // An answer naming no actor of the scene (a confused arbiter) is ignored.
+    if (a.prop < scene_.actors.size() && a.actor < scene_.actors.size()) {
+      answer(a.actor, a.prop, a.granted, kNoId);
+    }
+  }
   answers_.clear();
   if (requests_.empty()) return;
   if (arbiter_) {
