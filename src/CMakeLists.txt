@@ -98,6 +98,7 @@ if(NOT IMPROV_FUZZ)
     net/mind_node.cpp
     net/body_node.cpp
     net/claims.cpp
+    net/holders.cpp
     net/stage_node.cpp
   )
   target_link_libraries(improv_replication PUBLIC improv_net improv_world

@@ -306,6 +306,7 @@ std::string StageKeys::property_value(const mind::Value& value) const {
 std::string StageKeys::holder_value(lang::Id holder, double time) const {
   json out = {{"holder", nullptr}, {"t", time}};
   if (holder != lang::kNoId) out["holder"] = scene_.names.text(scene_.actors[holder].name);
+  if (!node_.empty()) out["node"] = node_;
   return out.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 

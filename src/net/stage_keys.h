@@ -41,7 +41,8 @@ class StageKeys {
   // by decode().
   explicit StageKeys(lang::Scene& scene);
 
-  // The node these keys are written by (docs/NETWORK.md, "node"): a property's value names it,
+  // The node these keys are written by (docs/NETWORK.md, "node"): a property's or a holder's
+  // value names it,
   // so that the node knows its own writes when its watch brings them back. "" names none.
   void set_node(std::string node) { node_ = std::move(node); }
 
@@ -60,7 +61,7 @@ class StageKeys {
   std::string steering_value(const anim::SteeringEvent& steering) const;
   std::string finished_value(double time) const;
   std::string property_value(const mind::Value& value) const;
-  // {"holder":"Otto","t":2.5}, or {"holder":null,"t":…} when nobody holds the prop.
+  // {"holder":"Otto","t":2.5,"node":N}, or {"holder":null,…} when nobody holds the prop.
   std::string holder_value(lang::Id holder, double time) const;
 
   // --- reading ------------------------------------------------------------------------------

@@ -57,6 +57,7 @@ Result<std::unique_ptr<StageNode>> StageNode::open(NodeOptions options) {
 StageNode::~StageNode() {
   live_ = nullptr;
   minds_.reset();  // its last writes first
+  holders_.reset();
   claims_.reset();
   follower_.reset();
 }
@@ -81,6 +82,7 @@ Status StageNode::attach(world::LiveStage& live, const std::vector<bool>& wanted
   for (lang::Id a = 0; a < claims_->held().size(); ++a) {
     if (claims_->held()[a] && !claims_->resumed()[a]) stage.take_mind(a, false);
   }
+  holders_ = std::make_unique<Holders>(live, *bucket_, node);
   Result<std::unique_ptr<MindNode>> minds =
       MindNode::start(live, *connection_, *bucket_, options_.stage, *claims_);
   if (!minds) return minds.error();

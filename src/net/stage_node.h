@@ -2,7 +2,8 @@
 // One node of a stage on NATS (docs/NETWORK.md), as `improv serve --nats` runs it: the
 // connection, the stage's bucket and record, and the adapters it plugs into the live stage —
 // the watch that gives the stage what other nodes' minds do (BodyNode), the claims of the minds
-// it runs (Claims), and the writer of what they do, which also answers directives (MindNode).
+// it runs (Claims), the arbiter of their takes (Holders), and the writer of what they do, which
+// also answers directives (MindNode).
 //
 // Two phases, since the stage's rate and seed come from the bucket: open() joins the stage
 // before the program makes its Stage; attach() plugs into the live stage made with them.
@@ -16,6 +17,7 @@
 #include "net/body_node.h"
 #include "net/claims.h"
 #include "net/connection.h"
+#include "net/holders.h"
 #include "net/key_value.h"
 #include "net/mind_node.h"
 #include "net/stage_record.h"
@@ -70,6 +72,7 @@ class StageNode {
   // before the claims are given up.
   std::unique_ptr<BodyNode> follower_;
   std::unique_ptr<Claims> claims_;
+  std::unique_ptr<Holders> holders_;
   std::unique_ptr<MindNode> minds_;
 };
 

@@ -1,0 +1,60 @@
+#pragma once
+// Takes settled on the stage's bucket (docs/NETWORK.md, `holder.<P>`): the world::Arbiter of a
+// node on NATS. "When two actors reach for the same object, the object itself must agree to be
+// picked up": a take is a compare-and-set on the prop's holder key, so that of two actors on two
+// nodes who grab the same tray at once exactly one holds it, and every node agrees which.
+//
+// Threads. The stage hands each step's takes over (requested(), the stage's thread); a thread
+// of its own settles them one by one, each a round trip or two to the server, and posts each
+// answer back to the stage's thread (Stage::answer_take), where it applies at the next commit.
+
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "net/key_value.h"
+#include "net/stage_keys.h"
+#include "world/arbiter.h"
+#include "world/live_stage.h"
+
+namespace improv::net {
+
+// Makes `holder` (a name, as the scene spells it) the holder of the prop whose key is `key`
+// unless another holds it: true when it now holds it (or did already), false when another
+// does, or the bucket cannot be reached. `value` is the key's new value naming the holder.
+bool take_holder(KeyValue& bucket, const std::string& key, const std::string& value,
+                 std::string_view holder);
+
+class Holders final : public world::Arbiter, public world::LiveStage::Adapter {
+ public:
+  // Arbitrates the takes of `live`'s stage (not started yet) on `bucket`, writing as node
+  // `node`; both must outlive it.
+  Holders(world::LiveStage& live, KeyValue& bucket, std::string node);
+  ~Holders() override;
+
+  // --- world::Arbiter (the stage's thread)
+  void requested(world::Stage& stage, std::span<const world::TakeRequest> requests) override;
+  // --- world::LiveStage::Adapter (the stage's thread)
+  void stepped() override {}
+  void stopping() override;
+
+ private:
+  struct Take {
+    world::TakeRequest request;
+    double time;
+  };
+  void run();
+
+  world::LiveStage& live_;
+  KeyValue& bucket_;
+  StageKeys keys_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::deque<Take> waiting_;
+  bool stopping_ = false, posting_ = true;
+  std::thread thread_;
+};
+
+}  // namespace improv::net
