@@ -161,6 +161,7 @@ struct ServeCommand {
   std::string minds = "all";  // the actors whose minds this node asks for: all, none or A,B,…
   bool bodies = false;        // --bodies: --minds none
   std::string creds;          // a credentials file of `improv creds`; "" for none
+  std::string domain;         // the JetStream domain of the stage's bucket (across a leaf link)
 };
 
 // The actors whose minds `--minds` asks for ([actor]), or nothing, with the reason on standard
@@ -239,6 +240,7 @@ int serve(const ServeCommand& options) {
                              ? std::filesystem::path(options.files.front()).stem().string()
                              : options.stage;
     node_options.connect.name = fmt::format("improv {}", node_options.stage);
+    node_options.domain = options.domain;
     if (!options.creds.empty()) {
       improv::Diagnostics diagnostics;
       auto text = improv::read_file(options.creds, {}, diagnostics);
@@ -472,6 +474,11 @@ int main(int argc, char** argv) {
   serve_command->add_flag("--bodies", serve_options.bodies, "With --nats, the same as --minds none")
       ->needs(serve_nats)
       ->excludes(serve_minds);
+  serve_command
+      ->add_option("--nats-domain", serve_options.domain,
+                   "With --nats, the JetStream domain of the server that holds the stage (a hub "
+                   "reached through a leaf server: docs/DEPLOY.md)")
+      ->needs(serve_nats);
   serve_command
       ->add_option("--creds", serve_options.creds,
                    "With --nats, connect as the user of this credentials file of `improv creds`")

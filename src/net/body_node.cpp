@@ -7,11 +7,16 @@
 
 namespace improv::net {
 
-BodyNode::BodyNode(world::LiveStage& live) : live_(live), keys_(live.scene()), queue_(4096) {}
+BodyNode::BodyNode(world::LiveStage& live, KeyValue& bucket)
+    : live_(live),
+      bucket_(bucket),
+      keys_(live.scene()),
+      queue_(4096),
+      heard_(std::chrono::steady_clock::now()) {}
 
 Result<std::unique_ptr<BodyNode>> BodyNode::start(world::LiveStage& live, KeyValue& bucket,
                                                   std::string node_name) {
-  std::unique_ptr<BodyNode> node(new BodyNode(live));
+  std::unique_ptr<BodyNode> node(new BodyNode(live, bucket));
   node->keys_.set_node(std::move(node_name));
   Result<std::unique_ptr<Watcher>> watcher = bucket.watch(">", node->queue_);
   if (!watcher) return watcher.error();
@@ -31,6 +36,10 @@ void BodyNode::stepped() {
                          entry.key.starts_with("claim.") || entry.key.starts_with("node.")) {
                        return;
                      }
+                     const std::size_t hash = std::hash<std::string>{}(entry.value);
+                     auto [taken, fresh] = taken_.try_emplace(entry.key, hash);
+                     if (!fresh && taken->second == hash) return;  // the same write, made again
+                     taken->second = hash;
                      bool here = false;
                      if (std::optional<world::Change> change =
                              keys_.decode(entry.key, entry.value, &here)) {
@@ -41,11 +50,24 @@ void BodyNode::stepped() {
                        ++unreadable_;
                      }
                    },
-                   [&](InitialValuesDone&) { caught_up_ = true; },
+                   [&](InitialValuesDone&) {
+                     heard_ = std::chrono::steady_clock::now();
+                     caught_up_ = true;
+                   },
                    [&](WatchEnded& end) { ended_ = end.error; },
                },
                *event);
   }
+  if (caught_up_ && !ended_ && std::chrono::steady_clock::now() - heard_ > kQuiet) rewatch();
+}
+
+void BodyNode::rewatch() {
+  watcher_.reset();  // its thread has ended: the queue has no producer
+  while (queue_.pop()) {
+  }
+  heard_ = std::chrono::steady_clock::now();
+  Result<std::unique_ptr<Watcher>> watcher = bucket_.watch(">", queue_);
+  if (watcher) watcher_ = std::move(*watcher);  // else: tried again after kQuiet
 }
 
 bool BodyNode::catch_up(std::chrono::milliseconds timeout) {

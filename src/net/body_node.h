@@ -5,11 +5,20 @@
 //
 // Threads. A Watcher pulls the bucket on a thread of its own into a WatchQueue; the stage's
 // thread drains the queue after each tick without a lock.
+//
+// A watch can go quiet for good without a word: across a leaf link, when the hub that holds
+// the bucket restarts, the watch's consumer there is gone while this node's own server stays
+// up. A stage with minds is never quiet for long (every node that runs minds renews its lease
+// each second), so a watch that has brought nothing for kQuiet is begun again; it brings every
+// key's latest value, and those already taken (by revision) are skipped. What changed more than
+// once while it was quiet arrives as its latest value.
 
 #include <chrono>
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <string>
+#include <unordered_map>
 
 #include "net/key_value.h"
 #include "net/stage_keys.h"
@@ -21,6 +30,8 @@ namespace improv::net {
 
 class BodyNode final : public world::LiveStage::Adapter {
  public:
+  static constexpr std::chrono::seconds kQuiet{4};
+
   // Watches `bucket` (the stage's, which must outlive this) and plugs into `live`. Values that
   // node `node` wrote (this one's own, Claims::node(); "" for none) are not taken again.
   static Result<std::unique_ptr<BodyNode>> start(world::LiveStage& live, KeyValue& bucket,
@@ -44,14 +55,22 @@ class BodyNode final : public world::LiveStage::Adapter {
   const std::optional<Error>& ended() const { return ended_; }
 
  private:
-  explicit BodyNode(world::LiveStage& live);
+  BodyNode(world::LiveStage& live, KeyValue& bucket);
+  // Follows the bucket again from its current values, skipping what was applied already.
+  void rewatch();
 
   world::LiveStage& live_;
+  KeyValue& bucket_;
   StageKeys keys_;
   WatchQueue queue_;
   std::unique_ptr<Watcher> watcher_;
   bool caught_up_ = false;
   std::uint64_t applied_ = 0, unreadable_ = 0;
+  std::uint64_t revision_ = 0;  // the latest revision taken: the watch delivers them in order
+  // [key]: a hash of the value last taken, so that a write made twice (a writer that tried
+  // again when the answer to its first try was lost with the link) is applied once.
+  std::unordered_map<std::string, std::size_t> taken_;
+  std::chrono::steady_clock::time_point heard_;  // when the watch last brought something
   std::optional<Error> ended_;
 };
 

@@ -55,6 +55,7 @@ struct KeyValue::State {
   jsCtx* jet_stream = nullptr;
   kvStore* store = nullptr;
   std::string bucket;
+  std::string domain;  // the JetStream domain, "" for the server's own
   std::chrono::milliseconds timeout{0};
 
   ~State() {
@@ -62,8 +63,10 @@ struct KeyValue::State {
     if (jet_stream != nullptr) jsCtx_Destroy(jet_stream);
   }
 
+  // The subject a write of `key` goes to: through the domain's API across a leaf link.
   std::string subject(std::string_view key) const {
-    return "$KV." + bucket + "." + std::string(key);
+    const std::string kv = "$KV." + bucket + "." + std::string(key);
+    return domain.empty() ? kv : "$JS." + domain + ".API." + kv;
   }
   std::string context(std::string_view what, std::string_view key) const {
     return std::string(what) + " " + std::string(key) + " in " + bucket;
@@ -131,10 +134,12 @@ Result<KeyValue> KeyValue::open(Connection& connection, const BucketOptions& opt
   state->connection = connection.state_.get();
   state->bucket = options.name;
   state->timeout = options.timeout;
+  state->domain = options.domain;
 
   jsOptions js_options;
   jsOptions_Init(&js_options);
   js_options.Wait = options.timeout.count();
+  if (!state->domain.empty()) js_options.Domain = state->domain.c_str();
   natsStatus status =
       natsConnection_JetStream(&state->jet_stream, state->connection->connection, &js_options);
   if (status != NATS_OK) return error_from(status, "cannot use JetStream");

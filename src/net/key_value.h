@@ -34,6 +34,9 @@ struct BucketOptions {
   Storage storage = Storage::file;
   int history = 1;   // values kept per key (1–64); 1: the latest only
   int replicas = 1;  // copies in a cluster (1–5)
+  // The JetStream domain of the server that holds the bucket, when it is not the one this
+  // connection reaches (a hub, seen from a leaf server without JetStream): "" for that one's.
+  std::string domain;
   // How long each call waits for JetStream's answer.
   std::chrono::milliseconds timeout{2000};
 };

@@ -28,6 +28,7 @@ namespace improv::net {
 struct NodeOptions {
   ConnectOptions connect;
   std::string stage;     // its name (valid_stage_name)
+  std::string domain;    // the JetStream domain of the bucket's server; "": the one reached
   bool minds = true;     // this node asks for minds (then it may begin the stage)
   StageRecord proposed;  // the stage it begins if none has begun: now, rate, seed, scene
   Claims::Timing claims = {};

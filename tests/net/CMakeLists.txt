@@ -3,7 +3,7 @@
 find_program(NATS_SERVER nats-server PATHS /usr/sbin REQUIRED)
 add_executable(improv_net_tests connection_test.cpp key_value_test.cpp watch_queue_test.cpp
                watcher_test.cpp stage_keys_test.cpp replication_test.cpp claims_test.cpp
-               permissions_test.cpp holders_test.cpp)
+               permissions_test.cpp holders_test.cpp leaf_test.cpp)
 target_link_libraries(improv_net_tests PRIVATE improv_replication improv_net nlohmann_json::nlohmann_json
                       GTest::gtest_main)
 target_compile_definitions(improv_net_tests PRIVATE NATS_SERVER_BINARY="${NATS_SERVER}"

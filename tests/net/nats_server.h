@@ -34,8 +34,10 @@ namespace improv::net::testing {
 class NatsServer {
  public:
   // Starts a server; `config`, when given, is the text of its config file (an `authorization`
-  // block, say); the command line's address, port and store come on top of it.
-  explicit NatsServer(std::string config = {}) : config_(std::move(config)) {
+  // block, say); the command line's address, port and store come on top of it. Without
+  // `jetstream`, a server with no JetStream of its own (a leaf node that uses its hub's).
+  explicit NatsServer(std::string config = {}, bool jetstream = true)
+      : config_(std::move(config)), jetstream_(jetstream) {
     char pattern[] = "/tmp/improv-nats-XXXXXX";
     if (mkdtemp(pattern) == nullptr) throw std::runtime_error("cannot make a folder in /tmp");
     folder_ = pattern;
@@ -98,15 +100,7 @@ class NatsServer {
     throw std::runtime_error("nats-server did not start again:\n" + log());
   }
 
-  // Everything the server has written (all its runs).
-  std::string log() const {
-    std::ifstream in(folder_ / "server.log");
-    std::stringstream text;
-    text << in.rdbuf();
-    return text.str();
-  }
-
- private:
+  // A port no one listens on now (for a config that needs one besides the client port).
   static std::uint16_t free_port() {
     int fd = socket(AF_INET, SOCK_STREAM, 0);
     if (fd < 0) throw std::runtime_error("socket() failed");
@@ -124,13 +118,23 @@ class NatsServer {
     return ntohs(address.sin_port);
   }
 
+  // Everything the server has written (all its runs).
+  std::string log() const {
+    std::ifstream in(folder_ / "server.log");
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+  }
+
+ private:
   // Starts the process and waits (at most 5 s) until it says it is ready; false, with the
   // process gone, when it exits or is not ready in time.
   bool launch() {
     std::string log_path = (folder_ / "server.log").string();
     std::size_t log_start = log().size();
-    std::vector<std::string> args = {NATS_SERVER_BINARY,    "-a",  "127.0.0.1", "-p",
-                                     std::to_string(port_), "-js", "-sd",       store().string()};
+    std::vector<std::string> args = {NATS_SERVER_BINARY, "-a", "127.0.0.1", "-p",
+                                     std::to_string(port_)};
+    if (jetstream_) args.insert(args.end(), {"-js", "-sd", store().string()});
     if (!config_.empty()) {
       args.push_back("-c");
       args.push_back((folder_ / "server.conf").string());
@@ -164,6 +168,7 @@ class NatsServer {
   }
 
   std::string config_;
+  bool jetstream_ = true;
   std::filesystem::path folder_;
   std::uint16_t port_ = 0;
   pid_t pid_ = -1;

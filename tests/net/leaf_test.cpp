@@ -1,0 +1,107 @@
+// LANs and the WAN (docs/DEPLOY.md): a hub that holds the stage's bucket and two leaf servers
+// without JetStream — the paper's per-LAN routers — with a node on each LAN, as
+// deploy/local-topology starts them. The hub goes away and comes back under a running stage.
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "improv_process.h"
+#include "nats_server.h"
+
+namespace improv::net {
+namespace {
+
+using namespace std::chrono_literals;
+using nlohmann::json;
+using testing::NatsServer;
+using Improv = testing::ImprovProcess;
+
+std::vector<json> read_trace(const std::string& path) {
+  std::vector<json> events;
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);) {
+    json e = json::parse(line, nullptr, false);
+    if (e.is_object()) events.push_back(std::move(e));
+  }
+  return events;
+}
+
+// Each actor's and group's selections, in the order a trace has them, from stage time `from`.
+using Selections = std::map<std::string, std::vector<std::string>>;
+Selections selections(const std::vector<json>& events, double from) {
+  Selections out;
+  for (const json& e : events) {
+    if (e["event"] == "action.select" && e["t"].get<double>() >= from) {
+      out[e["actor"].get<std::string>() + "/" + e["group"].get<std::string>()].push_back(
+          e["action"]);
+    }
+  }
+  return out;
+}
+
+TEST(NetLeaf, ALanKeepsAnimatingWhenTheHubIsCutAndBothConvergeWhenItReturns) {
+  const std::uint16_t link = NatsServer::free_port();
+  NatsServer hub("jetstream { domain: hub }\nleafnodes { listen: \"127.0.0.1:" +
+                 std::to_string(link) + "\" }\n");
+  const std::string to_hub =
+      "leafnodes { remotes: [ { url: \"nats-leaf://127.0.0.1:" + std::to_string(link) +
+      "\" } ] }\n";
+  NatsServer lan_a(to_hub, false), lan_b(to_hub, false);
+  std::this_thread::sleep_for(1500ms);  // the leaf links come up
+  const std::string scene = IMPROV_SOURCE_DIR "/examples/joke.improv";
+  const std::string minds_trace = (std::filesystem::temp_directory_path() /
+                                   ("improv-leaf-" + std::to_string(getpid()) + ".jsonl"))
+                                      .string(),
+                    bodies_trace = minds_trace + ".bodies";
+  Improv minds({"serve", scene, "--no-page", "--seconds", "14", "--trace", minds_trace, "--nats",
+                lan_a.url(), "--nats-domain", "hub", "--stage", "leaf"});
+  std::this_thread::sleep_for(1s);
+  Improv bodies({"serve", scene, "--no-page", "--seconds", "15", "--dofs", "--trace", bodies_trace,
+                 "--nats", lan_b.url(), "--nats-domain", "hub", "--stage", "leaf", "--minds",
+                 "none"});
+  std::this_thread::sleep_for(3s);
+  hub.kill();  // the WAN is cut: both LANs lose the bucket
+  std::this_thread::sleep_for(3s);
+  hub.restart();
+  ASSERT_EQ(minds.wait(20s), 0);
+  ASSERT_EQ(bodies.wait(20s), 0);
+  const std::vector<json> mind_events = read_trace(minds_trace),
+                          body_events = read_trace(bodies_trace);
+  std::remove(minds_trace.c_str());
+  std::remove(bodies_trace.c_str());
+  ASSERT_FALSE(body_events.empty());
+
+  // The body node's LAN kept animating: a pose at every step, through the cut too.
+  double last = -1, widest = 0;
+  for (const json& e : body_events) {
+    if (e["event"] != "pose") continue;
+    const double t = e["t"].get<double>();
+    if (last >= 0) widest = std::max(widest, t - last);
+    last = t;
+  }
+  EXPECT_LT(widest, 3.5 / 60) << "a gap in the poses";
+  // The minds' LAN kept running: their selections go on through the cut.
+  const double joined = body_events.front()["t"].get<double>() + 0.5;
+  // Once the link is back, both sides converge: the body node shows each group's latest
+  // selection as the minds made it, and never more selections than they made (none twice).
+  // What changed more than once during the cut reaches it as its latest value
+  // (docs/DEPLOY.md).
+  const Selections made = selections(mind_events, joined), shown = selections(body_events, 0);
+  const Selections made_all = selections(mind_events, 0);
+  ASSERT_FALSE(made.empty());
+  for (const auto& [where, actions] : made) {
+    auto seen = shown.find(where);
+    ASSERT_TRUE(seen != shown.end()) << where << " never shown; shown: " << json(shown).dump();
+    EXPECT_EQ(seen->second.back(), actions.back()) << where;
+    EXPECT_LE(seen->second.size(), made_all.at(where).size()) << where;
+  }
+}
+
+}  // namespace
+}  // namespace improv::net
