@@ -19,3 +19,9 @@ add_executable(improv_client_bench client_bench.cpp)
 target_link_libraries(improv_client_bench PRIVATE improv-client improv_net benchmark::benchmark_main)
 target_compile_definitions(improv_client_bench PRIVATE NATS_SERVER_BINARY="${NATS_SERVER}"
   IMPROV_BINARY="$<TARGET_FILE:improv>" IMPROV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Replication of the blackboard over NATS (src/net against nats-servers it starts: one, and a hub
+# with a leaf node).
+add_executable(improv_net_bench net_bench.cpp)
+target_link_libraries(improv_net_bench PRIVATE improv_replication improv_net benchmark::benchmark_main)
+target_compile_definitions(improv_net_bench PRIVATE NATS_SERVER_BINARY="${NATS_SERVER}")

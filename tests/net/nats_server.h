@@ -1,6 +1,7 @@
 #pragma once
 // A real nats-server for the network tests, on 127.0.0.1 and a free port, with JetStream and a
-// store folder of its own: `nats-server -a 127.0.0.1 -p PORT -js -sd DIR [-c CONFIG]`. Every wait
+// store folder of its own: `nats-server -a 127.0.0.1 -p PORT -js -sd DIR [-c CONFIG]` (or, given
+// JetStream::off, without `-js -sd DIR`: a leaf node that leaves JetStream to its hub). Every wait
 // is bounded: starting throws std::runtime_error (with the server's log) when it is not ready
 // within seconds, stopping ends in SIGKILL. The destructor stops it and removes its folder.
 //
@@ -31,11 +32,14 @@ extern char** environ;
 
 namespace improv::net::testing {
 
+enum class JetStream { on, off };
+
 class NatsServer {
  public:
   // Starts a server; `config`, when given, is the text of its config file (an `authorization`
   // block, say); the command line's address, port and store come on top of it.
-  explicit NatsServer(std::string config = {}) : config_(std::move(config)) {
+  explicit NatsServer(std::string config = {}, JetStream jetstream = JetStream::on)
+      : config_(std::move(config)), jetstream_(jetstream) {
     char pattern[] = "/tmp/improv-nats-XXXXXX";
     if (mkdtemp(pattern) == nullptr) throw std::runtime_error("cannot make a folder in /tmp");
     folder_ = pattern;
@@ -98,15 +102,7 @@ class NatsServer {
     throw std::runtime_error("nats-server did not start again:\n" + log());
   }
 
-  // Everything the server has written (all its runs).
-  std::string log() const {
-    std::ifstream in(folder_ / "server.log");
-    std::stringstream text;
-    text << in.rdbuf();
-    return text.str();
-  }
-
- private:
+  // A loopback port that was free a moment ago (for a config's leafnode or monitoring port).
   static std::uint16_t free_port() {
     int fd = socket(AF_INET, SOCK_STREAM, 0);
     if (fd < 0) throw std::runtime_error("socket() failed");
@@ -124,13 +120,25 @@ class NatsServer {
     return ntohs(address.sin_port);
   }
 
+  // Everything the server has written (all its runs).
+  std::string log() const {
+    std::ifstream in(folder_ / "server.log");
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+  }
+
+ private:
   // Starts the process and waits (at most 5 s) until it says it is ready; false, with the
   // process gone, when it exits or is not ready in time.
   bool launch() {
     std::string log_path = (folder_ / "server.log").string();
     std::size_t log_start = log().size();
-    std::vector<std::string> args = {NATS_SERVER_BINARY,    "-a",  "127.0.0.1", "-p",
-                                     std::to_string(port_), "-js", "-sd",       store().string()};
+    std::vector<std::string> args = {NATS_SERVER_BINARY, "-a", "127.0.0.1", "-p",
+                                     std::to_string(port_)};
+    if (jetstream_ == JetStream::on) {
+      args.insert(args.end(), {"-js", "-sd", store().string()});
+    }
     if (!config_.empty()) {
       args.push_back("-c");
       args.push_back((folder_ / "server.conf").string());
@@ -164,6 +172,7 @@ class NatsServer {
   }
 
   std::string config_;
+  JetStream jetstream_ = JetStream::on;
   std::filesystem::path folder_;
   std::uint16_t port_ = 0;
   pid_t pid_ = -1;
