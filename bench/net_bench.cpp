@@ -2,7 +2,8 @@
 // through net::Outbox as MindNode writes it, to another node's Watcher delivering it into a
 // WatchQueue as BodyNode reads it, on one nats-server and across a leaf node, beside NATS's own
 // request round trip through the same servers, measured in the same run; and 10,000 actors'
-// selections written and replicated for 10 s of real time.
+// selections written and replicated for 10 s of real time (and 20,000's, past the writer's
+// ceiling).
 //
 // It starts its own nats-servers on 127.0.0.1 and free ports and stops them: a hub with JetStream
 // that listens for leaf nodes, and a leaf without JetStream whose JetStream requests go to the
@@ -16,10 +17,12 @@
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <optional>
 #include <random>
 #include <regex>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -239,38 +242,43 @@ BENCHMARK_CAPTURE(BM_NatsRoundTrip, leaf, Topology::leaf)
     ->Iterations(2000)
     ->Unit(benchmark::kMicrosecond);
 
-// Bytes the clients of the server on `port` have sent and received over TCP (payload of the
-// segments, NATS's protocol lines, pings and JetStream's acks included; TCP/IP headers not),
-// from the kernel's count for each socket (`ss -ti`).
+// Bytes each client socket of the server on `port` has sent and received over TCP (the payload
+// of the segments: NATS's protocol lines, pings and JetStream's acks included; TCP/IP headers
+// not), from the kernel's count for each socket (`ss -ti`), by the socket's local port.
 struct WireBytes {
   std::uint64_t sent = 0, received = 0;
 };
-WireBytes wire_bytes(std::uint16_t port) {
+std::map<std::string, WireBytes> wire_bytes(std::uint16_t port) {
   const std::string command =
       "ss -tinH state established '( dport = :" + std::to_string(port) + " )' 2>/dev/null";
-  WireBytes total;
+  std::map<std::string, WireBytes> sockets;
   FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return total;
+  if (pipe == nullptr) return sockets;
   std::string text;
   char buffer[4096];
   while (std::size_t n = fread(buffer, 1, sizeof buffer, pipe)) text.append(buffer, n);
   pclose(pipe);
-  static const std::regex acked("bytes_acked:(\\d+)"), received("bytes_received:(\\d+)");
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), acked);
-       it != std::sregex_iterator(); ++it) {
-    total.sent += std::stoull((*it)[1]);
+  // Each socket: a line with its addresses, then one with its counters.
+  static const std::regex socket("127\\.0\\.0\\.1:(\\d+)\\s+127\\.0\\.0\\.1:\\d+"),
+      acked("bytes_acked:(\\d+)"), received("bytes_received:(\\d+)");
+  std::string local;
+  std::smatch m;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    if (std::regex_search(line, m, socket)) local = m[1];
+    if (local.empty()) continue;
+    if (std::regex_search(line, m, acked)) sockets[local].sent = std::stoull(m[1]);
+    if (std::regex_search(line, m, received)) sockets[local].received = std::stoull(m[1]);
   }
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), received);
-       it != std::sregex_iterator(); ++it) {
-    total.received += std::stoull((*it)[1]);
-  }
-  return total;
+  return sockets;
 }
 
 // 10,000 actors each select an action every 1–4 s (uniform, seeded), for 10 s of real time: each
 // 60 Hz tick's selections go to an Outbox as one batch, as MindNode hands them over, and a second
 // connection's Watcher delivers them into a WatchQueue that a consumer drains every 1/60 s, as a
 // BodyNode's step does. On a server of its own, so that its sockets are the only ones counted.
+// 20,000 actors offer twice as much, past what the Outbox's one put a round trip can write: its
+// delivered rate is the writer's ceiling.
 void BM_ReplicationSustained(benchmark::State& state) {
   const int actors = static_cast<int>(state.range(0));
   constexpr int kRate = 60;
@@ -314,8 +322,11 @@ void BM_ReplicationSustained(benchmark::State& state) {
     });
 
     std::uint64_t offered = 0, payload = 0;
-    std::uint64_t backlog_1s = 0, most_1s = 0;
-    const WireBytes wire_start = wire_bytes(server.port());
+    // Changes handed over and not yet delivered, after each tick's hand-over: summed over each
+    // second, and the most.
+    std::vector<std::uint64_t> backlog_sum(kTicks / kRate, 0);
+    std::uint64_t backlog_most = 0;
+    const auto wire_start = wire_bytes(server.port());
     {
       Outbox outbox(*writer, *writer_kv);
       std::vector<Outbox::Item> batch;
@@ -333,14 +344,12 @@ void BM_ReplicationSustained(benchmark::State& state) {
         }
         offered += batch.size();
         outbox.send(batch);
-        if (tick == kRate) {
-          backlog_1s = offered - delivered;
-          most_1s = most_in_a_step;
-        }
+        const std::uint64_t backlog = offered - delivered;
+        backlog_sum[(tick - 1) / kRate] += backlog;
+        backlog_most = std::max(backlog_most, backlog);
       }
       const std::uint64_t delivered_10s = delivered;
       const double seconds = std::chrono::duration<double>(Clock::now() - begin).count();
-      const std::uint64_t backlog_10s = offered - delivered_10s;
       // Then every change handed over should arrive (bounded: 20 s).
       const auto end = Clock::now();
       while (delivered + outbox.dropped() < offered &&
@@ -348,35 +357,48 @@ void BM_ReplicationSustained(benchmark::State& state) {
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
       }
       const double catch_up = std::chrono::duration<double>(Clock::now() - end).count();
-      const WireBytes wire_end = wire_bytes(server.port());
+      const auto wire_end = wire_bytes(server.port());
       stop = true;
       consumer.join();
 
       state.counters["offered_per_s"] = offered / seconds;
       state.counters["delivered_per_s"] = delivered_10s / seconds;
-      state.counters["backlog_at_1s"] = double(backlog_1s);
-      state.counters["backlog_at_10s"] = double(backlog_10s);
-      state.counters["most_a_step_1s"] = double(most_1s);
-      state.counters["most_a_step_all"] = double(most_in_a_step);
+      for (std::size_t second = 0; second < backlog_sum.size(); ++second) {
+        state.counters["backlog_s" + std::to_string(second + 1)] =
+            double(backlog_sum[second]) / kRate;
+      }
+      state.counters["backlog_most"] = double(backlog_most);
+      state.counters["most_a_step"] = double(most_in_a_step);
       state.counters["catch_up_s"] = catch_up;
       state.counters["undelivered"] = double(offered - delivered - outbox.dropped());
       state.counters["dropped"] = double(outbox.dropped());
-      // Bytes a second per actor: key + value only, and the clients' TCP bytes both ways over the
-      // whole run (catch-up included, so per offered change), the server's sending to the
-      // watcher's and writer's connections ("down") and the clients' sending ("up").
+      // Bytes a second per actor: key + value only; and each client socket's TCP bytes over the
+      // whole run (catch-up included) — the watcher's socket is the one that received the most.
+      std::vector<WireBytes> deltas;
+      for (const auto& [port, bytes] : wire_end) {
+        WireBytes before = wire_start.count(port) ? wire_start.at(port) : WireBytes{};
+        deltas.push_back({bytes.sent - before.sent, bytes.received - before.received});
+      }
+      std::sort(deltas.begin(), deltas.end(),
+                [](const WireBytes& x, const WireBytes& y) { return x.received > y.received; });
       const double per = 1.0 / (actors * seconds);
       state.counters["payload_B_actor_s"] = payload * per;
-      state.counters["wire_up_B_actor_s"] = (wire_end.sent - wire_start.sent) * per;
-      state.counters["wire_down_B_actor_s"] = (wire_end.received - wire_start.received) * per;
-      state.counters["wire_B_per_change"] =
-          double(wire_end.sent - wire_start.sent + wire_end.received - wire_start.received) /
-          double(offered);
-      state.counters["payload_B_per_change"] = double(payload) / double(offered);
+      state.counters["payload_B_change"] = double(payload) / double(offered);
+      state.counters["sockets"] = double(deltas.size());
+      if (deltas.size() == 2) {
+        state.counters["watcher_in_B_actor_s"] = deltas[0].received * per;
+        state.counters["watcher_out_B_actor_s"] = deltas[0].sent * per;
+        state.counters["writer_out_B_actor_s"] = deltas[1].sent * per;
+        state.counters["writer_in_B_actor_s"] = deltas[1].received * per;
+        state.counters["watcher_in_B_change"] = double(deltas[0].received) / double(offered);
+        state.counters["writer_out_B_change"] = double(deltas[1].sent) / double(offered);
+      }
     }
   }
 }
 BENCHMARK(BM_ReplicationSustained)
     ->Arg(10000)
+    ->Arg(20000)
     ->UseRealTime()
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
