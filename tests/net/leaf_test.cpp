@@ -52,7 +52,7 @@ TEST(NetLeaf, ALanKeepsAnimatingWhenTheHubIsCutAndBothConvergeWhenItReturns) {
   const std::string to_hub =
       "leafnodes { remotes: [ { url: \"nats-leaf://127.0.0.1:" + std::to_string(link) +
       "\" } ] }\n";
-  NatsServer lan_a(to_hub, false), lan_b(to_hub, false);
+  NatsServer lan_a(to_hub, testing::JetStream::off), lan_b(to_hub, testing::JetStream::off);
   std::this_thread::sleep_for(1500ms);  // the leaf links come up
   const std::string scene = IMPROV_SOURCE_DIR "/examples/joke.improv";
   const std::string minds_trace = (std::filesystem::temp_directory_path() /
