@@ -44,6 +44,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string value = line == std::string::npos ? std::string() : input.substr(line + 1);
   (void)improv::net::decode_name(key);
   if (auto change = node.keys->decode(key, value)) node.stage->apply_remote(*change);
+  // The same bytes as a cue from another node's mind (the cue subject's payload).
+  if (!node.scene->actors.empty()) {
+    if (auto cue = node.keys->decode_cue(0, value)) node.stage->cue_from_remote(*cue);
+  }
   node.stage->step();
   const improv::lang::Scene& scene = *node.scene;
   for (improv::lang::Id a = 0; a < scene.actors.size(); ++a) {

@@ -44,6 +44,7 @@ MindNode::MindNode(world::LiveStage& live, Connection& connection, KeyValue& buc
   const std::size_t actors = scene.actors.size();
   for (lang::Id a = 0; a < actors; ++a) {
     event_subjects_.push_back(events_subject(name_, scene.names.text(scene.actors[a].name)));
+    cue_subjects_.push_back(cue_subject(name_, scene.names.text(scene.actors[a].name)));
   }
   event_subjects_.push_back(events_subject(name_, ""));
   selection_dirty_.assign(actors * groups_, 0);
@@ -72,6 +73,10 @@ Result<std::unique_ptr<MindNode>> MindNode::start(world::LiveStage& live, Connec
   });
   if (!subscription) return subscription.error();
   node->player_directives_ = std::move(*subscription);
+  subscription = connection.subscribe("improv." + self->name_ + ".cue.*",
+                                      [self](Message message) { self->cued(std::move(message)); });
+  if (!subscription) return subscription.error();
+  node->cues_ = std::move(*subscription);
   live.stage().observe(self);
   live.plug(self);
   return node;
@@ -80,6 +85,21 @@ Result<std::unique_ptr<MindNode>> MindNode::start(world::LiveStage& live, Connec
 MindNode::~MindNode() {
   directives_.unsubscribe();
   player_directives_.unsubscribe();
+  cues_.unsubscribe();
+}
+
+void MindNode::cued(Message message) {
+  const std::string_view subject = message.subject();
+  const std::optional<std::string> name = decode_name(subject.substr(subject.rfind('.') + 1));
+  if (!name || message.data().size() > kMaxDirectiveBytes) return;
+  const lang::Id actor = live_.scene().actor_named(*name);
+  if (actor == lang::kNoId) return;
+  live_.post([this, actor, value = std::string(message.data())] {
+    if (!stage_.runs_mind(actor)) return;  // another node's to run
+    if (std::optional<world::RemoteCue> cue = keys_.decode_cue(actor, value)) {
+      stage_.cue_from_remote(*cue);
+    }
+  });
 }
 
 void MindNode::received(Message message, bool player) {
@@ -204,6 +224,9 @@ void MindNode::rewrite() {
 }
 
 void MindNode::on_step(const world::Stage& stage) {
+  for (const world::RemoteCue& cue : stage.remote_cues()) {
+    batch_.push_back(Outbox::Publish{cue_subjects_[cue.actor], keys_.cue_value(cue)});
+  }
   for (const world::Change& change : stage.committed()) {
     std::visit(Overloaded{
                    [&](const world::PropertyChange& c) {
@@ -307,6 +330,7 @@ void MindNode::stopping() {
   stepped();  // what the last steps changed
   directives_.unsubscribe();
   player_directives_.unsubscribe();
+  cues_.unsubscribe();
 }
 
 }  // namespace improv::net

@@ -66,6 +66,8 @@ class MindNode final : public world::LiveStage::Adapter, public world::Observer 
  private:
   MindNode(world::LiveStage& live, Connection& connection, KeyValue& bucket, std::string stage,
            const Claims& claims);
+  // A cue from another node's mind received (a nats.c thread).
+  void cued(Message message);
   // A directive received (a nats.c thread) on the director's subject (`player` false) or on an
   // actor's.
   void received(Message message, bool player);
@@ -90,6 +92,8 @@ class MindNode final : public world::LiveStage::Adapter, public world::Observer 
   StageKeys keys_;
   Outbox outbox_;
   Subscription directives_, player_directives_;  // improv.<stage>.direct and .direct.*
+  Subscription cues_;                            // improv.<stage>.cue.*
+  std::vector<std::string> cue_subjects_;        // [actor]
   std::size_t groups_, scripts_;
   std::vector<std::string> event_subjects_;  // [actor], and the last: events about no actor
   // What the steps since the last tick changed, each piece once.

@@ -42,6 +42,9 @@ void add_mind(StageUser& user, std::string_view stage, const std::vector<std::st
   const std::string bucket = "$KV." + bucket_name(stage) + ".";
   user.publish.push_back("$JS.API.STREAM.CREATE.KV_" + bucket_name(stage));
   user.publish.push_back("improv." + std::string(stage) + ".events.>");
+  // Cues between minds on different nodes.
+  user.publish.push_back("improv." + std::string(stage) + ".cue.*");
+  user.subscribe.push_back("improv." + std::string(stage) + ".cue.*");
   // A node hears every actor's directives, and answers those of the minds it runs.
   user.subscribe.push_back(direct_subject(stage));
   user.subscribe.push_back(direct_subject(stage) + ".*");

@@ -120,6 +120,10 @@ std::string direct_subject(std::string_view stage, std::string_view actor) {
   return direct_subject(stage) + "." + encode_name(actor);
 }
 
+std::string cue_subject(std::string_view stage, std::string_view actor) {
+  return "improv." + std::string(stage) + ".cue." + encode_name(actor);
+}
+
 std::string events_subject(std::string_view stage, std::string_view actor) {
   return "improv." + std::string(stage) + ".events." + encode_name(actor);
 }
@@ -308,6 +312,58 @@ std::string StageKeys::holder_value(lang::Id holder, double time) const {
   if (holder != lang::kNoId) out["holder"] = scene_.names.text(scene_.actors[holder].name);
   if (!node_.empty()) out["node"] = node_;
   return out.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+namespace {
+
+// {"script":"Listen To Joke"}: an object as a property's value spells it; null for none.
+json object_json(const lang::Scene& scene, lang::ObjectRef object) {
+  const char* kind = kind_word(object.kind);
+  if (!kind || object.id == lang::kNoId) return nullptr;
+  return json{{kind, std::string(scene.names.text(name_of(scene, object)))}};
+}
+
+}  // namespace
+
+std::string StageKeys::cue_value(const world::RemoteCue& cue) const {
+  json out = {{"what", object_json(scene_, cue.what)},
+              {"it", object_json(scene_, cue.it)},
+              {"by", cue.by == lang::kNoId
+                         ? json(nullptr)
+                         : json(std::string(scene_.names.text(scene_.actors[cue.by].name)))}};
+  return out.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+std::optional<world::RemoteCue> StageKeys::decode_cue(lang::Id actor,
+                                                      std::string_view value) const {
+  const json doc = json::parse(value, nullptr, false);
+  if (!doc.is_object()) return std::nullopt;
+  // An object `{"kind":"name"}` of the scene, or none for null (when `optional`).
+  auto object = [&](const char* field, bool optional) -> std::optional<lang::ObjectRef> {
+    auto at = doc.find(field);
+    if (at == doc.end() || at->is_null()) {
+      return optional ? std::optional<lang::ObjectRef>(lang::ObjectRef{}) : std::nullopt;
+    }
+    if (!at->is_object() || at->size() != 1 || !at->begin().value().is_string()) {
+      return std::nullopt;
+    }
+    const std::optional<lang::ObjectKind> kind = kind_of(at->begin().key());
+    if (!kind) return std::nullopt;
+    const lang::Id id = lookup(*kind, at->begin().value().get<std::string>());
+    if (id == lang::kNoId) return std::nullopt;
+    return lang::ObjectRef{*kind, id};
+  };
+  const std::optional<lang::ObjectRef> what = object("what", false), it = object("it", true);
+  if (!what || !it) return std::nullopt;
+  if (what->kind != lang::ObjectKind::script && what->kind != lang::ObjectKind::action) {
+    return std::nullopt;
+  }
+  world::RemoteCue cue{actor, *what, *it, lang::kNoId};
+  if (auto by = doc.find("by"); by != doc.end() && by->is_string()) {
+    cue.by = lookup(lang::ObjectKind::actor, by->get<std::string>());
+    if (cue.by == lang::kNoId) return std::nullopt;
+  }
+  return cue;
 }
 
 std::optional<world::Change> StageKeys::decode(std::string_view key, std::string_view value,

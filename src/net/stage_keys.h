@@ -17,6 +17,7 @@
 
 #include "lang/scene.h"
 #include "world/blackboard.h"
+#include "world/stage.h"
 
 namespace improv::net {
 
@@ -26,6 +27,8 @@ std::string bucket_name(std::string_view stage);     // improv_<stage>
 std::string direct_subject(std::string_view stage);  // improv.<stage>.direct
 // improv.<stage>.direct.<encoded actor>: directives for that actor only, as a player gives them
 std::string direct_subject(std::string_view stage, std::string_view actor);
+// improv.<stage>.cue.<encoded actor>: cues to that actor's mind from minds on other nodes
+std::string cue_subject(std::string_view stage, std::string_view actor);
 // improv.<stage>.events.<encoded actor>
 std::string events_subject(std::string_view stage, std::string_view actor);
 
@@ -64,7 +67,14 @@ class StageKeys {
   // {"holder":"Otto","t":2.5,"node":N}, or {"holder":null,…} when nobody holds the prop.
   std::string holder_value(lang::Id holder, double time) const;
 
+  // A cue to another node's mind: {"what":{"script":"Listen To Joke"},"it":{"actor":"Izzy"},
+  // "by":"Izzy"} (`it` null when none, `by` null for a directive's).
+  std::string cue_value(const world::RemoteCue& cue) const;
+
   // --- reading ------------------------------------------------------------------------------
+  // The cue to `actor` that `value` stands for, or nothing when it is malformed or names what
+  // the scene lacks.
+  std::optional<world::RemoteCue> decode_cue(lang::Id actor, std::string_view value) const;
   // The change that `key` holding `value` stands for, or nothing when the key is not one of
   // docs/NETWORK.md's (the `stage` key among them), names something the scene lacks, or its value
   // is malformed. May intern a new name in the scene (a property's, a text's). `here`, when

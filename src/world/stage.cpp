@@ -131,7 +131,12 @@ void Stage::step() {
   if (!started_) start();
   ++steps_;
   time_ = static_cast<double>(steps_) / rate_;
+  cues_out_.clear();
   apply_remote_changes();
+  for (const RemoteCue& c : cues_in_) {
+    if (mind_here_[c.actor]) cue(c.actor, c.what, c.it, c.by);
+  }
+  cues_in_.clear();
   apply_directives();
   for (Id a = 0; a < minds_.size(); ++a) {
     if (mind_here_[a]) minds_[a].step(*this);
@@ -351,7 +356,10 @@ void Stage::cue(Id actor, lang::ObjectRef what, lang::ObjectRef it, Id by) {
           mind::Event::Warning{"cues cue each other too deeply in one step; this one is dropped"}});
     return;
   }
-  if (!mind_here_[actor]) return;  // its mind runs on another node, which this one cannot cue
+  if (!mind_here_[actor]) {  // its mind runs on another node: an adapter sends the cue there
+    cues_out_.push_back({actor, what, it, by});
+    return;
+  }
   ++cue_depth_;
   minds_[actor].run(*this, what, it, by);
   --cue_depth_;

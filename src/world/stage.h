@@ -35,6 +35,14 @@ struct Directive {
   lang::Clause clause;  // its commands, in the scene's command list
 };
 
+// A cue given to an actor whose mind runs on another node (docs/NETWORK.md, the cue subject):
+// what the cued actor is to run, with `it`, cued by `by`.
+struct RemoteCue {
+  Id actor = kNoId;
+  lang::ObjectRef what, it;
+  Id by = kNoId;
+};
+
 class Stage;
 
 // Watches a stage without the stage knowing what it does (the trace, a viewer).
@@ -83,6 +91,13 @@ class Stage final : public mind::Environment {
   // stage's thread only. A change about an actor whose mind runs here — its selection, script,
   // steering or finished script — is not taken: this stage is where those are made.
   void apply_remote(const Change& change);
+  // The cues the last step gave to actors whose minds run elsewhere (valid until the next step),
+  // for an adapter to send to the node that runs them.
+  const std::vector<RemoteCue>& remote_cues() const { return cues_out_; }
+  // A cue another node's mind gave an actor whose mind runs here: it runs at the start of the
+  // next step, after its remote changes (dropped if the mind does not run here by then). The
+  // stage's thread only.
+  void cue_from_remote(const RemoteCue& cue) { cues_in_.push_back(cue); }
   // What the last step committed, in the order made (valid until the next step): for an
   // observer's on_step, such as a replicator.
   const std::vector<Change>& committed() const { return blackboard_.committed(); }
@@ -156,6 +171,7 @@ class Stage final : public mind::Environment {
   std::vector<Directive> directives_;          // still to apply, sorted by time
   std::vector<std::uint8_t> mind_here_;        // [actor]
   std::vector<Change> remote_;                 // from apply_remote(), for the next step
+  std::vector<RemoteCue> cues_out_, cues_in_;  // to minds elsewhere; from them
   std::vector<std::uint64_t> begun_;           // [actor][group]: instances() after its selection
   std::vector<Observer*> observers_;
   struct TakeAnswer {

@@ -108,18 +108,18 @@ TEST(NetClaims, TwoNodesSplitTheCastAndEachAnswersForItsOwn) {
   const std::string first_trace = temp_path("improv-split-1"),
                     second_trace = temp_path("improv-split-2");
   Improv first({"serve", kScene, "--no-page", "--seconds", "5", "--trace", first_trace, "--nats",
-                server.url(), "--stage", "split", "--minds", "Izzy,Elli"});
+                server.url(), "--stage", "split", "--minds", "Otto,Elli"});
   Client client(server, "split");
   client.bucket();  // the first node has begun the stage
   Improv second({"serve", kScene, "--no-page", "--seconds", "5", "--trace", second_trace, "--nats",
-                 server.url(), "--stage", "split", "--minds", "Otto"});
-  for (int i = 0; i < 100 && !client.bucket().get("claim.Otto"); ++i)
+                 server.url(), "--stage", "split", "--minds", "Izzy"});
+  for (int i = 0; i < 100 && !client.bucket().get("claim.Izzy"); ++i)
     std::this_thread::sleep_for(50ms);
-  ASSERT_TRUE(client.bucket().get("claim.Otto"));
+  ASSERT_TRUE(client.bucket().get("claim.Izzy"));
   const std::string izzy = json::parse(client.bucket().get("claim.Izzy")->value)["node"];
   const std::string otto = json::parse(client.bucket().get("claim.Otto")->value)["node"];
   EXPECT_NE(izzy, otto);
-  EXPECT_EQ(json::parse(client.bucket().get("claim.Elli")->value)["node"], izzy);
+  EXPECT_EQ(json::parse(client.bucket().get("claim.Elli")->value)["node"], otto);
 
   // Each directive is answered once, by the node that runs that mind.
   EXPECT_EQ(client.direct("Otto \"Wave_left\""), R"({"ok":true})");
@@ -130,8 +130,15 @@ TEST(NetClaims, TwoNodesSplitTheCastAndEachAnswersForItsOwn) {
                           second_events = read_trace(second_trace);
   std::remove(first_trace.c_str());
   std::remove(second_trace.c_str());
-  EXPECT_EQ(starters(first_events), (std::set<std::string>{"Izzy", "Elli"}));
-  EXPECT_EQ(starters(second_events), (std::set<std::string>{"Otto"}));
+  EXPECT_EQ(starters(first_events), (std::set<std::string>{"Otto", "Elli"}));
+  EXPECT_EQ(starters(second_events), (std::set<std::string>{"Izzy"}));
+  // Izzy's joke cues Elli to listen: the cue crosses to the node that runs Elli's mind.
+  bool listened = false;
+  for (const json& e : first_events) {
+    listened |= e["event"] == "script.start" && e["actor"] == "Elli" &&
+                e["script"] == "Listen To Joke" && e.value("by", "") == "Izzy";
+  }
+  EXPECT_TRUE(listened);
   // Yet each shows every actor: the other node's selections come through the bucket.
   auto waved = [](const std::vector<json>& events, const std::string& actor) {
     for (const json& e : events) {
@@ -141,8 +148,8 @@ TEST(NetClaims, TwoNodesSplitTheCastAndEachAnswersForItsOwn) {
     }
     return false;
   };
-  EXPECT_TRUE(waved(first_events, "Otto"));
-  EXPECT_TRUE(waved(second_events, "Izzy"));
+  EXPECT_TRUE(waved(first_events, "Izzy"));
+  EXPECT_TRUE(waved(second_events, "Otto"));
   // A node that stops gives its minds up at once.
   EXPECT_FALSE(client.bucket().get("claim.Otto"));
 }
