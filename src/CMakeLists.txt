@@ -99,6 +99,7 @@ if(NOT IMPROV_FUZZ)
     net/body_node.cpp
     net/claims.cpp
     net/holders.cpp
+    net/forwarder.cpp
     net/stage_node.cpp
   )
   target_link_libraries(improv_replication PUBLIC improv_net improv_world

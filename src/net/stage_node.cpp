@@ -60,6 +60,7 @@ StageNode::~StageNode() {
   minds_.reset();  // its last writes first
   holders_.reset();
   claims_.reset();
+  forwarder_.reset();
   follower_.reset();
 }
 
@@ -74,7 +75,11 @@ Status StageNode::attach(world::LiveStage& live, const std::vector<bool>& wanted
     return Error{ErrorKind::timeout, 0,
                  fmt::format("the bucket {}'s values did not all arrive", bucket_->bucket())};
   }
-  if (std::find(wanted.begin(), wanted.end(), true) == wanted.end()) return {};
+  forwarder_ = std::make_unique<Forwarder>(live, *connection_, options_.stage);
+  if (std::find(wanted.begin(), wanted.end(), true) == wanted.end()) {
+    live_ = &live;
+    return {};
+  }
   Result<std::unique_ptr<Claims>> claims =
       Claims::start(live, *bucket_, node, wanted, options_.claims);
   if (!claims) return claims.error();

@@ -2,8 +2,9 @@
 // One node of a stage on NATS (docs/NETWORK.md), as `improv serve --nats` runs it: the
 // connection, the stage's bucket and record, and the adapters it plugs into the live stage —
 // the watch that gives the stage what other nodes' minds do (BodyNode), the claims of the minds
-// it runs (Claims), the arbiter of their takes (Holders), and the writer of what they do, which
-// also answers directives (MindNode).
+// it runs (Claims), the arbiter of their takes (Holders), the writer of what they do, which
+// also answers directives (MindNode), and the sender of its page's directives to minds that run
+// elsewhere (Forwarder).
 //
 // Two phases, since the stage's rate and seed come from the bucket: open() joins the stage
 // before the program makes its Stage; attach() plugs into the live stage made with them.
@@ -17,6 +18,7 @@
 #include "net/body_node.h"
 #include "net/claims.h"
 #include "net/connection.h"
+#include "net/forwarder.h"
 #include "net/holders.h"
 #include "net/key_value.h"
 #include "net/mind_node.h"
@@ -72,6 +74,7 @@ class StageNode {
   // In the order they are destroyed last to first: the minds' writer sends its last writes
   // before the claims are given up.
   std::unique_ptr<BodyNode> follower_;
+  std::unique_ptr<Forwarder> forwarder_;
   std::unique_ptr<Claims> claims_;
   std::unique_ptr<Holders> holders_;
   std::unique_ptr<MindNode> minds_;

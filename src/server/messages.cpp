@@ -75,6 +75,14 @@ std::string Messages::direct(const Client& client, std::string_view text) {
     compiler_.withdraw();
     return error_message(why);
   }
+  if (!stage_.runs_mind(directive->actor)) {
+    // Its mind runs on another node: that node applies it.
+    compiler_.withdraw();
+    world::DirectiveForwarder* forwarder = compiler_.forwarder();
+    if (!forwarder) return error_message("no node runs that actor's mind");
+    forwarder->forward(std::string(text), directive->actor, client.seat.role != Role::director);
+    return dump({{"type", "ok"}, {"directive", text}, {"forwarded", true}});
+  }
   stage_.direct(*directive);
   return dump({{"type", "ok"}, {"directive", text}});
 }

@@ -40,6 +40,16 @@ std::string player_refusal(const lang::Scene& scene, Id actor, const Directive& 
 // that fails to compile, or is withdrawn before it runs, leaves nothing at all. The names that
 // applied directives bring (a new `say` text, a new property) stay, since the stage may hold
 // them; past kMaxNewNameBytes of them, directives that bring more are refused.
+// Where a directive goes whose actor's mind runs on another node: an adapter that knows the
+// network sends it there (the page of any node directs every actor).
+class DirectiveForwarder {
+ public:
+  virtual ~DirectiveForwarder() = default;
+  // Sends directive `line` to the node that runs `actor`'s mind; `player`: under a player's
+  // rules. From the stage's thread; the answer comes back, if it is a refusal, as a warning.
+  virtual void forward(const std::string& line, Id actor, bool player) = 0;
+};
+
 class DirectiveCompiler {
  public:
   static constexpr std::size_t kMaxNewNameBytes = 16 << 20;
@@ -54,7 +64,12 @@ class DirectiveCompiler {
   // Call when the stage has applied every directive compiled here (!Stage::directing()).
   void forget() { scene_.truncate(base_); }
 
+  // Where directives to minds that run elsewhere go (nullptr: none; not owned).
+  void forward_with(DirectiveForwarder* forwarder) { forwarder_ = forwarder; }
+  DirectiveForwarder* forwarder() const { return forwarder_; }
+
  private:
+  DirectiveForwarder* forwarder_ = nullptr;
   lang::Scene& scene_;
   lang::Scene::Extent base_;         // the scene as loaded
   lang::Scene::Extent last_;         // the scene before the last compile()

@@ -30,7 +30,8 @@ class Served : public ::testing::Test {
   void SetUp() override { serve(example("joke.improv"), source("web")); }
   // Serves `scene` (a file) with the page in `web_root`, and a player's token for Otto when
   // the scene has him.
-  void serve(const std::string& scene, const std::string& web_root) {
+  void serve(const std::string& scene, const std::string& web_root,
+             std::vector<bool> minds_here = {}) {
     stop();
     sources_ = SourceSet{};
     diagnostics_ = Diagnostics{};
@@ -43,7 +44,8 @@ class Served : public ::testing::Test {
     for (lang::Id a = 0; a < scene_->actors.size(); ++a) {
       if (scene_->names.text(scene_->actors[a].name) == "Otto") options.players.push_back(a);
     }
-    stage_ = std::make_unique<world::Stage>(*scene_, world::StageOptions{60, 0, true});
+    stage_ = std::make_unique<world::Stage>(*scene_,
+                                            world::StageOptions{60, 0, true, nullptr, minds_here});
     live_ = std::make_unique<world::LiveStage>(*stage_, *scene_);
     server_ = std::make_unique<ViewerServer>(*live_, options);
     thread_ = std::thread([this] { live_->run(); });
@@ -127,6 +129,37 @@ TEST_F(Served, ADirectiveFromTheClientShowsUpAsThatSelection) {
   std::string selected =
       client.until({"\"event\":\"action.select\"", "\"actor\":\"Otto\"", "\"action\":\"Shrug\""});
   EXPECT_FALSE(selected.empty());
+}
+
+// The page of a node that does not run Otto's mind (a stage on NATS) hands his directives to
+// the node that does (net::Forwarder), and says so.
+TEST_F(Served, ADirectiveToAMindThatRunsElsewhereIsForwarded) {
+  struct Recorder final : world::DirectiveForwarder {
+    void forward(const std::string& line, lang::Id actor, bool player) override {
+      std::lock_guard lock(mutex);
+      lines.push_back(line);
+      actors.push_back(actor);
+      players.push_back(player);
+    }
+    std::mutex mutex;
+    std::vector<std::string> lines;
+    std::vector<lang::Id> actors;
+    std::vector<bool> players;
+  } recorder;
+  serve(example("joke.improv"), source("web"), {true, false, true});  // Otto's mind elsewhere
+  live_->post([&] { live_->directives().forward_with(&recorder); });
+  Client client(server_->port(), tokens().director);
+  client.ws.write(asio::buffer(std::string("\"Otto\" \"Shrug\"")));
+  std::string ok = client.until({"\"type\":\"ok\"", "\"forwarded\":true"});
+  EXPECT_FALSE(ok.empty());
+  client.ws.write(asio::buffer(std::string("\"Izzy\" \"Shrug\"")));  // her mind is here
+  EXPECT_FALSE(client.until({"\"event\":\"action.select\"", "\"actor\":\"Izzy\""}).empty());
+  live_->stop();
+  thread_.join();
+  ASSERT_EQ(recorder.lines, std::vector<std::string>{"\"Otto\" \"Shrug\""});
+  EXPECT_EQ(scene_->names.text(scene_->actors[recorder.actors[0]].name), "Otto");
+  EXPECT_FALSE(recorder.players[0]);  // the director's
+  live_->directives().forward_with(nullptr);
 }
 
 TEST_F(Served, AMalformedMessageGetsAnErrorAndTheStageGoesOn) {
