@@ -20,6 +20,7 @@
 #include "net/key_value.h"
 #include "net/stage_keys.h"
 #include "net/stage_record.h"
+#include "traces.h"
 
 namespace improv::net {
 namespace {
@@ -27,25 +28,11 @@ namespace {
 using namespace std::chrono_literals;
 using nlohmann::json;
 using testing::NatsServer;
+using testing::read_trace;
+using testing::temp_path;
 using Improv = testing::ImprovProcess;
 
 const std::string kScene = IMPROV_SOURCE_DIR "/examples/joke.improv";
-
-std::vector<json> read_trace(const std::string& path) {
-  std::vector<json> events;
-  std::ifstream in(path);
-  for (std::string line; std::getline(in, line);) {
-    json e = json::parse(line, nullptr, false);
-    if (e.is_object()) events.push_back(std::move(e));  // a killed node's last line may be cut
-  }
-  return events;
-}
-
-std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() /
-          (name + "-" + std::to_string(getpid()) + ".jsonl"))
-      .string();
-}
 
 // A stage's client: directs it, and reads its bucket.
 struct Client {
@@ -227,15 +214,12 @@ TEST(NetRestart, NodesKeepSteppingThroughAServerRestartAndResynchronise) {
   std::remove(bodies_trace.c_str());
 
   // The body node posed its actors at every step, through the outage too.
-  double last = -1, widest = 0;
+  EXPECT_LT(testing::widest_pose_gap(body_events), 3.5 / 60) << "a gap in the poses";
+  double last_pose = 0;
   for (const json& e : body_events) {
-    if (e["event"] != "pose") continue;
-    const double t = e["t"].get<double>();
-    if (last >= 0) widest = std::max(widest, t - last);
-    last = t;
+    if (e["event"] == "pose") last_pose = e["t"].get<double>();
   }
-  EXPECT_LT(widest, 3.5 / 60) << "a gap in the poses";
-  EXPECT_GT(last, restarted + 2);
+  EXPECT_GT(last_pose, restarted + 2);
   // The directive given after the restart reached it through the bucket.
   bool waved = false;
   for (const json& e : body_events) {

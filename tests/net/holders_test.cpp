@@ -17,6 +17,7 @@
 #include "nats_server.h"
 #include "net/connection.h"
 #include "net/key_value.h"
+#include "traces.h"
 
 namespace improv::net {
 namespace {
@@ -97,9 +98,7 @@ std::vector<json> takes_in(const std::string& path) {
 TEST(NetHolders, TwoWaitersOnTwoNodesAgreeWhoHoldsTheTray) {
   NatsServer server;
   const std::string scene = IMPROV_SOURCE_DIR "/examples/tray.improv";
-  const std::string otto_trace = (std::filesystem::temp_directory_path() /
-                                  ("improv-tray-otto-" + std::to_string(getpid()) + ".jsonl"))
-                                     .string();
+  const std::string otto_trace = testing::temp_path("improv-tray-otto");
   const std::string izzy_trace = otto_trace + ".izzy";
   Improv otto({"serve", scene, "--no-page", "--seconds", "9", "--trace", otto_trace, "--nats",
                server.url(), "--stage", "tray", "--minds", "Otto"});

@@ -13,6 +13,7 @@
 
 #include "improv_process.h"
 #include "nats_server.h"
+#include "traces.h"
 
 namespace improv::net {
 namespace {
@@ -20,17 +21,9 @@ namespace {
 using namespace std::chrono_literals;
 using nlohmann::json;
 using testing::NatsServer;
+using testing::read_trace;
+using testing::temp_path;
 using Improv = testing::ImprovProcess;
-
-std::vector<json> read_trace(const std::string& path) {
-  std::vector<json> events;
-  std::ifstream in(path);
-  for (std::string line; std::getline(in, line);) {
-    json e = json::parse(line, nullptr, false);
-    if (e.is_object()) events.push_back(std::move(e));
-  }
-  return events;
-}
 
 // Each actor's and group's selections, in the order a trace has them, from stage time `from`.
 using Selections = std::map<std::string, std::vector<std::string>>;
@@ -55,10 +48,7 @@ TEST(NetLeaf, ALanKeepsAnimatingWhenTheHubIsCutAndBothConvergeWhenItReturns) {
   NatsServer lan_a(to_hub, testing::JetStream::off), lan_b(to_hub, testing::JetStream::off);
   std::this_thread::sleep_for(1500ms);  // the leaf links come up
   const std::string scene = IMPROV_SOURCE_DIR "/examples/joke.improv";
-  const std::string minds_trace = (std::filesystem::temp_directory_path() /
-                                   ("improv-leaf-" + std::to_string(getpid()) + ".jsonl"))
-                                      .string(),
-                    bodies_trace = minds_trace + ".bodies";
+  const std::string minds_trace = temp_path("improv-leaf"), bodies_trace = minds_trace + ".bodies";
   Improv minds({"serve", scene, "--no-page", "--seconds", "14", "--trace", minds_trace, "--nats",
                 lan_a.url(), "--nats-domain", "hub", "--stage", "leaf"});
   std::this_thread::sleep_for(1s);
@@ -78,14 +68,7 @@ TEST(NetLeaf, ALanKeepsAnimatingWhenTheHubIsCutAndBothConvergeWhenItReturns) {
   ASSERT_FALSE(body_events.empty());
 
   // The body node's LAN kept animating: a pose at every step, through the cut too.
-  double last = -1, widest = 0;
-  for (const json& e : body_events) {
-    if (e["event"] != "pose") continue;
-    const double t = e["t"].get<double>();
-    if (last >= 0) widest = std::max(widest, t - last);
-    last = t;
-  }
-  EXPECT_LT(widest, 3.5 / 60) << "a gap in the poses";
+  EXPECT_LT(testing::widest_pose_gap(body_events), 3.5 / 60) << "a gap in the poses";
   // The minds' LAN kept running: their selections go on through the cut.
   const double joined = body_events.front()["t"].get<double>() + 0.5;
   // Once the link is back, both sides converge: the body node shows each group's latest

@@ -18,6 +18,7 @@
 #include "improv_process.h"
 #include "nats_server.h"
 #include "net/connection.h"
+#include "traces.h"
 
 namespace improv::net {
 namespace {
@@ -26,23 +27,12 @@ using namespace std::chrono_literals;
 using nlohmann::json;
 using testing::Collector;
 using testing::NatsServer;
+using testing::read_trace;
+using testing::temp_path;
 
 const std::string kScene = IMPROV_SOURCE_DIR "/examples/joke.improv";
 
 using Improv = testing::ImprovProcess;
-
-std::vector<json> read_trace(const std::string& path) {
-  std::vector<json> events;
-  std::ifstream in(path);
-  for (std::string line; std::getline(in, line);) events.push_back(json::parse(line));
-  return events;
-}
-
-std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() /
-          (name + "-" + std::to_string(getpid()) + ".jsonl"))
-      .string();
-}
 
 // A selection as the test compares them: actor, group, action.
 using Selection = std::tuple<std::string, std::string, std::string>;
