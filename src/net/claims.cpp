@@ -53,6 +53,7 @@ Claims::Claims(world::LiveStage& live, KeyValue& bucket, std::string node, std::
   claims_.resize(scene.actors.size());
   held_.assign(scene.actors.size(), false);
   elsewhere_.assign(scene.actors.size(), 0);
+  told_.assign(scene.actors.size(), 0);
 }
 
 Result<std::unique_ptr<Claims>> Claims::start(world::LiveStage& live, KeyValue& bucket,
@@ -81,7 +82,7 @@ Result<std::unique_ptr<Claims>> Claims::start(world::LiveStage& live, KeyValue& 
   c.claim_all(true);
   c.held_at_start_ = c.held_;
   for (std::size_t a = 0; a < c.held_.size(); ++a) {
-    c.elsewhere_[a] = !c.held_[a] && c.live_node(c.claims_[a].node);
+    c.elsewhere_[a] = c.told_[a] = !c.held_[a] && c.live_node(c.claims_[a].node);
   }
   live.plug(claims.get());
   c.thread_ = std::thread([&c] { c.run(); });
@@ -165,14 +166,15 @@ void Claims::claim_all(bool starting) {
       if (claim.node == node_ || claim.node.empty()) continue;
       // Another node took it (this one's lease ran out while the server could not hear it).
       held_[a] = false;
+      told_[a] = 1;
       post([this, a] {
         live_.stage().give_up_mind(a);
         elsewhere_[a] = 1;
       });
       continue;
     }
-    if (!starting) {
-      const std::uint8_t there = live_node(claim.node) ? 1 : 0;
+    if (const std::uint8_t there = live_node(claim.node) ? 1 : 0; !starting && there != told_[a]) {
+      told_[a] = there;  // the stage's thread is told only of a change
       post([this, a, there] { elsewhere_[a] = there; });
     }
     if (!wanted_[a] || claim.node == node_ || live_node(claim.node)) continue;
@@ -189,6 +191,7 @@ void Claims::claim_all(bool starting) {
     const bool resume = claim.written;
     claim = {node_, *won, true};
     held_[a] = true;
+    told_[a] = 0;
     if (starting) {
       resume_at_start_[a] = resume;
     } else {

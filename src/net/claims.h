@@ -110,6 +110,7 @@ class Claims final : public world::LiveStage::Adapter {
   std::vector<Claim> claims_;                             // [actor], as last seen
   std::unordered_map<std::string, std::int64_t> leases_;  // node → until (Unix ns)
   std::vector<bool> held_;                                // [actor]
+  std::vector<std::uint8_t> told_;  // [actor]: elsewhere_ as last posted to the stage's thread
   std::chrono::steady_clock::time_point next_renew_{};
   bool lost_ = false;                                    // the last renewal failed
   std::chrono::steady_clock::time_point quiet_until_{};  // no take-over before then
