@@ -32,6 +32,10 @@ void BodyNode::stepped() {
   while (std::optional<WatchEvent> event = queue_.pop()) {
     std::visit(Overloaded{
                    [&](Entry& entry) {
+                     heard_ = std::chrono::steady_clock::now();
+                     if (entry.revision <= revision_)
+                       return;  // taken already (a watch begun again)
+                     revision_ = entry.revision;
                      if (entry.operation != Operation::put || entry.key == kStageKey ||
                          entry.key.starts_with("claim.") || entry.key.starts_with("node.")) {
                        return;
