@@ -99,8 +99,9 @@ void Outbox::write() {
       } else {
         wake_.wait_for(lock, kRetryWait, ready);
       }
-      if (waiting_.empty() && (retry_.empty() || stopping_)) {
-        if (stopping_) return;  // stopping, and nothing waits (or the final drain ran out)
+      if (stopping_ && waiting_.empty()) {
+        dropped_ += retry_.size();  // the final drain ran out with these still unwritten
+        return;
       }
       taken.swap(waiting_);
       in_flight_ = taken.size() + retry_.size();
