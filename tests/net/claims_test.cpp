@@ -97,12 +97,18 @@ TEST(NetClaims, TwoNodesSplitTheCastAndEachAnswersForItsOwn) {
   Improv first({"serve", kScene, "--no-page", "--seconds", "5", "--trace", first_trace, "--nats",
                 server.url(), "--stage", "split", "--minds", "Otto,Elli"});
   Client client(server, "split");
-  client.bucket();  // the first node has begun the stage
+  // Until `key` is written (bounded).
+  auto await_key = [&](const std::string& key) {
+    for (int i = 0; i < 200 && !client.bucket().get(key); ++i) std::this_thread::sleep_for(50ms);
+    return static_cast<bool>(client.bucket().get(key));
+  };
+  // The first node holds its minds (and listens for their cues) before the second one comes.
+  ASSERT_TRUE(await_key("claim.Otto"));
+  ASSERT_TRUE(await_key("claim.Elli"));
+  std::this_thread::sleep_for(300ms);
   Improv second({"serve", kScene, "--no-page", "--seconds", "5", "--trace", second_trace, "--nats",
                  server.url(), "--stage", "split", "--minds", "Izzy"});
-  for (int i = 0; i < 100 && !client.bucket().get("claim.Izzy"); ++i)
-    std::this_thread::sleep_for(50ms);
-  ASSERT_TRUE(client.bucket().get("claim.Izzy"));
+  ASSERT_TRUE(await_key("claim.Izzy"));
   const std::string izzy = json::parse(client.bucket().get("claim.Izzy")->value)["node"];
   const std::string otto = json::parse(client.bucket().get("claim.Otto")->value)["node"];
   EXPECT_NE(izzy, otto);
@@ -148,7 +154,11 @@ TEST(NetClaims, TheMindsOfANodeThatDiesAreTakenOverAndGoOnFromTheBlackboard) {
       std::vector<std::string>{"serve", kScene, "--no-page", "--seconds", "30", "--nats",
                                server.url(), "--stage", "takeover"});
   Client client(server, "takeover");
-  client.bucket();
+  // The first node holds every mind before the second one comes.
+  for (const char* key : {"claim.Izzy", "claim.Otto", "claim.Elli"}) {
+    for (int i = 0; i < 200 && !client.bucket().get(key); ++i) std::this_thread::sleep_for(50ms);
+    ASSERT_TRUE(client.bucket().get(key)) << key;
+  }
   Improv second({"serve", kScene, "--no-page", "--seconds", "14", "--trace", trace, "--nats",
                  server.url(), "--stage", "takeover"});
   std::this_thread::sleep_for(3s);

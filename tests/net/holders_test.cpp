@@ -102,7 +102,14 @@ TEST(NetHolders, TwoWaitersOnTwoNodesAgreeWhoHoldsTheTray) {
   const std::string izzy_trace = otto_trace + ".izzy";
   Improv otto({"serve", scene, "--no-page", "--seconds", "9", "--trace", otto_trace, "--nats",
                server.url(), "--stage", "tray", "--minds", "Otto"});
-  std::this_thread::sleep_for(300ms);
+  {
+    // Otto's node begins the stage and holds his mind before Izzy's comes.
+    Node watcher(server);
+    for (int i = 0; i < 200 && !watcher.bucket->get("claim.Otto"); ++i) {
+      std::this_thread::sleep_for(50ms);
+    }
+    ASSERT_TRUE(watcher.bucket->get("claim.Otto"));
+  }
   Improv izzy({"serve", scene, "--no-page", "--seconds", "9", "--trace", izzy_trace, "--nats",
                server.url(), "--stage", "tray", "--minds", "Izzy"});
   ASSERT_EQ(otto.wait(15s), 0);
