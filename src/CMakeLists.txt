@@ -100,6 +100,7 @@ if(NOT IMPROV_FUZZ)
     net/claims.cpp
     net/holders.cpp
     net/forwarder.cpp
+    net/worker.cpp
     net/stage_node.cpp
   )
   target_link_libraries(improv_replication PUBLIC improv_net improv_world

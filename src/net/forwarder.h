@@ -4,17 +4,16 @@
 // improv.<stage>.direct.<A> (a player's), so that the page of any node directs every actor. A
 // refusal comes back to the stage as a warning about the actor, which the page shows.
 //
-// Threads. forward() (the stage's thread) hands the line over; a thread of its own makes the
-// request, a round trip, and posts a refusal back to the stage's thread. Bounded: past
-// kMaxWaiting lines waiting, more are refused at once.
+// Threads. forward() (the stage's thread) hands the line over; a Worker makes the request, a round
+// trip, and posts a refusal back to the stage's thread. Bounded: past kMaxWaiting lines waiting,
+// more are refused at once.
 
-#include <condition_variable>
-#include <deque>
-#include <mutex>
+#include <atomic>
+#include <memory>
 #include <string>
-#include <thread>
 
 #include "net/connection.h"
+#include "net/worker.h"
 #include "world/directives.h"
 #include "world/live_stage.h"
 
@@ -33,24 +32,18 @@ class Forwarder final : public world::DirectiveForwarder, public world::LiveStag
   void forward(const std::string& line, lang::Id actor, bool player) override;
   // --- world::LiveStage::Adapter (the stage's thread)
   void stepped() override {}
-  void stopping() override;
+  void stopping() override { posting_ = false; }
 
  private:
-  struct Line {
-    std::string subject, text;
-    lang::Id actor;
-  };
-  void run();
+  // The worker's: the request of `line` on `subject`, and a refusal posted back.
+  void send(const std::string& subject, const std::string& line, lang::Id actor);
   void refused(lang::Id actor, std::string why);  // the stage's thread
 
   world::LiveStage& live_;
   Connection& connection_;
   std::string stage_;
-  std::mutex mutex_;
-  std::condition_variable wake_;
-  std::deque<Line> waiting_;
-  bool stopping_ = false, posting_ = true;
-  std::thread thread_;
+  std::atomic<bool> posting_{true};  // false once the stage stops
+  std::unique_ptr<Worker> worker_ = std::make_unique<Worker>(kMaxWaiting);  // last: goes first
 };
 
 }  // namespace improv::net

@@ -31,49 +31,26 @@ Holders::Holders(world::LiveStage& live, KeyValue& bucket, std::string node)
   keys_.set_node(std::move(node));
   live.stage().arbitrate_with(this);
   live.plug(this);
-  thread_ = std::thread([this] { run(); });
 }
 
 Holders::~Holders() {
-  {
-    std::lock_guard lock(mutex_);
-    stopping_ = true;
-  }
-  wake_.notify_all();
-  thread_.join();
+  worker_.reset();  // no take is being settled from here on
   live_.stage().arbitrate_with(nullptr);
 }
 
 void Holders::requested(world::Stage& stage, std::span<const world::TakeRequest> requests) {
-  {
-    std::lock_guard lock(mutex_);
-    for (const world::TakeRequest& request : requests) waiting_.push_back({request, stage.time()});
+  for (const world::TakeRequest& request : requests) {
+    (void)worker_->submit([this, request, time = stage.time()] { settle(request, time); });
   }
-  wake_.notify_one();
 }
 
-void Holders::stopping() {
-  std::lock_guard lock(mutex_);
-  posting_ = false;
-}
-
-void Holders::run() {
+void Holders::settle(const world::TakeRequest& request, double time) {
   const lang::Scene& scene = live_.scene();
-  std::unique_lock lock(mutex_);
-  while (true) {
-    wake_.wait(lock, [&] { return stopping_ || !waiting_.empty(); });
-    if (stopping_) return;
-    const Take take = waiting_.front();
-    waiting_.pop_front();
-    lock.unlock();
-    const auto [actor, prop] = take.request;
-    const bool granted =
-        take_holder(bucket_, keys_.holder_key(prop), keys_.holder_value(actor, take.time),
-                    scene.names.text(scene.actors[actor].name));
-    lock.lock();
-    if (posting_) {
-      live_.post([this, prop, actor, granted] { live_.stage().answer_take(prop, actor, granted); });
-    }
+  const auto [actor, prop] = request;
+  const bool granted = take_holder(bucket_, keys_.holder_key(prop), keys_.holder_value(actor, time),
+                                   scene.names.text(scene.actors[actor].name));
+  if (posting_) {
+    live_.post([this, prop, actor, granted] { live_.stage().answer_take(prop, actor, granted); });
   }
 }
 

@@ -4,18 +4,17 @@
 // picked up": a take is a compare-and-set on the prop's holder key, so that of two actors on two
 // nodes who grab the same tray at once exactly one holds it, and every node agrees which.
 //
-// Threads. The stage hands each step's takes over (requested(), the stage's thread); a thread
-// of its own settles them one by one, each a round trip or two to the server, and posts each
+// Threads. The stage hands each step's takes over (requested(), the stage's thread); a Worker
+// settles them one by one, each a round trip or two to the server, and posts each
 // answer back to the stage's thread (Stage::answer_take), where it applies at the next commit.
 
-#include <condition_variable>
-#include <deque>
-#include <mutex>
+#include <atomic>
+#include <memory>
 #include <string>
-#include <thread>
 
 #include "net/key_value.h"
 #include "net/stage_keys.h"
+#include "net/worker.h"
 #include "world/arbiter.h"
 #include "world/live_stage.h"
 
@@ -38,23 +37,17 @@ class Holders final : public world::Arbiter, public world::LiveStage::Adapter {
   void requested(world::Stage& stage, std::span<const world::TakeRequest> requests) override;
   // --- world::LiveStage::Adapter (the stage's thread)
   void stepped() override {}
-  void stopping() override;
+  void stopping() override { posting_ = false; }
 
  private:
-  struct Take {
-    world::TakeRequest request;
-    double time;
-  };
-  void run();
+  // The worker's: a compare-and-set for `request`, made at stage time `time`, and its answer.
+  void settle(const world::TakeRequest& request, double time);
 
   world::LiveStage& live_;
   KeyValue& bucket_;
   StageKeys keys_;
-  std::mutex mutex_;
-  std::condition_variable wake_;
-  std::deque<Take> waiting_;
-  bool stopping_ = false, posting_ = true;
-  std::thread thread_;
+  std::atomic<bool> posting_{true};                              // false once the stage stops
+  std::unique_ptr<Worker> worker_ = std::make_unique<Worker>();  // last: it goes first
 };
 
 }  // namespace improv::net

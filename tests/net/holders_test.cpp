@@ -63,7 +63,9 @@ TEST(NetHolders, ATrayTakenAThousandTimesAtOnceFromTwoNodesNeverHasTwoHolders) {
         winner[round] = name;
       }
       rounds.arrive_and_wait();  // both have their answer
-      if (got) ASSERT_TRUE(node.bucket->put("holder.Tray", R"({"holder":null,"t":0})"));
+      if (got) {
+        ASSERT_TRUE(node.bucket->put("holder.Tray", R"({"holder":null,"t":0})"));
+      }
     }
   };
   std::thread otto(reach, std::ref(otto_node), "Otto");
