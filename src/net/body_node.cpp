@@ -70,7 +70,7 @@ void BodyNode::rewatch() {
   while (queue_.pop()) {
   }
   heard_ = std::chrono::steady_clock::now();
-  Result<std::unique_ptr<Watcher>> watcher = bucket_.watch(">", queue_);
+  Result<std::unique_ptr<Watcher>> watcher = bucket_.watch_from(revision_ + 1, ">", queue_);
   if (watcher) watcher_ = std::move(*watcher);  // else: tried again after kQuiet
 }
 

@@ -9,9 +9,9 @@
 // A watch can go quiet for good without a word: across a leaf link, when the hub that holds
 // the bucket restarts, the watch's consumer there is gone while this node's own server stays
 // up. A stage with minds is never quiet for long (every node that runs minds renews its lease
-// each second), so a watch that has brought nothing for kQuiet is begun again; it brings every
-// key's latest value, and those already taken (by revision) are skipped. What changed more than
-// once while it was quiet arrives as its latest value.
+// each second), so a watch that has brought nothing for kQuiet is begun again from the revision
+// after the last one taken: every write made meanwhile comes, in order, as the bucket still
+// holds it (StageNode::kHistory a key).
 
 #include <chrono>
 #include <cstdint>
@@ -56,7 +56,7 @@ class BodyNode final : public world::LiveStage::Adapter {
 
  private:
   BodyNode(world::LiveStage& live, KeyValue& bucket);
-  // Follows the bucket again from its current values, skipping what was applied already.
+  // Follows the bucket again from the revision after the last one taken.
   void rewatch();
 
   world::LiveStage& live_;

@@ -2,6 +2,7 @@
 
 #include <nats/nats.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -108,6 +109,26 @@ struct KeyValue::State {
     natsStatus status = kvStore_Watch(&watch, store, pattern.c_str(), nullptr);
     if (status != NATS_OK) return error_from(status, "cannot watch " + pattern + " in " + bucket);
     return watch;
+  }
+
+  // An ordered consumer of the bucket's stream, delivering the writes of `keys` from sequence
+  // `revision` on.
+  Result<natsSubscription*> subscribe_from(std::uint64_t revision, std::string_view keys) {
+    const std::string stream = "KV_" + bucket, filter = "$KV." + bucket + "." + std::string(keys);
+    jsSubOptions options;
+    jsSubOptions_Init(&options);
+    options.Stream = stream.c_str();
+    options.Ordered = true;
+    options.Config.DeliverPolicy = js_DeliverByStartSequence;
+    options.Config.OptStartSeq = std::max<std::uint64_t>(revision, 1);
+    natsSubscription* subscription = nullptr;
+    natsStatus status =
+        js_SubscribeSync(&subscription, jet_stream, filter.c_str(), nullptr, &options, nullptr);
+    if (status != NATS_OK) {
+      return error_from(status,
+                        "cannot watch " + filter + " from revision " + std::to_string(revision));
+    }
+    return subscription;
   }
 
   // The revision of the key's delete or purge marker, when that is its latest write.
@@ -223,6 +244,14 @@ Result<std::unique_ptr<Watcher>> KeyValue::watch(std::string_view keys, WatchQue
   auto watch = state_->watch(keys);
   if (!watch) return watch.error();
   return std::unique_ptr<Watcher>(new Watcher(*watch, nullptr, &queue));
+}
+
+Result<std::unique_ptr<Watcher>> KeyValue::watch_from(std::uint64_t revision, std::string_view keys,
+                                                      WatchQueue& queue) {
+  auto subscription = state_->subscribe_from(revision, keys);
+  if (!subscription) return subscription.error();
+  return std::unique_ptr<Watcher>(
+      new Watcher(*subscription, "$KV." + state_->bucket + ".", nullptr, &queue));
 }
 
 }  // namespace improv::net

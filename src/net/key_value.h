@@ -71,6 +71,12 @@ class KeyValue {
   // KeyValue and its connection must outlive the Watcher too.
   Result<std::unique_ptr<Watcher>> watch(std::string_view keys, Watcher::Callback callback);
   Result<std::unique_ptr<Watcher>> watch(std::string_view keys, WatchQueue& queue);
+  // Watches `keys` from revision `revision` on: every write the bucket still holds from it (up
+  // to `history` a key, the oldest dropped past that), each once and in revision order, then
+  // every change as it is written; no InitialValuesDone. How a watch that stopped goes on from
+  // the last revision it delivered, missing none of the writes made meanwhile.
+  Result<std::unique_ptr<Watcher>> watch_from(std::uint64_t revision, std::string_view keys,
+                                              WatchQueue& queue);
 
  private:
   struct State;

@@ -32,6 +32,7 @@ Result<std::unique_ptr<StageNode>> StageNode::open(NodeOptions options) {
   BucketOptions bucket;
   bucket.name = bucket_name(o.stage);
   bucket.storage = Storage::file;  // the stage outlives a restart of its server
+  bucket.history = kHistory;
   bucket.domain = o.domain;
   Result<KeyValue> opened = KeyValue::open(*node->connection_, bucket);
   if (!opened) return opened.error();

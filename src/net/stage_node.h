@@ -40,6 +40,10 @@ struct NodeOptions {
 
 class StageNode {
  public:
+  // The values the stage's bucket keeps of each key: what a body node cut off from the bucket
+  // for a while is given of each key's changes when it is back (BodyNode); older ones are lost.
+  static constexpr int kHistory = 16;
+
   // Connects, opens the stage's bucket, and begins the stage (proposed) or reads the one begun.
   // Refused (as invalid, with the reason) when the stage runs another scene, or — for a node that
   // asks for minds — another rate or seed.

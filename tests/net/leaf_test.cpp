@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -26,14 +27,21 @@ using testing::temp_path;
 using Improv = testing::ImprovProcess;
 
 // Each actor's and group's selections, in the order a trace has them, from stage time `from`.
+// Of those a group made in one step, only the last when `by_step` (a mind's trace): a mind
+// writes each key once a step, as the step left it (docs/NETWORK.md).
 using Selections = std::map<std::string, std::vector<std::string>>;
-Selections selections(const std::vector<json>& events, double from) {
+Selections selections(const std::vector<json>& events, double from, bool by_step) {
   Selections out;
+  std::map<std::string, double> last_t;
   for (const json& e : events) {
-    if (e["event"] == "action.select" && e["t"].get<double>() >= from) {
-      out[e["actor"].get<std::string>() + "/" + e["group"].get<std::string>()].push_back(
-          e["action"]);
-    }
+    const double t = e["t"].get<double>();
+    if (e["event"] != "action.select" || t < from) continue;
+    const std::string where = e["actor"].get<std::string>() + "/" + e["group"].get<std::string>();
+    std::vector<std::string>& made = out[where];
+    auto last = last_t.find(where);
+    if (by_step && last != last_t.end() && last->second == t) made.pop_back();
+    made.push_back(e["action"]);
+    last_t[where] = t;
   }
   return out;
 }
@@ -71,19 +79,28 @@ TEST(NetLeaf, ALanKeepsAnimatingWhenTheHubIsCutAndBothConvergeWhenItReturns) {
   EXPECT_LT(testing::widest_pose_gap(body_events), 3.5 / 60) << "a gap in the poses";
   // The minds' LAN kept running: their selections go on through the cut.
   const double joined = body_events.front()["t"].get<double>() + 0.5;
-  // Once the link is back, both sides converge: the body node shows each group's latest
-  // selection as the minds made it, and never more selections than they made (none twice).
-  // What changed more than once during the cut reaches it as its latest value
-  // (docs/DEPLOY.md).
-  const Selections made = selections(mind_events, joined), shown = selections(body_events, 0);
-  const Selections made_all = selections(mind_events, 0);
+  // Once the link is back, both sides converge with nothing lost or applied twice: the body
+  // node shows every selection the minds made after it joined, those made during the cut too,
+  // in the order they made them, and never more selections than they made.
+  const Selections made = selections(mind_events, joined, true),
+                   shown = selections(body_events, 0, false);
+  const Selections made_all = selections(mind_events, 0, true);
   ASSERT_FALSE(made.empty());
+  const double cut = joined + 2.5, back = cut + 3;  // roughly: it joined, then 3 s, then 3 s cut
+  std::size_t during_cut = 0;
   for (const auto& [where, actions] : made) {
     auto seen = shown.find(where);
     ASSERT_TRUE(seen != shown.end()) << where << " never shown; shown: " << json(shown).dump();
-    EXPECT_EQ(seen->second.back(), actions.back()) << where;
+    ASSERT_GE(seen->second.size(), actions.size())
+        << where << ": made " << json(actions).dump() << ", shown " << json(seen->second).dump();
+    EXPECT_TRUE(std::equal(actions.begin(), actions.end(), seen->second.end() - actions.size()))
+        << where << ": made " << json(actions).dump() << ", shown " << json(seen->second).dump();
     EXPECT_LE(seen->second.size(), made_all.at(where).size()) << where;
   }
+  for (const json& e : mind_events) {
+    if (e["event"] == "action.select" && e["t"] > cut && e["t"] < back) ++during_cut;
+  }
+  EXPECT_GT(during_cut, 1u) << "the cut was too short to test what is made during it";
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -218,6 +219,17 @@ TEST(NetPermissions, AViewerReadsTheBucketButCannotPutAKey) {
   });
   ASSERT_TRUE(watcher) << describe(watcher.error());
   EXPECT_TRUE(seen.wait_for(1, 3s));
+  // A body node's watch begun again from a revision (an ordered consumer of the stream).
+  WatchQueue resumed(4);
+  auto from = bucket.watch_from(1, ">", resumed);
+  ASSERT_TRUE(from) << describe(from.error());
+  std::optional<WatchEvent> first;
+  for (int i = 0; i < 3000 && !first; ++i) {
+    first = resumed.pop();
+    if (!first) std::this_thread::sleep_for(1ms);
+  }
+  ASSERT_TRUE(first && std::holds_alternative<Entry>(*first)) << "nothing came from revision 1";
+  EXPECT_EQ(std::get<Entry>(*first).key, "actor.Otto.property.mood");
 
   std::chrono::steady_clock::duration took{};
   auto put = timed([&] { return bucket.put("actor.Otto.property.mood", "{}"); }, took);

@@ -136,6 +136,58 @@ TEST(NetWatcher, HandsEventsToAQueueThatAnotherThreadDrains) {
   }
 }
 
+// Pops `count` events from `queue` as text, waiting at most 5 s for them all.
+std::vector<std::string> drain(WatchQueue& queue, std::size_t count) {
+  std::vector<std::string> drained;
+  auto deadline = std::chrono::steady_clock::now() + 5s;
+  while (drained.size() < count && std::chrono::steady_clock::now() < deadline) {
+    if (auto event = queue.pop()) {
+      drained.push_back(text_of(*event));
+    } else {
+      std::this_thread::sleep_for(1ms);
+    }
+  }
+  return drained;
+}
+
+TEST(NetWatcher, FromARevisionDeliversEveryWriteSinceInOrderThenLiveOnes) {
+  NatsServer server;
+  ConnectOptions connect;
+  connect.url = server.url();
+  auto connection = Connection::connect(connect);
+  ASSERT_TRUE(connection) << describe(connection.error());
+  BucketOptions options;
+  options.name = "history";
+  options.storage = Storage::memory;
+  options.history = 8;
+  auto store = KeyValue::open(*connection, options);
+  ASSERT_TRUE(store) << describe(store.error());
+  ASSERT_TRUE(store->put("Otto.mood", "0.1"));
+  ASSERT_TRUE(store->put("Otto.mood", "0.2"));
+  ASSERT_TRUE(store->put("Izzy.mood", "0.5"));
+  ASSERT_TRUE(store->erase("Otto.mood"));
+  ASSERT_TRUE(store->put("Otto.mood", "0.3"));
+
+  WatchQueue queue(16);
+  auto watcher = store->watch_from(2, ">", queue);
+  ASSERT_TRUE(watcher) << describe(watcher.error());
+  // Every write from revision 2, the overwritten and the erased too, then what comes after.
+  EXPECT_EQ(drain(queue, 4), (std::vector<std::string>{"Otto.mood=0.2@2", "Izzy.mood=0.5@3",
+                                                       "-Otto.mood@4", "Otto.mood=0.3@5"}));
+  ASSERT_TRUE(store->put("Izzy.mood", "0.6"));
+  EXPECT_EQ(drain(queue, 1), (std::vector<std::string>{"Izzy.mood=0.6@6"}));
+
+  WatchQueue izzy(16);
+  auto only_izzy = store->watch_from(1, "Izzy.*", izzy);
+  ASSERT_TRUE(only_izzy) << describe(only_izzy.error());
+  EXPECT_EQ(drain(izzy, 2), (std::vector<std::string>{"Izzy.mood=0.5@3", "Izzy.mood=0.6@6"}));
+  auto started = std::chrono::steady_clock::now();
+  only_izzy->reset();
+  watcher->reset();
+  EXPECT_LT(std::chrono::steady_clock::now() - started, 500ms) << "stopping took too long";
+  EXPECT_FALSE(izzy.pop());
+}
+
 TEST(NetWatcher, StopsPromptlyWhileWaitingForRoomInItsQueue) {
   Watched watched;
   WatchQueue queue(2);
