@@ -90,6 +90,7 @@ int creds(const CredsOptions& options) {
   for (const auto& actor : scene->actors) actors.push_back(scene->names.text(actor.name));
   net::Grants grants;
   grants.players = options.players;
+  grants.domain = options.domain;
   for (const std::string& text : options.minds) {
     auto grant = mind_grant(text);
     if (!grant) {

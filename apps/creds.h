@@ -13,6 +13,7 @@ struct CredsOptions {
   std::string out = ".";             // the folder the files go to (made, 0700, if missing)
   std::vector<std::string> players;  // actors to make a player's credential for
   std::vector<std::string> minds;    // NAME=ACTOR,ACTOR,...: a mind node's credential
+  std::string domain;  // the JetStream domain of the bucket's server, for nodes across a leaf
   int max_errors = 20;
 };
 

@@ -500,6 +500,9 @@ int main(int argc, char** argv) {
   creds_command->add_option("--mind-node", creds_options.minds,
                             "Also a credential NAME that runs the minds of these actors, given as "
                             "NAME=ACTOR,ACTOR,... (repeatable)");
+  creds_command->add_option("--nats-domain", creds_options.domain,
+                            "Also grant the subjects of this JetStream domain, for nodes that "
+                            "reach the bucket's server across a leaf link (serve --nats-domain)");
   add_max_errors(creds_command, creds_options.max_errors);
 
   CLI11_PARSE(app, argc, argv);

@@ -165,9 +165,19 @@ Result<KeyValue> KeyValue::open(Connection& connection, const BucketOptions& opt
       natsConnection_JetStream(&state->jet_stream, state->connection->connection, &js_options);
   if (status != NATS_OK) return error_from(status, "cannot use JetStream");
 
+  std::uint64_t since = state->connection->error_count();
   status = js_KeyValue(&state->store, state->jet_stream, options.name.c_str());
   if (status == NATS_OK) return KeyValue(std::move(state));
   Error bind_error = error_from(status, "cannot bind to the bucket " + options.name);
+  if (bind_error.kind == ErrorKind::timeout) {
+    // Refused to this user (by its permissions, or for want of the domain's): no answer comes.
+    const std::string info = "$JS." + (state->domain.empty() ? "" : state->domain + ".") +
+                             "API.STREAM.INFO.KV_" + options.name;
+    if (auto refused = state->connection->publish_refused_since(since, info)) {
+      bind_error = *refused;
+      bind_error.text = "cannot bind to the bucket " + options.name + ": " + refused->text;
+    }
+  }
   if (bind_error.kind == ErrorKind::timeout || bind_error.kind == ErrorKind::connection ||
       bind_error.kind == ErrorKind::not_permitted) {
     return bind_error;

@@ -67,6 +67,19 @@ void add_mind(StageUser& user, std::string_view stage, const std::vector<std::st
 
 bool valid_token(std::string_view name) { return valid_stage_name(name); }
 
+// The subjects a client of domain `domain` sends JetStream's requests and key-value writes to,
+// besides the server's own: `$JS.API.X` as `$JS.<domain>.API.X`, `$KV.X` as
+// `$JS.<domain>.API.$KV.X` (nats.c's prefix for a bucket's writes in another domain).
+void add_domain(StageUser& user, std::string_view domain) {
+  const std::string prefix = "$JS." + std::string(domain) + ".API.";
+  std::vector<std::string> also;
+  for (const std::string& subject : user.publish) {
+    if (subject.starts_with("$JS.API.")) also.push_back(prefix + subject.substr(8));
+    if (subject.starts_with("$KV.")) also.push_back(prefix + subject);
+  }
+  user.publish.insert(user.publish.end(), also.begin(), also.end());
+}
+
 // `text` as a quoted string of nats-server's configuration (its escapes are JSON's).
 std::string quoted(std::string_view text) {
   std::string out = "\"";
@@ -145,6 +158,14 @@ Result<std::vector<StageUser>> stage_users(std::string_view stage,
     auto user = add(Role::mind, "mind-" + mind.name, mind.actors);
     if (!user) return user.error();
     add_mind(**user, stage, mind.actors, false);
+  }
+  if (!grants.domain.empty()) {
+    if (!valid_token(grants.domain)) {
+      return Error{ErrorKind::invalid, 0,
+                   "--nats-domain \"" + grants.domain +
+                       "\": a JetStream domain is 1 to 64 of A-Z a-z 0-9 _ -"};
+    }
+    for (StageUser& user : users) add_domain(user, grants.domain);
   }
   return users;
 }

@@ -30,6 +30,10 @@ struct MindGrant {
 struct Grants {
   std::vector<std::string> players;  // one player's credential per actor (plain names)
   std::vector<MindGrant> minds;
+  // The JetStream domain of the server that holds the bucket, for clients that reach it across
+  // a leaf link (`improv serve --nats-domain`): every JetStream and key-value subject is also
+  // granted as that domain's (`$JS.<domain>.API.…`). "" for none.
+  std::string domain;
 };
 
 struct StageUser {

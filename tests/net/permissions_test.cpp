@@ -98,6 +98,29 @@ TEST(NetPermissions, AMindWritesItsActorsKeysAndSharedPropertiesOnly) {
   EXPECT_TRUE(mind.allow_responses);
 }
 
+TEST(NetPermissions, ADomainGrantsItsJetStreamAndKeyValueSubjectsToo) {
+  Grants grants{{"Otto"}, {{"left", {"Otto"}}}, "hub"};
+  auto users = stage_users("joke", {"Otto", "Izzy"}, grants);
+  ASSERT_TRUE(users) << users.error().text;
+  const StageUser &director = (*users)[0], &viewer = (*users)[1], &player = (*users)[2],
+                  &mind = (*users)[3];
+  for (const StageUser* user : {&director, &viewer, &player, &mind}) {
+    for (const char* subject :
+         {"$JS.API.STREAM.INFO.KV_improv_joke", "$JS.hub.API.STREAM.INFO.KV_improv_joke",
+          "$JS.hub.API.CONSUMER.CREATE.KV_improv_joke"}) {
+      EXPECT_TRUE(has(user->publish, subject)) << user->role_name << ": " << subject;
+    }
+  }
+  EXPECT_TRUE(has(director.publish, "$JS.hub.API.$KV.improv_joke.>"));
+  EXPECT_TRUE(has(mind.publish, "$JS.hub.API.$KV.improv_joke.claim.Otto"));
+  EXPECT_FALSE(has(mind.publish, "$JS.hub.API.$KV.improv_joke.claim.Izzy"));
+  EXPECT_FALSE(has(viewer.publish, "$JS.hub.API.$KV.improv_joke.>"));
+  EXPECT_FALSE(has(viewer.publish, "$JS.hub.API.STREAM.CREATE.KV_improv_joke"));
+  EXPECT_FALSE(has(player.publish, "$JS.hub.API.improv.joke.direct.Otto"));  // not JetStream's
+  grants.domain = "h.ub";
+  EXPECT_FALSE(stage_users("joke", {"Otto"}, grants));
+}
+
 TEST(NetPermissions, AGrantOfAnUnknownActorOrABadNameIsAnError) {
   EXPECT_FALSE(stage_users("joke", {"Otto"}, {{"Gregor"}, {}}));
   EXPECT_FALSE(stage_users("joke", {"Otto"}, {{}, {{"left", {"Gregor"}}}}));
