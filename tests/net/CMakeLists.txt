@@ -3,9 +3,11 @@
 find_program(NATS_SERVER nats-server PATHS /usr/sbin REQUIRED)
 add_executable(improv_net_tests connection_test.cpp key_value_test.cpp watch_queue_test.cpp
                watcher_test.cpp stage_keys_test.cpp replication_test.cpp claims_test.cpp
-               permissions_test.cpp holders_test.cpp leaf_test.cpp)
+               permissions_test.cpp holders_test.cpp leaf_test.cpp forwarding_test.cpp)
 target_link_libraries(improv_net_tests PRIVATE improv_replication improv_net nlohmann_json::nlohmann_json
-                      GTest::gtest_main)
+                      Boost::headers GTest::gtest_main)
+# The page's clients and `improv serve` as a process, shared with the viewer server's tests.
+target_include_directories(improv_net_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)
 target_compile_definitions(improv_net_tests PRIVATE NATS_SERVER_BINARY="${NATS_SERVER}"
   IMPROV_SOURCE_DIR="${PROJECT_SOURCE_DIR}" IMPROV_BINARY="$<TARGET_FILE:improv>")
 add_dependencies(improv_net_tests improv)
