@@ -50,6 +50,7 @@ def _load():
     handle = ctypes.c_void_p
     lib.improv_connect_with.argtypes = [ctypes.POINTER(_Options), ctypes.POINTER(handle)]
     lib.improv_send.argtypes = [handle, ctypes.c_char_p]
+    lib.improv_send_as.argtypes = [handle, ctypes.c_char_p, ctypes.c_char_p]
     lib.improv_receive.argtypes = [handle, ctypes.c_int, ctypes.c_char_p, ctypes.c_size_t]
     lib.improv_pending_size.argtypes = [handle]
     lib.improv_pending_size.restype = ctypes.c_size_t
@@ -100,6 +101,12 @@ class Client:
     def send(self, directive):
         """Sends one directive, e.g. 'Gregor "Sit"'; raises ImprovError when it is refused."""
         self._check(_lib.improv_send(self._handle, directive.encode("utf-8")))
+
+    def send_as(self, actor, directive):
+        """Sends one directive as the player of actor, on the actor's own subject (the one a
+        player's credentials file of `improv creds --player` allows); raises ImprovError when
+        it is refused or denied."""
+        self._check(_lib.improv_send_as(self._handle, _text(actor), directive.encode("utf-8")))
 
     def receive(self, timeout_ms=1000):
         """The next event (a dict, as docs/TRACE.md defines it), or None when none came."""

@@ -161,6 +161,7 @@ TEST(CClient, NoServerIsAConnectErrorWithinItsTimeout) {
   // Every call on a client that did not connect is an error, never a crash.
   char buffer[16];
   EXPECT_EQ(improv_send(client.c, "Otto \"Wave\""), IMPROV_ECONNECT);
+  EXPECT_EQ(improv_send_as(client.c, "Otto", "Otto \"Wave\""), IMPROV_ECONNECT);
   EXPECT_EQ(improv_receive(client.c, 10, buffer, sizeof buffer), IMPROV_ECONNECT);
   EXPECT_EQ(improv_property(client.c, "Otto", "mood", buffer, sizeof buffer), IMPROV_ECONNECT);
 }
@@ -405,34 +406,115 @@ TEST(CClient, BadArgumentsAreErrorsThatSendNothing) {
   improv_close(nullptr);
 }
 
+// improv_send_as checks what improv_send checks, and its actor: none of these is sent.
+TEST(CClient, BadArgumentsToSendAsAreErrorsThatSendNothing) {
+  NatsServer server;
+  Responder otto(server, "improv.lobby.direct.Otto",
+                 [](std::string_view) { return "{\"ok\":true}"; });
+  Client client;
+  ASSERT_EQ(improv_connect(server.url().c_str(), "lobby", &client.c), 0);
+  EXPECT_EQ(improv_send_as(nullptr, "Otto", "Otto \"Wave\""), IMPROV_EARGUMENT);
+  EXPECT_EQ(improv_send_as(client.c, nullptr, "Otto \"Wave\""), IMPROV_EARGUMENT);
+  EXPECT_NE(std::string(improv_error(client.c)).find("actor"), std::string::npos);
+  EXPECT_EQ(improv_send_as(client.c, "", "Otto \"Wave\""), IMPROV_EARGUMENT);
+  EXPECT_NE(std::string(improv_error(client.c)).find("actor"), std::string::npos);
+  const std::string long_name(1025, 'O');
+  EXPECT_EQ(improv_send_as(client.c, long_name.c_str(), "Otto \"Wave\""), IMPROV_EARGUMENT);
+  EXPECT_EQ(improv_send_as(client.c, "Otto", nullptr), IMPROV_EARGUMENT);
+  EXPECT_EQ(improv_send_as(client.c, "Otto", ""), IMPROV_EARGUMENT);
+  EXPECT_EQ(improv_send_as(client.c, "Otto", "Otto \xff\xfe"), IMPROV_EARGUMENT);
+  const std::string huge(IMPROV_MAX_DIRECTIVE + 1, 'x');
+  EXPECT_EQ(improv_send_as(client.c, "Otto", huge.c_str()), IMPROV_EARGUMENT);
+  EXPECT_TRUE(otto.received().empty());
+  // The longest name is sent (its subject is 3 bytes a byte long): nobody answers it here.
+  const std::string longest(1024, ' ');
+  EXPECT_EQ(improv_send_as(client.c, longest.c_str(), "Otto \"Wave\""), IMPROV_ENOSTAGE)
+      << improv_error(client.c);
+}
+
+// improv_send_as sends on the actor's own subject, the name encoded as the stage encodes it
+// (docs/NETWORK.md, "Names"), and reads the answer as improv_send does.
+TEST(CClient, SendAsSendsOnTheActorsSubjectItsNameEncoded) {
+  NatsServer server;
+  Responder director(server, "improv.lobby.direct",
+                     [](std::string_view) { return "{\"ok\":true}"; });
+  Responder bold(server, "improv.lobby.direct.Otto=20the=20Bold",
+                 [](std::string_view) { return "{\"ok\":true}"; });
+  Responder cafe(server, "improv.lobby.direct.Caf=C3=A9", [](std::string_view) {
+    return R"({"error":"you play \"Café\": a player's directive cues nobody"})";
+  });
+  Client client;
+  ASSERT_EQ(improv_connect(server.url().c_str(), "lobby", &client.c), 0);
+  EXPECT_EQ(improv_send_as(client.c, "Otto the Bold", "\"Otto the Bold\" \"Wave\""), 0)
+      << improv_error(client.c);
+  EXPECT_EQ(improv_send_as(client.c, "Caf\xc3\xa9", "Caf\xc3\xa9 cue { Otto } to \"Wave\""),
+            IMPROV_EREFUSED);
+  EXPECT_STREQ(improv_error(client.c),
+               "you play \"Caf\xc3\xa9\": a player's directive cues nobody");
+  EXPECT_EQ(bold.received(), (std::vector<std::string>{"\"Otto the Bold\" \"Wave\""}));
+  EXPECT_EQ(cafe.received().size(), 1u);
+  EXPECT_TRUE(director.received().empty());  // the director's subject is not the player's
+}
+
+}  // namespace
+
+namespace {
+
+// A stage `lobby` secured by `improv creds` (docs/NETWORK.md, "Security") with a player of Otto:
+// the command's files in a folder of their own, and a nats-server that loads its account.
+class SecuredLobby {
+ public:
+  SecuredLobby() {
+    char pattern[] = "/tmp/improv-client-creds-XXXXXX";
+    if (mkdtemp(pattern) == nullptr) throw std::runtime_error("cannot make a folder in /tmp");
+    folder_ = pattern;
+    improv::net::testing::ImprovProcess creds({"creds", IMPROV_SOURCE_DIR "/examples/joke.improv",
+                                               "--stage", "lobby", "--out", folder_, "--player",
+                                               "Otto"});
+    if (creds.wait(std::chrono::seconds(30)) != 0) throw std::runtime_error("improv creds failed");
+    std::ifstream in(folder_ + "/lobby.accounts.conf");
+    std::stringstream account;
+    account << in.rdbuf();
+    server_.emplace("accounts {\n" + account.str() + "}\n");
+  }
+  ~SecuredLobby() {
+    server_.reset();
+    std::error_code ignored;
+    std::filesystem::remove_all(folder_, ignored);
+  }
+  SecuredLobby(const SecuredLobby&) = delete;
+  SecuredLobby& operator=(const SecuredLobby&) = delete;
+
+  const std::string& folder() const { return folder_; }
+  std::string url() const { return server_->url(); }
+  std::string creds(const std::string& role) const { return folder_ + "/lobby." + role + ".creds"; }
+  // Connects with a credentials file; 0 or the library's code.
+  int connect(const std::string& file, improv_client** client, int timeout_ms = 5000) const {
+    const std::string url = this->url();
+    improv_options options;
+    improv_options_init(&options);
+    options.url = url.c_str();
+    options.stage = "lobby";
+    options.credentials_file = file.c_str();
+    options.timeout_ms = timeout_ms;
+    return improv_connect_with(&options, client);
+  }
+
+ private:
+  std::string folder_;
+  std::optional<NatsServer> server_;
+};
+
 }  // namespace
 
 // On a stage secured by `improv creds` (docs/NETWORK.md, "Security"), the library connects with
 // a credentials file of the command, and a directive its user may not send is refused at once
 // as IMPROV_EDENIED with the server's reason, long before the directive's timeout.
 TEST(CClient, ADirectiveTheCredentialsDoNotAllowIsDeniedAtOnce) {
-  char pattern[] = "/tmp/improv-client-creds-XXXXXX";
-  ASSERT_NE(mkdtemp(pattern), nullptr);
-  const std::string folder = pattern;
-  improv::net::testing::ImprovProcess creds({"creds", IMPROV_SOURCE_DIR "/examples/joke.improv",
-                                             "--stage", "lobby", "--out", folder, "--player",
-                                             "Otto"});
-  ASSERT_EQ(creds.wait(std::chrono::seconds(30)), 0);
-  std::ifstream in(folder + "/lobby.accounts.conf");
-  std::stringstream account;
-  account << in.rdbuf();
-  NatsServer server("accounts {\n" + account.str() + "}\n");
-  const std::string url = server.url();
+  SecuredLobby stage;
   for (const char* role : {"viewer", "player-Otto"}) {
-    const std::string file = folder + "/lobby." + role + ".creds";
-    improv_options options;
-    improv_options_init(&options);
-    options.url = url.c_str();
-    options.stage = "lobby";
-    options.credentials_file = file.c_str();
-    options.timeout_ms = 5000;
     Client client;
-    ASSERT_EQ(improv_connect_with(&options, &client.c), 0)
+    ASSERT_EQ(stage.connect(stage.creds(role), &client.c), 0)
         << role << ": " << improv_error(client.c);
     const auto start = Clock::now();
     EXPECT_EQ(improv_send(client.c, "Otto \"Wave_left\""), IMPROV_EDENIED) << role;
@@ -445,15 +527,64 @@ TEST(CClient, ADirectiveTheCredentialsDoNotAllowIsDeniedAtOnce) {
   }
   // The wrong password is no connection.
   {
-    std::ofstream(folder + "/wrong.creds") << "user: lobby.viewer\npassword: wrong\n";
-    const std::string file = folder + "/wrong.creds";
-    improv_options options;
-    improv_options_init(&options);
-    options.url = url.c_str();
-    options.stage = "lobby";
-    options.credentials_file = file.c_str();
+    std::ofstream(stage.folder() + "/wrong.creds") << "user: lobby.viewer\npassword: wrong\n";
     Client client;
-    EXPECT_EQ(improv_connect_with(&options, &client.c), IMPROV_EDENIED) << improv_error(client.c);
+    EXPECT_EQ(stage.connect(stage.folder() + "/wrong.creds", &client.c), IMPROV_EDENIED)
+        << improv_error(client.c);
   }
-  std::filesystem::remove_all(folder);
+}
+
+// A program holding a player's credential directs its actor with improv_send_as, on the
+// actor's subject, against a real stage: Otto waves; Izzy's subject is the server's to refuse
+// (at once); a directive about Izzy on Otto's subject is the stage's to refuse, with its reason;
+// and the director's subject stays closed to the player.
+TEST(CClient, APlayersCredentialDirectsItsActorWithSendAs) {
+  SecuredLobby stage;
+  improv::net::testing::ImprovProcess node(
+      {"serve", IMPROV_SOURCE_DIR "/examples/joke.improv", "--no-page", "--seconds", "30", "--seed",
+       "5", "--nats", stage.url(), "--stage", "lobby", "--creds", stage.creds("director")});
+  Client player;
+  ASSERT_EQ(stage.connect(stage.creds("player-Otto"), &player.c, 2000), 0)
+      << improv_error(player.c);
+  // Until the node subscribes, nobody answers: ask again, for a bounded time.
+  int sent = IMPROV_ENOSTAGE;
+  for (int attempt = 0; attempt < 200 && sent == IMPROV_ENOSTAGE; ++attempt) {
+    sent = improv_send_as(player.c, "Otto", "Otto \"Wave_left\"");
+    if (sent == IMPROV_ENOSTAGE) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_EQ(sent, 0) << improv_error(player.c);
+  bool waved = false;
+  char event[8192];
+  for (const auto end = Clock::now() + std::chrono::seconds(10); Clock::now() < end && !waved;) {
+    const int n = improv_receive(player.c, 500, event, sizeof event);
+    ASSERT_GE(n, 0) << improv_error(player.c);
+    const std::string e(event, n > 0 ? static_cast<std::size_t>(n) : 0);
+    waved = e.find("\"event\":\"action.select\"") != std::string::npos &&
+            e.find("\"actor\":\"Otto\"") != std::string::npos &&
+            e.find("\"action\":\"Wave_left\"") != std::string::npos;
+  }
+  EXPECT_TRUE(waved);
+
+  // Refused by the server, at once: Izzy's subject, and the director's.
+  auto start = Clock::now();
+  EXPECT_EQ(improv_send_as(player.c, "Izzy", "Izzy \"Nod\""), IMPROV_EDENIED)
+      << improv_error(player.c);
+  EXPECT_LT(Clock::now() - start, std::chrono::milliseconds(500));
+  EXPECT_NE(std::string(improv_error(player.c)).find("improv.lobby.direct.Izzy"), std::string::npos)
+      << improv_error(player.c);
+  start = Clock::now();
+  EXPECT_EQ(improv_send(player.c, "Otto \"Wave_left\""), IMPROV_EDENIED) << improv_error(player.c);
+  EXPECT_LT(Clock::now() - start, std::chrono::milliseconds(500));
+
+  // Refused by the node that runs Otto's mind, by the player's rules.
+  EXPECT_EQ(improv_send_as(player.c, "Otto", "Izzy \"Nod\""), IMPROV_EREFUSED);
+  EXPECT_STREQ(improv_error(player.c), "you play \"Otto\": you may direct \"Otto\" only");
+  // And the player's own subject still works after the refusals.
+  EXPECT_EQ(improv_send_as(player.c, "Otto", "Otto \"Wave_right\""), 0) << improv_error(player.c);
+
+  // The director may use an actor's subject too.
+  Client director;
+  ASSERT_EQ(stage.connect(stage.creds("director"), &director.c, 2000), 0)
+      << improv_error(director.c);
+  EXPECT_EQ(improv_send_as(director.c, "Izzy", "Izzy \"Nod\""), 0) << improv_error(director.c);
 }

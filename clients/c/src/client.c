@@ -12,10 +12,11 @@
 
 #include "json_field.h"
 
-#define MAX_STAGE 64            /* a stage's name, in bytes */
-#define MAX_NAME 1024           /* an actor's or a property's name, in bytes */
-#define DEFAULT_TIMEOUT_MS 2000 /* connecting, and each directive's answer */
-#define MAX_TIMEOUT_MS 600000   /* any wait: ten minutes */
+#define MAX_STAGE 64                                /* a stage's name, in bytes */
+#define MAX_NAME 1024                               /* an actor's or a property's name, in bytes */
+#define MAX_SUBJECT (MAX_STAGE + 3 * MAX_NAME + 32) /* a subject: a stage, an encoded name */
+#define DEFAULT_TIMEOUT_MS 2000                     /* connecting, and each directive's answer */
+#define MAX_TIMEOUT_MS 600000                       /* any wait: ten minutes */
 
 struct improv_client {
   natsConnection *connection;
@@ -23,7 +24,7 @@ struct improv_client {
   natsSubscription *handled; /* improv_on_event's */
   improv_event_handler handler;
   void *user;
-  char events_subject[MAX_STAGE + 3 * MAX_NAME + 32];
+  char events_subject[MAX_SUBJECT];
   jsCtx *jetstream;
   kvStore *bucket;
   natsMsg *kept;                 /* an event a buffer was too small for */
@@ -324,7 +325,7 @@ static bool refused(improv_client *c, const char *subject) {
   const char *text = NULL;
   if (natsConnection_GetLastError(c->connection, &text) != NATS_NOT_PERMITTED || !text)
     return false;
-  char quoted[MAX_STAGE + 40];
+  char quoted[MAX_SUBJECT + 2];
   snprintf(quoted, sizeof quoted, "\"%s\"", subject);
   return strstr(text, "Publish") && strstr(text, quoted);
 }
@@ -391,7 +392,9 @@ static int request(improv_client *c, const char *subject, const char *data, size
   return fail_nats(c, s, "sending a directive");
 }
 
-int improv_send(improv_client *c, const char *directive) {
+/* improv_send's and improv_send_as's one path: checks the directive and sends it on the
+   director's subject (ACTOR NULL) or on ACTOR's, improv.<stage>.direct.<ACTOR encoded>. */
+static int send_directive(improv_client *c, const char *actor, const char *directive) {
   if (!c) return IMPROV_EARGUMENT;
   if (!c->connection) return fail(c, IMPROV_ECONNECT, "not connected");
   if (!directive || !*directive) return fail(c, IMPROV_EARGUMENT, "an empty directive");
@@ -402,14 +405,30 @@ int improv_send(improv_client *c, const char *directive) {
   if (!utf8((const unsigned char *)directive, n)) {
     return fail(c, IMPROV_EARGUMENT, "a directive is text in UTF-8");
   }
-  char subject[MAX_STAGE + 32];
-  snprintf(subject, sizeof subject, "improv.%s.direct", c->stage);
+  char subject[MAX_SUBJECT];
+  int at = snprintf(subject, sizeof subject, "improv.%s.direct", c->stage);
+  if (actor) {
+    subject[at++] = '.';
+    if (strnlen(actor, MAX_NAME + 1) > MAX_NAME ||
+        !encode_name(actor, subject + at, sizeof subject - (size_t)at)) {
+      return fail(c, IMPROV_EARGUMENT, "an actor's name is 1 to %d bytes", MAX_NAME);
+    }
+  }
   natsMsg *reply = NULL;
   int code = request(c, subject, directive, n, &reply);
   if (code != 0) return code;
   code = read_reply(c, natsMsg_GetData(reply), natsMsg_GetDataLength(reply));
   natsMsg_Destroy(reply);
   return code;
+}
+
+int improv_send(improv_client *c, const char *directive) {
+  return send_directive(c, NULL, directive);
+}
+
+int improv_send_as(improv_client *c, const char *actor, const char *directive) {
+  if (!actor) return fail(c, IMPROV_EARGUMENT, "no actor");
+  return send_directive(c, actor, directive);
 }
 
 int improv_receive(improv_client *c, int timeout_ms, char *buffer, size_t size) {

@@ -77,6 +77,14 @@ IMPROV_API int improv_connect_with(const improv_options *options, improv_client 
 /* Sends one directive, e.g. "Gregor Sit". 0 when the stage accepted it; otherwise it was refused
    or not answered, and improv_error() says why (the stage's positioned message for a bad one). */
 IMPROV_API int improv_send(improv_client *client, const char *directive);
+/* Sends one directive as the player of ACTOR: on improv.<stage>.direct.<ACTOR> (docs/NETWORK.md,
+   "directing one actor"), the only subject a player's credential (`improv creds --player
+   ACTOR`) may direct on; improv_send's subject is the director's. The node that runs ACTOR's
+   mind answers as for improv_send, and holds the directive to a player's rules: one about
+   another actor, one that cues, or one that sets a property not ACTOR's own is refused
+   (IMPROV_EREFUSED, the stage's reason in improv_error()). A subject the credentials do not
+   allow is IMPROV_EDENIED at once. ACTOR is the name as the scene spells it ("Otto"). */
+IMPROV_API int improv_send_as(improv_client *client, const char *actor, const char *directive);
 
 /* Waits up to timeout_ms for the next event of the stage and writes it, NUL-terminated, as the
    JSON object TRACE.md defines. Returns its length, 0 when none came in time, < 0 on an error
