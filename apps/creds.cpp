@@ -14,6 +14,7 @@
 
 #include "lang/loader.h"
 #include "net/permissions.h"
+#include "net/stage_keys.h"
 #include "report.h"
 
 namespace improv::apps {
@@ -82,6 +83,7 @@ std::optional<net::MindGrant> mind_grant(const std::string& text) {
 }  // namespace
 
 int creds(const CredsOptions& options) {
+  const std::string stage = net::subject_token(options.stage);  // as `improv serve` names it
   SourceSet sources;
   Diagnostics diagnostics;
   auto scene = lang::load_scene(options.files, sources, diagnostics);
@@ -99,7 +101,7 @@ int creds(const CredsOptions& options) {
     }
     grants.minds.push_back(std::move(*grant));
   }
-  auto users = net::stage_users(options.stage, actors, grants);
+  auto users = net::stage_users(stage, actors, grants);
   if (!users) {
     fmt::print(stderr, "error: {}\n", users.error().text);
     return 1;
@@ -124,14 +126,14 @@ int creds(const CredsOptions& options) {
       return 1;
     }
   }
-  const std::filesystem::path account = folder / (options.stage + ".accounts.conf");
-  if (!write_private(account, net::account_config(options.stage, *users, hashes))) return 1;
+  const std::filesystem::path account = folder / (stage + ".accounts.conf");
+  if (!write_private(account, net::account_config(stage, *users, hashes))) return 1;
   fmt::print("{}: the account {} for nats-server (docs/DEPLOY.md)\n", account.string(),
-             net::account_name(options.stage));
+             net::account_name(stage));
   for (std::size_t i = 0; i < users->size(); ++i) {
     const net::StageUser& user = (*users)[i];
-    const std::filesystem::path file = folder / (options.stage + "." + user.role_name + ".creds");
-    if (!write_private(file, net::credentials_text(options.stage, user, passwords[i]))) return 1;
+    const std::filesystem::path file = folder / (stage + "." + user.role_name + ".creds");
+    if (!write_private(file, net::credentials_text(stage, user, passwords[i]))) return 1;
     fmt::print("{}: {}\n", file.string(), user.user);
   }
   return 0;

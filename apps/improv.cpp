@@ -19,6 +19,7 @@
 #include "lang/aliasing.h"
 #include "lang/loader.h"
 #include "net/permissions.h"
+#include "net/stage_keys.h"
 #include "net/stage_node.h"
 #include "plot.h"
 #include "report.h"
@@ -236,9 +237,10 @@ int serve(const ServeCommand& options) {
     if (!wanted) return 1;
     improv::net::NodeOptions node_options;
     node_options.connect.url = options.nats;
-    node_options.stage = options.stage.empty()
-                             ? std::filesystem::path(options.files.front()).stem().string()
-                             : options.stage;
+    // A stage's name as a subject token: "my scene.improv" is the stage my_scene.
+    node_options.stage = improv::net::subject_token(
+        options.stage.empty() ? std::filesystem::path(options.files.front()).stem().string()
+                              : options.stage);
     node_options.connect.name = fmt::format("improv {}", node_options.stage);
     node_options.domain = options.domain;
     if (!options.creds.empty()) {
@@ -327,6 +329,7 @@ int serve(const ServeCommand& options) {
     fmt::print(say, "Improv is running {} without a page (Ctrl-C stops it)\n",
                options.files.front());
   }
+  if (node) fmt::print(say, "  on the stage {} at {}\n", node->name(), options.nats);
   std::fflush(say);
   std::thread waiter([&] {
     int signal = 0;

@@ -125,7 +125,16 @@ std::string cue_subject(std::string_view stage, std::string_view actor) {
 }
 
 std::string events_subject(std::string_view stage, std::string_view actor) {
-  return "improv." + std::string(stage) + ".events." + encode_name(actor);
+  return "improv." + std::string(stage) + ".events." + subject_token(actor);
+}
+
+std::string subject_token(std::string_view name) {
+  if (name.empty()) return "=";
+  std::string out(name);
+  for (char& c : out) {
+    if (!kept(static_cast<unsigned char>(c))) c = '_';
+  }
+  return out;
 }
 
 std::string encode_name(std::string_view name) {

@@ -29,8 +29,13 @@ std::string direct_subject(std::string_view stage);  // improv.<stage>.direct
 std::string direct_subject(std::string_view stage, std::string_view actor);
 // improv.<stage>.cue.<encoded actor>: cues to that actor's mind from minds on other nodes
 std::string cue_subject(std::string_view stage, std::string_view actor);
-// improv.<stage>.events.<encoded actor>
+// improv.<stage>.events.<the actor's subject token>
 std::string events_subject(std::string_view stage, std::string_view actor);
+
+// A name as a subject token the way (docs/NETWORK.md, "Names"): bytes A-Z a-z 0-9 _ - as
+// they are, every other byte `_`; "" is "=" (events about no actor). Many to one: for subjects
+// that may gather several names (an actor's events), and for a stage's name.
+std::string subject_token(std::string_view name);
 
 // Bytes A-Z a-z 0-9 _ - as they are, every other byte =XX (uppercase hexadecimal); "" is "=".
 std::string encode_name(std::string_view name);

@@ -52,6 +52,7 @@ class StageNode {
 
   // The stage's record: its epoch, rate, seed and scene. `joined`: it had begun before.
   const StageRecord& record() const { return record_; }
+  const std::string& name() const { return options_.stage; }  // the stage's
   bool joined() const { return joined_; }
 
   // Plugs into `live` (its stage made with record()'s rate and seed, every mind elsewhere:

@@ -104,12 +104,12 @@ TEST(CClient, ReceivesEveryActorsEventsOrOneActorsAsTraceJson) {
   improv_options_init(&options);
   options.url = url.c_str();
   options.stage = "lobby";
-  options.actor = "Otto the Bold";  // encoded: Otto=20the=20Bold
+  options.actor = "Otto the Bold";  // its events subject: Otto_the_Bold
   ASSERT_EQ(improv_connect_with(&options, &otto.c), 0) << improv_error(otto.c);
   const std::string gregor = R"({"t":0.5,"actor":"Gregor","event":"action.select"})";
   const std::string bold = R"({"t":1,"actor":"Otto the Bold","event":"say","text":"hi"})";
   ASSERT_TRUE(stage.connection().publish("improv.lobby.events.Gregor", gregor));
-  ASSERT_TRUE(stage.connection().publish("improv.lobby.events.Otto=20the=20Bold", bold));
+  ASSERT_TRUE(stage.connection().publish("improv.lobby.events.Otto_the_Bold", bold));
   ASSERT_TRUE(stage.connection().flush());
   char buffer[256];
   ASSERT_EQ(improv_receive(all.c, 2000, buffer, sizeof buffer), static_cast<int>(gregor.size()));
@@ -386,11 +386,17 @@ TEST(CClient, BadArgumentsAreErrorsThatSendNothing) {
   Responder stage(server, "improv.lobby.direct", [](std::string_view) { return "{\"ok\":true}"; });
   EXPECT_EQ(improv_connect(server.url().c_str(), "lobby", nullptr), IMPROV_EARGUMENT);
   EXPECT_NE(std::string(improv_error(nullptr)), "");
-  for (const char* stage_name : {static_cast<const char*>(nullptr), "", "a.b", "a b", "a>"}) {
+  const std::string too_long(65, 'a');
+  for (const char* stage_name : {static_cast<const char*>(nullptr), "", too_long.c_str()}) {
     Client bad;
     EXPECT_EQ(improv_connect(server.url().c_str(), stage_name, &bad.c), IMPROV_EARGUMENT);
     EXPECT_NE(std::string(improv_error(bad.c)).find("stage"), std::string::npos);
   }
+  // A stage's name as `improv serve` spells it in subjects: "lob.by" is the stage lob_by.
+  Responder other(server, "improv.lob_by.direct", [](std::string_view) { return "{\"ok\":true}"; });
+  Client spelled;
+  ASSERT_EQ(improv_connect(server.url().c_str(), "lob.by", &spelled.c), 0);
+  EXPECT_EQ(improv_send(spelled.c, "Otto Nod"), 0) << improv_error(spelled.c);
   Client client;
   ASSERT_EQ(improv_connect(server.url().c_str(), "lobby", &client.c), 0);
   EXPECT_EQ(improv_send(client.c, nullptr), IMPROV_EARGUMENT);

@@ -36,7 +36,15 @@ TEST(NetKeys, StageNamesAreKeyAndSubjectSafe) {
   EXPECT_FALSE(valid_stage_name(std::string(65, 'a')));
   EXPECT_EQ(bucket_name("joke"), "improv_joke");
   EXPECT_EQ(direct_subject("joke"), "improv.joke.direct");
-  EXPECT_EQ(events_subject("joke", "Walk Er"), "improv.joke.events.Walk=20Er");
+  // An actor's events: every byte outside A-Z a-z 0-9 _ - is `_` (the contract); a
+  // directive or cue to one actor names it one to one, as keys do.
+  EXPECT_EQ(events_subject("joke", "Walk Er"), "improv.joke.events.Walk_Er");
+  EXPECT_EQ(events_subject("joke", "Café"), "improv.joke.events.Caf__");
+  EXPECT_EQ(events_subject("joke", ""), "improv.joke.events.=");
+  EXPECT_EQ(direct_subject("joke", "Walk Er"), "improv.joke.direct.Walk=20Er");
+  EXPECT_EQ(cue_subject("joke", "Walk Er"), "improv.joke.cue.Walk=20Er");
+  EXPECT_EQ(subject_token("my scene.v2"), "my_scene_v2");
+  EXPECT_TRUE(valid_stage_name(subject_token("my scene.v2")));
 }
 
 TEST(NetKeys, TheStageRecordReadsBackAsWritten) {

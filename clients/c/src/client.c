@@ -83,12 +83,14 @@ static bool plain_byte(unsigned char c) {
          c == '_';
 }
 
-static bool valid_stage(const char *stage) {
-  size_t n = stage ? strlen(stage) : 0;
-  if (n == 0 || n > MAX_STAGE) return false;
-  for (size_t i = 0; i < n; ++i) {
-    if (!plain_byte((unsigned char)stage[i])) return false;
-  }
+/* A name as a subject token the way a stage's name and an actor's events subject spell it
+   (docs/NETWORK.md, "Names"): plain bytes as they are, every other byte '_'. False when it is
+   empty or does not fit `size`. */
+static bool subject_token(const char *name, char *out, size_t size) {
+  size_t n = name ? strlen(name) : 0;
+  if (n == 0 || n >= size) return false;
+  for (size_t i = 0; i < n; ++i) out[i] = plain_byte((unsigned char)name[i]) ? name[i] : '_';
+  out[n] = '\0';
   return true;
 }
 
@@ -297,14 +299,12 @@ int improv_connect_with(const improv_options *o, improv_client **client) {
     return fail(c, IMPROV_EARGUMENT, "a timeout must be 0 to %d ms", MAX_TIMEOUT_MS);
   }
   if (o->timeout_ms > 0) c->timeout_ms = o->timeout_ms;
-  if (!valid_stage(o->stage)) {
-    return fail(c, IMPROV_EARGUMENT,
-                "a stage's name is 1 to %d letters, digits, '-' and '_' (docs/NETWORK.md)",
+  if (!subject_token(o->stage, c->stage, sizeof c->stage)) {
+    return fail(c, IMPROV_EARGUMENT, "a stage's name is 1 to %d bytes (docs/NETWORK.md)",
                 MAX_STAGE);
   }
-  strcpy(c->stage, o->stage);
-  char actor[3 * MAX_NAME + 1] = ">";
-  if (o->actor && (strlen(o->actor) > MAX_NAME || !encode_name(o->actor, actor, sizeof actor))) {
+  char actor[MAX_NAME + 1] = ">";
+  if (o->actor && (strlen(o->actor) > MAX_NAME || !subject_token(o->actor, actor, sizeof actor))) {
     return fail(c, IMPROV_EARGUMENT, "an actor's name is 1 to %d bytes", MAX_NAME);
   }
   int code = open_connection(c, o);

@@ -58,7 +58,8 @@ enum {
  * you need; every pointer may be NULL. */
 typedef struct improv_options {
   const char *url;              /* "nats://host:port"; NULL: nats://127.0.0.1:4222 */
-  const char *stage;            /* the stage's name: letters, digits, '-' and '_' */
+  const char *stage;            /* the stage's name, 1 to 64 bytes; any byte but a letter, a
+                                   digit, '-' or '_' becomes '_', as improv serve spells it */
   const char *credentials_file; /* a file of `improv creds`, or a NATS .creds file */
   const char *user, *password;  /* or a user and password */
   const char *token;            /* or a token */
