@@ -12,7 +12,7 @@ namespace improv::net {
 namespace {
 
 std::string error_reply(std::string_view why) {
-  return nlohmann::json{{"error", why}}.dump(-1, ' ', false,
+  return nlohmann::json{{"ok", false}, {"error", why}}.dump(-1, ' ', false,
                                              nlohmann::json::error_handler_t::replace);
 }
 

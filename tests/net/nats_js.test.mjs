@@ -294,10 +294,10 @@ test('a malformed, oversized, binary or unknown-actor directive is refused with 
   const mood = await kv.get('actor.Otto.property.mood');
   for (const [what, payload, reason] of refused) {
     const reply = await request(payload);
-    assert.equal(reply.ok, undefined, `${what}: not ok`);
+    assert.equal(reply.ok, false, `${what}: not ok`);
     assert.equal(typeof reply.error, 'string', `${what}: ${JSON.stringify(reply)}`);
     assert.match(reply.error, reason, `${what}: the reason`);
-    assert.deepEqual(Object.keys(reply), ['error'], `${what}: one field`);
+    assert.deepEqual(Object.keys(reply), ['ok', 'error'], `${what}: two fields`);
   }
   // A request without a reply subject is ignored.
   nc.publish(direct, sc.encode('Otto "Wave_right"'));

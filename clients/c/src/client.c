@@ -191,7 +191,8 @@ static bool json_string(const char *s, const char *end, char *out, size_t size) 
   return s < end;
 }
 
-/* The stage's reply to a directive (docs/NETWORK.md): {"ok":true} or {"error":"MESSAGE"}. */
+/* The stage's reply to a directive (docs/NETWORK.md): {"ok":true} or
+   {"ok":false,"error":"MESSAGE"}. */
 static int read_reply(improv_client *client, const char *data, int length) {
   const char *end = data + length;
   /* {"ok":true}, perhaps with more fields after it. */
