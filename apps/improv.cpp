@@ -162,6 +162,8 @@ struct ServeCommand {
   bool bodies = false;        // --bodies: --minds none
   std::string creds;          // a credentials file of `improv creds`; "" for none
   std::string domain;         // the JetStream domain of the stage's bucket (across a leaf link)
+  std::string ca;             // --nats-ca: more authorities to trust for TLS; "" for none
+  std::string cert, key;      // --nats-cert, --nats-key: a client certificate for TLS; "" for none
 };
 
 // The actors whose minds `--minds` asks for ([actor]), or nothing, with the reason on standard
@@ -254,6 +256,7 @@ int serve(const ServeCommand& options) {
       }
       node_options.connect.credentials = std::move(*credentials);
     }
+    node_options.connect.tls = {options.ca, options.cert, options.key};
     node_options.minds = std::find(wanted->begin(), wanted->end(), true) != wanted->end();
     node_options.proposed = {std::chrono::system_clock::now(), options.rate, options.seed,
                              improv::net::scene_digest(sources)};
@@ -261,6 +264,17 @@ int serve(const ServeCommand& options) {
     if (!opened) {
       fmt::print(stderr, "error: cannot join the stage on {}: {}\n", options.nats,
                  improv::net::describe(opened.error()));
+      // A TLS handshake that failed on the server's certificate, with only the system's
+      // authorities to check it against (a hostname mismatch is no matter of authorities).
+      const improv::net::Error& error = opened.error();
+      if (options.ca.empty() && error.text.find("SSL handshake error") != std::string::npos &&
+          error.text.find("certificate") != std::string::npos &&
+          error.text.find("hostname mismatch") == std::string::npos) {
+        fmt::print(stderr,
+                   "note: the server's certificate is not signed by an authority this machine "
+                   "trusts; when your own authority signed it, give its certificate with "
+                   "--nats-ca FILE\n");
+      }
       return 1;
     }
     node = std::move(*opened);
@@ -459,7 +473,8 @@ int main(int argc, char** argv) {
   add_max_errors(serve_command, serve_options.max_errors);
   auto* serve_nats = serve_command->add_option(
       "--nats", serve_options.nats,
-      "Put the stage on this NATS server (nats://HOST:PORT, with JetStream): docs/NETWORK.md");
+      "Put the stage on this NATS server (nats://HOST:PORT, or tls://HOST:PORT for TLS; with "
+      "JetStream): docs/NETWORK.md");
   serve_command
       ->add_option("--stage", serve_options.stage,
                    "With --nats, the stage's name (1 to 64 of A-Z a-z 0-9 _ -; default: the "
@@ -483,6 +498,22 @@ int main(int argc, char** argv) {
       ->add_option("--creds", serve_options.creds,
                    "With --nats, connect as the user of this credentials file of `improv creds`")
       ->needs(serve_nats);
+  serve_command
+      ->add_option("--nats-ca", serve_options.ca,
+                   "With --nats, connect by TLS, trusting the authorities of this file (PEM) "
+                   "as well as the system's to have signed the server's certificate: "
+                   "docs/DEPLOY.md")
+      ->needs(serve_nats);
+  auto* serve_cert = serve_command
+                         ->add_option("--nats-cert", serve_options.cert,
+                                      "With --nats, connect by TLS and show this client "
+                                      "certificate (PEM) to a server that verifies clients")
+                         ->needs(serve_nats);
+  auto* serve_key =
+      serve_command
+          ->add_option("--nats-key", serve_options.key, "With --nats-cert, its private key (PEM)")
+          ->needs(serve_cert);
+  serve_cert->needs(serve_key);
 
   improv::apps::CredsOptions creds_options;
   auto* creds_command = app.add_subcommand(

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <functional>
 #include <string>
+#include <string_view>
 #include <variant>
 
 #include "net/status.h"
@@ -23,10 +24,28 @@ struct CredentialsFile {
 };
 using Credentials = std::variant<std::monostate, UserPassword, Token, CredentialsFile>;
 
+// TLS, for a server with a `tls` block (docs/DEPLOY.md, "Credentials and TLS"). The connection
+// is TLS when a URL is tls:// or a file below is given (then a server without TLS is refused),
+// and also, whatever the URL, when the server requires it (nats.c follows the server). The
+// server's certificate must name the host of the URL and be signed by an authority the system
+// trusts (OpenSSL's default verify paths: /etc/ssl/certs on Debian, or what the SSL_CERT_FILE and
+// SSL_CERT_DIR environment variables name) or by one of ca_file: nats.c adds ca_file's to the
+// system's, it does not replace them.
+struct Tls {
+  std::string ca_file;    // PEM certificates of more authorities to trust; "" for none
+  std::string cert_file;  // this client's certificate (and chain), PEM, for a server that
+                          // verifies clients; "" for none (then key_file is "" too)
+  std::string key_file;   // cert_file's private key, PEM
+};
+
+// Whether `url` (one or several, separated by commas) names a server by tls://.
+bool wants_tls(std::string_view url);
+
 struct ConnectOptions {
   std::string url = "nats://127.0.0.1:4222";  // several may be given, separated by commas
   std::string name;                           // how the server lists this client (may be empty)
   Credentials credentials;
+  Tls tls;
   std::chrono::milliseconds connect_timeout{2000};  // per attempt to reach a server
   // Reconnection: after losing the server, try again at most max_reconnects times in a row
   // (negative: for ever), first after reconnect_wait, then after twice as long each time up to

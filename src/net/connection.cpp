@@ -2,7 +2,10 @@
 
 #include <nats/nats.h>
 
+#include <cerrno>
 #include <charconv>
+#include <cstring>
+#include <fstream>
 #include <memory>
 #include <string>
 #include <type_traits>
@@ -235,7 +238,70 @@ natsStatus set_credentials(natsOptions* options, const Credentials& credentials)
       credentials);
 }
 
+// An error naming `what` (`file`) when that file cannot be opened for reading.
+std::optional<Error> unreadable(const char* what, const std::string& file) {
+  std::ifstream in(file);
+  if (in) return std::nullopt;
+  return Error{ErrorKind::invalid, 0,
+               std::string(what) + " " + file + ": cannot read it: " + std::strerror(errno)};
+}
+
+// A file nats.c refused (not PEM, a key that is not the certificate's): a bad argument.
+Error not_tls(Error error) {
+  error.kind = ErrorKind::invalid;
+  return error;
+}
+
+// Applies `tls` to `options` (with `secure`: TLS for certain); an error, before any connection,
+// when a file cannot be read or is not what it should be.
+Status set_tls(natsOptions* options, const Tls& tls, bool secure) {
+  if (tls.cert_file.empty() != tls.key_file.empty()) {
+    return Error{ErrorKind::invalid, 0,
+                 "a client certificate needs its key, and a key its certificate"};
+  }
+  if (!tls.ca_file.empty()) {
+    if (auto error = unreadable("the CA file", tls.ca_file)) return *error;
+    natsStatus status = natsOptions_LoadCATrustedCertificates(options, tls.ca_file.c_str());
+    if (status != NATS_OK) return not_tls(error_from(status, "the CA file " + tls.ca_file));
+  }
+  if (!tls.cert_file.empty()) {
+    if (auto error = unreadable("the certificate file", tls.cert_file)) return *error;
+    if (auto error = unreadable("the key file", tls.key_file)) return *error;
+    natsStatus status =
+        natsOptions_LoadCertificatesChain(options, tls.cert_file.c_str(), tls.key_file.c_str());
+    if (status != NATS_OK) {
+      return not_tls(
+          error_from(status, "the certificate " + tls.cert_file + " and key " + tls.key_file));
+    }
+  }
+  if (secure) {
+    natsStatus status = natsOptions_SetSecure(options, true);
+    if (status != NATS_OK) return error_from(status, "cannot ask for TLS");
+  }
+  return {};
+}
+
 }  // namespace
+
+bool wants_tls(std::string_view url) {
+  while (!url.empty()) {
+    std::size_t comma = url.find(',');
+    std::string_view one = url.substr(0, comma);
+    while (!one.empty() && one.front() == ' ') one.remove_prefix(1);
+    constexpr std::string_view kScheme = "tls://";
+    if (one.size() >= kScheme.size()) {
+      bool same = true;
+      for (std::size_t i = 0; i < kScheme.size(); ++i) {
+        char c = one[i];
+        if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+        same = same && c == kScheme[i];
+      }
+      if (same) return true;
+    }
+    url = comma == std::string_view::npos ? std::string_view() : url.substr(comma + 1);
+  }
+  return false;
+}
 
 Result<Connection> Connection::connect(ConnectOptions options) {
   auto state = std::make_unique<ConnectionState>();
@@ -254,6 +320,9 @@ Result<Connection> Connection::connect(ConnectOptions options) {
   step(natsOptions_SetURL(n, o.url.c_str()));
   if (!o.name.empty()) step(natsOptions_SetName(n, o.name.c_str()));
   step(set_credentials(n, o.credentials));
+  if (status != NATS_OK) return error_from(status, "bad connection options for " + o.url);
+  const bool secure = wants_tls(o.url) || !o.tls.ca_file.empty() || !o.tls.cert_file.empty();
+  if (Status tls = set_tls(n, o.tls, secure); !tls) return tls.error();
   step(natsOptions_SetTimeout(n, o.connect_timeout.count()));
   step(natsOptions_SetAllowReconnect(n, true));
   step(natsOptions_SetMaxReconnect(n, o.max_reconnects < 0 ? -1 : o.max_reconnects));

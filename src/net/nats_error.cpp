@@ -21,6 +21,7 @@ ErrorKind kind_of(natsStatus status) {
     case NATS_IO_ERROR:
     case NATS_SECURE_CONNECTION_WANTED:
     case NATS_SECURE_CONNECTION_REQUIRED:
+    case NATS_SSL_ERROR:  // a failed TLS handshake: the server's certificate is not trusted, say
     case NATS_DRAINING:
       return ErrorKind::connection;
     case NATS_INVALID_ARG:

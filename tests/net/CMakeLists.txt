@@ -1,13 +1,14 @@
 # The net layer (src/net) against real nats-servers each test starts on a free loopback port
 # (nats_server.h) and stops.
 find_program(NATS_SERVER nats-server PATHS /usr/sbin REQUIRED)
+find_program(OPENSSL openssl REQUIRED)  # tls_test.cpp makes its certificates at test time
 add_executable(improv_net_tests connection_test.cpp key_value_test.cpp watch_queue_test.cpp
                watcher_test.cpp stage_keys_test.cpp replication_test.cpp claims_test.cpp
-               permissions_test.cpp holders_test.cpp leaf_test.cpp)
+               permissions_test.cpp holders_test.cpp leaf_test.cpp tls_test.cpp)
 target_link_libraries(improv_net_tests PRIVATE improv_replication improv_net nlohmann_json::nlohmann_json
                       GTest::gtest_main)
 target_compile_definitions(improv_net_tests PRIVATE NATS_SERVER_BINARY="${NATS_SERVER}"
-  IMPROV_SOURCE_DIR="${PROJECT_SOURCE_DIR}" IMPROV_BINARY="$<TARGET_FILE:improv>")
+  OPENSSL_BINARY="${OPENSSL}" IMPROV_SOURCE_DIR="${PROJECT_SOURCE_DIR}" IMPROV_BINARY="$<TARGET_FILE:improv>")
 add_dependencies(improv_net_tests improv)
 gtest_discover_tests(improv_net_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 30)
 

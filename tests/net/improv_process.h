@@ -1,6 +1,7 @@
 #pragma once
 // An `improv` process for the network tests and benchmarks (`improv serve --nats …`), its
-// standard output thrown away; killed when it goes, so no test leaves one running.
+// standard output thrown away and its standard error, when a path is given, written to that file;
+// killed when it goes, so no test leaves one running.
 //
 // IMPROV_BINARY (a compile definition) is the command's path.
 
@@ -20,7 +21,7 @@ namespace improv::net::testing {
 
 class ImprovProcess {
  public:
-  explicit ImprovProcess(std::vector<std::string> args) {
+  explicit ImprovProcess(std::vector<std::string> args, const std::string& stderr_path = {}) {
     args.insert(args.begin(), IMPROV_BINARY);
     std::vector<char*> argv;
     for (std::string& a : args) argv.push_back(a.data());
@@ -28,6 +29,10 @@ class ImprovProcess {
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
     posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+    if (!stderr_path.empty()) {
+      posix_spawn_file_actions_addopen(&actions, 2, stderr_path.c_str(),
+                                       O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    }
     if (posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), environ) != 0) pid_ = -1;
     posix_spawn_file_actions_destroy(&actions);
   }
