@@ -12,8 +12,8 @@ namespace improv::net {
 namespace {
 
 std::string error_reply(std::string_view why) {
-  return nlohmann::json{{"ok", false}, {"error", why}}.dump(-1, ' ', false,
-                                             nlohmann::json::error_handler_t::replace);
+  return nlohmann::ordered_json{{"ok", false}, {"error", why}}.dump(
+      -1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 const std::string kOk = R"({"ok":true})";

@@ -140,6 +140,19 @@ TEST(CClient, ABufferTooSmallIsAnErrorThatLosesNoEvent) {
   EXPECT_EQ(improv_pending_size(client.c), 0u);
 }
 
+// A tls:// URL insists on TLS: against a server without it the client does not go in the clear.
+TEST(CClient, ATlsUrlToAServerWithoutTlsIsAConnectError) {
+  NatsServer server;
+  std::string url = server.url();
+  url.replace(0, url.find("://"), "tls");
+  Client client;
+  EXPECT_EQ(improv_connect(url.c_str(), "lobby", &client.c), IMPROV_ECONNECT);
+  EXPECT_NE(std::string(improv_error(client.c)).find("Secure"), std::string::npos)
+      << improv_error(client.c);
+  Client plain;
+  EXPECT_EQ(improv_connect(server.url().c_str(), "lobby", &plain.c), 0) << improv_error(plain.c);
+}
+
 TEST(CClient, NoServerIsAConnectErrorWithinItsTimeout) {
   // A port nobody listens on: the server's, after it has gone.
   std::string url;

@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include "json_field.h"
 
@@ -62,6 +63,8 @@ static int fail_nats(improv_client *client, natsStatus status, const char *doing
     case NATS_STALE_CONNECTION:
     case NATS_IO_ERROR:
     case NATS_SECURE_CONNECTION_REQUIRED:
+    case NATS_SECURE_CONNECTION_WANTED: /* tls:// to a server without TLS */
+    case NATS_SSL_ERROR:                /* the server's certificate is not trusted, say */
       return fail(client, IMPROV_ECONNECT, "%s: cannot reach the NATS server: %s", doing, text);
     case NATS_NOT_PERMITTED:
     case NATS_CONNECTION_AUTH_FAILED:
@@ -255,11 +258,25 @@ static bool improv_credentials(const char *path, char *user, char *password, siz
   return ok && user[0] && password[0];
 }
 
+/* Whether any server of the comma-separated URL list is a tls:// one: then the connection must be
+   TLS, or fail (nats.c would otherwise go in plain text to a server that does not ask for TLS). */
+static bool wants_tls(const char *urls) {
+  for (const char *p = urls; *p;) {
+    while (*p == ' ') ++p;
+    if (strncasecmp(p, "tls://", 6) == 0) return true;
+    const char *comma = strchr(p, ',');
+    if (!comma) break;
+    p = comma + 1;
+  }
+  return false;
+}
+
 static int open_connection(improv_client *c, const improv_options *o) {
   natsOptions *options = NULL;
   natsStatus s = natsOptions_Create(&options);
   const char *url = o->url && *o->url ? o->url : "nats://127.0.0.1:4222";
   if (s == NATS_OK) s = natsOptions_SetURL(options, url);
+  if (s == NATS_OK && wants_tls(url)) s = natsOptions_SetSecure(options, true);
   if (s == NATS_OK) s = natsOptions_SetTimeout(options, c->timeout_ms);
   if (s == NATS_OK) s = natsOptions_SetName(options, "improv-client");
   if (s == NATS_OK) s = natsOptions_SetSendAsap(options, true);
@@ -279,11 +296,11 @@ static int open_connection(improv_client *c, const improv_options *o) {
   if (s == NATS_OK) s = natsConnection_Connect(&c->connection, options);
   natsOptions_Destroy(options);
   if (s != NATS_OK) {
-    int code = fail_nats(c, s, "connecting");
-    if (code == IMPROV_ECONNECT) {
-      fail(c, code, "no NATS server answers at %s (is the stage's server running?)", url);
+    if (s == NATS_NO_SERVER) {
+      return fail(c, IMPROV_ECONNECT,
+                  "no NATS server answers at %s (is the stage's server running?)", url);
     }
-    return code;
+    return fail_nats(c, s, "connecting"); /* a server answered, and refused: its words */
   }
   return 0;
 }
