@@ -480,8 +480,8 @@ int main(int argc, char** argv) {
       "JetStream): docs/NETWORK.md");
   serve_command
       ->add_option("--stage", serve_options.stage,
-                   "With --nats, the stage's name (1 to 64 of A-Z a-z 0-9 _ -; default: the "
-                   "first scene file's name without .improv)")
+                   "With --nats, the stage's name, 1 to 64 bytes, any but A-Z a-z 0-9 _ - "
+                   "as _ (default: the first scene file's name without .improv)")
       ->needs(serve_nats);
   auto* serve_minds = serve_command
                           ->add_option("--minds", serve_options.minds,
@@ -525,7 +525,8 @@ int main(int argc, char** argv) {
       "viewer, each --player, each --mind-node (docs/NETWORK.md, \"Security\")");
   creds_command->add_option("files", creds_options.files, "Scene files (.improv)")->required();
   creds_command
-      ->add_option("--stage", creds_options.stage, "The stage's name (1 to 64 of A-Z a-z 0-9 _ -)")
+      ->add_option("--stage", creds_options.stage,
+                   "The stage's name as serve has it (1 to 64 bytes, any but A-Z a-z 0-9 _ - as _)")
       ->required();
   creds_command->add_option("--out", creds_options.out,
                             "The folder to write them to (default: the current one)");

@@ -34,6 +34,7 @@
 #include "net/key_value.h"
 #include "net/outbox.h"
 #include "net/stage_keys.h"
+#include "net/stage_node.h"
 #include "net/watch_queue.h"
 #include "net/watcher.h"
 
@@ -101,11 +102,12 @@ std::optional<Connection> connect(const std::string& url) {
   return std::move(*c);
 }
 
-// The bucket as a stage's node opens it (docs/NETWORK.md: file store, history 1).
+// The bucket as a stage's node opens it (docs/NETWORK.md: file store, history 16).
 std::optional<KeyValue> open_bucket(Connection& connection, const std::string& name) {
   BucketOptions options;
   options.name = name;
   options.storage = improv::net::Storage::file;
+  options.history = improv::net::StageNode::kHistory;
   // Across the leaf the bucket's stream info may not be there at the first try.
   for (int attempt = 0; attempt < 50; ++attempt) {
     auto kv = KeyValue::open(connection, options);
