@@ -62,6 +62,11 @@ add_test(NAME Browser.Page COMMAND ${NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/br
 set_tests_properties(Browser.Page PROPERTIES TIMEOUT 180 ENVIRONMENT
   "IMPROV_SOURCE_DIR=${PROJECT_SOURCE_DIR};IMPROV_BINARY=$<TARGET_FILE:improv>;IMPROV_BINARY_DIR=${PROJECT_BINARY_DIR}")
 
+# The editor grammars (editors/): the TextMate grammar run by vscode-textmate and vscode-oniguruma
+# (web/node_modules) over every .improv file, the Vim syntax file, the VS Code extension's manifest.
+add_test(NAME Editors.Grammar COMMAND ${NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/editors/grammar.test.mjs)
+set_tests_properties(Editors.Grammar PROPERTIES TIMEOUT 60 ENVIRONMENT "IMPROV_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+
 # Improv installed into a temporary prefix and run from another folder (tests/apps).
 add_test(NAME Install.TheInstalledCommandRunsFromAnyFolder
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/apps/install_test.sh ${PROJECT_BINARY_DIR})
