@@ -65,7 +65,9 @@ struct Watcher::State {
       // Stopping wakes this at once; the bound only keeps a lost wake-up from mattering.
       natsStatus status = pull(entry, 1000);
       if (stopping) return;
-      if (status == NATS_TIMEOUT) continue;
+      // A slow consumer lost messages from nats.c's queue and says so once; the ordered
+      // consumer underneath starts again from the last sequence delivered: go on.
+      if (status == NATS_TIMEOUT || status == NATS_SLOW_CONSUMER) continue;
       if (status != NATS_OK) {
         deliver(WatchEnded{error_from(status, "the key-value watch stopped")});
         return;
