@@ -105,4 +105,11 @@ if(NOT IMPROV_FUZZ)
   )
   target_link_libraries(improv_replication PUBLIC improv_net improv_world
                         PRIVATE Threads::Threads nlohmann_json::nlohmann_json fmt::fmt)
+
+  # Speech out: eSpeak NG (Debian's libespeak-ng-dev) behind one small adapter, which no other
+  # layer sees.
+  pkg_check_modules(ESPEAK REQUIRED IMPORTED_TARGET espeak-ng)
+  add_library(improv_speech speech/synthesizer.cpp)
+  target_include_directories(improv_speech PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(improv_speech PRIVATE PkgConfig::ESPEAK Threads::Threads)
 endif()

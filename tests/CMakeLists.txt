@@ -40,6 +40,7 @@ add_subdirectory(anim)
 add_subdirectory(server)
 add_subdirectory(net)
 add_subdirectory(clients)
+add_subdirectory(speech)
 
 # Style is never a review topic: every C and C++ file must be as clang-format (.clang-format) writes it.
 find_program(CLANG_FORMAT clang-format REQUIRED)
