@@ -1,4 +1,4 @@
-// The improv command: check, run and serve scenes.
+// The improv command: check, run and serve scenes, and serve editors (lsp).
 
 #include <fmt/format.h>
 #include <pthread.h>
@@ -18,6 +18,7 @@
 #include "creds.h"
 #include "lang/aliasing.h"
 #include "lang/loader.h"
+#include "lsp.h"
 #include "net/permissions.h"
 #include "net/stage_keys.h"
 #include "net/stage_node.h"
@@ -540,6 +541,11 @@ int main(int argc, char** argv) {
                             "reach the bucket's server across a leaf link (serve --nats-domain)");
   add_max_errors(creds_command, creds_options.max_errors);
 
+  auto* lsp_command = app.add_subcommand(
+      "lsp",
+      "Be a language server for editors (LSP on standard input and output): diagnostics, "
+      "symbols, formatting, definitions, references, rename, hover, completion");
+
   CLI11_PARSE(app, argc, argv);
   int code = 0;
   if (serve_command->parsed()) code = serve(serve_options);
@@ -547,6 +553,7 @@ int main(int argc, char** argv) {
   if (check_command->parsed()) code = check(check_files, check_rate, check_max_errors);
   if (run_command->parsed()) code = run(run_options);
   if (creds_command->parsed()) code = improv::apps::creds(creds_options);
+  if (lsp_command->parsed()) return improv::apps::lsp();
   // What was printed must have gone out: a full disk or a closed standard output is a failure.
   if (code == 0 && (std::fflush(stdout) != 0 || std::ferror(stdout))) {
     fmt::print(stderr, "error: cannot write to standard output: {}\n", std::strerror(errno));

@@ -27,3 +27,8 @@ add_executable(stage_keys_fuzzer stage_keys_fuzzer.cpp ${PROJECT_SOURCE_DIR}/src
 target_link_libraries(stage_keys_fuzzer PRIVATE improv_world nlohmann_json::nlohmann_json)
 target_compile_definitions(stage_keys_fuzzer PRIVATE IMPROV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_options(stage_keys_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+
+# The language server's input: framing, JSON-RPC and every request, as `improv lsp` reads them.
+add_executable(lsp_fuzzer lsp_fuzzer.cpp)
+target_link_libraries(lsp_fuzzer PRIVATE improv_lsp nlohmann_json::nlohmann_json)
+target_link_options(lsp_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)

@@ -22,6 +22,8 @@ add_library(improv_lang
   lang/scene.cpp
   lang/loader.cpp
   lang/aliasing.cpp
+  lang/name_index.cpp
+  lang/formatter.cpp
 )
 target_link_libraries(improv_lang PUBLIC improv_base)
 
@@ -53,6 +55,14 @@ add_library(improv_world
 )
 target_link_libraries(improv_world PUBLIC improv_mind improv_anim Boost::headers)
 target_include_directories(improv_world PUBLIC ${PROJECT_SOURCE_DIR}/include)
+
+# The language server (improv lsp), with no I/O of its own: above the language only.
+add_library(improv_lsp
+  lsp/transport.cpp
+  lsp/server.cpp
+  lsp/keyword_help.cpp
+)
+target_link_libraries(improv_lsp PUBLIC improv_lang PRIVATE nlohmann_json::nlohmann_json)
 
 # The viewer server. What its clients meet — who may connect, what they say and get back, the
 # page's files — holds no socket, so the fuzzers drive it too; the sessions over HTTP and a

@@ -11,6 +11,10 @@ add_executable(improv_tests
   lang/resolver_test.cpp
   lang/opcodes_test.cpp
   lang/malformed_test.cpp
+  lang/name_index_test.cpp
+  lang/formatter_test.cpp
+  lsp/transport_test.cpp
+  lsp/server_test.cpp
   apps/check_test.cpp
   apps/extension_test.cpp
   mind/decision_test.cpp
@@ -27,7 +31,8 @@ add_executable(improv_tests
   signal/interpolant_test.cpp
   signal/noise_test.cpp
 )
-target_link_libraries(improv_tests PRIVATE improv_world nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(improv_tests PRIVATE improv_world improv_lsp nlohmann_json::nlohmann_json
+                      GTest::gtest_main)
 target_compile_definitions(improv_tests PRIVATE
   IMPROV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   IMPROV_BINARY="$<TARGET_FILE:improv>"
@@ -61,6 +66,11 @@ find_program(NODE node REQUIRED)
 add_test(NAME Browser.Page COMMAND ${NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/browser/page.test.mjs)
 set_tests_properties(Browser.Page PROPERTIES TIMEOUT 180 ENVIRONMENT
   "IMPROV_SOURCE_DIR=${PROJECT_SOURCE_DIR};IMPROV_BINARY=$<TARGET_FILE:improv>;IMPROV_BINARY_DIR=${PROJECT_BINARY_DIR}")
+
+# The language server (improv lsp) driven by vscode-jsonrpc (web/node_modules), as an editor does.
+add_test(NAME Lsp.JsonRpc COMMAND ${NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/lsp/lsp.test.mjs)
+set_tests_properties(Lsp.JsonRpc PROPERTIES TIMEOUT 60 ENVIRONMENT
+  "IMPROV_SOURCE_DIR=${PROJECT_SOURCE_DIR};IMPROV_BINARY=$<TARGET_FILE:improv>")
 
 # Improv installed into a temporary prefix and run from another folder (tests/apps).
 add_test(NAME Install.TheInstalledCommandRunsFromAnyFolder

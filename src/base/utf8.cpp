@@ -53,4 +53,26 @@ void append_valid(std::string& out, std::string_view text) {
   }
 }
 
+std::size_t utf16_length(std::string_view text) {
+  std::size_t units = 0;
+  for (std::size_t at = 0; at < text.size();) {
+    std::size_t length = char_length(text, at);
+    units += length == 4 ? 2 : 1;
+    at += length == 0 ? 1 : length;
+  }
+  return units;
+}
+
+std::size_t offset_of_utf16(std::string_view text, std::size_t units) {
+  std::size_t at = 0;
+  for (std::size_t counted = 0; at < text.size();) {
+    std::size_t length = char_length(text, at);
+    std::size_t width = length == 4 ? 2 : 1;
+    if (counted + width > units) break;
+    counted += width;
+    at += length == 0 ? 1 : length;
+  }
+  return at;
+}
+
 }  // namespace improv::utf8

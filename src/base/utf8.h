@@ -22,6 +22,16 @@ std::size_t find_invalid(std::string_view text);
 // by U+FFFD, the replacement character.
 void append_valid(std::string& out, std::string_view text);
 
+// How many UTF-16 code units `text` is (what editors speaking LSP count columns in): one per
+// character below U+10000, two above; a byte that does not start a well-formed character counts
+// as one (it shows as U+FFFD).
+std::size_t utf16_length(std::string_view text);
+
+// The byte offset in `text` of the character that starts `units` UTF-16 code units in; the size
+// of `text` when it is shorter, and the character's start when `units` falls inside a surrogate
+// pair.
+std::size_t offset_of_utf16(std::string_view text, std::size_t units);
+
 // U+FFFD in UTF-8.
 inline constexpr std::string_view kReplacement = "\xEF\xBF\xBD";
 

@@ -32,13 +32,12 @@ void add_prelude(LoadedFiles& loaded, SourceSet& sources, Diagnostics& diagnosti
 
 class FileLoader {
  public:
-  FileLoader(SourceSet& sources, Diagnostics& diagnostics, LoadedFiles& loaded)
-      : sources_(sources), diagnostics_(diagnostics), loaded_(loaded) {}
+  FileLoader(SourceSet& sources, Diagnostics& diagnostics, LoadedFiles& loaded,
+             const FileOverlay* overlay)
+      : sources_(sources), diagnostics_(diagnostics), loaded_(loaded), overlay_(overlay) {}
 
   void load(const fs::path& path, SourcePos included_at) {
-    std::error_code error;
-    fs::path canonical = fs::weakly_canonical(path, error);
-    if (error) canonical = path.lexically_normal();
+    fs::path canonical = canonical_path(path.string());
     for (std::size_t i = 0; i < stack_.size(); ++i) {
       if (stack_[i] != canonical) continue;
       std::string cycle;
@@ -51,7 +50,12 @@ class FileLoader {
     for (const fs::path& done : done_) {
       if (done == canonical) return;
     }
-    std::optional<std::string> text = read_file(path.string(), included_at, diagnostics_);
+    std::optional<std::string> text;
+    if (overlay_) {
+      auto open = overlay_->find(canonical.string());
+      if (open != overlay_->end()) text = open->second;
+    }
+    if (!text) text = read_file(path.string(), included_at, diagnostics_);
     if (!text) return;
     ast::File file = parse_one(path.string(), std::move(*text), sources_, diagnostics_);
     stack_.push_back(canonical);
@@ -68,17 +72,25 @@ class FileLoader {
   SourceSet& sources_;
   Diagnostics& diagnostics_;
   LoadedFiles& loaded_;
+  const FileOverlay* overlay_;
   std::vector<fs::path> stack_;
   std::vector<fs::path> done_;
 };
 
 }  // namespace
 
+std::string canonical_path(const std::string& path) {
+  std::error_code error;
+  fs::path canonical = fs::weakly_canonical(path, error);
+  if (error) canonical = fs::path(path).lexically_normal();
+  return canonical.string();
+}
+
 LoadedFiles parse_files(const std::vector<std::string>& paths, SourceSet& sources,
-                        Diagnostics& diagnostics) {
+                        Diagnostics& diagnostics, const FileOverlay* overlay) {
   LoadedFiles loaded;
   add_prelude(loaded, sources, diagnostics);
-  FileLoader loader(sources, diagnostics, loaded);
+  FileLoader loader(sources, diagnostics, loaded, overlay);
   for (const std::string& path : paths) loader.load(path, SourcePos{});
   return loaded;
 }

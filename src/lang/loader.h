@@ -2,6 +2,7 @@
 // The loader: files on disk (with their includes) to a compiled Scene, reporting every error of
 // every file in one pass.
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,11 +18,20 @@ struct LoadedFiles {
   std::vector<ast::File> files;  // the prelude first, then each file after the files it includes
 };
 
+// Texts that stand in for files on disk (an editor's unsaved buffers), each keyed by its path as
+// canonical_path() gives it.
+using FileOverlay = std::map<std::string, std::string>;
+
+// The key of `path` in a FileOverlay: std::filesystem::weakly_canonical, or the path made
+// lexically normal when that fails.
+std::string canonical_path(const std::string& path);
+
 // Reads, lexes and parses `paths` and everything they include. An `include "x.improv"` is
 // relative to the including file's folder; a file included twice is read once; a cycle of
-// includes is an error at the include that closes it.
+// includes is an error at the include that closes it. A file that `overlay` (optional) holds is
+// read from there instead of from disk.
 LoadedFiles parse_files(const std::vector<std::string>& paths, SourceSet& sources,
-                        Diagnostics& diagnostics);
+                        Diagnostics& diagnostics, const FileOverlay* overlay = nullptr);
 
 // Like parse_files, for scenes given as text (tests, the web page, fuzzing): `texts` are
 // (name, text) pairs; includes are not followed.

@@ -39,5 +39,22 @@ TEST(Utf8, ReplacesEachInvalidByteWithTheReplacementCharacter) {
   EXPECT_EQ(find_invalid(out), std::string_view::npos);
 }
 
+TEST(Utf8, CountsUtf16UnitsAsEditorsDo) {
+  EXPECT_EQ(utf16_length("abc"), 3u);
+  EXPECT_EQ(utf16_length("é“x”"), 4u);  // each below U+10000 is one unit
+  EXPECT_EQ(utf16_length("😀a"), 3u);    // above it, a surrogate pair
+  EXPECT_EQ(utf16_length("a\xFF"
+                         "b"),
+            3u);  // a byte that is no character shows as one U+FFFD
+}
+
+TEST(Utf8, FindsTheByteOfAUtf16Column) {
+  EXPECT_EQ(offset_of_utf16("abc", 2), 2u);
+  EXPECT_EQ(offset_of_utf16("é“x", 2), 5u);  // é is 2 bytes, “ is 3
+  EXPECT_EQ(offset_of_utf16("😀a", 2), 4u);
+  EXPECT_EQ(offset_of_utf16("😀a", 1), 0u);   // inside the pair: the character's start
+  EXPECT_EQ(offset_of_utf16("ab", 10), 2u);  // past the end: the end
+}
+
 }  // namespace
 }  // namespace improv::utf8
