@@ -261,6 +261,22 @@ class Handler {
             {"params", {{"uri", d.uri}, {"version", d.version}, {"diagnostics", list}}}};
   }
 
+  // The publishDiagnostics of every other open document whose scene includes `changed`,
+  // compiled again with its new text.
+  std::vector<json> recompile_includers(const Server::Document& changed) {
+    const std::string path = lang::canonical_path(changed.path);
+    std::vector<json> published;
+    for (auto& [uri, open] : documents_) {
+      if (open.get() == &changed) continue;
+      bool includes = false;
+      for (std::uint32_t id = 0; id < open->sources.size() && !includes; ++id) {
+        includes = id != open->file && lang::canonical_path(open->sources.file(id).path()) == path;
+      }
+      if (includes) published.push_back(compile(*open));
+    }
+    return published;
+  }
+
   Server::Document& document(const json& params) {
     const std::string& uri = params.at("textDocument").at("uri").get_ref<const std::string&>();
     auto found = documents_.find(uri);
@@ -631,6 +647,7 @@ std::vector<std::string> Server::handle(std::string_view body) {
       Document& d = *document;
       documents_[d.uri] = std::move(document);
       out.push_back(dump(handler.compile(d)));
+      for (json& other : handler.recompile_includers(d)) out.push_back(dump(other));
     } else if (method == "textDocument/didChange") {
       Document& d = handler.document(params);
       const json& changes = params.at("contentChanges");
@@ -639,6 +656,7 @@ std::vector<std::string> Server::handle(std::string_view body) {
       d.text = changes.back().at("text").get<std::string>();
       d.version = params.at("textDocument").value("version", d.version);
       out.push_back(dump(handler.compile(d)));
+      for (json& other : handler.recompile_includers(d)) out.push_back(dump(other));
     } else if (method == "textDocument/didClose") {
       auto found = documents_.find(params.at("textDocument").at("uri").get<std::string>());
       if (found != documents_.end()) {

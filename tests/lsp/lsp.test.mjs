@@ -143,11 +143,12 @@ test('a misspelled name is an error at its line and column, with "did you mean"'
 test('an open included file stands in for the one on disk', async () => {
   const gestures = uriOf('gestures.improv');
   const renamed = textOf('gestures.improv').replace('define ACTION "Laugh"', 'define ACTION "Chuckle"');
-  await change(gestures, renamed, 2);
-  const diagnostics = errorsOf(await change(uriOf('joke.improv'), textOf('joke.improv'), 2));
+  // A change to the included file publishes the including one's diagnostics again.
+  const joke = uriOf('joke.improv');
+  const diagnostics = errorsOf(await diagnosticsAfter(joke, () => change(gestures, renamed, 2)));
   assert.ok(diagnostics.some((d) => /"Laugh"/.test(d.message)), JSON.stringify(diagnostics));
-  await change(gestures, textOf('gestures.improv'), 3);
-  assert.deepEqual(errorsOf(await change(uriOf('joke.improv'), textOf('joke.improv'), 3)), []);
+  assert.deepEqual(errorsOf(await diagnosticsAfter(joke, () => change(gestures, textOf('gestures.improv'), 3))), []);
+  assert.deepEqual(errorsOf(await change(joke, textOf('joke.improv'), 3)), []);
 });
 
 test('document symbols are the declarations', async () => {
