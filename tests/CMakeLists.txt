@@ -11,6 +11,10 @@ add_executable(improv_tests
   lang/resolver_test.cpp
   lang/opcodes_test.cpp
   lang/malformed_test.cpp
+  lang/name_index_test.cpp
+  lang/formatter_test.cpp
+  lsp/transport_test.cpp
+  lsp/server_test.cpp
   apps/check_test.cpp
   apps/extension_test.cpp
   mind/decision_test.cpp
@@ -27,7 +31,8 @@ add_executable(improv_tests
   signal/interpolant_test.cpp
   signal/noise_test.cpp
 )
-target_link_libraries(improv_tests PRIVATE improv_world nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(improv_tests PRIVATE improv_world improv_lsp nlohmann_json::nlohmann_json
+                      GTest::gtest_main)
 target_compile_definitions(improv_tests PRIVATE
   IMPROV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   IMPROV_BINARY="$<TARGET_FILE:improv>"
@@ -67,6 +72,10 @@ set_tests_properties(Browser.Page PROPERTIES TIMEOUT 180 ENVIRONMENT
 # (web/node_modules) over every .improv file, the Vim syntax file, the VS Code extension's manifest.
 add_test(NAME Editors.Grammar COMMAND ${NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/editors/grammar.test.mjs)
 set_tests_properties(Editors.Grammar PROPERTIES TIMEOUT 60 ENVIRONMENT "IMPROV_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+# The language server (improv lsp) driven by vscode-jsonrpc (web/node_modules), as an editor does.
+add_test(NAME Lsp.JsonRpc COMMAND ${NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/lsp/lsp.test.mjs)
+set_tests_properties(Lsp.JsonRpc PROPERTIES TIMEOUT 60 ENVIRONMENT
+  "IMPROV_SOURCE_DIR=${PROJECT_SOURCE_DIR};IMPROV_BINARY=$<TARGET_FILE:improv>")
 
 # Improv installed into a temporary prefix and run from another folder (tests/apps).
 add_test(NAME Install.TheInstalledCommandRunsFromAnyFolder
