@@ -194,6 +194,20 @@ std::vector<std::string_view> keywords() {
   return words;
 }
 
+// Whether `word` would read as a keyword (keywords are matched whatever their case), or as a
+// noise or the time in an interpolant (N0…N9, t): such a name must be quoted.
+bool reserved(std::string_view word) {
+  auto lower = [](char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; };
+  for (std::string_view keyword : keywords()) {
+    if (keyword.size() == word.size() &&
+        std::equal(word.begin(), word.end(), keyword.begin(),
+                   [&](char a, char b) { return lower(a) == lower(b); })) {
+      return true;
+    }
+  }
+  return word == "t" || (word.size() == 2 && word[0] == 'N' && word[1] >= '0' && word[1] <= '9');
+}
+
 }  // namespace
 
 // One open document and its last compilation.
@@ -397,7 +411,8 @@ class Handler {
             fmt::format("\"{}\" is built in (the prelude), so it cannot be renamed", site->text)};
       }
       const SourceFile& file = d.sources.file(reference->pos.file);
-      std::string text = !reference->quoted && bare_word(name) ? name : spelled(name);
+      std::string text =
+          !reference->quoted && bare_word(name) && !reserved(name) ? name : spelled(name);
       changes[uri].push_back({{"range", lsp_range(file, reference->pos.line, reference->pos.column,
                                                   reference->end_column)},
                               {"newText", text}});

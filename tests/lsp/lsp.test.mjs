@@ -260,6 +260,27 @@ test('references and rename cover every use of a name', async () => {
   await change(uri, text, 11);
 });
 
+test('a bare name is renamed bare, or quoted when the new name would read as a keyword', async () => {
+  const uri = pathToFileURL(join(examples, 'bare-names-scratch.improv')).href;  // never on disk
+  const text = 'define ACTION Wave { R_UP_ARM 0 0 -40:40 { 0 0 N1 } }\n' +
+    'define GROUP "Hands" of actions { Wave }\n' +
+    'define SCRIPT "Greet" { { Wave } }\n';
+  assert.deepEqual(errorsOf(await open(uri, text)), []);
+  const rename = (newName) => connection.sendRequest('textDocument/rename', {
+    textDocument: { uri }, position: positionOf(text, 'Wave {', { offset: 0 }), newName,
+  });
+  const bare = applyEdits(text, (await rename('Salute')).changes[uri]);
+  assert.equal(bare.split('Salute').length - 1, 3, bare);
+  assert.ok(!bare.includes('"Salute"'), bare);
+  for (const reserved of ['wait', 'Repeat', 'N1', 't']) {
+    const quoted = applyEdits(text, (await rename(reserved)).changes[uri]);
+    assert.equal(quoted.split(`"${reserved}"`).length - 1, 3, quoted);
+    assert.deepEqual(errorsOf(await change(uri, quoted, 2)), [], quoted);
+    await change(uri, text, 3);
+  }
+  await connection.sendNotification('textDocument/didClose', { textDocument: { uri } });
+});
+
 test('hover says what a keyword means, an action\'s parts and a rule\'s factors', async () => {
   const text = textOf('joke.improv');
   const uri = uriOf('joke.improv');
