@@ -1,9 +1,11 @@
 // The whole stage: 10,000 actors, each with three script groups and a humanoid body playing the
-// example gesture library, stepped at 60 Hz on one core.
+// example gesture library, stepped at 60 Hz on one core; and what such a stage costs in memory.
 
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
+#include <malloc.h>
 
+#include <chrono>
 #include <fstream>
 #include <sstream>
 
@@ -51,5 +53,52 @@ void BM_StageStep(benchmark::State& state) {
                                                     benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_StageStep)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
+
+// The heap's bytes in use (malloc's arenas and its own mappings).
+double heap_bytes() {
+  const struct mallinfo2 info = mallinfo2();
+  return static_cast<double>(info.uordblks + info.hblkhd);
+}
+
+// What a stage of N actors (the crowd above) holds: the compiled scene, then the stage with
+// minds only (bodies off), then with bodies too — bytes a actor for each, measured as the heap
+// grew — and how long the stage took to build and start.
+void BM_StageMemory(benchmark::State& state) {
+  const int actors = static_cast<int>(state.range(0));
+  for (auto _ : state) {
+    const std::string text = crowd_scene(actors);
+    improv::SourceSet sources;
+    improv::Diagnostics diagnostics;
+    const double before_scene = heap_bytes();
+    auto scene = improv::lang::load_scene_text({{"crowd.improv", text}}, sources, diagnostics);
+    if (!scene) {
+      state.SkipWithError(diagnostics.render(sources).substr(0, 300).c_str());
+      return;
+    }
+    const double scene_bytes = heap_bytes() - before_scene;
+    double mind_bytes = 0;
+    {
+      const double before = heap_bytes();
+      improv::world::Stage minds(*scene, {60, 1, false});
+      minds.start();
+      minds.step();
+      mind_bytes = heap_bytes() - before;
+    }
+    const double before = heap_bytes();
+    const auto started = std::chrono::steady_clock::now();
+    improv::world::Stage stage(*scene, {60, 1, true});
+    stage.start();
+    stage.step();
+    const double start_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    const double stage_bytes = heap_bytes() - before;
+    state.counters["scene_B_actor"] = scene_bytes / actors;
+    state.counters["mind_B_actor"] = mind_bytes / actors;
+    state.counters["body_B_actor"] = (stage_bytes - mind_bytes) / actors;
+    state.counters["stage_B_actor"] = stage_bytes / actors;
+    state.counters["start_s"] = start_seconds;
+  }
+}
+BENCHMARK(BM_StageMemory)->Arg(10000)->Arg(100000)->Iterations(1)->Unit(benchmark::kSecond);
 
 }  // namespace
