@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <unordered_map>
@@ -460,6 +461,13 @@ std::string string_value(const Token& token) {
     value += raw[i];
   }
   return value;
+}
+
+bool bare_name(std::string_view word) {
+  if (word.empty() || !is_alpha(word.front())) return false;
+  if (!std::all_of(word.begin(), word.end(), is_word_char)) return false;
+  if (word == "t" || (word.size() == 2 && word[0] == 'N' && is_digit(word[1]))) return false;
+  return classify(word) == Keyword::none;
 }
 
 }  // namespace improv::lang

@@ -3,6 +3,7 @@
 // runs to the end of the line.
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "base/diagnostics.h"
@@ -18,5 +19,10 @@ std::vector<Token> lex(const SourceFile& file, std::uint32_t file_id, Diagnostic
 
 // The text of a string token without its quotes, with \" and \\ unescaped.
 std::string string_value(const Token& token);
+
+// Whether `word` may stand for a name unquoted: one word of letters, digits and `_`, not
+// starting with a digit, that is no keyword (in any case), nor N0…N9 or t, which interpolants
+// read as noise and time.
+bool bare_name(std::string_view word);
 
 }  // namespace improv::lang

@@ -18,22 +18,24 @@ std::string number_text(double value) {
   return text;
 }
 
+}  // namespace
+
+std::string quoted(std::string_view text) {
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + '"';
+}
+
+namespace {
+
 class Printer {
  public:
   std::string out;
 
-  void name(const ast::Name& n) {
-    if (!n.quoted) {
-      out += n.text;
-      return;
-    }
-    out += '"';
-    for (char c : n.text) {
-      if (c == '"' || c == '\\') out += '\\';
-      out += c;
-    }
-    out += '"';
-  }
+  void name(const ast::Name& n) { out += n.quoted ? quoted(n.text) : n.text; }
 
   void number(double value) { out += number_text(value); }
 

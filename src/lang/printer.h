@@ -12,5 +12,7 @@ std::string print(const ast::File& file);
 std::string print(const ast::Command& command);
 std::string print(const ast::Condition& condition);
 std::string print(const ast::Expr& expr);
+// A name's text as the language quotes it: in double quotes, `"` and `\` escaped.
+std::string quoted(std::string_view text);
 
 }  // namespace improv::lang

@@ -164,26 +164,6 @@ lang::NameKind first_kind(lang::NameKinds kinds) {
   return lang::NameKind::actor;
 }
 
-std::string spelled(std::string_view text) {
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + '"';
-}
-
-bool bare_word(std::string_view text) {
-  if (text.empty()) return false;
-  if (!((text[0] >= 'a' && text[0] <= 'z') || (text[0] >= 'A' && text[0] <= 'Z') || text[0] == '_'))
-    return false;
-  for (char c : text) {
-    if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_'))
-      return false;
-  }
-  return true;
-}
-
 // Every keyword of the language, for completion.
 std::vector<std::string_view> keywords() {
   std::vector<std::string_view> words;
@@ -192,20 +172,6 @@ std::vector<std::string_view> keywords() {
     if (!text.empty()) words.push_back(text);
   }
   return words;
-}
-
-// Whether `word` would read as a keyword (keywords are matched whatever their case), or as a
-// noise or the time in an interpolant (N0…N9, t): such a name must be quoted.
-bool reserved(std::string_view word) {
-  auto lower = [](char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; };
-  for (std::string_view keyword : keywords()) {
-    if (keyword.size() == word.size() &&
-        std::equal(word.begin(), word.end(), keyword.begin(),
-                   [&](char a, char b) { return lower(a) == lower(b); })) {
-      return true;
-    }
-  }
-  return word == "t" || (word.size() == 2 && word[0] == 'N' && word[1] >= '0' && word[1] <= '9');
 }
 
 }  // namespace
@@ -411,8 +377,7 @@ class Handler {
             fmt::format("\"{}\" is built in (the prelude), so it cannot be renamed", site->text)};
       }
       const SourceFile& file = d.sources.file(reference->pos.file);
-      std::string text =
-          !reference->quoted && bare_word(name) && !reserved(name) ? name : spelled(name);
+      std::string text = !reference->quoted && lang::bare_name(name) ? name : lang::quoted(name);
       changes[uri].push_back({{"range", lsp_range(file, reference->pos.line, reference->pos.column,
                                                   reference->end_column)},
                               {"newText", text}});
@@ -451,7 +416,7 @@ class Handler {
       for (const ast::GroupDecl& group : file.groups) {
         if (!same(group.name)) continue;
         std::vector<std::string> members;
-        for (const ast::Name& member : group.members) members.push_back(spelled(member.text));
+        for (const ast::Name& member : group.members) members.push_back(lang::quoted(member.text));
         out += fmt::format("\n\nof {}: {}",
                            group.kind == ast::GroupKind::actions ? "actions" : "scripts",
                            fmt::join(members, " "));
@@ -471,13 +436,13 @@ class Handler {
       std::vector<const lang::NameSite*> declarations = d.index.declarations_of(*site);
       std::string text;
       if (declarations.empty()) {
-        text = fmt::format("{} (not declared)", spelled(site->text));
+        text = fmt::format("{} (not declared)", lang::quoted(site->text));
       } else {
         const lang::NameSite& declaration = *declarations.front();
         const std::string& path = d.sources.file(declaration.pos.file).path();
         text = fmt::format("**{}** {} — {}:{}", lang::name_kind_text(first_kind(declaration.kinds)),
-                           spelled(site->text), std::filesystem::path(path).filename().string(),
-                           declaration.pos.line);
+                           lang::quoted(site->text),
+                           std::filesystem::path(path).filename().string(), declaration.pos.line);
         if (declarations.size() > 1) text += fmt::format(" (and {} more)", declarations.size() - 1);
         text += describe(d, declaration);
       }
@@ -545,7 +510,7 @@ class Handler {
       items.push_back({{"label", site->text},
                        {"kind", completion_kind(kind)},
                        {"detail", std::string(lang::name_kind_text(kind))},
-                       {"insertText", in_quotes ? site->text : spelled(site->text)}});
+                       {"insertText", in_quotes ? site->text : lang::quoted(site->text)}});
     }
     if (wanted == lang::kAnyKind && !in_quotes) {
       for (std::string_view keyword : keywords()) {

@@ -171,3 +171,18 @@ TEST(Lexer, ANameOrTextMustBeUtf8) {
 
 }  // namespace
 }  // namespace improv::lang
+
+namespace improv::lang {
+namespace {
+
+TEST(Lexer, ANameMayStandBareOnlyWhenNoKeywordNoiseOrTimeReadsTheSame) {
+  EXPECT_TRUE(bare_name("Wave"));
+  EXPECT_TRUE(bare_name("Talk_Gesture1"));
+  for (const char* word :
+       {"", "1st", "Walk To", "mood.level", "Café", "wait", "Repeat", "N1", "t"}) {
+    EXPECT_FALSE(bare_name(word)) << word;
+  }
+}
+
+}  // namespace
+}  // namespace improv::lang
