@@ -18,6 +18,7 @@
 #include "creds.h"
 #include "lang/aliasing.h"
 #include "lang/loader.h"
+#include "live_reload.h"
 #include "lsp.h"
 #include "net/permissions.h"
 #include "net/stage_keys.h"
@@ -155,6 +156,7 @@ struct ServeCommand {
   double rate = 60;
   int max_errors = improv::apps::kDefaultMaxErrors;
   bool no_page = false;  // no HTTP server: a headless stage (with --trace, --seconds)
+  bool no_reload = false;  // --no-reload: the scene's files are not watched
   double seconds = improv::world::LiveStage::kForever;
   std::string trace;  // "" for none, "-" for standard output
   bool dofs = false;
@@ -205,17 +207,22 @@ class LiveTrace final : public improv::world::LiveStage::Adapter {
 };
 
 int serve(const ServeCommand& options) {
-  improv::SourceSet sources;
+  // The scene, its files and its stage live on the heap: a live reload replaces them.
+  improv::apps::LoadedStage loaded;
+  loaded.sources = std::make_unique<improv::SourceSet>();
+  improv::SourceSet& sources = *loaded.sources;
   improv::Diagnostics diagnostics;
-  auto scene = improv::lang::load_scene(options.files, sources, diagnostics);
-  if (scene) improv::lang::warn_signals_faster_than_steps(*scene, options.rate, diagnostics);
+  auto first = improv::lang::load_scene(options.files, sources, diagnostics);
+  if (first) improv::lang::warn_signals_faster_than_steps(*first, options.rate, diagnostics);
   std::fputs(diagnostics.render(sources, improv::apps::render_limits(options.max_errors)).c_str(),
              stderr);
-  if (!scene) {
+  if (!first) {
     fmt::print(stderr, "{} error{}\n", diagnostics.error_count(),
                diagnostics.error_count() == 1 ? "" : "s");
     return 1;
   }
+  loaded.scene = std::make_unique<improv::lang::Scene>(std::move(*first));
+  improv::lang::Scene* scene = loaded.scene.get();
   // Ctrl-C and SIGTERM stop the server cleanly: a thread waits for them (a signal handler may
   // not touch the server itself).
   sigset_t signals;
@@ -289,7 +296,8 @@ int serve(const ServeCommand& options) {
     stage_options.seed = node->record().seed;
     stage_options.minds_here.assign(scene->actors.size(), false);  // attach() claims them
   }
-  improv::world::Stage stage(*scene, stage_options);
+  loaded.stage = std::make_unique<improv::world::Stage>(*scene, stage_options);
+  improv::world::Stage& stage = *loaded.stage;  // until a live reload replaces it
   improv::world::LiveStage live(stage, *scene);
   if (node) {
     if (improv::net::Status attached = node->attach(live, *wanted); !attached) {
@@ -345,6 +353,15 @@ int serve(const ServeCommand& options) {
                options.files.front());
   }
   if (node) fmt::print(say, "  on the stage {} at {}\n", node->name(), options.nats);
+  std::unique_ptr<improv::apps::LiveReload> reload;
+  if (!options.no_reload && !node) {
+    reload = std::make_unique<improv::apps::LiveReload>(live, options.files, std::move(loaded),
+                                                        stage_options, server.get(),
+                                                        options.max_errors, say);
+    if (reload->watch()) fmt::print(say, "  reloading the scene when its files are saved\n");
+  } else if (!options.no_reload) {
+    fmt::print(say, "  (live reload is not yet available on a NATS stage)\n");
+  }
   std::fflush(say);
   std::thread waiter([&] {
     int signal = 0;
@@ -355,6 +372,7 @@ int serve(const ServeCommand& options) {
   pthread_kill(waiter.native_handle(), SIGTERM);  // if run() ended otherwise, end the waiter
   waiter.join();
   server.reset();
+  reload.reset();  // the stage the server showed, when a reload made it
   if (node && node->dropped_writes() > 0) {
     fmt::print(stderr,
                "warning: {} writes to the stage's bucket were dropped: the NATS server did not "
@@ -461,6 +479,8 @@ int main(int argc, char** argv) {
   add_rate(serve_command, serve_options.rate);
   serve_command->add_flag("--no-page", serve_options.no_page,
                           "Serve no page: run the stage headless (with --trace, --seconds)");
+  serve_command->add_flag("--no-reload", serve_options.no_reload,
+                          "Do not reload the scene when its files are saved");
   serve_command
       ->add_option("--seconds", serve_options.seconds,
                    "Stop cleanly after this many stage seconds, 0 to 1000000 (default: run "

@@ -23,6 +23,7 @@ add_library(improv_lang
   lang/loader.cpp
   lang/aliasing.cpp
   lang/name_index.cpp
+  lang/renaming.cpp
   lang/formatter.cpp
 )
 target_link_libraries(improv_lang PUBLIC improv_base)
@@ -77,7 +78,7 @@ add_library(improv_server_core
 )
 target_link_libraries(improv_server_core PUBLIC improv_world Boost::headers nlohmann_json::nlohmann_json)
 if(NOT IMPROV_FUZZ)
-  add_library(improv_server server/viewer_server.cpp)
+  add_library(improv_server server/viewer_server.cpp server/file_watcher.cpp)
   target_link_libraries(improv_server PUBLIC improv_server_core PRIVATE Threads::Threads)
 endif()
 

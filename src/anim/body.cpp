@@ -13,6 +13,9 @@
 
 #include "anim/body.h"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <memory>
 
 #include "anim/action_library.h"
@@ -41,6 +44,17 @@ std::shared_ptr<const ActionLibrary> library_for(const lang::Scene& scene, lang:
   if (like && (*like)->fits(scene, actor)) return *like;
   return std::make_shared<const ActionLibrary>(scene, actor, like ? like->get() : nullptr);
 }
+// The composite `t` seconds into a reload's ease: from the old body's towards this one's,
+// smoothly (3s² - 2s³).
+void ease_from_reload(BodyState& body, double t) {
+  const double s = std::clamp((t - body.eased_start) / Body::kReloadEase, 0.0, 1.0);
+  const float w = static_cast<float>(s * s * (3 - 2 * s));
+  for (std::size_t d = 0; d < body.value.size(); ++d) {
+    const float from = body.eased_from[d];
+    if (!std::isnan(from)) body.value[d] = from + (body.value[d] - from) * w;
+  }
+}
+
 }  // namespace
 
 Body::Body(const lang::Scene& scene, lang::Id actor, std::uint64_t seed, const Body* like)
@@ -49,6 +63,46 @@ Body::Body(const lang::Scene& scene, lang::Id actor, std::uint64_t seed, const B
           scene.actors.at(actor).position)) {
   start_at_rest(*state_->library, state_->body);
   step(0, {});
+}
+
+void Body::carry_over(const Body& old, const lang::Renaming& names, double t) {
+  const ActionLibrary& library = *state_->library;
+  const ActionLibrary& was = *old.state_->library;
+  BodyState& body = state_->body;
+  const BodyState& before = old.state_->body;
+  // The root moves on as it did; what drives it is the same action's slot here, if it is kept.
+  auto slot_here = [&](std::uint32_t slot) {
+    return slot == kNone ? kNone : library.slot(names.action(was.actions[slot].action));
+  };
+  body.motion = before.motion;
+  body.motion.traveller = slot_here(before.motion.traveller);
+  body.motion.turner = slot_here(before.motion.turner);
+  if (before.motion.traveller != kNone && body.motion.traveller == kNone) body.motion.stop_travelling(t);
+  if (before.motion.turner != kNone && body.motion.turner == kNone) body.motion.stop_turning(t);
+  // A group led by the same action as before ends when it would have (an arrival, a `lasts`).
+  for (std::size_t g = 0; g < body.groups.size(); ++g) {
+    GroupState& group = body.groups[g];
+    if (group.leader == kNone) continue;
+    const lang::Id action = library.actions[group.leader].action;
+    for (const GroupState& other : before.groups) {
+      if (other.leader != kNone && names.action(was.actions[other.leader].action) == action) {
+        group.end_time = other.end_time;
+      }
+    }
+  }
+  body.eased_from.assign(body.value.size(), std::numeric_limits<float>::quiet_NaN());
+  for (std::size_t d = 0; d < body.value.size(); ++d) {
+    const std::string_view name = library.skeleton->dof_name(d);
+    if (d < before.value.size() && was.skeleton->dof_name(d) == name) {  // the usual case
+      body.eased_from[d] = before.value[d];
+      continue;
+    }
+    for (std::size_t e = 0; e < before.value.size(); ++e) {
+      if (was.skeleton->dof_name(e) == name) body.eased_from[d] = before.value[e];
+    }
+  }
+  body.eased_start = t;
+  body.eased_until = t + kReloadEase;
 }
 
 Body::~Body() = default;
@@ -88,6 +142,7 @@ void Body::step(double t, PropertyReader properties) {
   clock_pass(library, body, t);
   sample_pass(library, body);
   composite_pass(library, body, properties);  // samples each action's channels as it sums them
+  if (t < body.eased_until) ease_from_reload(body, t);
   kinematics_pass(library, body);
   // World matrices are for viewers: computed when asked for (part_matrices), not every step.
   body.matrices_time = -1;

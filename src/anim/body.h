@@ -13,6 +13,7 @@
 #include <span>
 #include <string_view>
 
+#include "lang/renaming.h"
 #include "lang/scene.h"
 
 namespace improv::anim {
@@ -111,6 +112,14 @@ class Body {
   // too, which never saw the selection that began it.
   InstanceRecord instance(lang::Id action) const;
   void take_on(lang::Id action, const InstanceRecord& instance);
+
+  // For the body of the same actor in a scene reloaded while the stage runs, once it has been
+  // given the old selections and their instances (docs/ARCHITECTURE.md, "Live reload"): it
+  // stands and moves where `old` (of names.from()) does at stage time `t` — its walk, turn and
+  // steering go on — and for kReloadEase seconds from `t` its pose eases from the old one's to
+  // its own, DOF by DOF of the same name, so that nothing jumps. Allocates.
+  void carry_over(const Body& old, const lang::Renaming& names, double t);
+  static constexpr double kReloadEase = 0.5;  // seconds
 
   // Where the actor stands (the root's ground position, metres) and which way it faces
   // (radians about +y; 0 faces +z).

@@ -98,6 +98,11 @@ struct BodyState {
   Array<std::uint8_t> solved{&arena};  // its rotation came from IK this step
   Array<float> matrices{&arena};       // world matrices, 16 a part (world_pass.h)
 
+  // A reload's ease (Body::carry_over): until eased_until, the composite eases from
+  // eased_from (per DOF; NaN where the old body had no such DOF) from time eased_start on.
+  Array<float> eased_from{&arena};
+  double eased_start = 0, eased_until = -1;
+
   std::uint32_t done_count = 0;  // how often an action has become done
   double time = 0;               // of the last step
   double matrices_time = -1;     // the time `matrices` are for

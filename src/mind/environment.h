@@ -11,6 +11,7 @@
 #include <variant>
 #include <vector>
 
+#include "lang/renaming.h"
 #include "lang/scene.h"
 
 namespace improv::mind {
@@ -169,9 +170,15 @@ struct Event {
     Id prop = kNoId;
   };
 
+  // The scene was reloaded while the stage ran (about no actor): what it added and removed.
+  struct SceneReload {
+    std::span<const lang::Renaming::Declaration> added, removed;
+  };
+
   Id actor = kNoId;
   std::variant<ScriptStart, ScriptStop, ActionSelect, ActionRelease, ActionDone, Choice,
-               PropertySet, Cue, Say, Warning, WidgetShow, WidgetHide, Steer, Take, Drop>
+               PropertySet, Cue, Say, Warning, WidgetShow, WidgetHide, Steer, Take, Drop,
+               SceneReload>
       what;
 };
 

@@ -121,6 +121,101 @@ void Mind::forget() {
   looping_ = was_looping_ = false;
 }
 
+namespace {
+
+// Whether two clauses are the same commands, kind for kind: then a hold that one's commands made
+// is the other's at the same place.
+bool same_shape(const lang::Scene& a, const lang::Clause& x, const lang::Scene& b,
+                const lang::Clause& y) {
+  if (x.count != y.count) return false;
+  for (std::uint32_t i = 0; i < x.count; ++i) {
+    if (a.commands[x.first + i].what.index() != b.commands[y.first + i].what.index()) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+void Mind::carry_over(Environment& env, const Mind& old, const lang::Renaming& names) {
+  const lang::Scene& was = names.from();
+  random_ = old.random_;
+  for (Id g = 0; g < old.selected_.size(); ++g) {
+    const Id group = names.group(g);
+    if (group != kNoId && old.selected_[g] != kNoId) selected_[group] = names.action(old.selected_[g]);
+  }
+  for (const Timer& t : old.timers_) {
+    const Id group = names.group(t.group);
+    const Id what = t.kind == Timer::Kind::rest_action ? names.action(t.what) : names.script(t.what);
+    if (group != kNoId && what != kNoId) timers_.push_back({t.kind, t.time, group, what});
+  }
+  for (Symbol label : old.widgets_) widgets_.push_back(names.symbol(label));
+  // A prop that runs nothing (start_groups) goes on running nothing.
+  const lang::Actor& actor = scene_.actors[actor_];
+  const bool runs = !actor.prop || actor.explicit_groups;
+  for (Runner& runner : runners_) {
+    const Runner* before = nullptr;
+    for (const Runner& r : old.runners_) {
+      if (names.group(r.group) == runner.group) before = &r;
+    }
+    const Id script = before && before->script != kNoId ? names.script(before->script) : kNoId;
+    const lang::Group& group = scene_.groups[runner.group];
+    if (script == kNoId) {
+      // Idle before and still: it stays idle; else (its script is gone, or the group is new)
+      // it starts as at time 0.
+      const bool idle = before && before->script == kNoId;
+      if (!idle && runs && !group.implicit && !group.members.empty()) {
+        start_script(env, runner, group.members.front(), {}, kNoId);
+      }
+      continue;
+    }
+    const std::vector<lang::Clause>& clauses = scene_.scripts[script].clauses;
+    const lang::ObjectRef it = names.object(before->it);
+    if (before->clause >= clauses.size()) {
+      start_script(env, runner, script, it, kNoId);
+      continue;
+    }
+    runner.script = script;
+    runner.generation = before->generation;
+    runner.clause = before->clause;
+    runner.it = it;
+    runner.repeat = before->repeat;
+    runner.clear_holds();
+    const lang::Clause& now = clauses[runner.clause];
+    const lang::Clause& then = was.scripts[before->script].clauses[before->clause];
+    runner.entered = before->entered && same_shape(was, then, scene_, now);
+    if (!runner.entered) continue;  // entered at the next step
+    // The clause's holds, each moved to the command of the new clause that stands where its
+    // own did; one whose command cannot be found (a wait in an `otherwise`) is let go.
+    for (const Hold& hold : before->holds) {
+      Hold moved = hold;
+      if (hold.speech != kNoId) moved.speech = names.script(hold.speech);
+      if (hold.take != kNoId) moved.take = names.actor(hold.take);
+      bool found = hold.condition == kNoId && hold.take == kNoId;
+      for (std::uint32_t i = 0; i < then.count && !found; ++i) {
+        const auto& a = was.commands[then.first + i].what;
+        const auto& b = scene_.commands[now.first + i].what;
+        if (const auto* w = std::get_if<lang::Command::HoldUntil>(&a);
+            w && hold.condition != kNoId && w->condition == hold.condition) {
+          moved.condition = std::get<lang::Command::HoldUntil>(b).condition;
+          found = true;
+        }
+        if (const auto* t = std::get_if<lang::Command::Take>(&a);
+            t && hold.take != kNoId && t->otherwise_first == hold.otherwise_first) {
+          moved.otherwise_first = std::get<lang::Command::Take>(b).otherwise_first;
+          moved.otherwise_count = std::get<lang::Command::Take>(b).otherwise_count;
+          found = true;
+        }
+      }
+      if ((hold.speech != kNoId && moved.speech == kNoId) || (hold.take != kNoId && moved.take == kNoId)) {
+        found = false;
+      }
+      if (!found) continue;
+      runner.add_hold(moved);
+      if (moved.answer == Hold::Answer::refused) runner.refused = true;
+    }
+  }
+}
+
 void Mind::step(Environment& env) {
   double now = env.time();
   for (std::size_t i = 0; i < timers_.size();) {

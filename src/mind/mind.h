@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "base/random.h"
+#include "lang/renaming.h"
 #include "mind/environment.h"
 #include "mind/evaluator.h"
 
@@ -31,6 +32,14 @@ class Mind {
   // The mind stops running here (another node runs it now): every group idles, every timer and
   // widget is forgotten, as if it had never run.
   void forget();
+  // Instead of starting, for the mind of the same actor in a scene reloaded while the stage runs
+  // (docs/ARCHITECTURE.md, "Live reload"), once the stage holds the old blackboard's state:
+  // it goes on where `old` (of names.from()) was. A group's script that kept its name goes on
+  // at the clause it was in: a clause of the same commands keeps its waits and is not entered
+  // again, a changed one is entered afresh, and past the script's new end the script starts
+  // again. A group whose script is gone, and a new group, start their first script. Timers
+  // (`for N seconds`, speech), widgets, the random generator and the last selections go on.
+  void carry_over(Environment& env, const Mind& old, const lang::Renaming& names);
 
   // One update cycle: timers that fall due, then every group's script advances.
   void step(Environment& env);

@@ -73,6 +73,12 @@ std::optional<Seat> Access::seat(std::string_view token) const {
   return found;
 }
 
+void Access::rename(const lang::Renaming& names) {
+  for (auto& [token, seat] : tokens_) {
+    if (seat.actor != lang::kNoId) seat.actor = names.actor(seat.actor);
+  }
+}
+
 bool Access::host_allowed(std::string_view host) const {
   std::string name = lower(host_name(host));
   if (name.empty()) return false;

@@ -14,6 +14,7 @@
 #include <string_view>
 #include <vector>
 
+#include "lang/renaming.h"
 #include "lang/scene.h"
 
 namespace improv::server {
@@ -39,6 +40,10 @@ class Access {
   std::string issue(Seat seat);
   // The seat of `token`, or nothing (compared in constant time).
   std::optional<Seat> seat(std::string_view token) const;
+
+  // Every player's token directs `names`' actor of the same name from now on (a scene
+  // reloaded: LiveStage::replace), or nobody when it is gone.
+  void rename(const lang::Renaming& names);
 
   // Whether a request's Host header (`127.0.0.1:8080`, `[::1]:8080`, `studio.local`) names
   // this server: an IP address, `localhost`, this machine's name, or one of `hosts`. A DNS

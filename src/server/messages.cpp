@@ -52,6 +52,13 @@ std::string Messages::handle(Client& client, std::string_view text) {
   return direct(client, text);
 }
 
+void Messages::rejoin(Client& client, const lang::Renaming& names) {
+  if (client.seat.actor != lang::kNoId) client.seat.actor = names.actor(client.seat.actor);
+  if (client.inspected != lang::kNoId) client.inspected = names.actor(client.inspected);
+  if (client.seated && client.seat.actor == lang::kNoId) client.seated = false;
+  if (client.seated) ++seated_[client.seat.actor];
+}
+
 void Messages::leave(Client& client) {
   if (client.seated) --seated_[client.seat.actor];
   client = Client{};

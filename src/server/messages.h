@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "base/source.h"
+#include "lang/renaming.h"
 #include "server/access.h"
 #include "world/directives.h"
 #include "world/stage.h"
@@ -43,6 +44,9 @@ class Messages {
   std::string handle(Client& client, std::string_view text);
   // `client` has gone: a seat it asked for is free again.
   void leave(Client& client);
+  // `client`, of the stage before a reload, is a client of this one: its seat and inspected
+  // actor as `names` finds them here (a player whose actor is gone directs nobody).
+  void rejoin(Client& client, const lang::Renaming& names);
 
  private:
   std::string direct(const Client& client, std::string_view text);

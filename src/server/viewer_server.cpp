@@ -10,6 +10,7 @@
 #include <cstring>
 #include <deque>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 
 #include "server/inspector.h"
@@ -92,8 +93,9 @@ struct ViewerServer::Impl : world::Observer {
       ws_.async_accept(request, [self = shared_from_this()](beast::error_code error) {
         if (error) return;
         self->server_.sessions.insert(self);
-        self->send(self->server_.messages.hello(self->client_));
+        self->send(self->server_.messages->hello(self->client_));
         self->send(self->server_.widgets_message());  // one message, however many
+        if (!self->server_.errors.empty()) self->send(self->server_.errors_message());
         self->read();
       });
     }
@@ -122,7 +124,7 @@ struct ViewerServer::Impl : world::Observer {
     void close() {
       if (closed_) return;
       closed_ = true;
-      server_.messages.leave(client_);
+      server_.messages->leave(client_);
       server_.sessions.erase(shared_from_this());
       beast::error_code ignored;
       beast::get_lowest_layer(ws_).socket().close(ignored);
@@ -130,6 +132,13 @@ struct ViewerServer::Impl : world::Observer {
 
     // The actor this client inspects, or kNoId.
     lang::Id inspected() const { return client_.inspected; }
+
+    // The scene was reloaded: the client's seat there, and the new scene's hello.
+    void rejoin(const lang::Renaming& names) {
+      server_.messages->rejoin(client_, names);
+      send(server_.messages->hello(client_));
+      send(server_.widgets_message());
+    }
 
    private:
     void write() {
@@ -157,7 +166,7 @@ struct ViewerServer::Impl : world::Observer {
         if (!self->ws_.got_text()) {
           self->send(error_message("send directives as text messages"));
         } else {
-          self->send(self->server_.messages.handle(self->client_, text));
+          self->send(self->server_.messages->handle(self->client_, text));
         }
         self->read();
       });
@@ -216,7 +225,7 @@ struct ViewerServer::Impl : world::Observer {
         if (!seat) return reply(request, http::status::forbidden, kNeedsToken);
         Client client;
         client.seat = *seat;
-        return reply(request, http::status::ok, server_.messages.hello(client), "application/json");
+        return reply(request, http::status::ok, server_.messages->hello(client), "application/json");
       }
       auto file = server_.files.resolve(target);
       auto bytes = file ? WebFiles::read(*file) : std::nullopt;
@@ -252,9 +261,10 @@ struct ViewerServer::Impl : world::Observer {
 
   Impl(world::LiveStage& live, ServeOptions serve_options)
       : live(live),
-        stage(live.stage()),
+        stage(&live.stage()),
+        scene(&live.scene()),
         options(std::move(serve_options)),
-        messages(stage, live.scene(), live.directives(), options.sources),
+        messages(std::make_unique<Messages>(*stage, *scene, live.directives(), options.sources)),
         access(options.hosts, options.origins),
         files(options.web_root),
         acceptor(live.io()),
@@ -264,7 +274,7 @@ struct ViewerServer::Impl : world::Observer {
     acceptor.set_option(asio::socket_base::reuse_address(true));
     acceptor.bind(endpoint);
     acceptor.listen();
-    stage.observe(this);
+    stage->observe(this);
     tokens.director = access.issue({Role::director, lang::kNoId});
     tokens.viewer = access.issue({Role::viewer, lang::kNoId});
     for (lang::Id actor : options.players) {
@@ -275,12 +285,54 @@ struct ViewerServer::Impl : world::Observer {
 
   // After the steps of a tick: one pose frame for every page, and the inspections when due.
   void stepped() {
-    write_pose_frame(stage, frame);
+    write_pose_frame(*stage, frame);
     broadcast(std::make_shared<const std::string>(frame), true);
-    if (stage.time() >= next_inspect) {
-      next_inspect = stage.time() + 1 / std::max(1e-3, options.inspect_rate);
+    if (stage->time() >= next_inspect) {
+      next_inspect = stage->time() + 1 / std::max(1e-3, options.inspect_rate);
       send_inspections();
     }
+  }
+
+  // The live stage runs a reloaded scene's stage (which observes for this already: Stage::
+  // take_over): every client, seat, token and showing widget is moved to it by name, and every
+  // page gets the new scene's hello, with no errors to show.
+  void reloaded() {
+    lang::Renaming names(*scene, live.scene());
+    stage = &live.stage();
+    scene = &live.scene();
+    options.sources = sources;
+    messages = std::make_unique<Messages>(*stage, *scene, live.directives(), options.sources);
+    access.rename(names);
+    for (lang::Id& actor : options.players) actor = names.actor(actor);
+    std::map<std::string, std::uint64_t> kept;
+    for (const auto& [key, order] : widget_order) {
+      const std::size_t cut = key.find('\n');
+      const lang::Id actor = names.actor(static_cast<lang::Id>(std::stoul(key.substr(0, cut))));
+      if (actor == lang::kNoId) {
+        widgets.erase(order);
+      } else {
+        kept[std::to_string(actor) + key.substr(cut)] = order;
+      }
+    }
+    widget_order = std::move(kept);
+    errors.clear();
+    std::vector<std::shared_ptr<Session>> all(sessions.begin(), sessions.end());
+    for (auto& session : all) {
+      session->rejoin(names);
+      session->send(errors_message());
+    }
+  }
+
+  // `{"type":"scene.errors","text":…}`: what keeps the scene's files from loading now ("" when
+  // nothing does), rendered as `improv check` renders it.
+  std::string errors_message() const {
+    return nlohmann::json{{"type", "scene.errors"}, {"text", errors}}.dump(
+        -1, ' ', false, nlohmann::json::error_handler_t::replace);
+  }
+
+  void show_errors(std::string text) {
+    errors = std::move(text);
+    broadcast(std::make_shared<const std::string>(errors_message()), false);
   }
 
   void stopping() {
@@ -301,7 +353,7 @@ struct ViewerServer::Impl : world::Observer {
       auto& message = made[actor];
       if (!message) {
         message =
-            std::make_shared<const std::string>(inspect_message(stage, actor, options.sources));
+            std::make_shared<const std::string>(inspect_message(*stage, actor, options.sources));
       }
       session->send(message, false);
     }
@@ -367,9 +419,12 @@ struct ViewerServer::Impl : world::Observer {
   }
 
   world::LiveStage& live;
-  world::Stage& stage;
+  world::Stage* stage;
+  lang::Scene* scene;
   ServeOptions options;
-  Messages messages;
+  std::unique_ptr<Messages> messages;
+  const SourceSet* sources = nullptr;  // the scene's files after a reload (reload_sources)
+  std::string errors;                  // the scene's files' errors now, rendered; "": none
   Access access;
   WebFiles files;
   Tokens tokens;
@@ -396,6 +451,9 @@ ViewerServer::~ViewerServer() = default;
 
 void ViewerServer::stepped() { impl_->stepped(); }
 void ViewerServer::stopping() { impl_->stopping(); }
+void ViewerServer::reloaded() { impl_->reloaded(); }
+void ViewerServer::show_errors(std::string text) { impl_->show_errors(std::move(text)); }
+void ViewerServer::reload_sources(const SourceSet* sources) { impl_->sources = sources; }
 
 std::uint16_t ViewerServer::port() const { return impl_->acceptor.local_endpoint().port(); }
 

@@ -52,9 +52,16 @@ class ViewerServer final : world::LiveStage::Adapter {
   // The page's URL with `token`: http://HOST:PORT/?token=TOKEN.
   std::string url(std::string_view token) const;
 
+  // Live reload (docs/PROTOCOL.md, "scene.errors"), on the stage's thread. The scene's files
+  // have errors, rendered as `text` (empty: none): every page shows them until the next reload.
+  void show_errors(std::string text);
+  // The sources of the scene the next reload brings (for the inspector; must outlive it).
+  void reload_sources(const SourceSet* sources);
+
  private:
   void stepped() override;
   void stopping() override;
+  void reloaded() override;
 
   struct Impl;
   std::unique_ptr<Impl> impl_;

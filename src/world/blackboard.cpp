@@ -111,6 +111,52 @@ void Blackboard::settle(const Change& change) {
   committed_.push_back(change);
 }
 
+namespace {
+
+// `value` of names.from() in names.to(): nothing when it names what is gone.
+Value renamed(const Value& value, const lang::Renaming& names) {
+  if (value.kind == Value::Kind::text) return Value::of(names.symbol(Symbol{value.text_id}));
+  if (value.kind != Value::Kind::object) return value;
+  const lang::ObjectRef object = names.object({value.ref.kind, value.ref.id});
+  return object.kind == lang::ObjectKind::none ? Value{} : Value::of(object);
+}
+
+}  // namespace
+
+void Blackboard::carry_over(const Blackboard& old, const lang::Renaming& names) {
+  old.for_each_property([&](const PropertyKey& key, const Value& value) {
+    PropertyKey here{names.object(key.owner), names.symbol(key.name), {}};
+    if (here.owner.kind == lang::ObjectKind::none) return;
+    if (key.argument.kind != lang::ObjectKind::none) {
+      here.argument = names.object(key.argument);
+      if (here.argument.kind == lang::ObjectKind::none) return;
+    }
+    apply(PropertyChange{here, renamed(value, names), kNoId});
+  });
+  const Id old_groups = static_cast<Id>(old.groups_);
+  for (Id a = 0; a < old.steering_.size(); ++a) {
+    const Id actor = names.actor(a);
+    if (actor == kNoId) continue;
+    steering_[actor] = old.steering_[a];
+    if (old.holders_[a] != kNoId) holders_[actor] = names.actor(old.holders_[a]);
+    for (Id g = 0; g < old_groups; ++g) {
+      const Id group = names.group(g);
+      if (group == kNoId) continue;
+      const Id script = old.running_[a * old_groups + g];
+      const Id kept = script == kNoId ? kNoId : names.script(script);
+      if (kept != kNoId && scene_.scripts[kept].group == group) {
+        running_[actor * groups_ + group] = kept;
+      }
+      anim::SelectionEvent selection = old.selections_[a * old_groups + g];
+      selection.action = names.action(selection.action);
+      // An action gone, or moved to another group: the group stays at its rest action.
+      if (selection.action != kNoId && scene_.actions[selection.action].group == group) {
+        selections_[actor * groups_ + group] = selection;
+      }
+    }
+  }
+}
+
 void Blackboard::apply(const Change& change) {
   std::visit(
       Overloaded{

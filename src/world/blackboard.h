@@ -84,6 +84,16 @@ class Blackboard {
   // Who holds `prop` (an actor or prop), kNoId for nobody; also its property "holder".
   Id holder(Id prop) const { return holders_[prop]; }
 
+  // Every committed property that has a value, in no particular order.
+  template <typename F>
+  void for_each_property(F&& f) const;
+
+  // The committed state of `old`, a blackboard of names.from(), wherever its names are kept
+  // here (a scene reloaded while its stage runs: docs/ARCHITECTURE.md, "Live reload"): property
+  // values (over the new scene's declared ones), running scripts, selections, steering and
+  // holders. A value that names what is gone becomes nothing. Nothing may be pending.
+  void carry_over(const Blackboard& old, const lang::Renaming& names);
+
   // --- staging ------------------------------------------------------------------------------
   void write(const Change& change);
   // Whether `actor` has written a property this step (then its reads look at pending() first).
@@ -120,5 +130,26 @@ class Blackboard {
   std::vector<Id> holders_;                       // [actor]: who holds it (kNoId: nobody)
   std::vector<Change> pending_, committed_;
 };
+
+template <typename F>
+void Blackboard::for_each_property(F&& f) const {
+  const lang::ObjectKind kinds[4] = {lang::ObjectKind::actor, lang::ObjectKind::action,
+                                     lang::ObjectKind::script, lang::ObjectKind::place};
+  const std::size_t rows = slots_ == 0 ? 0 : dense_.size() / slots_;
+  for (std::uint32_t name = 0; name < scene_.names.size(); ++name) {
+    const std::uint32_t slot = scene_.slot_of(Symbol{name});
+    if (slot >= slots_) continue;
+    for (std::size_t row = 0; row < rows; ++row) {
+      const Value& value = dense_[row * slots_ + slot];
+      if (value.kind == Value::Kind::nothing) continue;
+      int k = 3;
+      while (k > 0 && row < row_base_[k]) --k;
+      f(PropertyKey{{kinds[k], static_cast<Id>(row - row_base_[k])}, Symbol{name}, {}}, value);
+    }
+  }
+  for (const auto& [key, value] : others_) {
+    if (value.kind != Value::Kind::nothing) f(key, value);
+  }
+}
 
 }  // namespace improv::world

@@ -12,13 +12,22 @@ struct LiveStage::Timer {
 };
 
 LiveStage::LiveStage(Stage& stage, lang::Scene& scene)
-    : stage_(stage),
-      scene_(scene),
-      compiler_(scene),
+    : stage_(&stage),
+      scene_(&scene),
+      compiler_(std::make_unique<DirectiveCompiler>(scene)),
       io_(std::make_unique<boost::asio::io_context>()),
       timer_(std::make_unique<Timer>(*io_)) {}
 
 LiveStage::~LiveStage() = default;
+
+void LiveStage::replace(Stage& stage, lang::Scene& scene) {
+  DirectiveForwarder* forwarder = compiler_->forwarder();
+  stage_ = &stage;
+  scene_ = &scene;
+  compiler_ = std::make_unique<DirectiveCompiler>(scene);
+  compiler_->forward_with(forwarder);
+  for (Adapter* adapter : adapters_) adapter->reloaded();
+}
 
 void LiveStage::set_epoch(StageClock::WallClock::time_point epoch, bool join) {
   epoch_ = epoch;
@@ -27,18 +36,18 @@ void LiveStage::set_epoch(StageClock::WallClock::time_point epoch, bool join) {
 
 void LiveStage::run(double seconds) {
   clock_ =
-      std::make_unique<StageClock>(epoch_.value_or(StageClock::WallClock::now()), stage_.rate());
+      std::make_unique<StageClock>(epoch_.value_or(StageClock::WallClock::now()), stage_->rate());
   if (std::isfinite(seconds)) {
-    last_step_ = static_cast<std::uint64_t>(std::llround(std::max(0.0, seconds) * stage_.rate()));
+    last_step_ = static_cast<std::uint64_t>(std::llround(std::max(0.0, seconds) * stage_->rate()));
   }
   if (join_) {
-    stage_.start_at(clock_->step_at(StageClock::Monotonic::now()));
+    stage_->start_at(clock_->step_at(StageClock::Monotonic::now()));
   } else {
-    stage_.start();
+    stage_->start();
   }
-  if (!stage_.directing()) compiler_.forget();
+  if (!stage_->directing()) compiler_->forget();
   for (Adapter* adapter : adapters_) adapter->stepped();
-  if (std::isfinite(seconds) && stage_.steps() >= last_step_) {
+  if (std::isfinite(seconds) && stage_->steps() >= last_step_) {
     finish();
   } else {
     tick();
@@ -47,17 +56,17 @@ void LiveStage::run(double seconds) {
 }
 
 void LiveStage::tick() {
-  std::uint64_t steps = clock_->steps_to_take(StageClock::Monotonic::now(), stage_.steps());
-  if (last_step_ > 0) steps = std::min(steps, last_step_ - stage_.steps());
+  std::uint64_t steps = clock_->steps_to_take(StageClock::Monotonic::now(), stage_->steps());
+  if (last_step_ > 0) steps = std::min(steps, last_step_ - stage_->steps());
   for (std::uint64_t i = 0; i < steps; ++i) {
-    stage_.step();
-    if (!stage_.directing()) compiler_.forget();
+    stage_->step();
+    if (!stage_->directing()) compiler_->forget();
   }
   if (steps > 0) {
     for (Adapter* adapter : adapters_) adapter->stepped();
   }
-  if (last_step_ > 0 && stage_.steps() >= last_step_) return finish();
-  timer_->timer.expires_at(clock_->next_due(stage_.steps()));
+  if (last_step_ > 0 && stage_->steps() >= last_step_) return finish();
+  timer_->timer.expires_at(clock_->next_due(stage_->steps()));
   timer_->timer.async_wait([this](const boost::system::error_code& error) {
     if (!error && !stopped_) tick();
   });

@@ -37,6 +37,8 @@ class LiveStage {
     virtual void stepped() = 0;
     // The stage stops: close everything that would keep the io_context busy.
     virtual void stopping() {}
+    // The live stage runs another stage now, of a reloaded scene (LiveStage::replace).
+    virtual void reloaded() {}
   };
 
   // `stage` (not started yet) of `scene`; both must outlive this.
@@ -45,9 +47,15 @@ class LiveStage {
   LiveStage(const LiveStage&) = delete;
   LiveStage& operator=(const LiveStage&) = delete;
 
-  Stage& stage() { return stage_; }
-  lang::Scene& scene() { return scene_; }
-  DirectiveCompiler& directives() { return compiler_; }
+  Stage& stage() { return *stage_; }
+  lang::Scene& scene() { return *scene_; }
+  DirectiveCompiler& directives() { return *compiler_; }
+
+  // On the stage's thread, between ticks: from now on the live stage runs `stage` of `scene`
+  // (both must outlive it, or the next replace()), which has taken over the old stage
+  // (Stage::take_over); the old one's directives compiled and not yet given are forgotten, and
+  // every adapter is told (Adapter::reloaded). docs/ARCHITECTURE.md, "Live reload".
+  void replace(Stage& stage, lang::Scene& scene);
   boost::asio::io_context& io() { return *io_; }
 
   // Before run(): stage time 0 is `epoch` (the stage's, shared by every node of a stage on the
@@ -72,9 +80,9 @@ class LiveStage {
   void tick();
   void finish();
 
-  Stage& stage_;
-  lang::Scene& scene_;
-  DirectiveCompiler compiler_;
+  Stage* stage_;
+  lang::Scene* scene_;
+  std::unique_ptr<DirectiveCompiler> compiler_;
   std::unique_ptr<boost::asio::io_context> io_;
   struct Timer;
   std::unique_ptr<Timer> timer_;

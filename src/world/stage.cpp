@@ -144,6 +144,79 @@ void Stage::step() {
   step_bodies();
 }
 
+void Stage::take_over(Stage& old, const lang::Renaming& names) {
+  started_ = true;
+  steps_ = old.steps_;
+  time_ = old.time_;
+  observers_ = std::move(old.observers_);
+  old.observers_.clear();
+  arbiter_ = old.arbiter_;
+  emit({kNoId, mind::Event::SceneReload{names.added(), names.removed()}});
+  if (!old.directives_.empty()) {
+    emit({kNoId, mind::Event::Warning{fmt::format(
+                     "the scene was reloaded: {} directive{} still to come were dropped",
+                     old.directives_.size(), old.directives_.size() == 1 ? "" : "s")}});
+  }
+  blackboard_.carry_over(old.blackboard_, names);
+  const lang::Scene& was = names.from();
+  const std::size_t actions = scene_.actions.size(), scripts = scene_.scripts.size();
+  const std::size_t groups = scene_.groups.size();
+  std::vector<Id> before(scene_.actors.size(), kNoId);  // [actor]: its id in old's scene
+  for (Id a = 0; a < was.actors.size(); ++a) {
+    const Id actor = names.actor(a);
+    if (actor == kNoId) continue;
+    before[actor] = a;
+    mind_here_[actor] = old.mind_here_[a];
+    locations_[actor] = old.locations_[a];
+    steering_[actor] = old.steering_[a];
+    for (Id x = 0; x < was.actions.size(); ++x) {
+      if (const Id action = names.action(x); action != kNoId) {
+        done_[actor * actions + action] = old.done_[a * was.actions.size() + x];
+      }
+    }
+    for (Id x = 0; x < was.scripts.size(); ++x) {
+      if (const Id script = names.script(x); script != kNoId) {
+        script_done_[actor * scripts + script] = old.script_done_[a * was.scripts.size() + x];
+      }
+    }
+  }
+  for (Id a = 0; a < scene_.actors.size(); ++a) {
+    anim::Body* body = bodies_[a].get();
+    if (!body) continue;
+    const Id b = before[a];
+    const anim::Body* old_body = b == kNoId ? nullptr : old.bodies_[b].get();
+    for (Id g : scene_.actors[a].groups) {
+      if (scene_.groups[g].kind != lang::GroupKind::actions) continue;
+      const anim::SelectionEvent& selection = blackboard_.selection(a, g);
+      if (selection.action == kNoId) continue;
+      body->apply(selection);
+      // The instance the old body gave it, so that it goes on with the same start and noise.
+      if (!old_body) continue;
+      for (Id x = 0; x < was.actions.size(); ++x) {
+        if (names.action(x) != selection.action) continue;
+        body->take_on(selection.action, old_body->instance(x));
+        begun_[a * groups + g] = old.begun_[b * was.groups.size() + was.actions[x].group];
+      }
+    }
+    if (old_body) {
+      body->carry_over(*old_body, names, time_);
+    } else if (steering_[a].speed != 0 || steering_[a].turn_rate != 0) {
+      body->apply(steering_[a]);
+    }
+  }
+  for (Id a = 0; a < minds_.size(); ++a) {
+    if (!mind_here_[a]) continue;
+    if (before[a] != kNoId) {
+      minds_[a].carry_over(*this, old.minds_[before[a]], names);
+    } else {
+      minds_[a].start_groups(*this);
+    }
+  }
+  for (Id a = 0; a < minds_.size(); ++a) {
+    if (mind_here_[a] && before[a] == kNoId) minds_[a].start_with(*this);
+  }
+}
+
 void Stage::apply_directives() {
   std::size_t applied = 0;
   while (applied < directives_.size() && directives_[applied].time <= time_ + kTimeEpsilon) {

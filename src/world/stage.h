@@ -72,6 +72,15 @@ class Stage final : public mind::Environment {
   // running elsewhere; its bodies start at rest, its minds start then.
   void start_at(std::uint64_t step);
   void step();
+  // Instead of start(), between `old`'s steps: this stage, of a scene reloaded while `old` ran
+  // (docs/ARCHITECTURE.md, "Live reload"), goes on from `old`'s state by name (`names`, from
+  // old's scene to this one's): its time, the blackboard's committed state, what is done and
+  // finished, where the actors stand, the bodies (easing from old's poses) and the minds
+  // (Mind::carry_over); actors new to the scene start as at time 0. `old`'s observers and
+  // arbiter move here and are told the scene.reload event first; `old` must not step again.
+  // Directives still to apply were compiled for old's scene, so they are dropped (a warning
+  // says how many).
+  void take_over(Stage& old, const lang::Renaming& names);
   bool runs_mind(Id actor) const { return mind_here_[actor] != 0; }
   // Between steps (the stage's thread), once started: the actor's mind runs here from now on —
   // from the blackboard's state when `resume` (its mind ran on another node until now:

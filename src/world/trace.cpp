@@ -173,6 +173,24 @@ std::string Trace::line(const Stage& stage, const mind::Event& e) {
                    field(out, "turning");
                    number(out, steer.degrees_per_second);
                  },
+                 [&](const E::SceneReload& reload) {
+                   begin(out, stage, e.actor, "scene.reload");
+                   auto declarations = [&](const char* name, const auto& all) {
+                     field(out, name);
+                     out += '[';
+                     for (std::size_t i = 0; i < all.size(); ++i) {
+                       if (i) out += ',';
+                       out += "{\"kind\":";
+                       quote(out, all[i].kind);
+                       out += ",\"name\":";
+                       quote(out, all[i].name);
+                       out += '}';
+                     }
+                     out += ']';
+                   };
+                   declarations("added", reload.added);
+                   declarations("removed", reload.removed);
+                 },
                  [&](const E::Warning& warning) {
                    begin(out, stage, e.actor, "warning");
                    field(out, "message");
