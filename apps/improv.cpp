@@ -155,7 +155,7 @@ struct ServeCommand {
   std::uint64_t seed = 0;
   double rate = 60;
   int max_errors = improv::apps::kDefaultMaxErrors;
-  bool no_page = false;  // no HTTP server: a headless stage (with --trace, --seconds)
+  bool no_page = false;    // no HTTP server: a headless stage (with --trace, --seconds)
   bool no_reload = false;  // --no-reload: the scene's files are not watched
   double seconds = improv::world::LiveStage::kForever;
   std::string trace;  // "" for none, "-" for standard output

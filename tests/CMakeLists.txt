@@ -23,6 +23,7 @@ add_executable(improv_tests
   mind/mind_test.cpp
   world/blackboard_test.cpp
   world/directives_test.cpp
+  world/reload_test.cpp
   world/remote_test.cpp
   world/stage_test.cpp
   world/take_test.cpp

@@ -77,7 +77,8 @@ void Body::carry_over(const Body& old, const lang::Renaming& names, double t) {
   body.motion = before.motion;
   body.motion.traveller = slot_here(before.motion.traveller);
   body.motion.turner = slot_here(before.motion.turner);
-  if (before.motion.traveller != kNone && body.motion.traveller == kNone) body.motion.stop_travelling(t);
+  if (before.motion.traveller != kNone && body.motion.traveller == kNone)
+    body.motion.stop_travelling(t);
   if (before.motion.turner != kNone && body.motion.turner == kNone) body.motion.stop_turning(t);
   // A group led by the same action as before ends when it would have (an arrival, a `lasts`).
   for (std::size_t g = 0; g < body.groups.size(); ++g) {

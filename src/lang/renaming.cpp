@@ -2,7 +2,6 @@
 
 #include <unordered_map>
 
-
 namespace improv::lang {
 namespace {
 

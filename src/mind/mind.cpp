@@ -141,11 +141,13 @@ void Mind::carry_over(Environment& env, const Mind& old, const lang::Renaming& n
   random_ = old.random_;
   for (Id g = 0; g < old.selected_.size(); ++g) {
     const Id group = names.group(g);
-    if (group != kNoId && old.selected_[g] != kNoId) selected_[group] = names.action(old.selected_[g]);
+    if (group != kNoId && old.selected_[g] != kNoId)
+      selected_[group] = names.action(old.selected_[g]);
   }
   for (const Timer& t : old.timers_) {
     const Id group = names.group(t.group);
-    const Id what = t.kind == Timer::Kind::rest_action ? names.action(t.what) : names.script(t.what);
+    const Id what =
+        t.kind == Timer::Kind::rest_action ? names.action(t.what) : names.script(t.what);
     if (group != kNoId && what != kNoId) timers_.push_back({t.kind, t.time, group, what});
   }
   for (Symbol label : old.widgets_) widgets_.push_back(names.symbol(label));
@@ -206,7 +208,8 @@ void Mind::carry_over(Environment& env, const Mind& old, const lang::Renaming& n
           found = true;
         }
       }
-      if ((hold.speech != kNoId && moved.speech == kNoId) || (hold.take != kNoId && moved.take == kNoId)) {
+      if ((hold.speech != kNoId && moved.speech == kNoId) ||
+          (hold.take != kNoId && moved.take == kNoId)) {
         found = false;
       }
       if (!found) continue;

@@ -225,7 +225,8 @@ struct ViewerServer::Impl : world::Observer {
         if (!seat) return reply(request, http::status::forbidden, kNeedsToken);
         Client client;
         client.seat = *seat;
-        return reply(request, http::status::ok, server_.messages->hello(client), "application/json");
+        return reply(request, http::status::ok, server_.messages->hello(client),
+                     "application/json");
       }
       auto file = server_.files.resolve(target);
       auto bytes = file ? WebFiles::read(*file) : std::nullopt;
