@@ -223,6 +223,9 @@ int serve(const ServeCommand& options) {
   }
   loaded.scene = std::make_unique<improv::lang::Scene>(std::move(*first));
   improv::lang::Scene* scene = loaded.scene.get();
+  // What it prints may go to a pipe that closes (`improv serve … | head`): a write then fails
+  // instead of ending the server.
+  std::signal(SIGPIPE, SIG_IGN);
   // Ctrl-C and SIGTERM stop the server cleanly: a thread waits for them (a signal handler may
   // not touch the server itself).
   sigset_t signals;

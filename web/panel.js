@@ -141,5 +141,13 @@ export function createPanel({ cast, widgets, send, onInspect }) {
     widgetSliders.delete(id);
   }
 
-  return { setScene, propertySet, showWidget, hideWidget };
+  // Every widget showing now (the `widgets` message): the ones shown before and not among them go.
+  function setWidgets(list) {
+    for (const id of showing.keys()) document.getElementById(id)?.remove();
+    showing.clear();
+    widgetSliders.clear();
+    for (const m of list) showWidget(m);
+  }
+
+  return { setScene, propertySet, showWidget, hideWidget, setWidgets };
 }

@@ -53,7 +53,9 @@ export function createViewer(container) {
     sprite.scale.set(1.2, 0.3, 1);
     sprite.position.set(at[0], 0.05, at[2]);
     scene.add(sprite);
+    labels.push(sprite);
   }
+  const labels = [];  // the places' names on the floor
 
   function geometry(shape) {
     switch (shape) {
@@ -85,13 +87,21 @@ export function createViewer(container) {
     return { batch: b, index: b.parts.length - 1, local };
   }
 
+  // The scene of a hello; again after a live reload, when the camera stays where the user put it.
+  let placed = false;
   function setScene(hello) {
+    for (const sprite of labels.splice(0)) {
+      scene.remove(sprite);
+      sprite.material.map.dispose();
+      sprite.material.dispose();
+    }
     for (const place of hello.places) if (place.name !== 'Camera') label(place.name, place.at);
     // The audience watches from the scene's "Camera" place (docs/LANGUAGE.md §16), looking at
     // the middle of the cast, a metre up.
     const from = hello.places.find((p) => p.name === 'Camera');
     const cast = hello.actors.filter((a) => a.parts.length && a.at);
-    if (from) {
+    if (from && !placed) {
+      placed = true;
       camera.position.set(...from.at);
       const middle = new THREE.Vector3(0, 1, 0);
       if (cast.length) {

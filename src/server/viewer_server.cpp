@@ -296,7 +296,7 @@ struct ViewerServer::Impl : world::Observer {
 
   // The live stage runs a reloaded scene's stage (which observes for this already: Stage::
   // take_over): every client, seat, token and showing widget is moved to it by name, and every
-  // page gets the new scene's hello, with no errors to show.
+  // page gets the new scene's hello (and, when it showed errors, word that they are gone).
   void reloaded() {
     lang::Renaming names(*scene, live.scene());
     stage = &live.stage();
@@ -316,11 +316,12 @@ struct ViewerServer::Impl : world::Observer {
       }
     }
     widget_order = std::move(kept);
+    const bool had_errors = !errors.empty();
     errors.clear();
     std::vector<std::shared_ptr<Session>> all(sessions.begin(), sessions.end());
     for (auto& session : all) {
       session->rejoin(names);
-      session->send(errors_message());
+      if (had_errors) session->send(errors_message());
     }
   }
 
