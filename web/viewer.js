@@ -115,6 +115,8 @@ export function createViewer(container) {
     for (const b of batches.values()) scene.remove(b.mesh);
     batches.clear();
     pickable.length = 0;
+    // After a live reload, each actor that kept its name stays as it stood until the next pose.
+    const before = new Map(actors.filter(Boolean).map((a) => [a.name, a]));
     actors = [];
     for (const actor of hello.actors) {
       const joints = [], shapes = [], faces = [];
@@ -136,7 +138,7 @@ export function createViewer(container) {
           faces.push({ part: joints.length - 1, mouth, mouthAt, eyes });
         }
       }
-      actors[actor.index] = { name: actor.name, joints, shapes, faces,
+      actors[actor.index] = { name: actor.name, joints, shapes, faces, weights: new Float32Array(0),
                               names: actor.parts.map((p) => p.name) };
     }
     for (const b of batches.values()) {
@@ -149,6 +151,17 @@ export function createViewer(container) {
       for (let i = 0; i < b.parts.length; i++) b.mesh.setMatrixAt(i, hidden);
       scene.add(b.mesh);
       pickable.push(b.mesh);
+    }
+    for (const actor of actors) {
+      const was = actor && before.get(actor.name);
+      if (!was) continue;
+      let all = true;
+      actor.names.forEach((name, p) => {
+        const q = was.names.indexOf(name);
+        if (q >= 0) actor.joints[p].copy(was.joints[q]); else all = false;
+      });
+      actor.weights = was.weights;
+      if (all) show(actor);
     }
   }
 
@@ -181,20 +194,24 @@ export function createViewer(container) {
       at += deforms * 4;
       const actor = actors[index];
       if (!actor) continue;
-      for (let p = 0; p < parts && p < actor.joints.length; p++) {
-        actor.joints[p].fromArray(matrices, p * 16);
-        place(actor.shapes[p], actor.joints[p], actor.shapes[p].local);
-      }
-      for (const f of actor.faces) {
-        const smile = weights[0] ?? 0, blink = weights[1] ?? 0;
-        const joint = actor.joints[f.part];
-        scaled.makeScale(1 + 0.35 * smile, 1 + 2 * Math.abs(smile), 1)
-          .setPosition(f.mouthAt.x, f.mouthAt.y + 0.012 * smile, f.mouthAt.z);
-        place(f.mouth, joint, scaled);
-        for (const eye of f.eyes) {
-          scaled.makeScale(1, Math.max(0.1, 1 - blink), 1).premultiply(eye.local);
-          place(eye, joint, scaled);
-        }
+      for (let p = 0; p < parts && p < actor.joints.length; p++) actor.joints[p].fromArray(matrices, p * 16);
+      actor.weights = weights;  // a view of this frame: kept until the next
+      show(actor);
+    }
+  }
+
+  // Places an actor's shapes and face at its joints' matrices, with its deformation weights.
+  function show(actor) {
+    const smile = actor.weights[0] ?? 0, blink = actor.weights[1] ?? 0;
+    for (let p = 0; p < actor.joints.length; p++) place(actor.shapes[p], actor.joints[p], actor.shapes[p].local);
+    for (const f of actor.faces) {
+      const joint = actor.joints[f.part];
+      scaled.makeScale(1 + 0.35 * smile, 1 + 2 * Math.abs(smile), 1)
+        .setPosition(f.mouthAt.x, f.mouthAt.y + 0.012 * smile, f.mouthAt.z);
+      place(f.mouth, joint, scaled);
+      for (const eye of f.eyes) {
+        scaled.makeScale(1, Math.max(0.1, 1 - blink), 1).premultiply(eye.local);
+        place(eye, joint, scaled);
       }
     }
   }

@@ -3,12 +3,14 @@
 // panel from the scene, a click directs an actor (the server's event comes back) and its arm
 // moves, a malformed directive gets an error while the stage goes on, script widgets and
 // property sliders work, the keyboard steers the user's actor, the inspector shows why an
-// actor does what it does, and a page directs only what its token's seat allows. Screenshots go to build/screenshots.
+// actor does what it does, a page directs only what its token's seat allows, and a saved scene
+// changes the stage as it runs (live reload). Screenshots go to build/screenshots.
 
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { spawn } from 'node:child_process';
-import { mkdirSync } from 'node:fs';
+import { mkdirSync, mkdtempSync, writeFileSync, renameSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { createRequire } from 'node:module';
 
@@ -335,5 +337,63 @@ test('the inspector shows scripts and clauses, weights, properties, decisions an
   await page.close();
   } finally {
     await joke.stop();
+  }
+});
+
+test('a saved scene changes the pose smoothly; a broken one shows a banner while the stage goes on', async () => {
+  const folder = mkdtempSync(join(tmpdir(), 'improv-live-'));
+  const file = join(folder, 'scene.improv');
+  // As editors save: a new file renamed over the old.
+  const save = (text) => { writeFileSync(file + '.new', text); renameSync(file + '.new', file); };
+  const scene = (angle, actor = 'ACTOR') => `define PLACE "Camera" at 0 1.5 5
+define GROUP "Arms" of actions { "Rest" "Lift" }
+define ACTION "Rest" { }
+define ACTION "Lift" { L_UP_ARM ${angle} 0 0 { 0 0 0 } }
+define ${actor} "Otto" { starts with { "Lift" } }
+`;
+  save(scene(-30));
+  const live = await serve(file);
+  try {
+    const page = await browser.newPage();
+    await page.goto(live.address);
+    await page.getByText(/stage time/).waitFor();
+    await page.waitForFunction(() => window.improvViewer.partMatrix('Otto', 'L_HAND') !== null);
+    await page.waitForTimeout(800);  // past the action's fade-in
+    const height = () => page.evaluate(() => window.improvViewer.partMatrix('Otto', 'L_HAND')[13]);
+    const time = async () => Number((await page.locator('#status').textContent()).match(/([\d.]+) s/)[1]);
+    const camera = await page.evaluate(() => window.improvViewer.camera());
+    const before = await height();
+    const startedAt = await time();
+    save(scene(-130));
+    // The hand's height, sampled as the pose eases from the old action's to the new one's.
+    const samples = [];
+    const end = Date.now() + 1500;
+    while (Date.now() < end) {
+      samples.push(await height());
+      await page.waitForTimeout(30);
+    }
+    const after = samples.at(-1);
+    const change = Math.abs(after - before);
+    assert.ok(change > 0.2, `the hand moved to the new pose (${before} to ${after} m)`);
+    let largest = 0;
+    for (let i = 1; i < samples.length; i++) largest = Math.max(largest, Math.abs(samples[i] - samples[i - 1]));
+    assert.ok(largest < change * 0.5, `no jump: the largest step between samples is ${largest} of ${change} m`);
+    assert.ok(await time() > startedAt, 'the stage did not start again');
+    assert.deepEqual(await page.evaluate(() => window.improvViewer.camera()), camera, 'the camera stays');
+    // Broken: the banner says where, and the stage goes on.
+    save(scene(-130, 'ACTR'));
+    const banner = page.locator('#errors');
+    await banner.getByText(/scene\.improv:5:8: error/).waitFor({ timeout: 10000 });
+    const broken = await time();
+    await page.waitForTimeout(400);
+    assert.ok(await time() > broken, 'stage time goes on');
+    await page.screenshot({ path: join(shots, 'reload-errors.png') });
+    // Fixed: the banner goes.
+    save(scene(-130));
+    await banner.waitFor({ state: 'hidden', timeout: 10000 });
+    await page.close();
+  } finally {
+    await live.stop();
+    rmSync(folder, { recursive: true, force: true });
   }
 });
