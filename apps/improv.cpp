@@ -157,6 +157,7 @@ struct ServeCommand {
   int max_errors = improv::apps::kDefaultMaxErrors;
   bool no_page = false;    // no HTTP server: a headless stage (with --trace, --seconds)
   bool no_reload = false;  // --no-reload: the scene's files are not watched
+  bool edit = false;       // --edit: the director's page has an editor of the scene's files
   double seconds = improv::world::LiveStage::kForever;
   std::string trace;  // "" for none, "-" for standard output
   bool dofs = false;
@@ -331,6 +332,8 @@ int serve(const ServeCommand& options) {
     serve_options.port = options.port;
     serve_options.web_root = improv::apps::web_root();
     serve_options.sources = &sources;
+    serve_options.edit = options.edit;
+    serve_options.files = options.files;
     try {
       server = std::make_unique<improv::server::ViewerServer>(live, serve_options);
     } catch (const std::exception& e) {
@@ -345,6 +348,10 @@ int serve(const ServeCommand& options) {
     fmt::print(say, "  to watch only: {}\n", server->url(tokens.viewer));
     for (std::size_t i = 0; i < options.players.size(); ++i) {
       fmt::print(say, "  to play {}: {}\n", options.players[i], server->url(tokens.players[i]));
+    }
+    if (options.edit) {
+      fmt::print(say, "  the director's page edits the scene's files in {}\n",
+                 std::filesystem::absolute(options.files.front()).parent_path().string());
     }
     if (!server->loopback_only()) {
       fmt::print(say,
@@ -484,6 +491,9 @@ int main(int argc, char** argv) {
                           "Serve no page: run the stage headless (with --trace, --seconds)");
   serve_command->add_flag("--no-reload", serve_options.no_reload,
                           "Do not reload the scene when its files are saved");
+  serve_command->add_flag("--edit", serve_options.edit,
+                          "Give the director's page an editor of the scene's files, which saves "
+                          "them (only they, only in their folder) and reloads the stage");
   serve_command
       ->add_option("--seconds", serve_options.seconds,
                    "Stop cleanly after this many stage seconds, 0 to 1000000 (default: run "

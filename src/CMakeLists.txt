@@ -74,6 +74,7 @@ add_library(improv_server_core
   server/messages.cpp
   server/pose_frame.cpp
   server/scene_description.cpp
+  server/scene_editor.cpp
   server/web_files.cpp
 )
 target_link_libraries(improv_server_core PUBLIC improv_world Boost::headers nlohmann_json::nlohmann_json)

@@ -437,6 +437,15 @@ std::string_view keyword_text(Keyword keyword) {
   return "";
 }
 
+std::vector<std::string_view> keyword_texts() {
+  std::vector<std::string_view> words;
+  for (int k = 1; k <= static_cast<int>(Keyword::else_); ++k) {
+    const std::string_view text = keyword_text(static_cast<Keyword>(k));
+    if (!text.empty()) words.push_back(text);
+  }
+  return words;
+}
+
 std::vector<Token> lex(const SourceFile& file, std::uint32_t file_id, Diagnostics& diagnostics) {
   return Lexer(file, file_id, diagnostics).run();
 }

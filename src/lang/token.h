@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <string_view>
+#include <vector>
 
 #include "base/source.h"
 
@@ -139,6 +140,8 @@ enum class Keyword : std::uint8_t {
 };
 
 std::string_view keyword_text(Keyword keyword);
+// Every keyword, as keyword_text spells it, in the enum's order (for editors' completion).
+std::vector<std::string_view> keyword_texts();
 
 struct Token {
   TokenKind kind = TokenKind::end;

@@ -164,16 +164,6 @@ lang::NameKind first_kind(lang::NameKinds kinds) {
   return lang::NameKind::actor;
 }
 
-// Every keyword of the language, for completion.
-std::vector<std::string_view> keywords() {
-  std::vector<std::string_view> words;
-  for (int k = 1; k <= static_cast<int>(lang::Keyword::else_); ++k) {
-    std::string_view text = lang::keyword_text(static_cast<lang::Keyword>(k));
-    if (!text.empty()) words.push_back(text);
-  }
-  return words;
-}
-
 }  // namespace
 
 // One open document and its last compilation.
@@ -513,7 +503,7 @@ class Handler {
                        {"insertText", in_quotes ? site->text : lang::quoted(site->text)}});
     }
     if (wanted == lang::kAnyKind && !in_quotes) {
-      for (std::string_view keyword : keywords()) {
+      for (std::string_view keyword : lang::keyword_texts()) {
         json item = {{"label", std::string(keyword)}, {"kind", 14}};  // Keyword
         std::string_view help = keyword_help(keyword);
         if (!help.empty()) item["documentation"] = {{"kind", "markdown"}, {"value", help}};

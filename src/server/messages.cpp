@@ -44,6 +44,7 @@ std::string Messages::hello(const Client& client) const {
   message["seat"] = client.seat.actor == lang::kNoId
                         ? json(nullptr)
                         : json(scene_.names.text(scene_.actors[client.seat.actor].name));
+  message["edit"] = editor_ != nullptr && client.seat.role == Role::director;
   return dump(message);
 }
 
@@ -104,6 +105,9 @@ std::string Messages::request(Client& client, std::string_view text) {
   json m = json::parse(text, nullptr, false);
   auto type = m.is_object() ? m.find("type") : m.end();
   if (type != m.end() && *type == "seat") return seat(client, m);
+  if (type != m.end() && (*type == "files" || *type == "check" || *type == "apply")) {
+    return edit(client, m);
+  }
   if (type == m.end() || *type != "inspect") {
     return error_message(R"(not a request: send {"type":"inspect",...} or {"type":"seat"})");
   }
@@ -116,6 +120,31 @@ std::string Messages::request(Client& client, std::string_view text) {
   if (found == lang::kNoId) return error_message("no such actor");
   client.inspected = found;
   return inspect_message(stage_, found, sources_);
+}
+
+// `files`, `check` and `apply` (server/scene_editor.h): the director's, on a server started with
+// --edit.
+std::string Messages::edit(const Client& client, const json& request) {
+  if (!editor_) return error_message("this server does not edit the scene: start it with --edit");
+  if (client.seat.role != Role::director) {
+    return error_message("only the director's page may edit the scene");
+  }
+  // The request's `id` (a number), echoed in its reply, so that a page can match them.
+  auto answer = [&](json reply) {
+    auto id = request.find("id");
+    if (id != request.end() && id->is_number()) reply["id"] = *id;
+    return dump(reply);
+  };
+  if (request["type"] == "files") return answer(editor_->files());
+  auto path = request.find("path");
+  auto text = request.find("text");
+  if (path == request.end() || !path->is_string() || text == request.end() || !text->is_string()) {
+    return answer(json::parse(
+        error_message(R"(send {"type":"check" or "apply","path":"scene.improv","text":"..."})")));
+  }
+  const std::string& p = path->get_ref<const std::string&>();
+  const std::string& t = text->get_ref<const std::string&>();
+  return answer(request["type"] == "check" ? editor_->check(p, t) : editor_->apply(p, t));
 }
 
 // `{"type":"seat"}` (or with `"actor"`): a viewer takes the free seat of an actor controlled

@@ -2,7 +2,8 @@
 // What the clients of the viewer server say to the stage, and what each message gets back
 // (docs/PROTOCOL.md): directives, which a client's seat must allow, and requests (`inspect`,
 // `seat`). No socket here: the server's sessions and the fuzzer both drive it. Nothing a client
-// sends may crash, hang or corrupt the stage, and no reply is longer than a few KB.
+// sends may crash, hang or corrupt the stage, and no reply is longer than a few KB (but the
+// editor's, which carry a scene's files and their diagnostics: at most a few MB).
 
 #include <cstddef>
 #include <nlohmann/json.hpp>
@@ -13,6 +14,7 @@
 #include "base/source.h"
 #include "lang/renaming.h"
 #include "server/access.h"
+#include "server/scene_editor.h"
 #include "world/directives.h"
 #include "world/stage.h"
 
@@ -42,6 +44,10 @@ class Messages {
   // The reply to one text message from `client` (JSON: ok, error, inspect or seat; empty for
   // none). A directive it may give applies at the stage's next step.
   std::string handle(Client& client, std::string_view text);
+  // The director's page may edit the scene through `editor` (not owned; nullptr: nobody may):
+  // the requests `files`, `check` and `apply` (docs/PROTOCOL.md, "Editing").
+  void edit_with(const SceneEditor* editor) { editor_ = editor; }
+
   // `client` has gone: a seat it asked for is free again.
   void leave(Client& client);
   // `client`, of the stage before a reload, is a client of this one: its seat and inspected
@@ -52,6 +58,7 @@ class Messages {
   std::string direct(const Client& client, std::string_view text);
   std::string request(Client& client, std::string_view text);
   std::string seat(Client& client, const nlohmann::json& request);
+  std::string edit(const Client& client, const nlohmann::json& request);
   // Why `seat` may not give `directive`, or "" when it may.
   std::string refusal(const Seat& seat, const world::Directive& directive) const;
 
@@ -61,6 +68,7 @@ class Messages {
   world::DirectiveCompiler& compiler_;
   nlohmann::json description_;
   std::vector<int> seated_;  // [actor]: clients seated there by a `seat` request
+  const SceneEditor* editor_ = nullptr;
 };
 
 // `{"type":"error","message":…}` with `message` cut to kMaxReply.

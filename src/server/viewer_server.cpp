@@ -16,6 +16,7 @@
 #include "server/inspector.h"
 #include "server/messages.h"
 #include "server/pose_frame.h"
+#include "server/scene_editor.h"
 #include "server/web_files.h"
 #include "world/stage.h"
 #include "world/trace.h"
@@ -88,7 +89,9 @@ struct ViewerServer::Impl : world::Observer {
     }
 
     void start(http::request<http::string_body> request) {
-      ws_.read_message_max(server_.options.max_message);
+      // The director's editor sends whole files (SceneEditor::kMaxText).
+      const bool edits = server_.editor && client_.seat.role == Role::director;
+      ws_.read_message_max(edits ? SceneEditor::kMaxText + 4096 : server_.options.max_message);
       ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
       ws_.async_accept(request, [self = shared_from_this()](beast::error_code error) {
         if (error) return;
@@ -276,6 +279,10 @@ struct ViewerServer::Impl : world::Observer {
     acceptor.bind(endpoint);
     acceptor.listen();
     stage->observe(this);
+    if (options.edit) {
+      editor = std::make_unique<SceneEditor>(options.files);
+      messages->edit_with(editor.get());
+    }
     tokens.director = access.issue({Role::director, lang::kNoId});
     tokens.viewer = access.issue({Role::viewer, lang::kNoId});
     for (lang::Id actor : options.players) {
@@ -303,6 +310,7 @@ struct ViewerServer::Impl : world::Observer {
     scene = &live.scene();
     options.sources = sources;
     messages = std::make_unique<Messages>(*stage, *scene, live.directives(), options.sources);
+    messages->edit_with(editor.get());
     access.rename(names);
     for (lang::Id& actor : options.players) actor = names.actor(actor);
     std::map<std::string, std::uint64_t> kept;
@@ -425,8 +433,9 @@ struct ViewerServer::Impl : world::Observer {
   lang::Scene* scene;
   ServeOptions options;
   std::unique_ptr<Messages> messages;
-  const SourceSet* sources = nullptr;  // the scene's files after a reload (reload_sources)
-  std::string errors;                  // the scene's files' errors now, rendered; "": none
+  std::unique_ptr<SceneEditor> editor;  // with --edit
+  const SourceSet* sources = nullptr;   // the scene's files after a reload (reload_sources)
+  std::string errors;                   // the scene's files' errors now, rendered; "": none
   Access access;
   WebFiles files;
   Tokens tokens;

@@ -28,6 +28,10 @@ struct ServeOptions {
   std::vector<std::string> hosts;       // more names requests may give as Host (see Access)
   std::vector<std::string> origins;     // more origins whose pages may connect (see Access)
   std::vector<lang::Id> players;        // actors to issue a player's token for
+  // The editor on the page (server/scene_editor.h): the director's page may edit `files` (the
+  // command line's scene files) and save them within their folder.
+  bool edit = false;
+  std::vector<std::string> files;
 };
 
 class ViewerServer final : world::LiveStage::Adapter {

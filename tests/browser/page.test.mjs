@@ -397,3 +397,74 @@ define ${actor} "Otto" { starts with { "Lift" } }
     rmSync(folder, { recursive: true, force: true });
   }
 });
+
+test('the editor underlines a misspelled name as it is typed, completes names, and Apply reloads the stage', async () => {
+  const folder = mkdtempSync(join(tmpdir(), 'improv-edit-'));
+  const file = join(folder, 'scene.improv');
+  const text = `define GROUP "Arms" of actions { "Rest" "Lift" }
+define ACTION "Rest" { }
+define ACTION "Lift" { L_UP_ARM -30 0 0 { 0 0 0 } }
+define ACTOR "Otto" { starts with { "Lift" } }
+`;
+  writeFileSync(file, text);
+  const process = spawn(binary, ['serve', file, '--port', '0', '--edit'], { stdio: ['ignore', 'pipe', 'inherit'] });
+  const urls = await new Promise((resolve, reject) => {
+    let out = '';
+    process.stdout.on('data', (chunk) => {
+      out += chunk;
+      const director = out.match(/http:\/\/127\.0\.0\.1:\d+\/\?token=[0-9a-f]+/);
+      const viewer = out.match(/to watch only: (http:\/\/127\.0\.0\.1:\d+\/\?token=[0-9a-f]+)/);
+      if (director && viewer) resolve({ director: director[0], viewer: viewer[1] });
+    });
+    process.on('exit', (code) => reject(new Error(`improv serve exited with ${code}`)));
+  });
+  try {
+    // A viewer's page has no editor.
+    const watching = await browser.newPage();
+    await watching.goto(urls.viewer);
+    await watching.getByText(/stage time/).waitFor();
+    assert.equal(await watching.locator('#edit').isHidden(), true);
+    await watching.close();
+
+    const page = await browser.newPage({ viewport: { width: 1600, height: 900 } });
+    const errors = [];
+    page.on('pageerror', (e) => errors.push(e.message));
+    page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+    await page.goto(urls.director);
+    await page.getByText(/stage time/).waitFor();
+    await page.getByRole('button', { name: 'Edit the scene' }).click();
+    const content = page.locator('#editor .cm-content');
+    await content.getByText('define ACTOR "Otto"').waitFor();
+    // Typing a misspelled action: underlined, with the checker's message.
+    await content.getByText('starts with').click();
+    await page.keyboard.press('End');
+    await page.keyboard.press('Enter');
+    await page.keyboard.type('define ACTOR "Izzy" { starts with { "Lfit" } }');
+    const underline = page.locator('#editor .cm-lintRange-error').first();
+    await underline.waitFor({ timeout: 10000 });
+    await underline.hover();
+    await page.locator('.cm-tooltip-lint', { hasText: 'did you mean "Lift"?' }).waitFor({ timeout: 10000 });
+    await page.screenshot({ path: join(shots, 'editor-error.png') });
+    // Completion offers the scene's names.
+    await page.keyboard.press('Control+End');
+    await page.keyboard.type('-- "Ot');
+    await page.keyboard.press('Control+Space');
+    await page.locator('.cm-tooltip-autocomplete', { hasText: '"Otto"' }).waitFor({ timeout: 10000 });
+    await page.keyboard.press('Escape');
+    // Fixed and applied: the file is saved and the stage reloads, with Izzy.
+    for (let i = 0; i < 6; i++) await page.keyboard.press('Backspace');
+    const lfit = content.getByText('"Lfit"');
+    await lfit.dblclick();
+    await page.keyboard.type('Lift');
+    await page.getByRole('button', { name: 'Apply' }).click();
+    await page.getByText(/scene\.reload/).waitFor({ timeout: 10000 });
+    await page.locator('#cast h2', { hasText: 'Izzy' }).waitFor({ timeout: 10000 });
+    const { readFileSync } = await import('node:fs');
+    assert.match(readFileSync(file, 'utf8'), /define ACTOR "Izzy" \{ starts with \{ "Lift" \} \}/);
+    assert.deepEqual(errors, []);
+    await page.close();
+  } finally {
+    await new Promise((resolve) => { process.on('exit', resolve); process.kill('SIGINT'); });
+    rmSync(folder, { recursive: true, force: true });
+  }
+});
