@@ -39,8 +39,9 @@ FUZZ_SEEDS_messages_fuzzer = fuzz/corpus/messages
 FUZZ_SEEDS_client_event_fuzzer = fuzz/corpus/client_event
 FUZZ_SEEDS_stage_keys_fuzzer = fuzz/corpus/stage_keys
 FUZZ_SEEDS_lsp_fuzzer = fuzz/corpus/lsp
+FUZZ_SEEDS_bvh_fuzzer = fuzz/corpus/bvh
 FUZZ_TARGETS = front_end_fuzzer stage_fuzzer http_fuzzer messages_fuzzer client_event_fuzzer \
-  stage_keys_fuzzer lsp_fuzzer
+  stage_keys_fuzzer lsp_fuzzer bvh_fuzzer
 
 fuzz: setup
 	@CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -G Ninja -DIMPROV_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo > $(FUZZ_BUILD).configure.log 2>&1 || { cat $(FUZZ_BUILD).configure.log; exit 1; }

@@ -32,3 +32,8 @@ target_link_options(stage_keys_fuzzer PRIVATE -fsanitize=fuzzer,address,undefine
 add_executable(lsp_fuzzer lsp_fuzzer.cpp)
 target_link_libraries(lsp_fuzzer PRIVATE improv_lsp nlohmann_json::nlohmann_json)
 target_link_options(lsp_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+
+# The BVH reader (io/): any bytes as a motion file.
+add_executable(bvh_fuzzer bvh_fuzzer.cpp)
+target_link_libraries(bvh_fuzzer PRIVATE improv_io)
+target_link_options(bvh_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)

@@ -12,6 +12,10 @@ add_library(improv_base
 target_include_directories(improv_base PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(improv_base PUBLIC fmt::fmt)
 
+# Keyframed motion as runtime data (clips, curves), below the language and the body.
+add_library(improv_motion motion/clip.cpp)
+target_link_libraries(improv_motion PUBLIC improv_base)
+
 add_library(improv_lang
   lang/lexer.cpp
   lang/parser.cpp
@@ -25,7 +29,7 @@ add_library(improv_lang
   lang/name_index.cpp
   lang/formatter.cpp
 )
-target_link_libraries(improv_lang PUBLIC improv_base)
+target_link_libraries(improv_lang PUBLIC improv_base improv_motion)
 
 add_library(improv_mind
   mind/decision.cpp
@@ -55,6 +59,10 @@ add_library(improv_world
 )
 target_link_libraries(improv_world PUBLIC improv_mind improv_anim Boost::headers)
 target_include_directories(improv_world PUBLIC ${PROJECT_SOURCE_DIR}/include)
+
+# Importers: files from animation tools (BVH motion) to the motion layer's runtime data.
+add_library(improv_io io/bvh_reader.cpp)
+target_link_libraries(improv_io PUBLIC improv_motion improv_base)
 
 # The language server (improv lsp), with no I/O of its own: above the language only.
 add_library(improv_lsp

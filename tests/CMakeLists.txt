@@ -30,8 +30,10 @@ add_executable(improv_tests
   signal/interpolant_gather_test.cpp
   signal/interpolant_test.cpp
   signal/noise_test.cpp
+  io/bvh_reader_test.cpp
+  motion/curve_test.cpp
 )
-target_link_libraries(improv_tests PRIVATE improv_world improv_lsp nlohmann_json::nlohmann_json
+target_link_libraries(improv_tests PRIVATE improv_world improv_lsp improv_io nlohmann_json::nlohmann_json
                       GTest::gtest_main)
 target_compile_definitions(improv_tests PRIVATE
   IMPROV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
