@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "io/motion_files.h"
 #include "lang/loader.h"
 #include "net/permissions.h"
 #include "net/stage_keys.h"
@@ -86,7 +87,8 @@ int creds(const CredsOptions& options) {
   const std::string stage = net::subject_token(options.stage);  // as `improv serve` names it
   SourceSet sources;
   Diagnostics diagnostics;
-  auto scene = lang::load_scene(options.files, sources, diagnostics);
+  improv::io::MotionFiles motion(sources);
+  auto scene = lang::load_scene(options.files, sources, diagnostics, nullptr, &motion);
   if (report(diagnostics, sources, options.max_errors) || !scene) return 1;
   std::vector<std::string> actors;
   for (const auto& actor : scene->actors) actors.push_back(scene->names.text(actor.name));

@@ -16,6 +16,7 @@
 
 #include "base/read_file.h"
 #include "creds.h"
+#include "io/motion_files.h"
 #include "lang/aliasing.h"
 #include "lang/loader.h"
 #include "lsp.h"
@@ -73,7 +74,8 @@ CLI::Validator whole_number(Integer high = std::numeric_limits<Integer>::max()) 
 int check(const std::vector<std::string>& files, double rate, int max_errors) {
   improv::SourceSet sources;
   improv::Diagnostics diagnostics;
-  auto scene = improv::lang::load_scene(files, sources, diagnostics);
+  improv::io::MotionFiles motion(sources);
+  auto scene = improv::lang::load_scene(files, sources, diagnostics, nullptr, &motion);
   if (scene) improv::lang::warn_signals_faster_than_steps(*scene, rate, diagnostics);
   if (improv::apps::report(diagnostics, sources, max_errors) || !scene) return 1;
   fmt::print("{}\n", scene->summary());
@@ -121,7 +123,8 @@ struct RunOptions {
 int run(const RunOptions& options) {
   improv::SourceSet sources;
   improv::Diagnostics diagnostics;
-  auto scene = improv::lang::load_scene(options.files, sources, diagnostics);
+  improv::io::MotionFiles motion(sources);
+  auto scene = improv::lang::load_scene(options.files, sources, diagnostics, nullptr, &motion);
   if (scene) improv::lang::warn_signals_faster_than_steps(*scene, options.rate, diagnostics);
   std::vector<improv::world::Directive> directives;
   if (scene && !options.directives.empty()) {
@@ -207,7 +210,8 @@ class LiveTrace final : public improv::world::LiveStage::Adapter {
 int serve(const ServeCommand& options) {
   improv::SourceSet sources;
   improv::Diagnostics diagnostics;
-  auto scene = improv::lang::load_scene(options.files, sources, diagnostics);
+  improv::io::MotionFiles motion(sources);
+  auto scene = improv::lang::load_scene(options.files, sources, diagnostics, nullptr, &motion);
   if (scene) improv::lang::warn_signals_faster_than_steps(*scene, options.rate, diagnostics);
   std::fputs(diagnostics.render(sources, improv::apps::render_limits(options.max_errors)).c_str(),
              stderr);

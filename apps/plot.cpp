@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "base/read_file.h"
+#include "io/motion_files.h"
 #include "lang/aliasing.h"
 #include "lang/loader.h"
 #include "report.h"
@@ -81,7 +82,8 @@ void panel(std::string& svg, const std::vector<Series>& series, double x0, doubl
 int plot(const PlotOptions& options) {
   SourceSet sources;
   Diagnostics diagnostics;
-  auto scene = lang::load_scene(options.files, sources, diagnostics);
+  improv::io::MotionFiles motion(sources);
+  auto scene = lang::load_scene(options.files, sources, diagnostics, nullptr, &motion);
   if (scene) lang::warn_signals_faster_than_steps(*scene, options.rate, diagnostics);
   std::vector<world::Directive> directives;
   if (scene && !options.directives.empty()) {

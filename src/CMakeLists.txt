@@ -28,6 +28,7 @@ add_library(improv_lang
   lang/aliasing.cpp
   lang/name_index.cpp
   lang/formatter.cpp
+  lang/joint_names.cpp
 )
 target_link_libraries(improv_lang PUBLIC improv_base improv_motion)
 
@@ -61,8 +62,8 @@ target_link_libraries(improv_world PUBLIC improv_mind improv_anim Boost::headers
 target_include_directories(improv_world PUBLIC ${PROJECT_SOURCE_DIR}/include)
 
 # Importers: files from animation tools (BVH motion) to the motion layer's runtime data.
-add_library(improv_io io/bvh_reader.cpp)
-target_link_libraries(improv_io PUBLIC improv_motion improv_base)
+add_library(improv_io io/bvh_reader.cpp io/motion_files.cpp)
+target_link_libraries(improv_io PUBLIC improv_lang improv_motion improv_base)
 
 # The language server (improv lsp), with no I/O of its own: above the language only.
 add_library(improv_lsp

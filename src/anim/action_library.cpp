@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <bit>
 
+#include "rig/retarget.h"
+
 namespace improv::anim {
 
 namespace {
@@ -93,12 +95,38 @@ ActionLibrary::ActionLibrary(const lang::Scene& scene, lang::Id actor, const Act
       as.moves = action.moves_to.has_value();
       as.turns = action.turns_toward.has_value();
       as.channel_first = static_cast<std::uint32_t>(channels.size());
+      std::vector<CompiledChannel> lines;
       for (const lang::Channel& channel : action.channels) {
         CompiledChannel c = compile_channel(*skeleton, channel, as.octaves);
         if (c.dof == rig::kNoIndex) continue;  // a part this model lacks: the resolver warns
         if (c.source == CompiledChannel::Source::program) {
           max_properties = std::max(max_properties, c.program->properties.size());
         }
+        lines.push_back(c);
+      }
+      // An imported action's curves come first, each followed by the lines on its DOF, which
+      // add to it; then the lines on DOFs the file does not move.
+      std::vector<CompiledChannel> ordered;
+      if (action.motion) {
+        for (rig::DofCurve& dof_curve : rig::retarget(*skeleton, *action.motion)) {
+          CompiledChannel c;
+          c.dof = dof_curve.dof;
+          c.span = 1;
+          c.source = CompiledChannel::Source::curve;
+          c.curve = static_cast<std::uint32_t>(curves.size());
+          curves.push_back(std::move(dof_curve.curve));
+          ordered.push_back(c);
+          for (CompiledChannel& line : lines) {
+            if (line.dof != c.dof) continue;
+            line.adds = true;
+            ordered.push_back(line);
+          }
+        }
+      }
+      for (const CompiledChannel& line : lines) {
+        if (!line.adds) ordered.push_back(line);
+      }
+      for (const CompiledChannel& c : ordered) {
         if (!marked[c.dof]) {
           marked[c.dof] = 1;
           touched.push_back(c.dof);

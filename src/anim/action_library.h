@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "lang/scene.h"
+#include "motion/curve.h"
 #include "rig/ik.h"
 #include "rig/skeleton.h"
 
@@ -23,13 +24,18 @@ namespace improv::anim {
 // No slot: an action the library does not hold, a group without a rest action, no leader.
 inline constexpr std::uint32_t kNone = 0xffffffffu;
 
-// One channel, resolved: value = low + span · interpolant.
+// One channel, resolved: value = low + span · interpolant, or for Source::curve the value of an
+// imported curve at the action's clock (low 0, span 1).
 struct CompiledChannel {
-  enum class Source : std::uint8_t { constant, noise, program };
+  enum class Source : std::uint8_t { constant, noise, program, curve };
   std::uint32_t dof = kNone;  // index into the skeleton's DOFs
   float low = 0, span = 0;
   Source source = Source::constant;
+  // The channel adds to the one before it (same DOF) rather than standing alone: a procedural
+  // line layered over an imported curve (noise on the head of a motion-captured walk).
+  bool adds = false;
   std::uint8_t octave = 0;                 // N<octave>, for Source::noise
+  std::uint32_t curve = 0;                 // index into ActionLibrary::curves, for Source::curve
   float constant = 0;                      // the interpolant's value, for Source::constant
   const lang::Program* program = nullptr;  // for Source::program; points into the Scene
 };
@@ -96,6 +102,7 @@ struct ActionLibrary {
   std::vector<std::uint32_t> members;         // slots, group by group
   std::vector<std::uint32_t> touched;         // DOFs, group by group
   std::vector<CompiledChannel> channels;      // action by action
+  std::vector<motion::Curve> curves;          // imported actions' curves (rig/retarget.h)
   std::vector<IkEntry> ik;                    // by part
   std::vector<ChainCover> chain_covers;       // by group, then by entry
   std::size_t noise_points = 0;               // at most this many noise values a step reads

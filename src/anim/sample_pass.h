@@ -2,7 +2,8 @@
 // The second pass of a body's step: the noise every showing action reads, gathered in one batch
 // (signal::interpolant_gather, each action's octaves at its clock with its instance's seed).
 // Then each showing action's channels — low + span · interpolant — are sampled by
-// sample_action as the composite pass (composite_pass.h) sums them: inline and handed over one
+// sample_action as the composite pass (composite_pass.h) sums them (an imported action's curves
+// read at its clock, with the lines layered over them added): inline and handed over one
 // by one, so the values never go through a buffer between the two. Interpolants read the
 // actor's properties through `properties`. No allocation, no lookup by name.
 
@@ -36,10 +37,13 @@ inline void sample_action(const ActionLibrary& library, BodyState& state, std::u
   const signal::InterpolantInputs inputs{action.local_time, noise, property_values};
   const CompiledChannel* const end =
       library.channels.data() + def.channel_first + def.channel_count;
+  float carried = 0;  // the channels before this one that it adds to (CompiledChannel::adds)
   for (const CompiledChannel* channel = end - def.channel_count; channel != end; ++channel) {
     float v = channel->constant;
     if (channel->source == CompiledChannel::Source::noise) {
       v = noise[channel->octave];
+    } else if (channel->source == CompiledChannel::Source::curve) {
+      v = library.curves[channel->curve].sample(action.local_time);
     } else if (channel->source == CompiledChannel::Source::program) {
       const lang::Program& program = *channel->program;
       for (std::size_t k = 0; k < program.properties.size(); ++k) {
@@ -48,7 +52,13 @@ inline void sample_action(const ActionLibrary& library, BodyState& state, std::u
       }
       v = static_cast<float>(signal::evaluate_interpolant(program, inputs, &state.fault));
     }
-    use(channel->dof, channel->low + channel->span * v);
+    const float value = carried + channel->low + channel->span * v;
+    if (channel + 1 != end && channel[1].adds) {
+      carried = value;
+      continue;
+    }
+    carried = 0;
+    use(channel->dof, value);
   }
 }
 

@@ -235,9 +235,33 @@ struct ActionLine {
   std::vector<ExprPtr> interpolants;
 };
 
+// `define ACTION "Pirouette" from "pirouette.bvh" { ... }`: keyframed motion from a file, and
+// the options that say how the action plays it (docs/LANGUAGE.md §4.5).
+struct JointMapping {
+  Name joint;  // the file's joint, as it spells it ("mixamorig:LeftArm")
+  Name part;   // the model's part (L_UP_ARM)
+};
+
+struct OnlyPart {
+  Name name;         // a part (L_UP_ARM), or a set's name (arms) when `set`
+  bool set = false;  // written `the arms`, `the legs`, `the head`, `the torso`
+};
+
+struct MotionImport {
+  SourcePos pos;                      // of the path
+  std::string path;                   // as written: relative to the file that says it
+  std::optional<double> first, last;  // from A to B seconds: the part of the file played
+  std::optional<double> speed;        // at speed N: N times as fast as the file
+  std::optional<bool> loops;          // `loops` (true) or `once` (false)
+  bool in_place = false;              // `in place`: the root's travel is held
+  std::vector<OnlyPart> only;         // only ...: the parts it moves; empty: all
+  std::vector<JointMapping> joints;   // joint "X" is PART
+};
+
 struct ActionDecl {
   SourcePos pos;
   Name name;
+  std::optional<MotionImport> motion;  // from "FILE": the action plays the file's motion
   std::vector<ActionLine> lines;
   std::vector<PropertyDecl> properties;
   std::vector<TagsDecl> tags;

@@ -105,18 +105,19 @@ LoadedFiles parse_texts(const std::vector<std::pair<std::string, std::string>>& 
 }
 
 std::optional<Scene> load_scene(const std::vector<std::string>& paths, SourceSet& sources,
-                                Diagnostics& diagnostics, const Natives* natives) {
+                                Diagnostics& diagnostics, const Natives* natives,
+                                MotionSource* motion) {
   LoadedFiles loaded = parse_files(paths, sources, diagnostics);
-  Scene scene = resolve(loaded.files, diagnostics, natives);
+  Scene scene = resolve(loaded.files, diagnostics, natives, motion);
   if (diagnostics.has_errors()) return std::nullopt;
   return scene;
 }
 
 std::optional<Scene> load_scene_text(const std::vector<std::pair<std::string, std::string>>& texts,
                                      SourceSet& sources, Diagnostics& diagnostics,
-                                     const Natives* natives) {
+                                     const Natives* natives, MotionSource* motion) {
   LoadedFiles loaded = parse_texts(texts, sources, diagnostics);
-  Scene scene = resolve(loaded.files, diagnostics, natives);
+  Scene scene = resolve(loaded.files, diagnostics, natives, motion);
   if (diagnostics.has_errors()) return std::nullopt;
   return scene;
 }

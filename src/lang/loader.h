@@ -10,6 +10,7 @@
 #include "base/diagnostics.h"
 #include "base/source.h"
 #include "lang/ast.h"
+#include "lang/motion_source.h"
 #include "lang/scene.h"
 
 namespace improv::lang {
@@ -39,11 +40,14 @@ LoadedFiles parse_texts(const std::vector<std::pair<std::string, std::string>>& 
                         SourceSet& sources, Diagnostics& diagnostics);
 
 // parse_files + resolve: the scene, or nothing when an error was reported.
-// `natives` (optional): the commands, conditions and signals a C++ program added.
+// `natives` (optional): the commands, conditions and signals a C++ program added; `motion`
+// (optional): the reader of the files actions import motion from (io::MotionFiles).
 std::optional<Scene> load_scene(const std::vector<std::string>& paths, SourceSet& sources,
-                                Diagnostics& diagnostics, const Natives* natives = nullptr);
+                                Diagnostics& diagnostics, const Natives* natives = nullptr,
+                                MotionSource* motion = nullptr);
 std::optional<Scene> load_scene_text(const std::vector<std::pair<std::string, std::string>>& texts,
                                      SourceSet& sources, Diagnostics& diagnostics,
-                                     const Natives* natives = nullptr);
+                                     const Natives* natives = nullptr,
+                                     MotionSource* motion = nullptr);
 
 }  // namespace improv::lang

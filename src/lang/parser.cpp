@@ -102,12 +102,17 @@ class Parser {
   // A word that is a keyword only here, so that it stays free as a bare name elsewhere (a place
   // may be called center).
   bool accept_word(std::string_view lower) {
-    if (!at(T::word) || peek().text.size() != lower.size()) return false;
+    if (!at_word(lower)) return false;
+    advance();
+    return true;
+  }
+  bool at_word(std::string_view lower, std::size_t ahead = 0) const {
+    const Token& token = peek(ahead);
+    if (token.kind != T::word || token.text.size() != lower.size()) return false;
     for (std::size_t i = 0; i < lower.size(); ++i) {
-      char c = peek().text[i];
+      char c = token.text[i];
       if ((c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c) != lower[i]) return false;
     }
-    advance();
     return true;
   }
   bool accept(K keyword) {
@@ -190,8 +195,11 @@ class Parser {
     return negative ? -token.number : token.number;
   }
 
-  bool at_signed_number() const {
-    return at(T::number) || ((at(T::minus) || at(T::plus)) && peek(1).kind == T::number);
+  bool at_signed_number() const { return at_signed_number_ahead(0); }
+  bool at_signed_number_ahead(std::size_t ahead) const {
+    const T kind = peek(ahead).kind;
+    return kind == T::number ||
+           ((kind == T::minus || kind == T::plus) && peek(ahead + 1).kind == T::number);
   }
 
   ast::Vec3 parse_vec3(std::string_view what) {
@@ -378,9 +386,19 @@ class Parser {
     ast::ActionDecl decl;
     decl.pos = pos;
     decl.name = parse_name("the action's name");
+    if (at(K::from)) {
+      advance();
+      ast::MotionImport motion;
+      motion.pos = peek().pos;
+      if (!at(T::string)) fail_expected("the motion file's name in quotes, such as \"walk.bvh\"");
+      motion.path = string_value(advance());
+      decl.motion = std::move(motion);
+      if (!at(T::lbrace)) return decl;  // the whole file, as it is
+    }
     expect(T::lbrace, "'{' to open the action");
     while (!accept(T::rbrace)) {
       if (at(T::end)) fail_expected("'}' to close the action");
+      if (decl.motion && parse_motion_option(*decl.motion)) continue;
       if (at_property_decl()) {
         decl.properties.push_back(parse_property_decl());
       } else if (at(K::is)) {
@@ -405,6 +423,68 @@ class Parser {
       }
     }
     return decl;
+  }
+
+  // One option of an imported action, if one starts here (its words are matched by text, so
+  // they stay free as names elsewhere): from A to B seconds, at speed N, loops, once, in place,
+  // only PARTS, joint "NAME" is PART.
+  bool parse_motion_option(ast::MotionImport& motion) {
+    if (accept(K::from)) {
+      motion.first = parse_signed_number("the time in the file where the action begins");
+      expect(K::to);
+      motion.last = parse_signed_number("the time in the file where the action ends");
+      if (!accept(K::seconds) && !accept(K::second)) fail_expected("'seconds' after the times");
+      return true;
+    }
+    if (at(K::at) && at_ahead(1, K::speed)) {
+      advance();
+      advance();
+      motion.speed = parse_signed_number("the speed (1 plays the file as it is, 2 twice as fast)");
+      return true;
+    }
+    if (accept_word("loops")) {
+      motion.loops = true;
+      return true;
+    }
+    if (accept_word("once")) {
+      motion.loops = false;
+      return true;
+    }
+    if (at_word("in") && at_ahead(1, K::place)) {
+      advance();
+      advance();
+      motion.in_place = true;
+      return true;
+    }
+    if (at_word("joint") && peek(1).kind == T::string) {
+      advance();
+      ast::JointMapping mapping;
+      mapping.joint = parse_name("the file's joint name");
+      expect(K::is);
+      mapping.part = parse_name("the part it moves, such as L_UP_ARM");
+      motion.joints.push_back(std::move(mapping));
+      return true;
+    }
+    if (accept_word("only")) {
+      do {
+        ast::OnlyPart part;
+        if (at_word("the")) {
+          advance();
+          part.set = true;
+        }
+        if (!at(T::word) || peek().keyword != K::none) {
+          fail_expected(
+              "the parts it moves: part names, or the arms, the legs, the head, the torso");
+        }
+        const Token& name = advance();
+        part.name = ast::Name{std::string(name.text), name.pos, false};
+        motion.only.push_back(std::move(part));
+      } while (accept(K::and_) || (at(T::word) && peek().keyword == K::none && !at_word("joint") &&
+                                   !at_word("only") && !at_word("once") && !at_word("loops") &&
+                                   !at_word("in") && !at_signed_number_ahead(1)));
+      return true;
+    }
+    return false;
   }
 
   ast::ActionLine parse_action_line() {

@@ -555,7 +555,45 @@ class Printer {
   void action(const ast::ActionDecl& a) {
     out += "define ACTION ";
     name(a.name);
-    out += "\n{\n";
+    if (a.motion) {
+      const ast::MotionImport& m = *a.motion;
+      out += " from ";
+      out += quoted(m.path);
+      const bool bare = !m.first && !m.speed && !m.loops && !m.in_place && m.only.empty() &&
+                        m.joints.empty() && a.properties.empty() && a.tags.empty() && !a.tempo &&
+                        !a.transition && !a.lasts && !a.moves_to && !a.turns_toward &&
+                        a.lines.empty();
+      if (bare) {
+        out += '\n';
+        return;
+      }
+      out += "\n{\n";
+      if (m.first && m.last) {
+        out +=
+            fmt::format("  from {} to {} seconds\n", number_text(*m.first), number_text(*m.last));
+      }
+      if (m.speed) out += fmt::format("  at speed {}\n", number_text(*m.speed));
+      if (m.loops) out += *m.loops ? "  loops\n" : "  once\n";
+      if (m.in_place) out += "  in place\n";
+      if (!m.only.empty()) {
+        out += "  only";
+        for (std::size_t i = 0; i < m.only.size(); ++i) {
+          out += i ? " and " : " ";
+          if (m.only[i].set) out += "the ";
+          out += m.only[i].name.text;
+        }
+        out += '\n';
+      }
+      for (const ast::JointMapping& j : m.joints) {
+        out += "  joint ";
+        name(j.joint);
+        out += " is ";
+        name(j.part);
+        out += '\n';
+      }
+    } else {
+      out += "\n{\n";
+    }
     properties(a.properties, a.tags, "  ");
     if (a.tempo) out += fmt::format("  tempo {}\n", number_text(*a.tempo));
     if (a.transition) {

@@ -9,6 +9,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "lang/joint_names.h"
 #include "lang/opcodes.h"
 #include "lang/prelude.h"
 #include "lang/printer.h"
@@ -26,8 +27,9 @@ enum class Context {
 
 class Resolver {
  public:
-  Resolver(Scene& scene, Diagnostics& diagnostics, const Natives* natives)
-      : scene_(scene), d_(diagnostics), natives_(natives) {}
+  Resolver(Scene& scene, Diagnostics& diagnostics, const Natives* natives,
+           MotionSource* motion = nullptr)
+      : scene_(scene), d_(diagnostics), natives_(natives), motion_(motion) {}
 
   void run(const std::vector<ast::File>& files) {
     scene_.holder = scene_.names.intern("holder");
@@ -463,6 +465,7 @@ class Resolver {
                              dot == std::string_view::npos ? target : target.substr(0, dot)));
       }
     }
+    if (decl.motion) import_motion(action, *decl.motion);
     action.properties = property_inits(decl.properties, decl.tags);
     if (decl.tempo) {
       if (*decl.tempo <= 0) d_.error(decl.pos, "an action's tempo must be greater than 0");
@@ -478,6 +481,107 @@ class Resolver {
       action.speed = *decl.speed;
     }
     if (decl.turns_toward) action.turns_toward = compile_target(*decl.turns_toward);
+  }
+
+  // `from "FILE"` and its options (docs/LANGUAGE.md §4.5): the clip, which joint moves which
+  // part (the conventions' names by default, then the author's `joint "X" is PART`), `only`,
+  // and how it plays.
+  void import_motion(Action& action, const ast::MotionImport& decl) {
+    if (!motion_) {
+      d_.error(decl.pos, "this program does not import motion files");
+      return;
+    }
+    std::shared_ptr<const motion::Clip> clip = motion_->clip(decl.path, decl.pos, d_);
+    if (!clip) return;
+    ImportedMotion m;
+    m.clip = clip;
+    m.pos = decl.pos;
+    const std::size_t joint_count = clip->joints.size();
+    // part_of[j]: the part joint j moves; by default the last joint of a convention's name
+    // for a part (Spine2 over Spine), and the author's mapping over every default.
+    std::vector<std::string> part_of(joint_count);
+    std::unordered_map<std::string, std::uint32_t> joint_of;
+    for (std::uint32_t j = 0; j < joint_count; ++j) {
+      std::string_view part = default_part(clip->joints[j].name);
+      if (!part.empty()) joint_of[std::string(part)] = j;
+    }
+    std::vector<std::string_view> joint_names;
+    for (const motion::Joint& joint : clip->joints) joint_names.push_back(joint.name);
+    for (const ast::JointMapping& mapping : decl.joints) {
+      const std::uint32_t j = clip->find_joint(mapping.joint.text);
+      if (j == motion::kNoJoint) {
+        std::string suggestion = closest_name(mapping.joint.text, joint_names);
+        d_.error(mapping.joint.pos,
+                 fmt::format("{} has no joint {}{}", decl.path, quoted(mapping.joint.text),
+                             suggestion.empty()
+                                 ? fmt::format("; its joints are {}", fmt::join(joint_names, ", "))
+                                 : fmt::format("; did you mean {}?", quoted(suggestion))));
+        continue;
+      }
+      for (auto it = joint_of.begin(); it != joint_of.end();) {
+        it = it->second == j ? joint_of.erase(it) : std::next(it);
+      }
+      joint_of[mapping.part.text] = j;
+    }
+    for (const auto& [part, j] : joint_of) part_of[j] = part;
+    // only ...: the parts named, or those of the sets named.
+    auto selected = [&](std::string_view part) {
+      if (decl.only.empty()) return true;
+      for (const ast::OnlyPart& only : decl.only) {
+        if (!only.set) {
+          if (only.name.text == part) return true;
+          continue;
+        }
+        auto has = [&](std::string_view piece) {
+          return part.find(piece) != std::string_view::npos;
+        };
+        const std::string& set = only.name.text;
+        if ((set == "arms" && (has("ARM") || has("HAND"))) ||
+            (set == "legs" && (has("LEG") || has("FOOT"))) ||
+            (set == "head" && (has("HEAD") || has("NECK"))) ||
+            (set == "torso" && (has("PELVIS") || has("CHEST")))) {
+          return true;
+        }
+      }
+      return false;
+    };
+    for (const ast::OnlyPart& only : decl.only) {
+      if (only.set && only.name.text != "arms" && only.name.text != "legs" &&
+          only.name.text != "head" && only.name.text != "torso") {
+        d_.error(only.name.pos, fmt::format("unknown set of parts 'the {}': write the arms, the "
+                                            "legs, the head or the torso, or part names",
+                                            only.name.text));
+      }
+    }
+    std::vector<std::string_view> unmapped;
+    for (std::uint32_t j = 0; j < joint_count; ++j) {
+      if (part_of[j].empty()) {
+        unmapped.push_back(clip->joints[j].name);
+      } else {
+        m.joints.push_back({j, scene_.names.intern(part_of[j]), selected(part_of[j])});
+      }
+    }
+    if (!unmapped.empty()) {
+      d_.warning(decl.pos,
+                 fmt::format("{} of the {} joints of {} move no part: {} (their turns carry over "
+                             "to the joints below them; map one with `joint {} is PART`)",
+                             unmapped.size(), joint_count, decl.path, fmt::join(unmapped, ", "),
+                             quoted(unmapped.front())));
+    }
+    const double duration = clip->duration();
+    m.first = decl.first.value_or(0);
+    m.last = decl.last.value_or(duration);
+    if (decl.first && (m.first < 0 || m.last <= m.first || m.last > duration + 1e-9)) {
+      d_.error(decl.pos, fmt::format("the times must be from 0 to {} seconds, the first before "
+                                     "the last (the file lasts {} seconds)",
+                                     duration, duration));
+    }
+    m.speed = decl.speed.value_or(1);
+    if (m.speed <= 0) d_.error(decl.pos, "a speed must be greater than 0");
+    m.loops = decl.loops.value_or(true);
+    m.in_place = decl.in_place;
+    if (!m.loops && m.speed > 0) action.lasts = (m.last - m.first) / m.speed;  // then it is done
+    action.motion = std::move(m);
   }
 
   void add_channel(Action& action, const ast::ActionLine& line, Symbol part, DofKind dof,
@@ -1485,6 +1589,7 @@ class Resolver {
   Scene& scene_;
   Diagnostics& d_;
   const Natives* natives_;
+  MotionSource* motion_;
   std::vector<bool> given_;                          // [name]: some declaration or set gives it
   std::unordered_set<std::uint32_t> noted_;          // actors told that they play every group
   std::vector<ast::Name> broken_;                    // declarations dropped for a syntax error
@@ -1526,10 +1631,10 @@ std::string closest_name(std::string_view name, const std::vector<std::string_vi
   return std::string(best);
 }
 
-Scene resolve(const std::vector<ast::File>& files, Diagnostics& diagnostics,
-              const Natives* natives) {
+Scene resolve(const std::vector<ast::File>& files, Diagnostics& diagnostics, const Natives* natives,
+              MotionSource* motion) {
   Scene scene;
-  Resolver(scene, diagnostics, natives).run(files);
+  Resolver(scene, diagnostics, natives, motion).run(files);
   return scene;
 }
 

@@ -8,15 +8,17 @@
 
 #include "base/diagnostics.h"
 #include "lang/ast.h"
+#include "lang/motion_source.h"
 #include "lang/scene.h"
 
 namespace improv::lang {
 
 // Compiles `files` (in load order; declarations may refer to each other across files) into a
 // scene. Errors go to `diagnostics`; the scene is complete only when none were reported.
-// `natives` (optional) names the commands, conditions and signals a C++ program added.
+// `natives` (optional) names the commands, conditions and signals a C++ program added;
+// `motion` (optional) reads the files that actions import motion from.
 Scene resolve(const std::vector<ast::File>& files, Diagnostics& diagnostics,
-              const Natives* natives = nullptr);
+              const Natives* natives = nullptr, MotionSource* motion = nullptr);
 
 // Compiles directive commands against a resolved scene, as they would run for `actor`. Their
 // commands are appended to scene.commands; returns the clause that holds them, or nothing when

@@ -4,6 +4,7 @@
 // looked up by string after load.
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -15,6 +16,7 @@
 #include "base/source.h"
 #include "lang/natives.h"
 #include "lang/opcodes.h"
+#include "motion/clip.h"
 
 namespace improv::lang {
 
@@ -330,10 +332,31 @@ struct Channel {
   SourcePos pos;
 };
 
+// A joint of an imported clip and the part it moves.
+struct JointPart {
+  std::uint32_t joint = 0;  // index into motion::Clip::joints
+  Symbol part;
+  bool plays = true;  // false: left out by `only`, though its turn carries to the parts below
+};
+
+// The keyframed motion of an action (`define ACTION "X" from "FILE"`): the file's clip, which of
+// its joints move which parts, and how it plays. The body turns it into one curve a DOF for
+// each model that plays it (rig/retarget.h), when its action library is built.
+struct ImportedMotion {
+  std::shared_ptr<const motion::Clip> clip;  // shared by every action that imports the file
+  SourcePos pos;                             // where the file is named
+  std::vector<JointPart> joints;             // at most one joint a part, in the clip's order
+  double first = 0, last = 0;                // the seconds of the file played, first < last
+  double speed = 1;                          // > 0: times as fast as the file
+  bool loops = true;                         // else it plays once and holds its last frame
+  bool in_place = false;                     // the root's travel across the floor is held
+};
+
 struct Action {
   Symbol name;
   SourcePos pos;
   Id group = kNoId;
+  std::optional<ImportedMotion> motion;  // its keyframed motion, beside its channels
   std::vector<Channel> channels;
   std::vector<PropertyInit> properties;
   double tempo = 0;                 // cycles per second of its master clock; 0: none declared

@@ -2,5 +2,6 @@ add_library(improv_rig
   skeleton.cpp
   ik.cpp
   deformation.cpp
+  retarget.cpp
 )
 target_link_libraries(improv_rig PUBLIC improv_lang)

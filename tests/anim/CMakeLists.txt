@@ -14,8 +14,9 @@ add_executable(improv_anim_tests
   ik_blend_test.cpp
   humanoid_test.cpp
   examples_test.cpp
+  imported_action_test.cpp
 )
-target_link_libraries(improv_anim_tests PRIVATE improv_anim GTest::gtest_main)
+target_link_libraries(improv_anim_tests PRIVATE improv_anim improv_io GTest::gtest_main)
 target_compile_definitions(improv_anim_tests PRIVATE IMPROV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(improv_anim_tests DISCOVERY_TIMEOUT 60)
 

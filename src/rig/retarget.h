@@ -1,0 +1,41 @@
+#pragma once
+// Retargeting: an action's imported motion (lang::ImportedMotion, a motion::Clip and which of
+// its joints move which parts) onto one model's skeleton, as one curve a DOF (paper: imported
+// actions "specify time varying values for various DOFs"). Run once a model, when an action
+// library is built; the body then samples the curves as it samples any channel.
+//
+// What it keeps. A joint's turn from the file's rest pose becomes the same turn of its part
+// from the model's rest pose, about the same axes relative to the bone: each mapped part's
+// rest bone (towards its first child part) is aligned with the file's rest bone (towards the
+// joint that moves that child, or its own first child or End Site) by the smallest rotation
+// A, and the file's world rotation G of the joint is carried over as A⁻¹·G·A. So a T-pose
+// file's arm at rest is the humanoid's arm at rest (hanging), and a 90° elbow bend in the file
+// is a 90° elbow bend of the actor, whatever the axis the file bent it about. Joints that move
+// no part still turn the joints below them (a Mixamo LeftShoulder turns LeftArm). The angles
+// are the model's Pitch·Roll·Yaw (skeleton.h), with its `flip pitch` sign, unwrapped from frame
+// to frame so that a turn through 180° does not jump. Both files and models have y up and face
+// +z (BVH's convention).
+//
+// The root: its turn as above; its travel, from the first frame played, scaled from the file's
+// units to metres by the two rest poses' hip heights above their lowest joint, becomes the
+// root part's position DOFs (x, z held at 0 `in place`).
+
+#include <cstdint>
+#include <vector>
+
+#include "lang/scene.h"
+#include "motion/curve.h"
+#include "rig/skeleton.h"
+
+namespace improv::rig {
+
+struct DofCurve {
+  std::uint32_t dof = 0;  // into the skeleton's DOFs
+  motion::Curve curve;
+};
+
+// The curves, in DOF order, of the parts `motion` plays (JointPart::plays) that `skeleton`
+// has. Allocates; nothing when the clip has no frames.
+std::vector<DofCurve> retarget(const Skeleton& skeleton, const lang::ImportedMotion& motion);
+
+}  // namespace improv::rig

@@ -1,0 +1,348 @@
+// Actions imported from motion files (docs/LANGUAGE.md §4.5) play like any other action: a
+// file's 90° elbow bend is a 90° elbow bend of the humanoid whatever the file's rest pose, the
+// root's travel moves the actor, and imported actions blend, layer and composite with
+// procedural ones. The tests write their own BVH files.
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "io/motion_files.h"
+#include "test_scene.h"
+
+namespace improv::anim {
+namespace {
+
+using testing::dof;
+using testing::select;
+
+// A T-pose humanoid in centimetres, y up, facing +z, its left arm out along +x. `prefix` goes
+// before every joint name ("mixamorig:"). Its hips stand 90 cm above its ankles, as the
+// humanoid's stand 0.9 m above its, so the file's centimetres become the humanoid's metres.
+std::string t_pose_hierarchy(const std::string& prefix = "") {
+  return "HIERARCHY\nROOT " + prefix + R"(Hips
+{
+  OFFSET 0 95 0
+  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation
+  JOINT )" +
+         prefix + R"(Spine
+  {
+    OFFSET 0 10 0
+    CHANNELS 3 Zrotation Xrotation Yrotation
+    JOINT )" +
+         prefix + R"(LeftArm
+    {
+      OFFSET 20 35 0
+      CHANNELS 3 Zrotation Xrotation Yrotation
+      JOINT )" +
+         prefix + R"(LeftForeArm
+      {
+        OFFSET 30 0 0
+        CHANNELS 3 Zrotation Xrotation Yrotation
+        End Site
+        {
+          OFFSET 27 0 0
+        }
+      }
+    }
+  }
+  JOINT )" +
+         prefix + R"(LeftUpLeg
+  {
+    OFFSET 10 -5 0
+    CHANNELS 3 Zrotation Xrotation Yrotation
+    JOINT )" +
+         prefix + R"(LeftLeg
+    {
+      OFFSET 0 -42 0
+      CHANNELS 3 Zrotation Xrotation Yrotation
+      JOINT )" +
+         prefix + R"(LeftFoot
+      {
+        OFFSET 0 -43 0
+        CHANNELS 3 Zrotation Xrotation Yrotation
+        End Site
+        {
+          OFFSET 0 -5 12
+        }
+      }
+    }
+  }
+}
+MOTION
+)";
+}
+
+// One frame of the file above: the root's position, the forearm's turn about y (in the file's
+// order Z X Y) and the knee's about x.
+std::string frame(double x, double y, double z, double elbow_y, double knee_x = 0) {
+  return fmt::format("{} {} {} 0 0 0  0 0 0  0 0 0  0 0 {}  0 0 0  0 {} 0  0 0 0\n", x, y, z,
+                     elbow_y, knee_x);
+}
+
+// The elbow bend: at rest for the first frame, then the forearm turned -90° about y, which
+// swings it from +x (out to the side) to +z (ahead): a 90° bend forward. 0.25 s a frame.
+std::string bend_file(const std::string& prefix = "") {
+  return t_pose_hierarchy(prefix) + "Frames: 5\nFrame Time: 0.25\n" + frame(0, 95, 0, 0) +
+         frame(0, 95, 0, -45) + frame(0, 95, 0, -90) + frame(0, 95, 0, -90) + frame(0, 95, 0, -90);
+}
+
+// A scene in a folder of its own, beside the motion files it names.
+struct Folder {
+  std::filesystem::path path;
+  explicit Folder(const std::string& name)
+      : path(std::filesystem::temp_directory_path() / ("improv-import-" + name)) {
+    std::filesystem::remove_all(path);
+    std::filesystem::create_directories(path);
+  }
+  ~Folder() { std::filesystem::remove_all(path); }
+  void write(const std::string& name, const std::string& text) const {
+    std::ofstream(path / name) << text;
+  }
+};
+
+std::unique_ptr<testing::LoadedScene> load(const Folder& folder, const std::string& scene_text,
+                                           std::string* report = nullptr) {
+  folder.write("scene.improv", scene_text);
+  auto loaded = std::make_unique<testing::LoadedScene>();
+  io::MotionFiles motion(loaded->sources);
+  loaded->scene = lang::load_scene({(folder.path / "scene.improv").string()}, loaded->sources,
+                                   loaded->diagnostics, nullptr, &motion);
+  if (report) *report = loaded->diagnostics.render(loaded->sources);
+  return loaded;
+}
+
+// Where the part's joint is, in the actor's frame.
+lang::Vec3 at(const Body& body, std::size_t part) {
+  std::span<const float> m = body.part_matrices();
+  return {m[16 * part + 12], m[16 * part + 13], m[16 * part + 14]};
+}
+constexpr std::size_t kLeftUpperArm = 7, kLeftLowerArm = 8, kLeftHand = 9;
+
+TEST(ImportedAction, AFilesNinetyDegreeElbowBendIsNinetyDegreesOnTheActorsElbow) {
+  Folder folder("bend");
+  folder.write("bend.bvh", bend_file());
+  auto scene = load(folder, R"(
+define ACTION "Bend" from "bend.bvh" { transition .1 seconds }
+define ACTOR "Otto" { }
+)");
+  ASSERT_TRUE(scene->scene) << scene->diagnostics.render(scene->sources);
+  Body body = scene->body();
+  body.apply(select(scene->action("Bend"), 0));
+  body.step(0.75, {});
+  EXPECT_NEAR(dof(body, "L_LO_ARM.pitch"), 90, 0.01);
+  EXPECT_NEAR(dof(body, "L_LO_ARM.roll"), 0, 0.01);
+  EXPECT_NEAR(dof(body, "L_LO_ARM.yaw"), 0, 0.01);
+  // The T-pose's arm at rest is the humanoid's hanging arm: the upper arm does not move.
+  EXPECT_NEAR(dof(body, "L_UP_ARM.pitch"), 0, 0.01);
+  EXPECT_NEAR(dof(body, "L_UP_ARM.roll"), 0, 0.01);
+  // The forearm points ahead (+z) from the elbow, which hangs below the shoulder.
+  const lang::Vec3 shoulder = at(body, kLeftUpperArm), elbow = at(body, kLeftLowerArm),
+                   wrist = at(body, kLeftHand);
+  EXPECT_NEAR(elbow.x, shoulder.x, 1e-3);
+  EXPECT_LT(elbow.y, shoulder.y - 0.29);
+  EXPECT_NEAR(wrist.z - elbow.z, 0.27, 1e-3);
+  EXPECT_NEAR(wrist.y, elbow.y, 1e-3);
+}
+
+TEST(ImportedAction, KeysAreReproducedAtKeyTimesAndInterpolatedBetween) {
+  Folder folder("keys");
+  folder.write("bend.bvh", bend_file());
+  auto scene = load(folder, R"(
+define ACTION "Bend" from "bend.bvh" { once transition .01 seconds }
+define ACTOR "Otto" { }
+)");
+  ASSERT_TRUE(scene->scene) << scene->diagnostics.render(scene->sources);
+  Body body = scene->body();
+  body.apply(select(scene->action("Bend"), 0));
+  body.step(0.25, {});
+  EXPECT_NEAR(dof(body, "L_LO_ARM.pitch"), 45, 0.01);
+  body.step(0.375, {});
+  EXPECT_NEAR(dof(body, "L_LO_ARM.pitch"), 67.5, 0.01);
+  body.step(0.95, {});  // once: it lasts as long as the file, 1 s, and then is done
+  EXPECT_NEAR(dof(body, "L_LO_ARM.pitch"), 90, 0.01);
+  EXPECT_FALSE(body.done(scene->action("Bend")));
+  body.step(1.5, {});
+  EXPECT_TRUE(body.done(scene->action("Bend")));
+}
+
+TEST(ImportedAction, MixamoNamesWithTheirPrefixMapByDefault) {
+  Folder folder("mixamo");
+  folder.write("bend.bvh", bend_file("mixamorig:"));
+  auto scene = load(folder, R"(
+define ACTION "Bend" from "bend.bvh" { transition .1 seconds }
+define ACTOR "Otto" { }
+)");
+  ASSERT_TRUE(scene->scene) << scene->diagnostics.render(scene->sources);
+  Body body = scene->body();
+  body.apply(select(scene->action("Bend"), 0));
+  body.step(0.75, {});
+  EXPECT_NEAR(dof(body, "L_LO_ARM.pitch"), 90, 0.01);
+}
+
+TEST(ImportedAction, TheAuthorMapsJointsTheDefaultsDoNotKnow) {
+  Folder folder("mapped");
+  std::string text = bend_file();
+  for (std::size_t at; (at = text.find("LeftForeArm")) != std::string::npos;) {
+    text.replace(at, 11, "Elbow_L");
+  }
+  folder.write("bend.bvh", text);
+  std::string report;
+  auto unmapped = load(folder, R"(
+define ACTION "Bend" from "bend.bvh"
+define ACTOR "Otto" { }
+)",
+                       &report);
+  ASSERT_TRUE(unmapped->scene) << report;
+  EXPECT_NE(report.find("warning: 1 of the 7 joints of bend.bvh move no part: Elbow_L"),
+            std::string::npos)
+      << report;
+  auto scene = load(folder, R"(
+define ACTION "Bend" from "bend.bvh" { joint "Elbow_L" is L_LO_ARM transition .1 seconds }
+define ACTOR "Otto" { }
+)",
+                    &report);
+  ASSERT_TRUE(scene->scene) << report;
+  EXPECT_EQ(report.find("warning"), std::string::npos) << report;
+  Body body = scene->body();
+  body.apply(select(scene->action("Bend"), 0));
+  body.step(0.75, {});
+  EXPECT_NEAR(dof(body, "L_LO_ARM.pitch"), 90, 0.01);
+  // A joint the file lacks is an error with the closest name.
+  auto wrong = load(folder, R"(
+define ACTION "Bend" from "bend.bvh" { joint "Elbow_l" is L_LO_ARM }
+define ACTOR "Otto" { }
+)",
+                    &report);
+  EXPECT_FALSE(wrong->scene);
+  EXPECT_NE(report.find("scene.improv:2:46: error: bend.bvh has no joint \"Elbow_l\"; did you "
+                        "mean \"Elbow_L\"?"),
+            std::string::npos)
+      << report;
+}
+
+TEST(ImportedAction, TheRootsTravelMovesTheActorUnlessHeldInPlace) {
+  Folder folder("travel");
+  folder.write("walk.bvh", t_pose_hierarchy() + "Frames: 3\nFrame Time: 0.5\n" +
+                               frame(0, 95, 0, 0) + frame(0, 95, 50, 0) + frame(0, 93, 100, 0));
+  auto scene = load(folder, R"(
+define GROUP "Moves" of actions { "Walk" "Walk in place" }
+define ACTION "Walk" from "walk.bvh" { once transition .01 seconds }
+define ACTION "Walk in place" from "walk.bvh" { once in place transition .01 seconds }
+define ACTOR "Otto" { }
+)");
+  ASSERT_TRUE(scene->scene) << scene->diagnostics.render(scene->sources);
+  Body body = scene->body();
+  body.apply(select(scene->action("Walk"), 0));
+  body.step(0.5, {});
+  EXPECT_NEAR(dof(body, "PELVIS.z"), 0.5, 1e-4);  // 50 cm, as metres
+  body.step(1, {});
+  EXPECT_NEAR(dof(body, "PELVIS.z"), 1, 1e-4);
+  EXPECT_NEAR(dof(body, "PELVIS.y"), -0.02, 1e-4);
+  EXPECT_NEAR(at(body, 0).z, 1, 1e-3);  // the whole body is a metre ahead
+
+  Body held = scene->body();
+  held.apply(select(scene->action("Walk in place"), 0));
+  held.step(1, {});
+  EXPECT_NEAR(dof(held, "PELVIS.z"), 0, 1e-6);
+  EXPECT_NEAR(dof(held, "PELVIS.y"), -0.02, 1e-4);  // the bob stays
+}
+
+TEST(ImportedAction, OnlyTheArmsLeavesTheLegsToOtherActions) {
+  Folder folder("only");
+  folder.write("kick.bvh", t_pose_hierarchy() + "Frames: 3\nFrame Time: 0.5\n" +
+                               frame(0, 95, 0, 0, 0) + frame(0, 95, 0, -90, 60) +
+                               frame(0, 95, 0, -90, 60));
+  auto scene = load(folder, R"(
+define GROUP "Legs" of actions { "Knee" }
+define GROUP "Arms" of actions { "Arms of the kick" "Kick" }
+define ACTION "Knee" { L_LO_LEG 20 0 0 { 0 0 0 } }
+define ACTION "Arms of the kick" from "kick.bvh" { only the arms once transition .01 seconds }
+define ACTION "Kick" from "kick.bvh" { once transition .01 seconds }
+define ACTOR "Otto" { }
+)");
+  ASSERT_TRUE(scene->scene) << scene->diagnostics.render(scene->sources);
+  Body body = scene->body();
+  body.apply(select(scene->action("Knee"), 0));
+  body.apply(select(scene->action("Arms of the kick"), 0));
+  body.step(0.75, {});
+  EXPECT_NEAR(dof(body, "L_LO_ARM.pitch"), 90, 0.01);
+  EXPECT_NEAR(dof(body, "L_LO_LEG.pitch"), 20, 0.01);  // the group behind shows through
+  Body whole = scene->body();
+  whole.apply(select(scene->action("Knee"), 0));
+  whole.apply(select(scene->action("Kick"), 0));
+  whole.step(0.75, {});
+  EXPECT_NEAR(dof(whole, "L_LO_LEG.pitch"), 60, 0.01);  // the file's knee obscures it
+}
+
+TEST(ImportedAction, CompositesBlendsAndLayersWithProceduralActions) {
+  Folder folder("composite");
+  folder.write("bend.bvh", bend_file());
+  auto scene = load(folder, R"(
+define GROUP "Arms" of actions { "Rest" "Bend" "Bend more" }
+define GROUP "Face" of actions { "Nod" }
+define ACTION "Rest" { L_LO_ARM 30 0 0 { 0 0 0 } }
+define ACTION "Bend" from "bend.bvh" { transition 1 second }
+define ACTION "Bend more" from "bend.bvh" { L_LO_ARM.pitch 10 { 0 } HEAD.yaw 0:20 { 1 } }
+define ACTION "Nod" { HEAD 30 0 0 { 0 0 0 } }
+define ACTOR "Otto" { }
+)");
+  ASSERT_TRUE(scene->scene) << scene->diagnostics.render(scene->sources);
+  Body body = scene->body();
+  body.apply(select(scene->action("Rest"), 0));
+  body.apply(select(scene->action("Nod"), 0));
+  body.step(2, {});
+  EXPECT_NEAR(dof(body, "L_LO_ARM.pitch"), 30, 0.01);
+  body.apply(select(scene->action("Bend"), 2));
+  body.step(2.5, {});  // halfway through a symmetric ease: half of each
+  EXPECT_NEAR(dof(body, "L_LO_ARM.pitch"), 60, 0.5);
+  body.step(4.75, {});  // it loops each second; 0.75 s into its third second
+  EXPECT_NEAR(dof(body, "L_LO_ARM.pitch"), 90, 0.01);
+  EXPECT_NEAR(dof(body, "HEAD.pitch"), 30, 0.01);  // the face group composites in front
+  // A line of the action on a DOF the file moves adds to it; on another it moves it alone.
+  body.apply(select(scene->action("Bend more"), 4.75));
+  body.step(7.5, {});
+  EXPECT_NEAR(dof(body, "L_LO_ARM.pitch"), 100, 0.01);
+  EXPECT_NEAR(dof(body, "HEAD.yaw"), 0, 0.01);  // the face group in front obscures the head
+  EXPECT_NEAR(dof(body, "HEAD.pitch"), 30, 0.01);
+}
+
+TEST(ImportedAction, BrokenFilesAreErrorsAtTheirLines) {
+  Folder folder("broken");
+  std::string truncated = bend_file();
+  truncated.resize(truncated.size() - 12);
+  folder.write("truncated.bvh", truncated);
+  folder.write("nan.bvh", t_pose_hierarchy() + "Frames: 1\nFrame Time: 0.5\n" +
+                              "0 95 0 0 0 0 0 0 0 0 0 0 0 0 nan 0 0 0 0 0 0 0 0 0\n");
+  folder.write("huge.bvh", t_pose_hierarchy() + "Frames: 99999999\nFrame Time: 0.5\n");
+  std::string report;
+  auto scene = load(folder, R"(
+define ACTION "A" from "truncated.bvh"
+define ACTION "B" from "nan.bvh"
+define ACTION "C" from "huge.bvh"
+define ACTION "D" from "missing.bvh"
+define ACTION "E" from "scene.improv"
+define ACTOR "Otto" { }
+)",
+                    &report);
+  EXPECT_FALSE(scene->scene);
+  EXPECT_EQ(scene->diagnostics.error_count(), 5) << report;
+  EXPECT_NE(report.find(
+                "truncated.bvh:52:46: error: the file ends in frame 5 of 5 (19 of its 24 values)"),
+            std::string::npos)
+      << report;
+  EXPECT_NE(report.find("nan.bvh:48:30: error: expected a number, found 'nan'"), std::string::npos)
+      << report;
+  EXPECT_NE(report.find("huge.bvh:46:9: error: 99999999 is larger than"), std::string::npos)
+      << report;
+  EXPECT_NE(report.find("scene.improv:5:24: error: cannot read"), std::string::npos) << report;
+  EXPECT_NE(report.find("scene.improv:6:24: error: cannot import scene.improv: motion is read "
+                        "from BVH files (.bvh)"),
+            std::string::npos)
+      << report;
+}
+
+}  // namespace
+}  // namespace improv::anim
