@@ -394,3 +394,78 @@ TEST(Serve, DofsWithoutATraceIsAUsageError) {
 }
 
 }  // namespace
+
+namespace {
+
+// A BVH file whose forearm bends 90° (about y, from out to the side to ahead) from its second
+// frame on, with a toe joint that moves no part of the humanoid.
+constexpr const char* kBendFile = R"(HIERARCHY
+ROOT Hips
+{
+  OFFSET 0 95 0
+  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation
+  JOINT LeftArm
+  {
+    OFFSET 20 45 0
+    CHANNELS 3 Zrotation Xrotation Yrotation
+    JOINT LeftForeArm
+    {
+      OFFSET 30 0 0
+      CHANNELS 3 Zrotation Xrotation Yrotation
+      End Site
+      {
+        OFFSET 27 0 0
+      }
+    }
+  }
+  JOINT LeftToeBase
+  {
+    OFFSET 10 -95 10
+    End Site
+    {
+      OFFSET 0 0 5
+    }
+  }
+}
+MOTION
+Frames: 3
+Frame Time: 0.5
+0 95 0 0 0 0 0 0 0 0 0 0
+0 95 0 0 0 0 0 0 0 0 0 -90
+0 95 0 0 0 0 0 0 0 0 0 -90
+)";
+
+TEST(Check, UnmappedJointsOfAnImportedFileAreAWarningListingThem) {
+  write("bend.bvh", kBendFile);
+  fs::path scene = write("import.improv",
+                         "define ACTION \"Bend\" from \"bend.bvh\"\ndefine ACTOR \"Otto\" { }\n");
+  Result r = run("check " + scene.string());
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("import.improv:1:27: warning: 1 of the 4 joints of bend.bvh move no part: "
+                       "LeftToeBase"),
+            std::string::npos)
+      << r.out;
+}
+
+TEST(Check, AnImportedElbowBendShowsAsNinetyDegreesInTheDofsTrace) {
+  write("bend.bvh", kBendFile);
+  fs::path scene = write("import-run.improv",
+                         "define ACTION \"Bend\" from \"bend.bvh\" { transition .1 seconds }\n"
+                         "define ACTOR \"Otto\" { starts with { \"Bend\" } }\n");
+  Result r = run("run --dofs --seconds 0.75 " + scene.string(), " 2>/dev/null");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  // The last pose of the trace, at 0.75 s: between the file's second and third frames.
+  std::string last;
+  std::size_t start = 0;
+  for (std::size_t end; (end = r.out.find('\n', start)) != std::string::npos; start = end + 1) {
+    std::string line = r.out.substr(start, end - start);
+    if (line.find("\"pose\"") != std::string::npos) last = line;
+  }
+  ASSERT_FALSE(last.empty()) << r.out.substr(0, 2000);
+  auto pose = nlohmann::json::parse(last);
+  ASSERT_TRUE(pose.contains("dofs")) << last;
+  EXPECT_NEAR(pose["dofs"]["L_LO_ARM.pitch"].get<double>(), 90, 0.01) << last;
+  EXPECT_NEAR(pose["dofs"]["L_UP_ARM.pitch"].get<double>(), 0, 0.01) << last;
+}
+
+}  // namespace

@@ -99,6 +99,53 @@ TEST(Parser, AnActionMayBeEmptyAndCarryPropertiesAndTags) {
   EXPECT_EQ(*nod.tempo, 2);
 }
 
+TEST(Parser, AnImportedActionNamesItsFileAndHowItPlaysIt) {
+  auto p = parse(
+      "define ACTION \"Pirouette\" from \"moves/pirouette.bvh\"\n"
+      "define ACTION \"Wave\" from \"wave.bvh\" { from .5 to 2 seconds at speed 1.5 once in "
+      "place only the arms and R_HAND joint \"mixamorig:LeftArm\" is L_UP_ARM HEAD.yaw -5:5 { N0 } "
+      "transition .2 seconds }\n"
+      "define ACTION \"Only\" from \"a.bvh\" { only L_UP_ARM L_LO_ARM HEAD 0 0 0 { 0 0 0 } }");
+  ASSERT_FALSE(p->diagnostics.has_errors()) << p->errors();
+  const ast::ActionDecl& pirouette = p->file.actions.at(0);
+  ASSERT_TRUE(pirouette.motion);
+  EXPECT_EQ(pirouette.motion->path, "moves/pirouette.bvh");
+  const ast::MotionImport& wave = *p->file.actions.at(1).motion;
+  EXPECT_EQ(*wave.first, .5);
+  EXPECT_EQ(*wave.last, 2);
+  EXPECT_EQ(*wave.speed, 1.5);
+  EXPECT_FALSE(*wave.loops);
+  EXPECT_TRUE(wave.in_place);
+  ASSERT_EQ(wave.only.size(), 2u);
+  EXPECT_TRUE(wave.only[0].set);
+  EXPECT_EQ(wave.only[0].name.text, "arms");
+  EXPECT_FALSE(wave.only[1].set);
+  ASSERT_EQ(wave.joints.size(), 1u);
+  EXPECT_EQ(wave.joints[0].joint.text, "mixamorig:LeftArm");
+  EXPECT_EQ(wave.joints[0].part.text, "L_UP_ARM");
+  EXPECT_EQ(p->file.actions.at(1).lines.size(), 1u);
+  // `only` takes part names up to the part line that follows.
+  const ast::ActionDecl& only = p->file.actions.at(2);
+  EXPECT_EQ(only.motion->only.size(), 2u);
+  EXPECT_EQ(only.lines.size(), 1u);
+  // The canonical text reads back to itself.
+  std::string printed = print(p->file);
+  EXPECT_NE(printed.find("define ACTION \"Pirouette\" from \"moves/pirouette.bvh\"\n"),
+            std::string::npos)
+      << printed;
+  EXPECT_NE(printed.find("  only the arms and R_HAND\n"), std::string::npos) << printed;
+  auto again = parse(printed);
+  EXPECT_FALSE(again->diagnostics.has_errors()) << again->errors();
+  EXPECT_EQ(print(again->file), printed);
+}
+
+TEST(Parser, AnImportOptionOutsideAnImportedActionIsAnError) {
+  auto p = parse("define ACTION \"a\" { once }");
+  EXPECT_TRUE(p->diagnostics.has_errors());
+  auto q = parse("define ACTION \"a\" from wave.bvh");
+  EXPECT_NE(q->errors().find("the motion file's name in quotes"), std::string::npos) << q->errors();
+}
+
 TEST(Parser, ScriptWithoutDefineAndCommandsStraightInsideItsBraces) {
   auto p =
       parse("SCRIPT \"Rock Paper Scissors\" { choose from { \"Rock\" \"Paper\" \"Scissors\" } }");
