@@ -168,6 +168,49 @@ define ACTOR "Otto" { }
   EXPECT_TRUE(body.done(scene->action("Bend")));
 }
 
+TEST(ImportedAction, ATimeRangeAndASpeedChooseWhatPlaysAndHowFast) {
+  Folder folder("range");
+  folder.write("bend.bvh", bend_file());
+  auto scene = load(folder, R"(
+define ACTION "Second half" from "bend.bvh" { from .25 to .75 seconds once transition .01 seconds }
+define ACTION "Fast" from "bend.bvh" { at speed 2 once transition .01 seconds }
+define ACTOR "Otto" { }
+)");
+  ASSERT_TRUE(scene->scene) << scene->diagnostics.render(scene->sources);
+  Body half = scene->body();
+  half.apply(select(scene->action("Second half"), 0));
+  half.step(0.125, {});  // the file's 0.375 s
+  EXPECT_NEAR(dof(half, "L_LO_ARM.pitch"), 67.5, 0.01);
+  half.step(0.6, {});  // past its half second: done
+  EXPECT_TRUE(half.done(scene->action("Second half")));
+  Body fast = scene->body();
+  fast.apply(select(scene->action("Fast"), 0));
+  fast.step(0.125, {});  // the file's 0.25 s
+  EXPECT_NEAR(dof(fast, "L_LO_ARM.pitch"), 45, 0.01);
+  fast.step(0.45, {});
+  EXPECT_FALSE(fast.done(scene->action("Fast")));
+  fast.step(0.55, {});  // the file's second, at twice the speed
+  EXPECT_TRUE(fast.done(scene->action("Fast")));
+  // Times outside the file, and a speed of 0, are errors at the file's name.
+  std::string report;
+  auto wrong = load(folder, R"(
+define ACTION "A" from "bend.bvh" { from .5 to 3 seconds }
+define ACTION "B" from "bend.bvh" { at speed 0 }
+define ACTION "C" from "bend.bvh" { only the hands }
+)",
+                    &report);
+  EXPECT_FALSE(wrong->scene);
+  EXPECT_NE(report.find("scene.improv:2:24: error: the times must be from 0 to 1 seconds"),
+            std::string::npos)
+      << report;
+  EXPECT_NE(report.find("scene.improv:3:24: error: a speed must be greater than 0"),
+            std::string::npos)
+      << report;
+  EXPECT_NE(report.find("scene.improv:4:46: error: unknown set of parts 'the hands'"),
+            std::string::npos)
+      << report;
+}
+
 TEST(ImportedAction, MixamoNamesWithTheirPrefixMapByDefault) {
   Folder folder("mixamo");
   folder.write("bend.bvh", bend_file("mixamorig:"));
