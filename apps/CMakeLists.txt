@@ -1,4 +1,4 @@
-add_executable(improv improv.cpp creds.cpp lsp.cpp plot.cpp report.cpp share.cpp)
+add_executable(improv improv.cpp creds.cpp import.cpp lsp.cpp plot.cpp report.cpp share.cpp)
 set_target_properties(improv PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(improv PRIVATE improv_io improv_world improv_server improv_replication improv_lsp CLI11::CLI11
                       crypt)

@@ -16,6 +16,7 @@
 
 #include "base/read_file.h"
 #include "creds.h"
+#include "import.h"
 #include "io/motion_files.h"
 #include "lang/aliasing.h"
 #include "lang/loader.h"
@@ -413,6 +414,13 @@ int main(int argc, char** argv) {
   add_rate(check_command, check_rate);
   add_max_errors(check_command, check_max_errors);
 
+  std::string import_path;
+  int import_max_errors = improv::apps::kDefaultMaxErrors;
+  auto* import_command = app.add_subcommand(
+      "import", "Print what a motion file holds and the define ACTION line to paste");
+  import_command->add_option("file", import_path, "A motion file (.bvh)")->required();
+  add_max_errors(import_command, import_max_errors);
+
   RunOptions run_options;
   auto* run_command = app.add_subcommand("run", "Run a scene headless and write its trace");
   run_command->add_option("files", run_options.files, "Scene files (.improv)")->required();
@@ -555,6 +563,7 @@ int main(int argc, char** argv) {
   if (serve_command->parsed()) code = serve(serve_options);
   if (plot_command->parsed()) code = improv::apps::plot(plot_options);
   if (check_command->parsed()) code = check(check_files, check_rate, check_max_errors);
+  if (import_command->parsed()) code = improv::apps::import_file(import_path, import_max_errors);
   if (run_command->parsed()) code = run(run_options);
   if (creds_command->parsed()) code = improv::apps::creds(creds_options);
   if (lsp_command->parsed()) return improv::apps::lsp();

@@ -468,4 +468,28 @@ TEST(Check, AnImportedElbowBendShowsAsNinetyDegreesInTheDofsTrace) {
   EXPECT_NEAR(pose["dofs"]["L_UP_ARM.pitch"].get<double>(), 0, 0.01) << last;
 }
 
+TEST(Import, PrintsTheJointsFramesAndTheDefineLineToPaste) {
+  fs::path file = write("bend.bvh", kBendFile);
+  Result r = run("import " + file.string());
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find(file.string() + ": 4 joints, 3 frames at 2 a second, 1 seconds\n"
+                                       "  Hips → PELVIS\n"
+                                       "    LeftArm → L_UP_ARM\n"
+                                       "      LeftForeArm → L_LO_ARM\n"
+                                       "    LeftToeBase (moves no part)\n"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("define ACTION \"bend\" from \"" + file.string() +
+                       "\"\n{\n  -- joint \"LeftToeBase\" is PART\n}\n"),
+            std::string::npos)
+      << r.out;
+  fs::path broken = write("broken.bvh", "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 1\n");
+  r = run("import " + broken.string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(
+      r.out.find("broken.bvh:5:1: error: the file ends where three numbers (x y z) should be"),
+      std::string::npos)
+      << r.out;
+}
+
 }  // namespace
