@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "io/motion_files.h"
 #include "lsp/server.h"
 #include "lsp/transport.h"
 
@@ -20,7 +21,10 @@ bool send(const std::string& body) {
 
 int lsp() {
   std::ios::sync_with_stdio(false);
-  improv::lsp::Server server;
+  improv::lsp::Server server(
+      [](improv::SourceSet& sources) -> std::unique_ptr<improv::lang::MotionSource> {
+        return std::make_unique<improv::io::MotionFiles>(sources);
+      });
   improv::lsp::FrameReader reader(std::cin);
   for (;;) {
     improv::lsp::Frame frame = reader.next();

@@ -568,6 +568,12 @@ class Resolver {
                              unmapped.size(), joint_count, decl.path, fmt::join(unmapped, ", "),
                              quoted(unmapped.front())));
     }
+    for (const ast::JointMapping& mapping : decl.joints) {
+      m.named_parts.emplace_back(scene_.names.intern(mapping.part.text), mapping.part.pos);
+    }
+    for (const ast::OnlyPart& only : decl.only) {
+      if (!only.set) m.named_parts.emplace_back(scene_.names.intern(only.name.text), only.name.pos);
+    }
     const double duration = clip->duration();
     m.first = decl.first.value_or(0);
     m.last = decl.last.value_or(duration);
@@ -1542,6 +1548,23 @@ class Resolver {
   }
 
   void check_action_parts(const Action& action, const Model& model, const Actor& actor) {
+    if (action.motion) {
+      for (const auto& [part, pos] : action.motion->named_parts) {
+        std::vector<std::string_view> known;
+        bool found = false;
+        for (const Part& p : model.parts) {
+          found = found || p.name == part;
+          known.push_back(text(p.name));
+        }
+        if (found) continue;
+        std::string suggestion = closest_name(text(part), known);
+        d_.error(pos, fmt::format("model {} (of actor {}) has no part {}{}",
+                                  quoted(text(model.name)), quoted(text(actor.name)), text(part),
+                                  suggestion.empty()
+                                      ? fmt::format("; its parts are {}", fmt::join(known, ", "))
+                                      : fmt::format("; did you mean {}?", suggestion)));
+      }
+    }
     Symbol last;
     for (const Channel& channel : action.channels) {
       if (channel.part == last) continue;  // the three rotations of one part line

@@ -350,6 +350,9 @@ struct ImportedMotion {
   double speed = 1;                          // > 0: times as fast as the file
   bool loops = true;                         // else it plays once and holds its last frame
   bool in_place = false;                     // the root's travel across the floor is held
+  // The parts the author named (`joint "X" is PART`, `only PART`), checked against the model
+  // of each actor that plays the action.
+  std::vector<std::pair<Symbol, SourcePos>> named_parts;
 };
 
 struct Action {

@@ -194,8 +194,9 @@ namespace {
 
 class Handler {
  public:
-  explicit Handler(std::map<std::string, std::unique_ptr<Server::Document>>& documents)
-      : documents_(documents) {}
+  Handler(std::map<std::string, std::unique_ptr<Server::Document>>& documents,
+          const MotionReader& motion)
+      : documents_(documents), motion_(motion) {}
 
   // Compiles `document` (with the open documents standing in for their files) and returns its
   // publishDiagnostics notification.
@@ -207,7 +208,8 @@ class Handler {
     d.diagnostics = Diagnostics();
     d.loaded = lang::parse_files({d.path}, d.sources, d.diagnostics, &overlay);
     d.file = d.loaded.files.size() > 1 ? d.loaded.files.back().file_id : SourcePos::kNoFile;
-    lang::Scene scene = lang::resolve(d.loaded.files, d.diagnostics);
+    std::unique_ptr<lang::MotionSource> motion = motion_ ? motion_(d.sources) : nullptr;
+    lang::Scene scene = lang::resolve(d.loaded.files, d.diagnostics, nullptr, motion.get());
     if (!d.diagnostics.has_errors()) lang::warn_signals_faster_than_steps(scene, 60, d.diagnostics);
     d.index = lang::NameIndex::build(d.loaded.files, d.sources);
 
@@ -525,6 +527,7 @@ class Handler {
 
  private:
   std::map<std::string, std::unique_ptr<Server::Document>>& documents_;
+  const MotionReader& motion_;
 };
 
 json capabilities() {
@@ -540,7 +543,7 @@ json capabilities() {
 
 }  // namespace
 
-Server::Server() = default;
+Server::Server(MotionReader motion) : motion_(std::move(motion)) {}
 Server::~Server() = default;
 Server::Server(Server&&) noexcept = default;
 Server& Server::operator=(Server&&) noexcept = default;
@@ -615,7 +618,7 @@ std::vector<std::string> Server::handle(std::string_view body) {
     return out;
   }
 
-  Handler handler(documents_);
+  Handler handler(documents_, motion_);
   try {
     if (method == "textDocument/didOpen") {
       const json& item = params.at("textDocument");

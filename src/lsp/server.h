@@ -11,17 +11,31 @@
 // is not a request or notification an invalid request (-32600), an unknown method -32601, bad
 // parameters -32602, and a request before `initialize` -32002.
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
 
+namespace improv {
+class SourceSet;
+}
+namespace improv::lang {
+class MotionSource;
+}
+
 namespace improv::lsp {
+
+// What reads the motion files a scene's actions import (`define ACTION "X" from "FILE"`), made
+// afresh for each compilation over its sources: the program hands one in (io::MotionFiles), as
+// the language server links only the language. Without one, an import is an error at its
+// `from`.
+using MotionReader = std::function<std::unique_ptr<lang::MotionSource>(SourceSet&)>;
 
 class Server {
  public:
-  Server();
+  explicit Server(MotionReader motion = {});
   ~Server();
   Server(Server&&) noexcept;
   Server& operator=(Server&&) noexcept;
@@ -42,6 +56,7 @@ class Server {
   std::vector<std::string> handle(std::string_view body);
 
   std::map<std::string, std::unique_ptr<Document>> documents_;  // by URI
+  MotionReader motion_;
   bool initialized_ = false;
   bool shut_down_ = false;
   bool exited_ = false;

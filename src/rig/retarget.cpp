@@ -82,11 +82,20 @@ std::vector<DofCurve> retarget(const Skeleton& skeleton, const lang::ImportedMot
       const std::uint32_t k = joint_of[child];
       if (k != motion::kNoJoint && descends(k, j)) file_bone = rest[k] - rest[j];
     }
-    if (length(file_bone) == 0) {
-      for (std::size_t k = j + 1; k < joints && length(file_bone) == 0; ++k) {
-        if (clip.joints[k].parent == j) file_bone = vec(clip.joints[k].offset);
+    if (length(file_bone) == 0 && length(model_bone) > 0) {
+      // The child joint (or End Site) whose bone lies nearest the model's: a chest's neck,
+      // not its shoulders.
+      const Vec3f want = normalize(model_bone);
+      float best = -2;
+      auto consider = [&](Vec3f bone) {
+        if (length(bone) == 0) return;
+        const float along = dot(normalize(bone), want);
+        if (along > best) best = along, file_bone = bone;
+      };
+      for (std::size_t k = j + 1; k < joints; ++k) {
+        if (clip.joints[k].parent == j) consider(vec(clip.joints[k].offset));
       }
-      if (length(file_bone) == 0 && clip.joints[j].has_end) file_bone = vec(clip.joints[j].end);
+      if (clip.joints[j].has_end) consider(vec(clip.joints[j].end));
     }
     if (length(model_bone) > 0 && length(file_bone) > 0) {
       align[p] = rotation_between(normalize(model_bone), normalize(file_bone));

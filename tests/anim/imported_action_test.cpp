@@ -209,6 +209,20 @@ define ACTION "C" from "bend.bvh" { only the hands }
   EXPECT_NE(report.find("scene.improv:4:46: error: unknown set of parts 'the hands'"),
             std::string::npos)
       << report;
+  auto typo = load(folder, R"(
+define ACTION "D" from "bend.bvh" { joint "LeftForeArm" is L_LOW_ARM only R_HANDS }
+define ACTOR "Otto" { }
+)",
+                   &report);
+  EXPECT_FALSE(typo->scene);
+  EXPECT_NE(report.find("scene.improv:2:60: error: model \"humanoid\" (of actor \"Otto\") has no "
+                        "part L_LOW_ARM; did you mean L_LO_ARM?"),
+            std::string::npos)
+      << report;
+  EXPECT_NE(report.find("scene.improv:2:75: error: model \"humanoid\" (of actor \"Otto\") has no "
+                        "part R_HANDS; did you mean R_HAND?"),
+            std::string::npos)
+      << report;
 }
 
 TEST(ImportedAction, MixamoNamesWithTheirPrefixMapByDefault) {

@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
+
+#include "io/motion_files.h"
 
 namespace improv::lsp {
 namespace {
@@ -67,6 +71,37 @@ TEST(LanguageServer, PublishesTheDiagnosticsOfAnOpenedDocument) {
   EXPECT_EQ(diagnostics[0]["range"]["end"], json({{"line", 1}, {"character", 35}}));
   EXPECT_NE(diagnostics[0]["message"].get<std::string>().find("did you mean \"Wave\""),
             std::string::npos);
+}
+
+TEST(LanguageServer, ReadsTheMotionFilesAScenesActionsImportWithTheReaderItIsGiven) {
+  const std::filesystem::path folder = std::filesystem::temp_directory_path() / "improv-lsp-motion";
+  std::filesystem::create_directories(folder);
+  std::ofstream(folder / "nod.bvh")
+      << "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 90 0\n  CHANNELS 3 "
+         "Zrotation Xrotation Yrotation\n  End Site\n  {\n    OFFSET "
+         "0 10 0\n  }\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n0 0 0\n";
+  const std::string uri = path_to_uri((folder / "t.improv").string());
+  auto open = [&](Server& server, const std::string& text) {
+    return one(
+        server,
+        notification("textDocument/didOpen",
+                     {{"textDocument",
+                       {{"uri", uri}, {"languageId", "improv"}, {"version", 1}, {"text", text}}}}));
+  };
+  const std::string scene = "define ACTION \"Nod\" from \"nod.bvh\"\ndefine ACTOR \"Otto\" { }\n";
+  Server without = initialized();
+  json published = open(without, scene);
+  ASSERT_EQ(published["params"]["diagnostics"].size(), 1u) << published.dump();
+  EXPECT_EQ(published["params"]["diagnostics"][0]["message"],
+            "this program does not import motion files");
+
+  Server with([](SourceSet& sources) -> std::unique_ptr<lang::MotionSource> {
+    return std::make_unique<io::MotionFiles>(sources);
+  });
+  one(with, request(1, "initialize", {{"capabilities", json::object()}}));
+  published = open(with, scene);
+  EXPECT_TRUE(published["params"]["diagnostics"].empty()) << published.dump();
+  std::filesystem::remove_all(folder);
 }
 
 TEST(LanguageServer, ShutsDownAndExits) {
