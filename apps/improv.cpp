@@ -16,6 +16,8 @@
 
 #include "base/read_file.h"
 #include "creds.h"
+#include "import.h"
+#include "io/motion_files.h"
 #include "lang/aliasing.h"
 #include "lang/loader.h"
 #include "live_reload.h"
@@ -74,7 +76,8 @@ CLI::Validator whole_number(Integer high = std::numeric_limits<Integer>::max()) 
 int check(const std::vector<std::string>& files, double rate, int max_errors) {
   improv::SourceSet sources;
   improv::Diagnostics diagnostics;
-  auto scene = improv::lang::load_scene(files, sources, diagnostics);
+  improv::io::MotionFiles motion(sources);
+  auto scene = improv::lang::load_scene(files, sources, diagnostics, nullptr, &motion);
   if (scene) improv::lang::warn_signals_faster_than_steps(*scene, rate, diagnostics);
   if (improv::apps::report(diagnostics, sources, max_errors) || !scene) return 1;
   fmt::print("{}\n", scene->summary());
@@ -122,7 +125,8 @@ struct RunOptions {
 int run(const RunOptions& options) {
   improv::SourceSet sources;
   improv::Diagnostics diagnostics;
-  auto scene = improv::lang::load_scene(options.files, sources, diagnostics);
+  improv::io::MotionFiles motion(sources);
+  auto scene = improv::lang::load_scene(options.files, sources, diagnostics, nullptr, &motion);
   if (scene) improv::lang::warn_signals_faster_than_steps(*scene, options.rate, diagnostics);
   std::vector<improv::world::Directive> directives;
   if (scene && !options.directives.empty()) {
@@ -213,7 +217,8 @@ int serve(const ServeCommand& options) {
   loaded.sources = std::make_unique<improv::SourceSet>();
   improv::SourceSet& sources = *loaded.sources;
   improv::Diagnostics diagnostics;
-  auto first = improv::lang::load_scene(options.files, sources, diagnostics);
+  improv::io::MotionFiles motion(sources);
+  auto first = improv::lang::load_scene(options.files, sources, diagnostics, nullptr, &motion);
   if (first) improv::lang::warn_signals_faster_than_steps(*first, options.rate, diagnostics);
   std::fputs(diagnostics.render(sources, improv::apps::render_limits(options.max_errors)).c_str(),
              stderr);
@@ -334,6 +339,9 @@ int serve(const ServeCommand& options) {
     serve_options.sources = &sources;
     serve_options.edit = options.edit;
     serve_options.files = options.files;
+    serve_options.motion = [](improv::SourceSet& sources) {
+      return std::make_unique<improv::io::MotionFiles>(sources);
+    };
     try {
       server = std::make_unique<improv::server::ViewerServer>(live, serve_options);
     } catch (const std::exception& e) {
@@ -436,6 +444,13 @@ int main(int argc, char** argv) {
   double check_rate = 60;
   add_rate(check_command, check_rate);
   add_max_errors(check_command, check_max_errors);
+
+  std::string import_path;
+  int import_max_errors = improv::apps::kDefaultMaxErrors;
+  auto* import_command = app.add_subcommand(
+      "import", "Print what a motion file holds and the define ACTION line to paste");
+  import_command->add_option("file", import_path, "A motion file (.bvh)")->required();
+  add_max_errors(import_command, import_max_errors);
 
   RunOptions run_options;
   auto* run_command = app.add_subcommand("run", "Run a scene headless and write its trace");
@@ -584,6 +599,7 @@ int main(int argc, char** argv) {
   if (serve_command->parsed()) code = serve(serve_options);
   if (plot_command->parsed()) code = improv::apps::plot(plot_options);
   if (check_command->parsed()) code = check(check_files, check_rate, check_max_errors);
+  if (import_command->parsed()) code = improv::apps::import_file(import_path, import_max_errors);
   if (run_command->parsed()) code = run(run_options);
   if (creds_command->parsed()) code = improv::apps::creds(creds_options);
   if (lsp_command->parsed()) return improv::apps::lsp();

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "io/motion_files.h"
 #include "lang/aliasing.h"
 #include "lang/loader.h"
 #include "lang/renaming.h"
@@ -51,7 +52,8 @@ bool LiveReload::reload() {
   LoadedStage next;
   next.sources = std::make_unique<SourceSet>();
   Diagnostics diagnostics;
-  auto scene = lang::load_scene(files_, *next.sources, diagnostics);
+  io::MotionFiles motion(*next.sources);  // what the scene's actions import
+  auto scene = lang::load_scene(files_, *next.sources, diagnostics, nullptr, &motion);
   if (scene) lang::warn_signals_faster_than_steps(*scene, live_.stage().rate(), diagnostics);
   // A file the broken scene brought in (an include being written) is watched too.
   std::vector<std::string> paths = watched(*next.sources);

@@ -37,7 +37,8 @@ std::string valid(std::string_view text) {
 
 }  // namespace
 
-SceneEditor::SceneEditor(std::vector<std::string> files) : entries_(std::move(files)) {
+SceneEditor::SceneEditor(std::vector<std::string> files, MotionReader motion)
+    : entries_(std::move(files)), motion_(std::move(motion)) {
   std::error_code error;
   fs::path folder = entries_.empty() ? fs::current_path(error)
                                      : fs::weakly_canonical(entries_.front(), error).parent_path();
@@ -52,7 +53,8 @@ std::vector<std::string> SceneEditor::scene_files() const {
   std::vector<std::string> paths;
   for (std::uint32_t i = 0; i < sources.size(); ++i) {
     std::error_code error;
-    if (!fs::is_regular_file(sources.file(i).path(), error)) continue;  // the prelude
+    const fs::path file = sources.file(i).path();
+    if (file.extension() != ".improv" || !fs::is_regular_file(file, error)) continue;  // prelude
     const std::string path = lang::canonical_path(sources.file(i).path());
     if (path.starts_with(folder_) && std::find(paths.begin(), paths.end(), path) == paths.end()) {
       paths.push_back(path);
@@ -104,7 +106,8 @@ json SceneEditor::check(std::string_view path, std::string_view text) const {
   SourceSet sources;
   Diagnostics diagnostics;
   lang::LoadedFiles loaded = lang::parse_files(entries_, sources, diagnostics, &overlay);
-  lang::Scene scene = lang::resolve(loaded.files, diagnostics);
+  std::unique_ptr<lang::MotionSource> motion = motion_ ? motion_(sources) : nullptr;
+  lang::Scene scene = lang::resolve(loaded.files, diagnostics, nullptr, motion.get());
   if (!diagnostics.has_errors()) lang::warn_signals_faster_than_steps(scene, 60, diagnostics);
   json list = json::array();
   for (const Diagnostic& d : diagnostics.all()) {

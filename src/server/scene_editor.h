@@ -5,10 +5,15 @@
 // the live reload does the rest. Only the files the scene is loaded from, and only those inside
 // the folder of its first file, can be read or written: nothing a page sends names another file.
 
+#include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "base/source.h"
+#include "lang/motion_source.h"
 
 namespace improv::server {
 
@@ -17,10 +22,14 @@ class SceneEditor {
   // The longest text a page may check or apply (bytes).
   static constexpr std::size_t kMaxText = std::size_t{1} << 20;
 
-  // The scene loaded from `files` (the command line's).
-  explicit SceneEditor(std::vector<std::string> files);
+  // What reads the motion files a scene's actions import, for a check (added to `sources`).
+  using MotionReader = std::function<std::unique_ptr<lang::MotionSource>(SourceSet& sources)>;
 
-  // `{"type":"files","files":[{"path":P,"text":T},…],"keywords":[…]}`: every file of the scene
+  // The scene loaded from `files` (the command line's), its imports read by `motion` (none:
+  // an imported action is an error).
+  explicit SceneEditor(std::vector<std::string> files, MotionReader motion = {});
+
+  // `{"type":"files","files":[{"path":P,"text":T},…],"keywords":[…]}`: every scene file (.improv)
   // in the folder, P relative to it (the first file first), and the language's keywords.
   nlohmann::json files() const;
   // `{"type":"check","path":P,"diagnostics":[…],"names":[…]}`: the scene as it would load with
@@ -39,6 +48,7 @@ class SceneEditor {
   std::vector<std::string> scene_files() const;
 
   std::vector<std::string> entries_;
+  MotionReader motion_;
   std::string folder_;  // canonical, ending in '/'
 };
 

@@ -280,7 +280,7 @@ struct ViewerServer::Impl : world::Observer {
     acceptor.listen();
     stage->observe(this);
     if (options.edit) {
-      editor = std::make_unique<SceneEditor>(options.files);
+      editor = std::make_unique<SceneEditor>(options.files, options.motion);
       messages->edit_with(editor.get());
     }
     tokens.director = access.issue({Role::director, lang::kNoId});

@@ -14,6 +14,7 @@
 
 #include "base/source.h"
 #include "lang/scene.h"
+#include "server/scene_editor.h"
 #include "world/live_stage.h"
 
 namespace improv::server {
@@ -32,6 +33,7 @@ struct ServeOptions {
   // command line's scene files) and save them within their folder.
   bool edit = false;
   std::vector<std::string> files;
+  SceneEditor::MotionReader motion;  // reads the motion files the scene imports, for checks
 };
 
 class ViewerServer final : world::LiveStage::Adapter {
