@@ -26,6 +26,7 @@
 #include "report.h"
 #include "server/viewer_server.h"
 #include "share.h"
+#include "speech/speech_worker.h"
 #include "world/directives.h"
 #include "world/live_stage.h"
 #include "world/stage.h"
@@ -118,6 +119,18 @@ struct RunOptions {
   int max_errors = improv::apps::kDefaultMaxErrors;
 };
 
+// The stage's speaker: eSpeak NG on a thread of its own. Without it (no eSpeak NG data), each
+// `say` waits an estimate of its words' length, and this says so once.
+std::unique_ptr<improv::speech::SpeechWorker> open_speech() {
+  std::string error;
+  auto speech = improv::speech::SpeechWorker::open(&error);
+  if (!speech) {
+    fmt::print(stderr, "warning: no speech: {}; each say waits an estimate of its words' length\n",
+               error);
+  }
+  return speech;
+}
+
 int run(const RunOptions& options) {
   improv::SourceSet sources;
   improv::Diagnostics diagnostics;
@@ -134,7 +147,9 @@ int run(const RunOptions& options) {
   if (improv::apps::report(diagnostics, sources, options.max_errors) || !scene) return 1;
   TraceFile file;
   if (!file.open(options.trace)) return 1;
+  auto speech = open_speech();
   improv::world::Stage stage(*scene, {options.rate, options.seed, true});
+  stage.speak_with(speech.get());
   improv::world::Trace trace(file.out, options.dofs);
   stage.observe(&trace);
   for (auto& d : directives) stage.direct(d);
@@ -289,7 +304,9 @@ int serve(const ServeCommand& options) {
     stage_options.seed = node->record().seed;
     stage_options.minds_here.assign(scene->actors.size(), false);  // attach() claims them
   }
+  auto speech = open_speech();
   improv::world::Stage stage(*scene, stage_options);
+  stage.speak_with(speech.get());
   improv::world::LiveStage live(stage, *scene);
   if (node) {
     if (improv::net::Status attached = node->attach(live, *wanted); !attached) {

@@ -119,7 +119,6 @@ if(NOT IMPROV_FUZZ)
   # Speech out: eSpeak NG (Debian's libespeak-ng-dev) behind one small adapter, which no other
   # layer sees.
   pkg_check_modules(ESPEAK REQUIRED IMPORTED_TARGET espeak-ng)
-  add_library(improv_speech speech/synthesizer.cpp)
-  target_include_directories(improv_speech PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(improv_speech PRIVATE PkgConfig::ESPEAK Threads::Threads)
+  add_library(improv_speech speech/synthesizer.cpp speech/speech_worker.cpp)
+  target_link_libraries(improv_speech PUBLIC improv_world PRIVATE PkgConfig::ESPEAK Threads::Threads)
 endif()

@@ -262,6 +262,14 @@ class Environment {
   // `actor`, which holds `prop`, lets it go: nobody holds it from the commit on.
   virtual void drop(Id actor, Id prop) { (void)actor, (void)prop; }
 
+  // Speech (`say`): `actor` starts saying `text` in its voice. True when the stage's speaker says
+  // it: the mind then hears how long it takes at the start of the next step (Mind::spoken);
+  // false when there is no speaker (the mind estimates the length itself).
+  virtual bool speak(Id actor, Symbol text) {
+    (void)actor, (void)text;
+    return false;
+  }
+
   virtual void emit(const Event& event) = 0;
   // `actor`'s script or body divided by zero at `where` (it gave 0): a warning, once a place.
   // Without a stage to say it to (a test's env), nothing.

@@ -31,6 +31,37 @@ constexpr double kWordsPerSecond = 2.5;
 
 }  // namespace
 
+double estimated_speech_seconds(std::string_view text) {
+  int words = 0;
+  bool in_word = false;
+  for (char ch : text) {
+    bool letter = ch != ' ' && ch != '\t' && ch != '\n';
+    if (letter && !in_word) ++words;
+    in_word = letter;
+  }
+  return std::max(1.0, words / kWordsPerSecond);
+}
+
+void Mind::spoken(Environment& env, double seconds) {
+  if (asked_.empty()) return;  // forgotten since (forget())
+  const Asked asked = asked_.front();
+  asked_.erase(asked_.begin());
+  env.emit({actor_, Event::Say{scene_.names.text(asked.text), seconds}});
+  if (asked.script == kNoId) return;
+  const double until = env.time() + seconds;
+  if (completed_.valid()) timers_.push_back({Timer::Kind::said, until, asked.group, asked.script});
+  Runner* runner = runner_for(asked.group);
+  if (!runner || runner->generation != asked.generation) return;  // the script was replaced
+  for (Hold& hold : runner->holds) {
+    if (!hold.unheard) continue;
+    hold.unheard = false;
+    hold.until = until;
+    break;
+  }
+  runner->until = 0;
+  for (const Hold& hold : runner->holds) runner->until = std::max(runner->until, hold.until);
+}
+
 Mind::Mind(const lang::Scene& scene, Id actor, std::uint64_t seed)
     : scene_(scene),
       actor_(actor),
@@ -117,6 +148,7 @@ void Mind::forget() {
   }
   std::fill(selected_.begin(), selected_.end(), kNoId);
   timers_.clear();
+  asked_.clear();
   widgets_.clear();
   looping_ = was_looping_ = false;
 }
@@ -453,28 +485,35 @@ void Mind::execute(Environment& env, const lang::Command& command, Runner* runne
             --scratch_.depth;
           },
           [&](const C::Say& c) {
-            Event::Say say{scene_.names.text(c.text)};
-            int words = 0;
-            bool in_word = false;
-            for (char ch : say.text) {
-              bool letter = ch != ' ' && ch != '\t' && ch != '\n';
-              if (letter && !in_word) ++words;
-              in_word = letter;
+            // A speaker says it, and tells its length at the next step (spoken()); without
+            // one, the length is an estimate, known now.
+            const bool heard_later = env.speak(actor_, c.text);
+            const double seconds = heard_later
+                                       ? std::numeric_limits<double>::infinity()
+                                       : estimated_speech_seconds(scene_.names.text(c.text));
+            if (!heard_later) env.emit({actor_, Event::Say{scene_.names.text(c.text), seconds}});
+            const bool scripted = runner && runner->script != kNoId;
+            if (heard_later) {
+              asked_.push_back({c.text, scripted ? runner->group : kNoId,
+                                scripted ? runner->script : kNoId,
+                                scripted ? runner->generation : 0});
             }
-            say.seconds = std::max(1.0, words / kWordsPerSecond);
-            env.emit({actor_, say});
             // Speaking holds the clause until the words are said; then the script's
             // "completed" property becomes true, and the clause goes on once that is
             // committed, so that other scripts waiting for it (`current "Joke" is
             // "completed"`) see it while this one runs.
-            if (runner && runner->script != kNoId) {
+            if (scripted) {
               Hold speech;
-              speech.until = env.time() + say.seconds;
+              speech.until = env.time() + seconds;
+              speech.unheard = heard_later;
               if (completed_.valid()) {
                 speech.speech = runner->script;
                 env.set_property({{lang::ObjectKind::script, runner->script}, completed_, {}},
                                  Value::of(0.0), actor_);
-                timers_.push_back({Timer::Kind::said, speech.until, runner->group, runner->script});
+                if (!heard_later) {
+                  timers_.push_back(
+                      {Timer::Kind::said, speech.until, runner->group, runner->script});
+                }
               }
               runner->add_hold(speech);
             }

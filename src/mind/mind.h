@@ -4,6 +4,7 @@
 // sequence, each holding while a wait or continue in it holds ("Individual Scripts").
 
 #include <cstdint>
+#include <string_view>
 #include <vector>
 
 #include "base/random.h"
@@ -42,6 +43,12 @@ class Mind {
   // Runs the commands of `clause` (a user's directive) as this actor, now. Holds are ignored.
   void run_directive(Environment& env, const lang::Clause& clause);
 
+  // The oldest `say` this mind asked the stage's speaker for (Environment::speak) and has not
+  // heard of takes `seconds` from now on (docs/ARCHITECTURE.md, "Speech"): its `say` event, and
+  // the clause that said it holds until then, after which the script's "completed" is true.
+  // From the stage, at the start of the step after the say.
+  void spoken(Environment& env, double seconds);
+
   // `prop` answered this actor's `take`: every clause holding on it goes on at its next advance,
   // a refused one after its `otherwise` commands. From the stage, at a commit.
   void answer_take(Id prop, bool granted);
@@ -64,6 +71,7 @@ class Mind {
     double until = 0;      // stage time the hold ends (time holds)
     Id condition = kNoId;  // else: holds while this condition is less than half true
     Id speech = kNoId;     // say: also holds until this script's "completed" is committed true
+    bool unheard = false;  // say: its length is not known yet (`until` is infinite till spoken())
     // take: holds until the prop answers; a refusal runs the command's `otherwise` once.
     enum class Answer : std::uint8_t { none, asked, granted, refused, reacted };
     Id take = kNoId;
@@ -97,6 +105,13 @@ class Mind {
       refused = false;
       until = 0;
     }
+  };
+  // A `say` the stage's speaker is saying, whose length this mind has yet to hear.
+  struct Asked {
+    Symbol text;
+    Id group = kNoId;  // the group whose script said it (kNoId: a directive)
+    Id script = kNoId;
+    std::uint32_t generation = 0;  // the group's generation then
   };
   struct Timer {
     enum class Kind : std::uint8_t { rest_action, stop_script, said } kind;
@@ -133,6 +148,7 @@ class Mind {
   std::vector<Runner> runners_;  // one per script group the actor plays, in scene order
   std::vector<Id> selected_;     // per scene group: the action this mind selected last
   std::vector<Timer> timers_;
+  std::vector<Asked> asked_;     // in the order asked
   int work_ = 0;                 // units spent in the step at work_time_
   double work_time_ = -1;        // the stage time of the step this mind last worked in
   bool looping_ = false;         // this step found a loop (and ended it)
@@ -142,5 +158,8 @@ class Mind {
   Symbol completed_;
   Scratch scratch_;  // "completed", if the scene ever names it
 };
+
+// How long saying `text` takes without a speaker: about 150 words a minute, at least a second.
+double estimated_speech_seconds(std::string_view text);
 
 }  // namespace improv::mind

@@ -16,6 +16,8 @@
 #include <string_view>
 #include <vector>
 
+#include "anim/mouth.h"
+
 namespace improv::speech {
 
 // How an actor speaks: an eSpeak NG voice ("en-us", "en-us+f3", "de"), its speed in words a
@@ -26,11 +28,9 @@ struct Voice {
   int pitch = 50;
 };
 
-// How open the mouth is (0 closed … 1 wide) from `t` seconds into the utterance on.
-struct MouthShape {
-  double t = 0;
-  float open = 0;
-};
+// How open the mouth is (0 closed … 1 wide) from `t` seconds into the utterance on: the body's
+// own type, which it plays on its MOUTH.
+using MouthShape = anim::MouthShape;
 
 // What saying a text gave: mono 16-bit samples at `sample_rate`, and the mouth's shapes in time
 // order (from the phonemes eSpeak NG spoke: a vowel opens it, `m`, `b`, `p` close it).

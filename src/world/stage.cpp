@@ -4,6 +4,7 @@
 #include <improv/extensions.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <numbers>
 
@@ -70,6 +71,9 @@ Stage::Stage(const lang::Scene& scene, StageOptions options)
   wrote_ = blackboard_.wrote_flags();
   steering_speed_ = scene.names.find("steering speed");
   steering_turn_ = scene.names.find("steering turn");
+  voice_ = scene.names.find("voice");
+  voice_pitch_ = scene.names.find("pitch");
+  voice_rate_ = scene.names.find("rate");
   for (const lang::Action& action : scene.actions) {
     can_end_.push_back(action.lasts >= 0 || action.moves_to.has_value() ||
                        action.turns_toward.has_value());
@@ -132,6 +136,7 @@ void Stage::step() {
   ++steps_;
   time_ = static_cast<double>(steps_) / rate_;
   cues_out_.clear();
+  hear_speech();
   apply_remote_changes();
   for (const RemoteCue& c : cues_in_) {
     if (mind_here_[c.actor]) cue(c.actor, c.what, c.it, c.by);
@@ -447,6 +452,49 @@ void Stage::answer(Id actor, Id prop, bool granted, Id by) {
   }
   emit({actor, mind::Event::Take{prop, granted}});
   if (mind_here_[actor]) minds_[actor].answer_take(prop, granted);
+}
+
+bool Stage::speak(Id actor, Symbol text) {
+  if (!speaker_) return false;
+  SpeechRequest request;
+  request.actor = actor;
+  request.text = scene_.names.text(text);
+  const lang::ObjectRef me{lang::ObjectKind::actor, actor};
+  auto warn = [&](std::string text) { emit({actor, mind::Event::Warning{text}}); };
+  if (voice_.valid()) {
+    const Value voice = property({me, voice_, {}}, actor);
+    if (voice.kind == Value::Kind::text) {
+      request.voice = scene_.names.text(voice.text());
+    } else if (voice.kind != Value::Kind::nothing) {
+      warn("\"voice\" is a voice's name, such as \"en-us+f3\"; this says it in " + request.voice);
+    }
+  }
+  // A number property within its range, or the voice's own with a warning.
+  auto number = [&](Symbol name, std::string_view what, int low, int high, int& into) {
+    if (!name.valid()) return;
+    const Value value = property({me, name, {}}, actor);
+    if (value.kind == Value::Kind::nothing) return;
+    if (value.kind == Value::Kind::number && value.number >= low && value.number <= high) {
+      into = static_cast<int>(std::lround(value.number));
+      return;
+    }
+    warn(
+        fmt::format("\"{}\" is a number from {} to {}; this says it at {}", what, low, high, into));
+  };
+  number(voice_pitch_, "pitch", 0, 100, request.pitch);
+  number(voice_rate_, "rate", 80, 450, request.words_per_minute);
+  speaker_->ask(std::move(request));
+  speaking_.push_back(actor);
+  return true;
+}
+
+void Stage::hear_speech() {
+  for (Id actor : speaking_) {
+    Speech speech = speaker_->collect(time_);
+    if (!speech.warning.empty()) emit({actor, mind::Event::Warning{speech.warning}});
+    if (mind_here_[actor]) minds_[actor].spoken(*this, speech.seconds);
+  }
+  speaking_.clear();
 }
 
 void Stage::emit(const mind::Event& event) {

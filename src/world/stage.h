@@ -12,6 +12,7 @@
 #include "mind/mind.h"
 #include "world/arbiter.h"
 #include "world/blackboard.h"
+#include "world/speaker.h"
 
 namespace improv {
 class Extensions;
@@ -111,6 +112,10 @@ class Stage final : public mind::Environment {
   // holder change (a remote one: HolderChange::by is kNoId), the trace's `take` event, and the
   // answer to the actor's mind. The stage's thread only.
   void answer_take(Id prop, Id actor, bool granted) { answers_.push_back({actor, prop, granted}); }
+  // `say`s are said by `speaker` (not owned; nullptr: none, the default, and each say waits an
+  // estimate of its words' length): asked when said, collected at the next step's start
+  // (world/speaker.h, docs/ARCHITECTURE.md "Speech"). Set it before start().
+  void speak_with(Speaker* speaker) { speaker_ = speaker; }
   std::uint64_t steps() const { return steps_; }
   double rate() const { return rate_; }
 
@@ -139,6 +144,7 @@ class Stage final : public mind::Environment {
   Id holder(Id prop) const override;
   void take(Id actor, Id prop) override;
   void drop(Id actor, Id prop) override;
+  bool speak(Id actor, Symbol text) override;
   void emit(const mind::Event& event) override;
   void divided_by_zero(Id actor, SourcePos where) override;
   void native_command(Id index, Id actor, lang::ObjectRef it) override;
@@ -150,6 +156,8 @@ class Stage final : public mind::Environment {
   // The actor's steering as it now is: its properties for scripts, and the trace's event.
   void report_steering(Id actor);
   void step_bodies();
+  // At a step's start: the utterances asked in the step before, in the order asked.
+  void hear_speech();
   // At the commit: the arbiter's answers, then this step's takes, answered or handed on.
   void settle_takes();
   void answer(Id actor, Id prop, bool granted, Id by);
@@ -178,6 +186,9 @@ class Stage final : public mind::Environment {
     Id actor = kNoId, prop = kNoId;
     bool granted = false;
   };
+  Speaker* speaker_ = nullptr;
+  std::vector<Id> speaking_;                 // who asked the speaker, in order, this step
+  Symbol voice_, voice_pitch_, voice_rate_;  // "voice", "pitch", "rate", if the scene names them
   Arbiter* arbiter_ = nullptr;
   std::vector<TakeRequest> requests_;  // this step's takes, in the order asked
   std::vector<TakeAnswer> answers_;    // from answer_take(), for the next commit
