@@ -176,9 +176,10 @@ export function createViewer(container) {
         place(actor.shapes[p], actor.joints[p], actor.shapes[p].local);
       }
       for (const f of actor.faces) {
-        const smile = weights[0] ?? 0, blink = weights[1] ?? 0;
+        // The humanoid's deformations in model order: SMILE, BLINK, MOUTH (open while speaking).
+        const smile = weights[0] ?? 0, blink = weights[1] ?? 0, open = weights[2] ?? 0;
         const joint = actor.joints[f.part];
-        scaled.makeScale(1 + 0.35 * smile, 1 + 2 * Math.abs(smile), 1)
+        scaled.makeScale(1 + 0.35 * smile - 0.3 * open, 1 + 2 * Math.abs(smile) + 5 * open, 1)
           .setPosition(f.mouthAt.x, f.mouthAt.y + 0.012 * smile, f.mouthAt.z);
         place(f.mouth, joint, scaled);
         for (const eye of f.eyes) {

@@ -63,6 +63,9 @@ ActionLibrary::ActionLibrary(const lang::Scene& scene, lang::Id actor, const Act
     skeleton = std::make_shared<const rig::Skeleton>(scene, scene.models.at(model));
   }
   const std::size_t dof_count = skeleton->dof_count(), part_count = skeleton->part_count();
+  if (Symbol name = scene.names.find("MOUTH"); name.valid()) {
+    mouth = skeleton->find_dof(name, lang::DofKind::deform);
+  }
 
   slot_of_action.assign(scene.actions.size(), kNone);
   std::size_t members_at_most = 0;

@@ -90,6 +90,8 @@ struct ActionLibrary {
   std::vector<lang::Id> scene_groups;  // the scene's action groups played, back to front
   // The model's skeleton, read-only: shared by the libraries of one model.
   std::shared_ptr<const rig::Skeleton> skeleton;
+  // The model's deformation MOUTH, which speech opens (Body::speak); kNone when it has none.
+  std::uint32_t mouth = kNone;
   std::vector<std::uint32_t> slot_of_action;  // scene action id → slot, kNone
   std::vector<LibraryAction> actions;         // by slot
   std::vector<LibraryGroup> groups;           // back to front

@@ -80,6 +80,13 @@ void Body::prefetch(int level) const {
   }
 }
 
+void Body::speak(double start, double seconds, std::span<const MouthShape> mouth) {
+  BodyState& body = state_->body;
+  body.speech.assign(mouth.begin(), mouth.end());
+  body.speech_start = start;
+  body.speech_end = start + seconds;
+}
+
 void Body::step(double t, PropertyReader properties) {
   const ActionLibrary& library = *state_->library;
   BodyState& body = state_->body;

@@ -13,6 +13,7 @@
 #include <span>
 #include <string_view>
 
+#include "anim/mouth.h"
 #include "lang/scene.h"
 
 namespace improv::anim {
@@ -70,6 +71,12 @@ class Body {
   // shows no more starts afresh.
   void apply(const SelectionEvent& event);
   void apply(const SteeringEvent& event);
+  // The actor says something from stage time `start` for `seconds` (speech, world/speaker.h):
+  // until then plus `seconds` its MOUTH deformation, if its model has one, follows `mouth` (in
+  // time order, seconds from `start`) as the layer behind every group, so an action that moves
+  // MOUTH still shows over it. A new utterance replaces the one before. Allocates only when
+  // `mouth` is longer than any before.
+  void speak(double start, double seconds, std::span<const MouthShape> mouth);
 
   // Advances the body to stage time `t` (>= the previous t): group weights and the tempo clock,
   // every active action's DOF expressions, compositing back to front, locomotion, IK, FK.

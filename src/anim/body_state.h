@@ -16,6 +16,7 @@
 
 #include "anim/action_library.h"
 #include "anim/ease.h"
+#include "anim/mouth.h"
 #include "anim/root_motion.h"
 #include "anim/tempo.h"
 #include "rig/skeleton.h"
@@ -97,6 +98,11 @@ struct BodyState {
   Array<rig::Transform> model_space{&arena};
   Array<std::uint8_t> solved{&arena};  // its rotation came from IK this step
   Array<float> matrices{&arena};       // world matrices, 16 a part (world_pass.h)
+
+  // The utterance being said (Body::speak): its shapes from `speech_start` (stage seconds) until
+  // `speech_end`. Outside the arena: it grows only when an actor says something longer.
+  std::vector<MouthShape> speech;
+  double speech_start = 0, speech_end = 0;
 
   std::uint32_t done_count = 0;  // how often an action has become done
   double time = 0;               // of the last step

@@ -18,6 +18,14 @@ void composite_pass(const ActionLibrary& library, BodyState& state, PropertyRead
   std::uint8_t* const driven = state.driven.data();
   std::fill(value, value + state.value.size(), 0.0f);
   std::fill(coverage, coverage + state.coverage.size(), 0.0f);
+  // Speech is the layer behind the back group: the mouth's shape at this moment of the words.
+  if (library.mouth != kNone && state.time < state.speech_end && !state.speech.empty()) {
+    const double into = state.time - state.speech_start;
+    auto after = std::upper_bound(state.speech.begin(), state.speech.end(), into,
+                                  [](double at, const MouthShape& s) { return at < s.t; });
+    value[library.mouth] = after == state.speech.begin() ? 0.0f : std::prev(after)->open;
+    driven[library.mouth] = 1;
+  }
   for (std::uint32_t g = 0; g < library.groups.size(); ++g) {
     const LibraryGroup& group = library.groups[g];
     std::span<const std::uint32_t> dofs(library.touched.data() + group.dof_first, group.dof_count);

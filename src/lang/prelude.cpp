@@ -30,6 +30,7 @@ define MODEL "humanoid"
   part "L_FOOT" on "L_LO_LEG" at 0 -.43 0 size .1 .06 .24 center 0 -.03 .06 color "#302820"
   deform "SMILE" on "HEAD"
   deform "BLINK" on "HEAD"
+  deform "MOUTH" on "HEAD"
 }
 
 define PLACE "Camera" at 0 1.6 6

@@ -493,6 +493,7 @@ void Stage::hear_speech() {
     Speech speech = speaker_->collect(time_);
     if (!speech.warning.empty()) emit({actor, mind::Event::Warning{speech.warning}});
     if (mind_here_[actor]) minds_[actor].spoken(*this, speech.seconds);
+    if (bodies_[actor]) bodies_[actor]->speak(time_, speech.seconds, speech.mouth);
   }
   speaking_.clear();
 }

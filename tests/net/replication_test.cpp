@@ -93,7 +93,9 @@ TEST(NetReplication, ALateBodyNodeShowsTheMindNodesSelectionsAndPoses) {
   }
 
   // Poses at the same steps, from 0.5 s after the join on. A DOF that one trace lists and the
-  // other does not (never driven there) is at rest, 0.
+  // other does not (never driven there) is at rest, 0. MOUTH is left out: speech (lip sync) is
+  // made where the mind runs and is not replicated yet (issue 14), so a body node's mouth stays
+  // shut.
   std::map<std::pair<long, std::string>, const json*> mind_poses;
   for (const json& e : mind_events) {
     if (e["event"] == "pose") {
@@ -111,9 +113,11 @@ TEST(NetReplication, ALateBodyNodeShowsTheMindNodesSelectionsAndPoses) {
     const json& b = (*found->second)["dofs"];
     double worst = 0;
     for (const auto& [dof, value] : a.items()) {
+      if (dof == "MOUTH") continue;
       worst = std::max(worst, std::abs(value.get<double>() - b.value(dof, 0.0)));
     }
     for (const auto& [dof, value] : b.items()) {
+      if (dof == "MOUTH") continue;
       worst = std::max(worst, std::abs(value.get<double>() - a.value(dof, 0.0)));
     }
     if (worst > kTolerance) ++differing;

@@ -24,11 +24,12 @@ TEST(Skeleton, LaysOutSixDofsAPartThenTheDeformations) {
   ASSERT_TRUE(scene);
   Skeleton skeleton(*scene, scene->models[scene->actors[0].model]);
   EXPECT_EQ(skeleton.part_count(), 16u);
-  EXPECT_EQ(skeleton.dof_count(), 16u * 6 + 2);
+  EXPECT_EQ(skeleton.dof_count(), 16u * 6 + 3);
   EXPECT_EQ(skeleton.dof_name(0), "PELVIS.pitch");
   EXPECT_EQ(skeleton.dof_name(5), "PELVIS.z");
   EXPECT_EQ(skeleton.dof_name(96), "SMILE");
   EXPECT_EQ(skeleton.dof_name(97), "BLINK");
+  EXPECT_EQ(skeleton.dof_name(98), "MOUTH");
   std::uint32_t hand = skeleton.find_dof(scene->names.find("R_HAND"), lang::DofKind::x);
   EXPECT_EQ(skeleton.dof_name(hand), "R_HAND.x");
   EXPECT_EQ(skeleton.find_dof(scene->names.find("SMILE"), lang::DofKind::deform), 96u);

@@ -118,7 +118,7 @@ TEST_F(Served, AClientGetsTheSceneThenPosesAndEvents) {
   EXPECT_EQ(count, 3u);
   EXPECT_EQ(first, 0u);
   EXPECT_EQ(parts, 16u);
-  EXPECT_EQ(frame.size(), 20u + 3u * (4 + 4 + 16 * 16 * 4 + 4 + 2 * 4));
+  EXPECT_EQ(frame.size(), 20u + 3u * (4 + 4 + 16 * 16 * 4 + 4 + 3 * 4));  // SMILE, BLINK, MOUTH
 }
 
 TEST_F(Served, ADirectiveFromTheClientShowsUpAsThatSelection) {

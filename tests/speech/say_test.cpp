@@ -221,6 +221,81 @@ define SCRIPT "Talk" { { say "Hello there." } }
   EXPECT_EQ(says[0]["seconds"].get<double>(), expected[0]);
 }
 
+// The MOUTH of a pose line (`--dofs`), or 0 when no action nor speech has moved it yet.
+double mouth(const nlohmann::json& pose) {
+  return pose["dofs"].contains("MOUTH") ? pose["dofs"]["MOUTH"].get<double>() : 0.0;
+}
+
+// Lip sync: while an actor speaks its MOUTH opens and shuts with the words; silent, it is shut.
+TEST(SpeakingOnStage, TheMouthIsOpenWhileTheActorSpeaksAndShutWhenSilent) {
+  const fs::path scene = write_scene("conversation.improv", kConversation);
+  Result r = improv("run " + scene.string() + " --seconds 9 --dofs");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  struct Window {
+    double from, to;
+    int open = 0;  // steps with the mouth open
+  };
+  std::vector<Window> ann;
+  for (const nlohmann::json& say : events(r.out, "say")) {
+    if (say["actor"] == "Ann") {
+      ann.push_back(
+          {say["t"].get<double>(), say["t"].get<double>() + say["seconds"].get<double>()});
+    }
+  }
+  ASSERT_EQ(ann.size(), 2u);
+  int poses = 0, silent = 0;
+  for (const nlohmann::json& pose : events(r.out, "pose")) {
+    if (pose["actor"] != "Ann") continue;
+    ++poses;
+    const double t = pose["t"].get<double>();
+    Window* in = nullptr;
+    for (Window& w : ann) {
+      if (t >= w.from - 1e-9 && t < w.to - 1e-9) in = &w;
+    }
+    if (in) {
+      if (mouth(pose) > 0) ++in->open;
+    } else {
+      ++silent;
+      EXPECT_EQ(mouth(pose), 0) << "at " << t;
+    }
+  }
+  EXPECT_GT(poses, 500);
+  EXPECT_GT(silent, 100);
+  for (const Window& w : ann) {
+    // Most of an utterance's steps show an open mouth (pauses and m, b, p shut it), and it moves.
+    const int steps = static_cast<int>((w.to - w.from) / kStep);
+    EXPECT_GT(w.open, steps / 2) << "from " << w.from;
+  }
+}
+
+// Speech is the layer behind every group: an action that moves MOUTH shows over it.
+TEST(SpeakingOnStage, AnActionThatMovesTheMouthShowsOverSpeech) {
+  const fs::path scene = write_scene("shut.improv", R"(
+define GROUP "Lips" of actions { "Free" "Shut" }
+define ACTION "Free" { }
+define ACTION "Shut" { MOUTH 0:0 { N0 } }
+define ACTOR "Ann" { starts with { "Talk" } }
+define SCRIPT "Talk" { { say "Hello there, how are you?" } { "Shut" say "Mmm, I am fine." } }
+)");
+  Result r = improv("run " + scene.string() + " --seconds 6 --dofs");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::vector<nlohmann::json> says = events(r.out, "say");
+  ASSERT_EQ(says.size(), 2u);
+  int open_free = 0, open_shut = 0;
+  for (const nlohmann::json& pose : events(r.out, "pose")) {
+    const double t = pose["t"].get<double>();
+    const double shut = pose["weights"]["Lips"]["Shut"].get<double>();
+    for (const nlohmann::json& say : says) {
+      const double from = say["t"].get<double>(), to = from + say["seconds"].get<double>();
+      if (t < from || t >= to) continue;
+      if (shut == 0 && mouth(pose) > 0) ++open_free;
+      if (shut == 1 && mouth(pose) > 0) ++open_shut;
+    }
+  }
+  EXPECT_GT(open_free, 30);  // the first sentence, with nothing over the mouth
+  EXPECT_EQ(open_shut, 0);   // the second, with "Shut" fully over it
+}
+
 // The paper's Extended Example: Izzy laughs at her own joke once "No Soap, Radio" is
 // "completed", which is when eSpeak NG's words end.
 TEST(SpeakingOnStage, TheJokesTimingFollowsTheSpeech) {
