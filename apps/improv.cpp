@@ -26,6 +26,7 @@
 #include "report.h"
 #include "server/viewer_server.h"
 #include "share.h"
+#include "speech/soundtrack.h"
 #include "speech/speech_worker.h"
 #include "world/directives.h"
 #include "world/live_stage.h"
@@ -116,6 +117,7 @@ struct RunOptions {
   std::string trace = "-";
   bool dofs = false;
   std::string directives;
+  std::string audio;  // a WAV file for the run's sound track; "" for none
   int max_errors = improv::apps::kDefaultMaxErrors;
 };
 
@@ -147,7 +149,24 @@ int run(const RunOptions& options) {
   if (improv::apps::report(diagnostics, sources, options.max_errors) || !scene) return 1;
   TraceFile file;
   if (!file.open(options.trace)) return 1;
+  // The sound track's file is opened first, so that a path that cannot be written fails before
+  // the run rather than after it.
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> audio(nullptr, &std::fclose);
+  if (!options.audio.empty()) {
+    audio.reset(std::fopen(options.audio.c_str(), "wb"));
+    if (!audio) {
+      fmt::print(stderr, "error: cannot write the sound track to {}: {}\n", options.audio,
+                 std::strerror(errno));
+      return 1;
+    }
+  }
   auto speech = open_speech();
+  improv::speech::Soundtrack soundtrack;
+  if (speech && audio) {
+    speech->on_heard([&](double now, const improv::speech::Utterance& said) {
+      soundtrack.add(now, said.samples);
+    });
+  }
   improv::world::Stage stage(*scene, {options.rate, options.seed, true});
   stage.speak_with(speech.get());
   improv::world::Trace trace(file.out, options.dofs);
@@ -157,6 +176,16 @@ int run(const RunOptions& options) {
   auto steps = static_cast<std::uint64_t>(std::llround(options.seconds * stage.rate()));
   // A trace that cannot be written ends the run: nobody would see the rest.
   for (std::uint64_t i = 0; i < steps && trace.write_error() == 0; ++i) stage.step();
+  if (audio) {
+    std::string error;
+    if (!soundtrack.write_wav(audio.get(), stage.time(), &error) ||
+        std::fclose(audio.release()) != 0) {
+      if (error.empty()) error = std::strerror(errno);
+      fmt::print(stderr, "error: cannot write the sound track to {}: {}\n", options.audio, error);
+      file.close(trace);
+      return 1;
+    }
+  }
   return file.close(trace) ? 0 : 1;
 }
 
@@ -435,6 +464,9 @@ int main(int argc, char** argv) {
   run_command->add_option("--trace", run_options.trace,
                           "Where the trace goes: a file, or - (default)");
   run_command->add_flag("--dofs", run_options.dofs, "Also trace every actor's pose every step");
+  run_command->add_option("--audio", run_options.audio,
+                          "Write the run's sound track (every say at its stage time, mixed) to "
+                          "this mono 16-bit WAV file");
   const std::string at_most = fmt::format(" (at most {} MiB)", improv::kMaxFileBytes >> 20);
   run_command->add_option("--directives", run_options.directives,
                           "A file of lines TIME ACTOR COMMAND to direct actors" + at_most);

@@ -119,6 +119,7 @@ if(NOT IMPROV_FUZZ)
   # Speech out: eSpeak NG (Debian's libespeak-ng-dev) behind one small adapter, which no other
   # layer sees.
   pkg_check_modules(ESPEAK REQUIRED IMPORTED_TARGET espeak-ng)
-  add_library(improv_speech speech/synthesizer.cpp speech/speech_worker.cpp)
+  add_library(improv_speech speech/synthesizer.cpp speech/speech_worker.cpp
+                            speech/soundtrack.cpp)
   target_link_libraries(improv_speech PUBLIC improv_world PRIVATE PkgConfig::ESPEAK Threads::Threads)
 endif()

@@ -11,9 +11,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -105,6 +108,47 @@ std::vector<double> lengths_from_a_fresh_process(const std::vector<Said>& said) 
   close(fds[0]);
   waitpid(child, nullptr, 0);
   return lengths;
+}
+
+// The samples eSpeak NG gives `said`, in order, from a fresh process (as above).
+std::vector<std::vector<std::int16_t>> samples_from_a_fresh_process(const std::vector<Said>& said) {
+  int fds[2];
+  if (pipe(fds) != 0) return {};
+  const pid_t child = fork();
+  if (child == 0) {
+    close(fds[0]);
+    std::string error;
+    auto synthesizer = Synthesizer::open(&error);
+    for (const Said& s : said) {
+      std::vector<std::int16_t> samples;
+      if (synthesizer) {
+        if (auto u = synthesizer->say(s.text, s.voice, &error)) samples = u->samples;
+      }
+      const std::uint64_t count = samples.size();
+      if (::write(fds[1], &count, sizeof count) != sizeof count) break;
+      const auto bytes = static_cast<ssize_t>(count * sizeof(std::int16_t));
+      if (count > 0 && ::write(fds[1], samples.data(), bytes) != bytes) break;
+    }
+    _exit(0);
+  }
+  close(fds[1]);
+  std::vector<std::vector<std::int16_t>> all;
+  std::uint64_t count;
+  while (read(fds[0], &count, sizeof count) == sizeof count) {
+    std::vector<std::int16_t> samples(count);
+    auto* at = reinterpret_cast<char*>(samples.data());
+    std::size_t left = count * sizeof(std::int16_t);
+    while (left > 0) {
+      const ssize_t n = read(fds[0], at, left);
+      if (n <= 0) break;
+      at += n;
+      left -= static_cast<std::size_t>(n);
+    }
+    all.push_back(std::move(samples));
+  }
+  close(fds[0]);
+  waitpid(child, nullptr, 0);
+  return all;
 }
 
 const char* kConversation = R"(
@@ -294,6 +338,79 @@ define SCRIPT "Talk" { { say "Hello there, how are you?" } { "Shut" say "Mmm, I 
   }
   EXPECT_GT(open_free, 30);  // the first sentence, with nothing over the mouth
   EXPECT_EQ(open_shut, 0);   // the second, with "Shut" fully over it
+}
+
+std::uint32_t le32(const std::string& b, std::size_t at) {
+  return static_cast<std::uint8_t>(b[at]) | static_cast<std::uint8_t>(b[at + 1]) << 8 |
+         static_cast<std::uint8_t>(b[at + 2]) << 16 |
+         static_cast<std::uint32_t>(static_cast<std::uint8_t>(b[at + 3])) << 24;
+}
+
+// `--audio`: the run's whole length, each utterance at its stage time (mixed where they overlap),
+// and silence everywhere else.
+TEST(SpeakingOnStage, TheSoundTrackHoldsEveryUtteranceAtItsTimeAndSilenceElsewhere) {
+  const fs::path scene = write_scene("conversation.improv", kConversation);
+  const fs::path wav = fs::temp_directory_path() / "improv-say-test" / "track.wav";
+  fs::remove(wav);
+  Result r = improv("run " + scene.string() + " --seconds 7 --audio " + wav.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream in(wav, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  ASSERT_GE(bytes.size(), 44u);
+  EXPECT_EQ(bytes.substr(0, 4), "RIFF");
+  EXPECT_EQ(bytes.substr(8, 8), "WAVEfmt ");
+  EXPECT_EQ(le32(bytes, 20) & 0xffff, 1u);  // PCM
+  EXPECT_EQ(le32(bytes, 20) >> 16, 1u);     // mono
+  EXPECT_EQ(le32(bytes, 24), 22050u);       // samples a second
+  EXPECT_EQ(le32(bytes, 32) >> 16, 16u);    // bits a sample
+  EXPECT_EQ(bytes.substr(36, 4), "data");
+  const std::size_t count = 7 * 22050;  // the run's length
+  ASSERT_EQ(le32(bytes, 40), count * 2);
+  ASSERT_EQ(bytes.size(), 44 + count * 2);
+  std::vector<std::int16_t> track(count);
+  std::memcpy(track.data(), bytes.data() + 44, count * 2);
+
+  // What eSpeak NG says for the same utterances in the same order, placed at the says' times.
+  std::vector<nlohmann::json> says = events(r.out, "say");
+  ASSERT_EQ(says.size(), 4u);
+  std::vector<Said> said;
+  for (const nlohmann::json& say : says) {
+    Voice voice;
+    if (say["actor"] == "Ann") voice = {"en-us+f3", 200, 70};
+    if (say["actor"] == "Bob" && say["text"] == "Slowly now.") voice = {"en-us", 120, 20};
+    said.push_back({say["text"], voice});
+  }
+  const std::vector<std::vector<std::int16_t>> sounds = samples_from_a_fresh_process(said);
+  ASSERT_EQ(sounds.size(), says.size());
+  std::vector<std::int32_t> expected(count, 0);
+  std::vector<bool> speaking(count, false);
+  for (std::size_t i = 0; i < says.size(); ++i) {
+    const auto first = static_cast<std::size_t>(std::llround(says[i]["t"].get<double>() * 22050));
+    for (std::size_t j = 0; j < sounds[i].size() && first + j < count; ++j) {
+      expected[first + j] += sounds[i][j];
+      speaking[first + j] = true;
+    }
+  }
+  std::size_t sounding = 0, differing = 0, noisy_silence = 0;
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::int32_t clipped = std::clamp<std::int32_t>(expected[k], -32768, 32767);
+    if (track[k] != clipped) ++differing;
+    if (!speaking[k] && track[k] != 0) ++noisy_silence;
+    if (speaking[k] && track[k] != 0) ++sounding;
+  }
+  EXPECT_EQ(differing, 0u);
+  EXPECT_EQ(noisy_silence, 0u);
+  EXPECT_GT(sounding, count / 4);  // the voices are heard, not only placed
+}
+
+TEST(SpeakingOnStage, ASoundTrackThatCannotBeWrittenIsAClearErrorBeforeTheRun) {
+  const fs::path scene = write_scene("conversation.improv", kConversation);
+  Result r = improv("run " + scene.string() + " --audio /nonexistent-dir/track.wav");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err,
+            "error: cannot write the sound track to /nonexistent-dir/track.wav: No such file or "
+            "directory\n");
+  EXPECT_TRUE(r.out.empty());  // nothing ran
 }
 
 // The paper's Extended Example: Izzy laughs at her own joke once "No Soap, Radio" is
