@@ -27,6 +27,7 @@ add_executable(improv_tests
   world/stage_test.cpp
   world/take_test.cpp
   world/trace_test.cpp
+  world/speaker_test.cpp
   signal/interpolant_gather_test.cpp
   signal/interpolant_test.cpp
   signal/noise_test.cpp
