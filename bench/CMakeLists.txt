@@ -25,3 +25,7 @@ target_compile_definitions(improv_client_bench PRIVATE NATS_SERVER_BINARY="${NAT
 add_executable(improv_net_bench net_bench.cpp)
 target_link_libraries(improv_net_bench PRIVATE improv_replication improv_net benchmark::benchmark_main)
 target_compile_definitions(improv_net_bench PRIVATE NATS_SERVER_BINARY="${NATS_SERVER}")
+
+# Speech out: eSpeak NG's synthesis speed (src/speech).
+add_executable(improv_speech_bench speech_bench.cpp)
+target_link_libraries(improv_speech_bench PRIVATE improv_speech benchmark::benchmark_main)
