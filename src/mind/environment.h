@@ -262,11 +262,11 @@ class Environment {
   // `actor`, which holds `prop`, lets it go: nobody holds it from the commit on.
   virtual void drop(Id actor, Id prop) { (void)actor, (void)prop; }
 
-  // Speech (`say`): `actor` starts saying `text` in its voice. True when the stage's speaker says
-  // it: the mind then hears how long it takes at the start of the next step (Mind::spoken);
-  // false when there is no speaker (the mind estimates the length itself).
-  virtual bool speak(Id actor, Symbol text) {
-    (void)actor, (void)text;
+  // Speech (`say`, written at `where`): `actor` starts saying `text` in its voice. True when the
+  // stage's speaker says it: the mind then hears how long it takes at the start of the next step
+  // (Mind::spoken); false when there is no speaker (the mind estimates the length itself).
+  virtual bool speak(Id actor, Symbol text, SourcePos where) {
+    (void)actor, (void)text, (void)where;
     return false;
   }
 

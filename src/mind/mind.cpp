@@ -487,7 +487,7 @@ void Mind::execute(Environment& env, const lang::Command& command, Runner* runne
           [&](const C::Say& c) {
             // A speaker says it, and tells its length at the next step (spoken()); without
             // one, the length is an estimate, known now.
-            const bool heard_later = env.speak(actor_, c.text);
+            const bool heard_later = env.speak(actor_, c.text, command.pos);
             const double seconds = heard_later
                                        ? std::numeric_limits<double>::infinity()
                                        : estimated_speech_seconds(scene_.names.text(c.text));

@@ -454,13 +454,20 @@ void Stage::answer(Id actor, Id prop, bool granted, Id by) {
   if (mind_here_[actor]) minds_[actor].answer_take(prop, granted);
 }
 
-bool Stage::speak(Id actor, Symbol text) {
+namespace {
+// How the stage names a say in a warning: by where it is written.
+std::string say_at(SourcePos where) {
+  return fmt::format("the say at line {}, column {}: ", where.line, where.column);
+}
+}  // namespace
+
+bool Stage::speak(Id actor, Symbol text, SourcePos where) {
   if (!speaker_) return false;
   SpeechRequest request;
   request.actor = actor;
   request.text = scene_.names.text(text);
   const lang::ObjectRef me{lang::ObjectKind::actor, actor};
-  auto warn = [&](std::string text) { emit({actor, mind::Event::Warning{text}}); };
+  auto warn = [&](std::string text) { emit({actor, mind::Event::Warning{say_at(where) + text}}); };
   if (voice_.valid()) {
     const Value voice = property({me, voice_, {}}, actor);
     if (voice.kind == Value::Kind::text) {
@@ -484,14 +491,16 @@ bool Stage::speak(Id actor, Symbol text) {
   number(voice_pitch_, "pitch", 0, 100, request.pitch);
   number(voice_rate_, "rate", 80, 450, request.words_per_minute);
   speaker_->ask(std::move(request));
-  speaking_.push_back(actor);
+  speaking_.push_back({actor, where});
   return true;
 }
 
 void Stage::hear_speech() {
-  for (Id actor : speaking_) {
+  for (const auto& [actor, where] : speaking_) {
     Speech speech = speaker_->collect(time_);
-    if (!speech.warning.empty()) emit({actor, mind::Event::Warning{speech.warning}});
+    if (!speech.warning.empty()) {
+      emit({actor, mind::Event::Warning{say_at(where) + speech.warning}});
+    }
     if (mind_here_[actor]) minds_[actor].spoken(*this, speech.seconds);
     if (bodies_[actor]) bodies_[actor]->speak(time_, speech.seconds, speech.mouth);
   }

@@ -144,7 +144,7 @@ class Stage final : public mind::Environment {
   Id holder(Id prop) const override;
   void take(Id actor, Id prop) override;
   void drop(Id actor, Id prop) override;
-  bool speak(Id actor, Symbol text) override;
+  bool speak(Id actor, Symbol text, SourcePos where) override;
   void emit(const mind::Event& event) override;
   void divided_by_zero(Id actor, SourcePos where) override;
   void native_command(Id index, Id actor, lang::ObjectRef it) override;
@@ -187,7 +187,11 @@ class Stage final : public mind::Environment {
     bool granted = false;
   };
   Speaker* speaker_ = nullptr;
-  std::vector<Id> speaking_;                 // who asked the speaker, in order, this step
+  struct Asked {
+    Id actor = kNoId;
+    SourcePos where;  // the say's
+  };
+  std::vector<Asked> speaking_;              // who asked the speaker, in order, this step
   Symbol voice_, voice_pitch_, voice_rate_;  // "voice", "pitch", "rate", if the scene names them
   Arbiter* arbiter_ = nullptr;
   std::vector<TakeRequest> requests_;  // this step's takes, in the order asked

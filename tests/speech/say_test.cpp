@@ -256,8 +256,13 @@ define SCRIPT "Talk" { { say "Hello there." } }
   std::vector<nlohmann::json> warnings = events(r.out, "warning");
   std::string all;
   for (const nlohmann::json& w : warnings) all += w["message"].get<std::string>() + "\n";
-  EXPECT_NE(all.find("no such voice \"qq-nonsense\""), std::string::npos) << all;
-  EXPECT_NE(all.find("\"pitch\" is a number from 0 to 100"), std::string::npos) << all;
+  // Each names the say, by line and column.
+  EXPECT_NE(all.find("the say at line 3, column 26: no such voice \"qq-nonsense\""),
+            std::string::npos)
+      << all;
+  EXPECT_NE(all.find("the say at line 3, column 26: \"pitch\" is a number from 0 to 100"),
+            std::string::npos)
+      << all;
   std::vector<nlohmann::json> says = events(r.out, "say");
   ASSERT_EQ(says.size(), 1u);
   const std::vector<double> expected = lengths_from_a_fresh_process({{"Hello there.", Voice{}}});
