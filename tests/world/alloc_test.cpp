@@ -43,5 +43,39 @@ TEST(Stage, ASteadyStateStepAllocatesNothing) {
   EXPECT_EQ(allocations.load() - before, 0) << "allocations in 30 s of steps";
 }
 
+// Says everything in two seconds, with a mouth that opens and shuts.
+class TestSpeaker final : public Speaker {
+ public:
+  int asked = 0;
+  void ask(SpeechRequest) override { ++asked; }
+  Speech collect(double) override {
+    Speech speech;
+    speech.seconds = 2;
+    speech.mouth = {{0, 0.5f}, {1, 0.0f}, {1.5, 1.0f}};
+    return speech;
+  }
+};
+
+// With a speaker, too: a say allocates (its text, its mouth shapes), the steps between says
+// nothing. The joke is told at 0, 40 and 80 seconds.
+TEST(Stage, ASteadyStateStepWithASpeakerAllocatesNothing) {
+  namespace fs = std::filesystem;
+  SourceSet sources;
+  Diagnostics diagnostics;
+  auto scene = lang::load_scene({(fs::path(IMPROV_SOURCE_DIR) / "examples/joke.improv").string()},
+                                sources, diagnostics);
+  ASSERT_TRUE(scene) << diagnostics.render(sources);
+  TestSpeaker speaker;
+  Stage stage(*scene, {60, 4, true});
+  stage.speak_with(&speaker);
+  stage.start();
+  for (int i = 0; i < 60 * 45; ++i) stage.step();
+  ASSERT_EQ(speaker.asked, 2);  // at 0 and 40 s: the mouth's buffer has grown
+  long before = allocations.load();
+  for (int i = 0; i < 60 * 30; ++i) stage.step();
+  EXPECT_EQ(speaker.asked, 2);  // no say in these steps
+  EXPECT_EQ(allocations.load() - before, 0) << "allocations in 30 s of steps";
+}
+
 }  // namespace
 }  // namespace improv::world
