@@ -1,4 +1,4 @@
-add_executable(improv improv.cpp creds.cpp lsp.cpp plot.cpp report.cpp share.cpp)
+add_executable(improv improv.cpp creds.cpp lsp.cpp plot.cpp report.cpp share.cpp speech.cpp)
 set_target_properties(improv PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(improv PRIVATE improv_world improv_server improv_replication improv_lsp improv_speech CLI11::CLI11
                       crypt)

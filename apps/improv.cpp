@@ -26,8 +26,8 @@
 #include "report.h"
 #include "server/viewer_server.h"
 #include "share.h"
+#include "speech.h"
 #include "speech/soundtrack.h"
-#include "speech/speech_worker.h"
 #include "world/directives.h"
 #include "world/live_stage.h"
 #include "world/stage.h"
@@ -121,18 +121,6 @@ struct RunOptions {
   int max_errors = improv::apps::kDefaultMaxErrors;
 };
 
-// The stage's speaker: eSpeak NG on a thread of its own. Without it (no eSpeak NG data), each
-// `say` waits an estimate of its words' length, and this says so once.
-std::unique_ptr<improv::speech::SpeechWorker> open_speech() {
-  std::string error;
-  auto speech = improv::speech::SpeechWorker::open(&error);
-  if (!speech) {
-    fmt::print(stderr, "warning: no speech: {}; each say waits an estimate of its words' length\n",
-               error);
-  }
-  return speech;
-}
-
 int run(const RunOptions& options) {
   improv::SourceSet sources;
   improv::Diagnostics diagnostics;
@@ -160,7 +148,7 @@ int run(const RunOptions& options) {
       return 1;
     }
   }
-  auto speech = open_speech();
+  auto speech = improv::apps::open_speech();
   improv::speech::Soundtrack soundtrack;
   if (speech && audio) {
     speech->on_heard([&](double now, const improv::speech::Utterance& said) {
@@ -333,7 +321,7 @@ int serve(const ServeCommand& options) {
     stage_options.seed = node->record().seed;
     stage_options.minds_here.assign(scene->actors.size(), false);  // attach() claims them
   }
-  auto speech = open_speech();
+  auto speech = improv::apps::open_speech();
   improv::world::Stage stage(*scene, stage_options);
   stage.speak_with(speech.get());
   improv::world::LiveStage live(stage, *scene);

@@ -12,6 +12,7 @@
 #include "lang/aliasing.h"
 #include "lang/loader.h"
 #include "report.h"
+#include "speech.h"
 #include "world/directives.h"
 #include "world/stage.h"
 
@@ -92,7 +93,9 @@ int plot(const PlotOptions& options) {
     }
   }
   if (report(diagnostics, sources, options.max_errors) || !scene) return 1;
+  auto speech = open_speech();
   world::Stage stage(*scene, {options.rate, options.seed, true});
+  stage.speak_with(speech.get());
   for (auto& d : directives) stage.direct(d);
   // Which actor.
   lang::Id actor = lang::kNoId;
