@@ -104,6 +104,9 @@ void Body::carry_over(const Body& old, const lang::Renaming& names, double t) {
   }
   body.eased_start = t;
   body.eased_until = t + kReloadEase;
+  body.speech = before.speech;  // the words it is saying go on
+  body.speech_start = before.speech_start;
+  body.speech_end = before.speech_end;
 }
 
 Body::~Body() = default;
@@ -133,6 +136,13 @@ void Body::prefetch(int level) const {
       if (group.leader != kNone) lines(&s.body.actions[group.leader], sizeof(ActionState));
     }
   }
+}
+
+void Body::speak(double start, double seconds, std::span<const MouthShape> mouth) {
+  BodyState& body = state_->body;
+  body.speech.assign(mouth.begin(), mouth.end());
+  body.speech_start = start;
+  body.speech_end = start + seconds;
 }
 
 void Body::step(double t, PropertyReader properties) {

@@ -16,6 +16,7 @@
 
 #include "anim/action_library.h"
 #include "anim/ease.h"
+#include "anim/mouth.h"
 #include "anim/root_motion.h"
 #include "anim/tempo.h"
 #include "rig/skeleton.h"
@@ -102,6 +103,10 @@ struct BodyState {
   // eased_from (per DOF; NaN where the old body had no such DOF) from time eased_start on.
   Array<float> eased_from{&arena};
   double eased_start = 0, eased_until = -1;
+  // The utterance being said (Body::speak): its shapes from `speech_start` (stage seconds) until
+  // `speech_end`. Outside the arena: it grows only when an actor says something longer.
+  std::vector<MouthShape> speech;
+  double speech_start = 0, speech_end = 0;
 
   std::uint32_t done_count = 0;  // how often an action has become done
   double time = 0;               // of the last step
