@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "lang/renaming.h"
 #include "test_stage.h"
 
 namespace improv::world {
@@ -136,6 +137,31 @@ TEST(StageSpeaking, TheMouthFollowsTheUtteranceAndShutsAfterIt) {
   const anim::Body* bob = s.stage->body(s.actor("Bob"));
   ASSERT_NE(bob, nullptr);
   EXPECT_FALSE(bob->dof_driven(mouth));
+}
+
+// A live reload between a say and its hearing (docs/ARCHITECTURE.md, "Live reload"): the new
+// stage hears it, once, and the clause that said it holds for its length as before.
+TEST(StageSpeaking, AReloadBetweenASayAndItsHearingLosesNothing) {
+  auto spoken = speak(kScene);
+  test_stage::StagedScene& s = *spoken->s;
+  ASSERT_TRUE(s.scene) << s.errors();
+  ASSERT_EQ(spoken->speaker.asked.size(), 1u);
+  SourceSet sources;
+  Diagnostics diagnostics;
+  std::optional<lang::Scene> scene =
+      lang::load_scene_text({{"scene.improv", kScene}}, sources, diagnostics);
+  ASSERT_TRUE(scene) << diagnostics.render(sources);
+  Stage stage(*scene, StageOptions{60, 0, true});
+  stage.take_over(*s.stage, lang::Renaming(*s.scene, *scene));
+  stage.step();
+  EXPECT_EQ(spoken->speaker.collected_at.size(), 1u);
+  ASSERT_EQ(s.find({"\"say\""}).size(), 1u);  // the observers moved to the new stage
+  EXPECT_NE(s.find({"\"say\""})[0].find(R"("text":"One two three.","seconds":2.5)"),
+            std::string::npos);
+  while (stage.time() < 2.5 + 3.0 / 60) stage.step();
+  EXPECT_EQ(spoken->speaker.asked.size(), 2u);  // the next clause went on after 2.5 s
+  EXPECT_EQ(s.find({"\"say\""}).size(), 2u);
+  EXPECT_EQ(spoken->speaker.pending, 0u);
 }
 
 }  // namespace
