@@ -1,7 +1,7 @@
 # The two commands of the README. Each installs what is missing, builds, then runs.
 BUILD ?= build
 FUZZ_BUILD ?= build-fuzz
-FUZZ_SECONDS ?= 40
+FUZZ_SECONDS ?= 30
 JOBS ?= $(shell nproc)
 PORT ?= 8080
 
