@@ -539,13 +539,17 @@ int main(int argc, char** argv) {
                             "An origin (http://name:port) whose pages may connect (repeatable)");
   add_seed(serve_command, serve_options.seed);
   add_rate(serve_command, serve_options.rate);
-  serve_command->add_flag("--no-page", serve_options.no_page,
-                          "Serve no page: run the stage headless (with --trace, --seconds)");
-  serve_command->add_flag("--no-reload", serve_options.no_reload,
-                          "Do not reload the scene when its files are saved");
-  serve_command->add_flag("--edit", serve_options.edit,
-                          "Give the director's page an editor of the scene's files, which saves "
-                          "them (only they, only in their folder) and reloads the stage");
+  auto* serve_no_page =
+      serve_command->add_flag("--no-page", serve_options.no_page,
+                              "Serve no page: run the stage headless (with --trace, --seconds)");
+  auto* serve_no_reload = serve_command->add_flag(
+      "--no-reload", serve_options.no_reload, "Do not reload the scene when its files are saved");
+  serve_command
+      ->add_flag("--edit", serve_options.edit,
+                 "Give the director's page an editor of the scene's files, which saves them "
+                 "(only they, only in their folder) and reloads the stage")
+      ->excludes(serve_no_page)
+      ->excludes(serve_no_reload);
   serve_command
       ->add_option("--seconds", serve_options.seconds,
                    "Stop cleanly after this many stage seconds, 0 to 1000000 (default: run "

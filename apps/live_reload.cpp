@@ -62,10 +62,14 @@ bool LiveReload::reload() {
   }
   const std::string report = diagnostics.render(*next.sources, render_limits(max_errors_));
   if (!scene || diagnostics.has_errors()) {
-    fmt::print(stderr, "{}{} error{}: the stage goes on with the scene as it was\n", report,
-               diagnostics.error_count(), diagnostics.error_count() == 1 ? "" : "s");
+    fmt::print(stderr,
+               "{}{} error{} in the saved files: the stage goes on with the scene as it was\n",
+               report, diagnostics.error_count(), diagnostics.error_count() == 1 ? "" : "s");
     if (server_) server_->show_errors(report);
-    if (paths != watching_) watching_ = paths, watcher_.watch(watching_, nullptr);
+    if (paths != watching_) {
+      watching_ = std::move(paths);
+      watcher_.watch(watching_, nullptr);
+    }
     return false;
   }
   std::fputs(report.c_str(), stderr);  // its warnings

@@ -1,5 +1,6 @@
 // The whole stage: 10,000 actors, each with three script groups and a humanoid body playing the
-// example gesture library, stepped at 60 Hz on one core; and what such a stage costs in memory.
+// example gesture library, stepped at 60 Hz on one core; what such a stage costs in memory; and
+// what a live reload of it costs.
 
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
@@ -10,6 +11,7 @@
 #include <sstream>
 
 #include "lang/loader.h"
+#include "lang/renaming.h"
 #include "world/stage.h"
 
 namespace {
@@ -53,6 +55,51 @@ void BM_StageStep(benchmark::State& state) {
                                                     benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_StageStep)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
+
+// A live reload of the same crowd (docs/ARCHITECTURE.md, "Live reload"): what a new stage's
+// taking over the running one costs, beside loading the scene again and building its stage
+// (each iteration does both, the clock runs for the take-over only), and a step of that stage
+// (BM_StageStep, same run).
+void BM_StageReload(benchmark::State& state) {
+  const int actors = static_cast<int>(state.range(0));
+  const std::string text = crowd_scene(actors);
+  improv::SourceSet sources;
+  improv::Diagnostics diagnostics;
+  auto load = [&]() -> std::unique_ptr<improv::lang::Scene> {
+    auto loaded = improv::lang::load_scene_text({{"crowd.improv", text}}, sources, diagnostics);
+    return loaded ? std::make_unique<improv::lang::Scene>(std::move(*loaded)) : nullptr;
+  };
+  std::unique_ptr<improv::lang::Scene> scene = load();
+  if (!scene) {
+    state.SkipWithError(diagnostics.render(sources).substr(0, 300).c_str());
+    return;
+  }
+  auto stage =
+      std::make_unique<improv::world::Stage>(*scene, improv::world::StageOptions{60, 1, true});
+  stage->start();
+  for (int i = 0; i < 120; ++i) stage->step();
+  double load_seconds = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    const auto loading = std::chrono::steady_clock::now();
+    std::unique_ptr<improv::lang::Scene> next = load();
+    auto next_stage =
+        std::make_unique<improv::world::Stage>(*next, improv::world::StageOptions{60, 1, true});
+    load_seconds +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - loading).count();
+    state.ResumeTiming();
+    next_stage->take_over(*stage, improv::lang::Renaming(*scene, *next));
+    state.PauseTiming();
+    stage = std::move(next_stage);  // the old stage goes before its scene
+    scene = std::move(next);
+    stage->step();
+    state.ResumeTiming();
+  }
+  state.counters["actors"] = actors;
+  state.counters["load_and_build_ms"] =
+      load_seconds * 1000 / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_StageReload)->Arg(10000)->Iterations(3)->Unit(benchmark::kMillisecond);
 
 // The heap's bytes in use (malloc's arenas and its own mappings).
 double heap_bytes() {

@@ -194,7 +194,6 @@ export function createViewer(container) {
       at += deforms * 4;
       const actor = actors[index];
       if (!actor) continue;
-<<<<<<< HEAD
       for (let p = 0; p < parts && p < actor.joints.length; p++) actor.joints[p].fromArray(matrices, p * 16);
       actor.weights = weights;  // a view of this frame: kept until the next
       show(actor);
@@ -203,33 +202,17 @@ export function createViewer(container) {
 
   // Places an actor's shapes and face at its joints' matrices, with its deformation weights.
   function show(actor) {
-    const smile = actor.weights[0] ?? 0, blink = actor.weights[1] ?? 0;
+    // The humanoid's deformations in model order: SMILE, BLINK, MOUTH (open while speaking).
+    const smile = actor.weights[0] ?? 0, blink = actor.weights[1] ?? 0, open = actor.weights[2] ?? 0;
     for (let p = 0; p < actor.joints.length; p++) place(actor.shapes[p], actor.joints[p], actor.shapes[p].local);
     for (const f of actor.faces) {
       const joint = actor.joints[f.part];
-      scaled.makeScale(1 + 0.35 * smile, 1 + 2 * Math.abs(smile), 1)
+      scaled.makeScale(1 + 0.35 * smile - 0.3 * open, 1 + 2 * Math.abs(smile) + 5 * open, 1)
         .setPosition(f.mouthAt.x, f.mouthAt.y + 0.012 * smile, f.mouthAt.z);
       place(f.mouth, joint, scaled);
       for (const eye of f.eyes) {
         scaled.makeScale(1, Math.max(0.1, 1 - blink), 1).premultiply(eye.local);
         place(eye, joint, scaled);
-=======
-      for (let p = 0; p < parts && p < actor.joints.length; p++) {
-        actor.joints[p].fromArray(matrices, p * 16);
-        place(actor.shapes[p], actor.joints[p], actor.shapes[p].local);
-      }
-      for (const f of actor.faces) {
-        // The humanoid's deformations in model order: SMILE, BLINK, MOUTH (open while speaking).
-        const smile = weights[0] ?? 0, blink = weights[1] ?? 0, open = weights[2] ?? 0;
-        const joint = actor.joints[f.part];
-        scaled.makeScale(1 + 0.35 * smile - 0.3 * open, 1 + 2 * Math.abs(smile) + 5 * open, 1)
-          .setPosition(f.mouthAt.x, f.mouthAt.y + 0.012 * smile, f.mouthAt.z);
-        place(f.mouth, joint, scaled);
-        for (const eye of f.eyes) {
-          scaled.makeScale(1, Math.max(0.1, 1 - blink), 1).premultiply(eye.local);
-          place(eye, joint, scaled);
-        }
->>>>>>> speech
       }
     }
   }

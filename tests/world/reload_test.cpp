@@ -7,6 +7,7 @@
 
 #include "lang/loader.h"
 #include "lang/renaming.h"
+#include "test_stage.h"
 #include "world/stage.h"
 #include "world/trace.h"
 
@@ -15,13 +16,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class Lines final : public Observer {
- public:
-  std::vector<std::string> lines;
-  void on_event(const Stage& stage, const mind::Event& event) override {
-    lines.push_back(Trace::line(stage, event));
-  }
-};
+using test_stage::Lines;
 
 // A scene as loaded, with its stage (not started), which another can take over.
 struct Loaded {
