@@ -63,15 +63,15 @@ BENCHMARK(BM_StageStep)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
 void BM_StageReload(benchmark::State& state) {
   const int actors = static_cast<int>(state.range(0));
   const std::string text = crowd_scene(actors);
-  improv::SourceSet sources;
-  improv::Diagnostics diagnostics;
   auto load = [&]() -> std::unique_ptr<improv::lang::Scene> {
+    improv::SourceSet sources;  // each load its own, as live reload has it
+    improv::Diagnostics diagnostics;
     auto loaded = improv::lang::load_scene_text({{"crowd.improv", text}}, sources, diagnostics);
     return loaded ? std::make_unique<improv::lang::Scene>(std::move(*loaded)) : nullptr;
   };
   std::unique_ptr<improv::lang::Scene> scene = load();
   if (!scene) {
-    state.SkipWithError(diagnostics.render(sources).substr(0, 300).c_str());
+    state.SkipWithError("the crowd scene does not load");
     return;
   }
   auto stage =
