@@ -78,7 +78,7 @@ bool LiveReload::reload() {
   const lang::Renaming names(*now_.scene, *next.scene);
   next.stage->take_over(*now_.stage, names);
   if (server_) server_->reload_sources(next.sources.get());
-  live_.replace(*next.stage, *next.scene);
+  live_.replace(*next.stage, *next.scene, names);
   std::string changes;
   for (const auto& d : names.added()) changes += fmt::format(", added {} \"{}\"", d.kind, d.name);
   for (const auto& d : names.removed()) {

@@ -159,4 +159,22 @@ std::string Diagnostics::render(const SourceSet& sources, const RenderLimits& li
   return out;
 }
 
+std::uint32_t extent_end(std::string_view line, std::uint32_t column) {
+  std::size_t at = column > 0 ? column - 1 : 0;
+  if (at >= line.size()) return column;
+  if (line[at] == '"') {
+    std::size_t close = line.find('"', at + 1);
+    return static_cast<std::uint32_t>((close == std::string_view::npos ? line.size() : close + 1) +
+                                      1);
+  }
+  std::size_t end = at;
+  auto word = [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+           c == '.' || c == '\'' || c == '/' || static_cast<unsigned char>(c) >= 0x80;
+  };
+  while (end < line.size() && word(line[end])) ++end;
+  if (end == at) end = at + std::max<std::size_t>(utf8::char_length(line, at), 1);
+  return static_cast<std::uint32_t>(end + 1);
+}
+
 }  // namespace improv

@@ -36,6 +36,10 @@ struct RenderLimits {
   std::string_view more_hint;
 };
 
+// The byte column just past the word or quoted name that starts at byte column `column` of
+// `line` (at least one character past it): how far an editor underlines a diagnostic.
+std::uint32_t extent_end(std::string_view line, std::uint32_t column);
+
 class Diagnostics {
  public:
   // A message longer than this is cut (at a character, with "…") when rendered.

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "base/read_file.h"
+#include "lang/aliasing.h"
 #include "lang/lexer.h"
 #include "lang/parser.h"
 #include "lang/prelude.h"
@@ -102,6 +103,17 @@ LoadedFiles parse_texts(const std::vector<std::pair<std::string, std::string>>& 
   for (const auto& [name, text] : texts)
     loaded.files.push_back(parse_one(name, text, sources, diagnostics));
   return loaded;
+}
+
+CheckedScene check_scene(const std::vector<std::string>& paths, SourceSet& sources,
+                         Diagnostics& diagnostics, const FileOverlay& overlay,
+                         const MotionReader& motion) {
+  CheckedScene checked;
+  checked.loaded = parse_files(paths, sources, diagnostics, &overlay);
+  std::unique_ptr<MotionSource> reader = motion ? motion(sources) : nullptr;
+  checked.scene = resolve(checked.loaded.files, diagnostics, nullptr, reader.get());
+  if (!diagnostics.has_errors()) warn_signals_faster_than_steps(checked.scene, 60, diagnostics);
+  return checked;
 }
 
 std::optional<Scene> load_scene(const std::vector<std::string>& paths, SourceSet& sources,

@@ -39,6 +39,18 @@ LoadedFiles parse_files(const std::vector<std::string>& paths, SourceSet& source
 LoadedFiles parse_texts(const std::vector<std::pair<std::string, std::string>>& texts,
                         SourceSet& sources, Diagnostics& diagnostics);
 
+// An editor's view of a scene (the language server, the page's editor): parse_files with
+// `overlay`, resolve with a reader from `motion` (may be empty), and — when that found no
+// error — the checks of signals too fast for 60 steps a second. The files and the scene, errors
+// or not.
+struct CheckedScene {
+  LoadedFiles loaded;
+  Scene scene;
+};
+CheckedScene check_scene(const std::vector<std::string>& paths, SourceSet& sources,
+                         Diagnostics& diagnostics, const FileOverlay& overlay,
+                         const MotionReader& motion);
+
 // parse_files + resolve: the scene, or nothing when an error was reported.
 // `natives` (optional): the commands, conditions and signals a C++ program added; `motion`
 // (optional): the reader of the files actions import motion from (io::MotionFiles).

@@ -4,6 +4,7 @@
 // reads BVH files), and the resolver compiles what it returns into the action, as it compiles
 // part lines. A scene that imports motion resolved without one is an error at the `from`.
 
+#include <functional>
 #include <memory>
 #include <string_view>
 
@@ -22,5 +23,9 @@ class MotionSource {
   virtual std::shared_ptr<const motion::Clip> clip(std::string_view path, SourcePos at,
                                                    Diagnostics& diagnostics) = 0;
 };
+
+// What reads the motion files for one load of a scene, made afresh over its sources: a program
+// that loads scenes again and again (the language server, the page's editor) is handed one.
+using MotionReader = std::function<std::unique_ptr<MotionSource>(SourceSet& sources)>;
 
 }  // namespace improv::lang

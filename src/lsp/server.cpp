@@ -75,26 +75,6 @@ std::uint32_t byte_column(const SourceFile& file, std::uint32_t line, std::size_
   return static_cast<std::uint32_t>(utf8::offset_of_utf16(file.line(line), character) + 1);
 }
 
-// The byte column just past the word or quoted name that starts at `column` (at least one
-// character past it), for the extent of a diagnostic.
-std::uint32_t extent_end(std::string_view line, std::uint32_t column) {
-  std::size_t at = column > 0 ? column - 1 : 0;
-  if (at >= line.size()) return column;
-  if (line[at] == '"') {
-    std::size_t close = line.find('"', at + 1);
-    return static_cast<std::uint32_t>((close == std::string_view::npos ? line.size() : close + 1) +
-                                      1);
-  }
-  std::size_t end = at;
-  auto word = [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
-           c == '.' || c == '\'' || c == '/' || static_cast<unsigned char>(c) >= 0x80;
-  };
-  while (end < line.size() && word(line[end])) ++end;
-  if (end == at) end = at + std::max<std::size_t>(utf8::char_length(line, at), 1);
-  return static_cast<std::uint32_t>(end + 1);
-}
-
 int symbol_kind(lang::NameKind kind) {
   using K = lang::NameKind;
   switch (kind) {  // LSP's SymbolKind
@@ -196,11 +176,8 @@ class Handler {
       overlay[lang::canonical_path(open->path)] = open->text;
     d.sources = SourceSet();
     d.diagnostics = Diagnostics();
-    d.loaded = lang::parse_files({d.path}, d.sources, d.diagnostics, &overlay);
+    d.loaded = lang::check_scene({d.path}, d.sources, d.diagnostics, overlay, motion_).loaded;
     d.file = d.loaded.files.size() > 1 ? d.loaded.files.back().file_id : SourcePos::kNoFile;
-    std::unique_ptr<lang::MotionSource> motion = motion_ ? motion_(d.sources) : nullptr;
-    lang::Scene scene = lang::resolve(d.loaded.files, d.diagnostics, nullptr, motion.get());
-    if (!d.diagnostics.has_errors()) lang::warn_signals_faster_than_steps(scene, 60, d.diagnostics);
     d.index = lang::NameIndex::build(d.loaded.files, d.sources);
 
     json list = json::array();

@@ -18,20 +18,14 @@
 #include <string_view>
 #include <vector>
 
-namespace improv {
-class SourceSet;
-}
-namespace improv::lang {
-class MotionSource;
-}
+#include "lang/motion_source.h"
 
 namespace improv::lsp {
 
-// What reads the motion files a scene's actions import (`define ACTION "X" from "FILE"`), made
-// afresh for each compilation over its sources: the program hands one in (io::MotionFiles), as
-// the language server links only the language. Without one, an import is an error at its
-// `from`.
-using MotionReader = std::function<std::unique_ptr<lang::MotionSource>(SourceSet&)>;
+// What reads the motion files a scene's actions import (`define ACTION "X" from "FILE"`): the
+// program hands one in (io::MotionFiles), as the language server links only the language.
+// Without one, an import is an error at its `from`.
+using lang::MotionReader;
 
 class Server {
  public:

@@ -37,7 +37,7 @@ std::string valid(std::string_view text) {
 
 }  // namespace
 
-SceneEditor::SceneEditor(std::vector<std::string> files, MotionReader motion)
+SceneEditor::SceneEditor(std::vector<std::string> files, lang::MotionReader motion)
     : entries_(std::move(files)), motion_(std::move(motion)) {
   std::error_code error;
   fs::path folder = entries_.empty() ? fs::current_path(error)
@@ -105,24 +105,18 @@ json SceneEditor::check(std::string_view path, std::string_view text) const {
   lang::FileOverlay overlay{{file, std::string(text)}};
   SourceSet sources;
   Diagnostics diagnostics;
-  lang::LoadedFiles loaded = lang::parse_files(entries_, sources, diagnostics, &overlay);
-  std::unique_ptr<lang::MotionSource> motion = motion_ ? motion_(sources) : nullptr;
-  lang::Scene scene = lang::resolve(loaded.files, diagnostics, nullptr, motion.get());
-  if (!diagnostics.has_errors()) lang::warn_signals_faster_than_steps(scene, 60, diagnostics);
+  const lang::LoadedFiles loaded =
+      lang::check_scene(entries_, sources, diagnostics, overlay, motion_).loaded;
   json list = json::array();
   for (const Diagnostic& d : diagnostics.all()) {
     if (list.size() >= kMaxDiagnostics) break;
     if (d.pos.file >= sources.size()) continue;
     const SourceFile& source = sources.file(d.pos.file);
     const std::string where = lang::canonical_path(source.path());
-    // The rest of the word the diagnostic points at.
-    const std::string_view line = source.line(d.pos.line);
-    std::uint32_t end = d.pos.column;
-    while (end <= line.size() && line[end - 1] != ' ' && line[end - 1] != '\t') ++end;
     list.push_back({{"path", where.starts_with(folder_) ? where.substr(folder_.size()) : where},
                     {"line", d.pos.line},
                     {"column", d.pos.column},
-                    {"end", std::max(end, d.pos.column + 1)},
+                    {"end", extent_end(source.line(d.pos.line), d.pos.column)},
                     {"severity", d.severity == Severity::error     ? "error"
                                  : d.severity == Severity::warning ? "warning"
                                                                    : "note"},

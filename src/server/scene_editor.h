@@ -22,12 +22,9 @@ class SceneEditor {
   // The longest text a page may check or apply (bytes).
   static constexpr std::size_t kMaxText = std::size_t{1} << 20;
 
-  // What reads the motion files a scene's actions import, for a check (added to `sources`).
-  using MotionReader = std::function<std::unique_ptr<lang::MotionSource>(SourceSet& sources)>;
-
   // The scene loaded from `files` (the command line's), its imports read by `motion` (none:
   // an imported action is an error).
-  explicit SceneEditor(std::vector<std::string> files, MotionReader motion = {});
+  explicit SceneEditor(std::vector<std::string> files, lang::MotionReader motion = {});
 
   // `{"type":"files","files":[{"path":P,"text":T},…],"keywords":[…]}`: every scene file (.improv)
   // in the folder, P relative to it (the first file first), and the language's keywords.
@@ -48,7 +45,7 @@ class SceneEditor {
   std::vector<std::string> scene_files() const;
 
   std::vector<std::string> entries_;
-  MotionReader motion_;
+  lang::MotionReader motion_;
   std::string folder_;  // canonical, ending in '/'
 };
 

@@ -265,10 +265,9 @@ struct ViewerServer::Impl : world::Observer {
 
   Impl(world::LiveStage& live, ServeOptions serve_options)
       : live(live),
-        stage(&live.stage()),
-        scene(&live.scene()),
         options(std::move(serve_options)),
-        messages(std::make_unique<Messages>(*stage, *scene, live.directives(), options.sources)),
+        messages(std::make_unique<Messages>(live.stage(), live.scene(), live.directives(),
+                                            options.sources)),
         access(options.hosts, options.origins),
         files(options.web_root),
         acceptor(live.io()),
@@ -278,7 +277,7 @@ struct ViewerServer::Impl : world::Observer {
     acceptor.set_option(asio::socket_base::reuse_address(true));
     acceptor.bind(endpoint);
     acceptor.listen();
-    stage->observe(this);
+    live.stage().observe(this);
     if (options.edit) {
       editor = std::make_unique<SceneEditor>(options.files, options.motion);
       messages->edit_with(editor.get());
@@ -293,10 +292,10 @@ struct ViewerServer::Impl : world::Observer {
 
   // After the steps of a tick: one pose frame for every page, and the inspections when due.
   void stepped() {
-    write_pose_frame(*stage, frame);
+    write_pose_frame(live.stage(), frame);
     broadcast(std::make_shared<const std::string>(frame), true);
-    if (stage->time() >= next_inspect) {
-      next_inspect = stage->time() + 1 / std::max(1e-3, options.inspect_rate);
+    if (live.stage().time() >= next_inspect) {
+      next_inspect = live.stage().time() + 1 / std::max(1e-3, options.inspect_rate);
       send_inspections();
     }
   }
@@ -304,12 +303,10 @@ struct ViewerServer::Impl : world::Observer {
   // The live stage runs a reloaded scene's stage (which observes for this already: Stage::
   // take_over): every client, seat, token and showing widget is moved to it by name, and every
   // page gets the new scene's hello (and, when it showed errors, word that they are gone).
-  void reloaded() {
-    lang::Renaming names(*scene, live.scene());
-    stage = &live.stage();
-    scene = &live.scene();
+  void reloaded(const lang::Renaming& names) {
     options.sources = sources;
-    messages = std::make_unique<Messages>(*stage, *scene, live.directives(), options.sources);
+    messages =
+        std::make_unique<Messages>(live.stage(), live.scene(), live.directives(), options.sources);
     messages->edit_with(editor.get());
     access.rename(names);
     for (lang::Id& actor : options.players) actor = names.actor(actor);
@@ -362,8 +359,8 @@ struct ViewerServer::Impl : world::Observer {
       if (actor == lang::kNoId) continue;
       auto& message = made[actor];
       if (!message) {
-        message =
-            std::make_shared<const std::string>(inspect_message(*stage, actor, options.sources));
+        message = std::make_shared<const std::string>(
+            inspect_message(live.stage(), actor, options.sources));
       }
       session->send(message, false);
     }
@@ -429,8 +426,6 @@ struct ViewerServer::Impl : world::Observer {
   }
 
   world::LiveStage& live;
-  world::Stage* stage;
-  lang::Scene* scene;
   ServeOptions options;
   std::unique_ptr<Messages> messages;
   std::unique_ptr<SceneEditor> editor;  // with --edit
@@ -462,7 +457,7 @@ ViewerServer::~ViewerServer() = default;
 
 void ViewerServer::stepped() { impl_->stepped(); }
 void ViewerServer::stopping() { impl_->stopping(); }
-void ViewerServer::reloaded() { impl_->reloaded(); }
+void ViewerServer::reloaded(const lang::Renaming& names) { impl_->reloaded(names); }
 void ViewerServer::show_errors(std::string text) { impl_->show_errors(std::move(text)); }
 void ViewerServer::reload_sources(const SourceSet* sources) { impl_->sources = sources; }
 

@@ -33,7 +33,7 @@ struct ServeOptions {
   // command line's scene files) and save them within their folder.
   bool edit = false;
   std::vector<std::string> files;
-  SceneEditor::MotionReader motion;  // reads the motion files the scene imports, for checks
+  lang::MotionReader motion;  // reads the motion files the scene imports, for checks
 };
 
 class ViewerServer final : world::LiveStage::Adapter {
@@ -67,7 +67,7 @@ class ViewerServer final : world::LiveStage::Adapter {
  private:
   void stepped() override;
   void stopping() override;
-  void reloaded() override;
+  void reloaded(const lang::Renaming& names) override;
 
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -20,13 +20,13 @@ LiveStage::LiveStage(Stage& stage, lang::Scene& scene)
 
 LiveStage::~LiveStage() = default;
 
-void LiveStage::replace(Stage& stage, lang::Scene& scene) {
+void LiveStage::replace(Stage& stage, lang::Scene& scene, const lang::Renaming& names) {
   DirectiveForwarder* forwarder = compiler_->forwarder();
   stage_ = &stage;
   scene_ = &scene;
   compiler_ = std::make_unique<DirectiveCompiler>(scene);
   compiler_->forward_with(forwarder);
-  for (Adapter* adapter : adapters_) adapter->reloaded();
+  for (Adapter* adapter : adapters_) adapter->reloaded(names);
 }
 
 void LiveStage::set_epoch(StageClock::WallClock::time_point epoch, bool join) {

@@ -37,8 +37,9 @@ class LiveStage {
     virtual void stepped() = 0;
     // The stage stops: close everything that would keep the io_context busy.
     virtual void stopping() {}
-    // The live stage runs another stage now, of a reloaded scene (LiveStage::replace).
-    virtual void reloaded() {}
+    // The live stage runs another stage now, of a reloaded scene (LiveStage::replace); `names`
+    // finds the old scene's names in the new one (the old scene lives until this returns).
+    virtual void reloaded(const lang::Renaming& names) { (void)names; }
   };
 
   // `stage` (not started yet) of `scene`; both must outlive this.
@@ -52,10 +53,10 @@ class LiveStage {
   DirectiveCompiler& directives() { return *compiler_; }
 
   // On the stage's thread, between ticks: from now on the live stage runs `stage` of `scene`
-  // (both must outlive it, or the next replace()), which has taken over the old stage
-  // (Stage::take_over); the old one's directives compiled and not yet given are forgotten, and
-  // every adapter is told (Adapter::reloaded). docs/ARCHITECTURE.md, "Live reload".
-  void replace(Stage& stage, lang::Scene& scene);
+  // (both must outlive it, or the next replace()), which has taken over the old stage by
+  // `names` (Stage::take_over); the old one's directives compiled and not yet given are
+  // forgotten, and every adapter is told (Adapter::reloaded). docs/ARCHITECTURE.md, "Live reload".
+  void replace(Stage& stage, lang::Scene& scene, const lang::Renaming& names);
   boost::asio::io_context& io() { return *io_; }
 
   // Before run(): stage time 0 is `epoch` (the stage's, shared by every node of a stage on the
