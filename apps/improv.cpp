@@ -329,6 +329,28 @@ int serve(const ServeCommand& options) {
       return 1;
     }
     node = std::move(*opened);
+    if (const auto& published = node->published()) {
+      // The stage was reloaded since it began: it runs the files its bucket holds, not these.
+      std::string report;
+      auto reloaded = improv::apps::load_published(*published, options.files.front(),
+                                                   options.max_errors, report);
+      std::fputs(report.c_str(), stderr);
+      if (!reloaded) {
+        fmt::print(stderr,
+                   "error: the stage {} runs a scene reloaded since it began, which does "
+                   "not load here\n",
+                   node->name());
+        return 1;
+      }
+      fmt::print(stderr,
+                 "note: the stage {} was reloaded since it began: this node runs the "
+                 "files its bucket holds, not {}\n",
+                 node->name(), options.files.front());
+      loaded = std::move(*reloaded);
+      scene = loaded.scene.get();
+      wanted = wanted_minds(*scene, options.minds, options.bodies);
+      if (!wanted) return 1;
+    }
   }
   // The program owns the stage; the page's server, the trace and the replication plug into it.
   improv::world::StageOptions stage_options{options.rate, options.seed, true};
@@ -370,7 +392,7 @@ int serve(const ServeCommand& options) {
     serve_options.origins = options.origins;
     serve_options.port = options.port;
     serve_options.web_root = improv::apps::web_root();
-    serve_options.sources = &sources;
+    serve_options.sources = loaded.sources.get();
     serve_options.edit = options.edit;
     serve_options.files = options.files;
     serve_options.motion = [](improv::SourceSet& sources) {
@@ -405,14 +427,21 @@ int serve(const ServeCommand& options) {
                options.files.front());
   }
   if (node) fmt::print(say, "  on the stage {} at {}\n", node->name(), options.nats);
+  // On NATS, a node follows the scenes other nodes publish even when it watches no file.
   std::unique_ptr<improv::apps::LiveReload> reload;
-  if (!options.no_reload && !node) {
+  if (!options.no_reload || node) {
     reload = std::make_unique<improv::apps::LiveReload>(live, options.files, std::move(loaded),
                                                         stage_options, server.get(),
-                                                        options.max_errors, say);
-    if (reload->watch()) fmt::print(say, "  reloading the scene when its files are saved\n");
-  } else if (!options.no_reload) {
-    fmt::print(say, "  (live reload is not yet available on a NATS stage)\n");
+                                                        options.max_errors, say, node.get());
+  }
+  // A node that runs no mind shows what the mind nodes run: it has no reload of its own to give.
+  if (!options.no_reload &&
+      (!node || std::find(wanted->begin(), wanted->end(), true) != wanted->end())) {
+    if (reload->watch()) {
+      std::fputs(node ? "  publishing the scene on the stage when its files are saved\n"
+                      : "  reloading the scene when its files are saved\n",
+                 say);
+    }
   }
   std::fflush(say);
   std::thread waiter([&] {

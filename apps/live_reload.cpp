@@ -3,19 +3,65 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "io/motion_files.h"
 #include "lang/aliasing.h"
 #include "lang/loader.h"
 #include "lang/renaming.h"
+#include "net/stage_record.h"
 #include "report.h"
 
 namespace improv::apps {
 
+std::optional<LoadedStage> load_published(const net::PublishedScene& published,
+                                          const std::string& first, int max_errors,
+                                          std::string& report) {
+  std::string root = std::filesystem::path(first).parent_path().string();
+  if (root.empty()) root = ".";
+  const lang::FileOverlay files = published.overlay(root);
+  LoadedStage loaded;
+  loaded.sources = std::make_unique<SourceSet>();
+  Diagnostics diagnostics;
+  io::MotionFiles motion(*loaded.sources, files);
+  auto scene = lang::load_scene_from(published.paths(root), files, *loaded.sources, diagnostics,
+                                     nullptr, &motion);
+  report = diagnostics.render(*loaded.sources, render_limits(max_errors));
+  if (!scene || diagnostics.has_errors()) return std::nullopt;
+  if (const std::string digest = net::scene_digest(*loaded.sources); digest != published.scene) {
+    report += fmt::format("error: the published files hash to {}, not to {} as the stage says\n",
+                          digest, published.scene);
+    return std::nullopt;
+  }
+  loaded.scene = std::make_unique<lang::Scene>(std::move(*scene));
+  return loaded;
+}
+
+std::string cast_change(const lang::Scene& was, const lang::Scene& now) {
+  const std::size_t common = std::min(was.actors.size(), now.actors.size());
+  std::string change;
+  for (std::size_t a = 0; a < common && change.empty(); ++a) {
+    if (was.names.text(was.actors[a].name) != now.names.text(now.actors[a].name)) {
+      change = fmt::format("the actor \"{}\" comes where \"{}\" was",
+                           now.names.text(now.actors[a].name), was.names.text(was.actors[a].name));
+    }
+  }
+  if (change.empty() && now.actors.size() > common) {
+    change = fmt::format("the actor \"{}\" was added", now.names.text(now.actors[common].name));
+  }
+  if (change.empty() && was.actors.size() > common) {
+    change = fmt::format("the actor \"{}\" was removed", was.names.text(was.actors[common].name));
+  }
+  if (change.empty()) return change;
+  return change +
+         ": a reload on a stage on NATS keeps the cast, the same actors in the same order "
+         "(to change the cast, stop every node of the stage and delete its bucket)";
+}
+
 LiveReload::LiveReload(world::LiveStage& live, std::vector<std::string> files, LoadedStage first,
                        world::StageOptions options, server::ViewerServer* server, int max_errors,
-                       std::FILE* say)
+                       std::FILE* say, net::StageNode* node)
     : live_(live),
       files_(std::move(files)),
       now_(std::move(first)),
@@ -23,7 +69,15 @@ LiveReload::LiveReload(world::LiveStage& live, std::vector<std::string> files, L
       server_(server),
       max_errors_(max_errors),
       say_(say),
-      watcher_(live.io(), [this] { reload(); }) {}
+      node_(node),
+      watcher_(live.io(), [this] { reload(); }) {
+  if (node_) {
+    node_->on_reload([this](const net::StageRecord& record,
+                            const std::optional<net::PublishedScene>& published) {
+      return follow(record, published);
+    });
+  }
+}
 
 LiveReload::~LiveReload() { watcher_.close(); }
 
@@ -41,11 +95,17 @@ std::vector<std::string> LiveReload::watched(const SourceSet& sources) const {
 }
 
 bool LiveReload::watch() {
+  watching_files_ = true;
   watching_ = watched(*now_.sources);
   std::string error;
   if (watcher_.watch(watching_, &error)) return true;
   fmt::print(stderr, "warning: live reload cannot watch {}\n", error);
   return false;
+}
+
+void LiveReload::refuse(const std::string& report) {
+  fmt::print(stderr, "{}", report);
+  if (server_) server_->show_errors(report);
 }
 
 bool LiveReload::reload() {
@@ -74,7 +134,66 @@ bool LiveReload::reload() {
   }
   std::fputs(report.c_str(), stderr);  // its warnings
   next.scene = std::make_unique<lang::Scene>(std::move(*scene));
-  next.stage = std::make_unique<world::Stage>(*next.scene, options_);
+  if (!node_) {
+    next.stage = std::make_unique<world::Stage>(*next.scene, options_);
+    take_over(std::move(next));
+    return true;
+  }
+  // On NATS: published, for every node to take over at the same step.
+  if (const std::string change = cast_change(*now_.scene, *next.scene); !change.empty()) {
+    refuse(fmt::format("error: {}\n", change));
+    return false;
+  }
+  net::Result<net::PublishedScene> published = net::PublishedScene::of(*next.sources, files_);
+  if (!published) {
+    refuse(fmt::format("error: {}\n", published.error().text));
+    return false;
+  }
+  const world::Stage& stage = live_.stage();
+  const auto lead = static_cast<std::uint64_t>(std::ceil(kNetworkLead * stage.rate()));
+  const std::uint64_t step = stage.steps() + std::max<std::uint64_t>(lead, 1);
+  if (net::Status status = node_->publish(*published, step); !status) {
+    refuse(fmt::format("error: cannot publish the saved files on the stage {}: {}\n", node_->name(),
+                       net::describe(status.error())));
+    return false;
+  }
+  fmt::print(say_, "published {} on the stage {} for step {}\n", files_.front(), node_->name(),
+             step);
+  std::fflush(say_);
+  return true;
+}
+
+bool LiveReload::follow(const net::StageRecord& record,
+                        const std::optional<net::PublishedScene>& published) {
+  if (!published) {
+    refuse(
+        fmt::format("error: the stage {} was reloaded, but its bucket holds none of the files "
+                    "of that scene ({}): this node goes on with the scene as it was\n",
+                    node_->name(), record.scene));
+    return false;
+  }
+  std::string report;
+  std::optional<LoadedStage> next = load_published(*published, files_.front(), max_errors_, report);
+  const std::string change = next ? cast_change(*now_.scene, *next->scene) : "";
+  if (!next || !change.empty()) {
+    refuse(
+        fmt::format("{}{}error: the scene the stage {} was reloaded with does not load here: "
+                    "this node goes on with the scene as it was\n",
+                    report, change.empty() ? "" : "error: " + change + "\n", node_->name()));
+    return false;
+  }
+  std::fputs(report.c_str(), stderr);  // its warnings
+  next->stage = std::make_unique<world::Stage>(*next->scene, options_);
+  due_ = std::move(next);
+  live_.replace_before(record.reloaded, [this] {
+    LoadedStage due = std::move(*due_);
+    due_.reset();
+    take_over(std::move(due));
+  });
+  return true;
+}
+
+void LiveReload::take_over(LoadedStage next) {
   const lang::Renaming names(*now_.scene, *next.scene);
   next.stage->take_over(*now_.stage, names);
   if (server_) server_->reload_sources(next.sources.get());
@@ -87,9 +206,9 @@ bool LiveReload::reload() {
   fmt::print(say_, "reloaded {} at {:.2f} s{}\n", files_.front(), next.stage->time(), changes);
   std::fflush(say_);
   now_ = std::move(next);  // the old stage, scene and files go now, with nothing left using them
+  if (!watching_files_) return;
   watching_ = watched(*now_.sources);
   watcher_.watch(watching_, nullptr);
-  return true;
 }
 
 }  // namespace improv::apps

@@ -114,6 +114,7 @@ if(NOT IMPROV_FUZZ)
   add_library(improv_replication
     net/stage_keys.cpp
     net/stage_record.cpp
+    net/published_scene.cpp
     net/permissions.cpp
     net/outbox.cpp
     net/mind_node.cpp

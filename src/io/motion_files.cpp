@@ -25,9 +25,16 @@ std::shared_ptr<const motion::Clip> MotionFiles::clip(std::string_view path, Sou
   for (char& c : extension) c = static_cast<char>(c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c);
   std::shared_ptr<const motion::Clip> clip;
   if (extension == ".bvh") {
-    if (auto read = read_bvh_file(resolved, at, sources_, diagnostics, limits_)) {
-      clip = std::make_shared<const motion::Clip>(std::move(*read));
+    std::optional<motion::Clip> read;
+    if (!files_) {
+      read = read_bvh_file(resolved, at, sources_, diagnostics, limits_);
+    } else if (auto text = files_->find(lang::canonical_path(resolved)); text != files_->end()) {
+      const std::uint32_t file = sources_.add(resolved, text->second);
+      read = read_bvh(file, sources_.file(file).text(), diagnostics, limits_);
+    } else {
+      diagnostics.error(at, fmt::format("{} is not one of the scene's files", path));
     }
+    if (read) clip = std::make_shared<const motion::Clip>(std::move(*read));
   } else {
     diagnostics.error(at,
                       fmt::format("cannot import {}: motion is read from BVH files (.bvh)", path));

@@ -12,6 +12,7 @@
 
 #include "base/source.h"
 #include "io/bvh_reader.h"
+#include "lang/loader.h"
 #include "lang/motion_source.h"
 
 namespace improv::io {
@@ -20,6 +21,10 @@ class MotionFiles final : public lang::MotionSource {
  public:
   explicit MotionFiles(SourceSet& sources, BvhLimits limits = {})
       : sources_(sources), limits_(limits) {}
+  // The motion files of a scene published on a stage on NATS (lang::load_scene_from): read
+  // from `files` (by lang::canonical_path) only, never from disk.
+  MotionFiles(SourceSet& sources, const lang::FileOverlay& files, BvhLimits limits = {})
+      : sources_(sources), limits_(limits), files_(&files) {}
 
   std::shared_ptr<const motion::Clip> clip(std::string_view path, SourcePos at,
                                            Diagnostics& diagnostics) override;
@@ -30,6 +35,7 @@ class MotionFiles final : public lang::MotionSource {
  private:
   SourceSet& sources_;
   BvhLimits limits_;
+  const lang::FileOverlay* files_ = nullptr;  // the only files to read, when given
   // By resolved path; nullptr for a file that failed (so it is reported once).
   std::map<std::string, std::shared_ptr<const motion::Clip>> clips_;
 };

@@ -34,8 +34,12 @@ void add_prelude(LoadedFiles& loaded, SourceSet& sources, Diagnostics& diagnosti
 class FileLoader {
  public:
   FileLoader(SourceSet& sources, Diagnostics& diagnostics, LoadedFiles& loaded,
-             const FileOverlay* overlay)
-      : sources_(sources), diagnostics_(diagnostics), loaded_(loaded), overlay_(overlay) {}
+             const FileOverlay* overlay, OnDisk disk)
+      : sources_(sources),
+        diagnostics_(diagnostics),
+        loaded_(loaded),
+        overlay_(overlay),
+        disk_(disk) {}
 
   void load(const fs::path& path, SourcePos included_at) {
     fs::path canonical = canonical_path(path.string());
@@ -56,6 +60,11 @@ class FileLoader {
       auto open = overlay_->find(canonical.string());
       if (open != overlay_->end()) text = open->second;
     }
+    if (!text && disk_ == OnDisk::refused) {
+      diagnostics_.error(included_at,
+                         fmt::format("{} is not one of the scene's files", path.string()));
+      return;
+    }
     if (!text) text = read_file(path.string(), included_at, diagnostics_);
     if (!text) return;
     ast::File file = parse_one(path.string(), std::move(*text), sources_, diagnostics_);
@@ -74,6 +83,7 @@ class FileLoader {
   Diagnostics& diagnostics_;
   LoadedFiles& loaded_;
   const FileOverlay* overlay_;
+  OnDisk disk_;
   std::vector<fs::path> stack_;
   std::vector<fs::path> done_;
 };
@@ -88,10 +98,10 @@ std::string canonical_path(const std::string& path) {
 }
 
 LoadedFiles parse_files(const std::vector<std::string>& paths, SourceSet& sources,
-                        Diagnostics& diagnostics, const FileOverlay* overlay) {
+                        Diagnostics& diagnostics, const FileOverlay* overlay, OnDisk disk) {
   LoadedFiles loaded;
   add_prelude(loaded, sources, diagnostics);
-  FileLoader loader(sources, diagnostics, loaded, overlay);
+  FileLoader loader(sources, diagnostics, loaded, overlay, disk);
   for (const std::string& path : paths) loader.load(path, SourcePos{});
   return loaded;
 }
@@ -120,6 +130,16 @@ std::optional<Scene> load_scene(const std::vector<std::string>& paths, SourceSet
                                 Diagnostics& diagnostics, const Natives* natives,
                                 MotionSource* motion) {
   LoadedFiles loaded = parse_files(paths, sources, diagnostics);
+  Scene scene = resolve(loaded.files, diagnostics, natives, motion);
+  if (diagnostics.has_errors()) return std::nullopt;
+  return scene;
+}
+
+std::optional<Scene> load_scene_from(const std::vector<std::string>& paths,
+                                     const FileOverlay& files, SourceSet& sources,
+                                     Diagnostics& diagnostics, const Natives* natives,
+                                     MotionSource* motion) {
+  LoadedFiles loaded = parse_files(paths, sources, diagnostics, &files, OnDisk::refused);
   Scene scene = resolve(loaded.files, diagnostics, natives, motion);
   if (diagnostics.has_errors()) return std::nullopt;
   return scene;

@@ -27,12 +27,18 @@ using FileOverlay = std::map<std::string, std::string>;
 // lexically normal when that fails.
 std::string canonical_path(const std::string& path);
 
+// Where a file that no overlay holds is read from: from disk, or from nowhere — a scene published
+// on a stage on NATS (docs/NETWORK.md, the `scene` key) may name only its own files, so that no
+// text another node sends can make this one read a file.
+enum class OnDisk { read, refused };
+
 // Reads, lexes and parses `paths` and everything they include. An `include "x.improv"` is
 // relative to the including file's folder; a file included twice is read once; a cycle of
 // includes is an error at the include that closes it. A file that `overlay` (optional) holds is
-// read from there instead of from disk.
+// read from there instead of from disk; with OnDisk::refused, a file it lacks is an error.
 LoadedFiles parse_files(const std::vector<std::string>& paths, SourceSet& sources,
-                        Diagnostics& diagnostics, const FileOverlay* overlay = nullptr);
+                        Diagnostics& diagnostics, const FileOverlay* overlay = nullptr,
+                        OnDisk disk = OnDisk::read);
 
 // Like parse_files, for scenes given as text (tests, the web page, fuzzing): `texts` are
 // (name, text) pairs; includes are not followed.
@@ -57,6 +63,12 @@ CheckedScene check_scene(const std::vector<std::string>& paths, SourceSet& sourc
 std::optional<Scene> load_scene(const std::vector<std::string>& paths, SourceSet& sources,
                                 Diagnostics& diagnostics, const Natives* natives = nullptr,
                                 MotionSource* motion = nullptr);
+// load_scene of a scene whose files are all in `files` (a scene published on a stage on NATS):
+// nothing is read from disk, and `motion` must read its files from `files` too.
+std::optional<Scene> load_scene_from(const std::vector<std::string>& paths,
+                                     const FileOverlay& files, SourceSet& sources,
+                                     Diagnostics& diagnostics, const Natives* natives = nullptr,
+                                     MotionSource* motion = nullptr);
 std::optional<Scene> load_scene_text(const std::vector<std::pair<std::string, std::string>>& texts,
                                      SourceSet& sources, Diagnostics& diagnostics,
                                      const Natives* natives = nullptr,

@@ -7,17 +7,21 @@
 
 namespace improv::net {
 
-BodyNode::BodyNode(world::LiveStage& live, KeyValue& bucket)
+BodyNode::BodyNode(world::LiveStage& live, KeyValue& bucket, std::string node, std::string scene)
     : live_(live),
       bucket_(bucket),
-      keys_(live.scene()),
+      node_(std::move(node)),
+      scene_(std::move(scene)),
       queue_(4096),
-      heard_(std::chrono::steady_clock::now()) {}
+      heard_(std::chrono::steady_clock::now()) {
+  keys_.emplace(live.scene());
+  keys_->set_node(node_);
+}
 
 Result<std::unique_ptr<BodyNode>> BodyNode::start(world::LiveStage& live, KeyValue& bucket,
-                                                  std::string node_name) {
-  std::unique_ptr<BodyNode> node(new BodyNode(live, bucket));
-  node->keys_.set_node(std::move(node_name));
+                                                  std::string node_name, std::string scene) {
+  std::unique_ptr<BodyNode> node(
+      new BodyNode(live, bucket, std::move(node_name), std::move(scene)));
   Result<std::unique_ptr<Watcher>> watcher = bucket.watch(">", node->queue_);
   if (!watcher) return watcher.error();
   node->watcher_ = std::move(*watcher);
@@ -28,7 +32,6 @@ Result<std::unique_ptr<BodyNode>> BodyNode::start(world::LiveStage& live, KeyVal
 BodyNode::~BodyNode() = default;
 
 void BodyNode::stepped() {
-  world::Stage& stage = live_.stage();
   while (std::optional<WatchEvent> event = queue_.pop()) {
     std::visit(Overloaded{
                    [&](Entry& entry) {
@@ -36,20 +39,11 @@ void BodyNode::stepped() {
                      if (entry.revision <= revision_)
                        return;  // taken already (a watch begun again)
                      revision_ = entry.revision;
-                     if (entry.operation != Operation::put || entry.key == kStageKey ||
-                         entry.key.starts_with("claim.") || entry.key.starts_with("node.")) {
-                       return;
-                     }
-                     const std::size_t hash = std::hash<std::string>{}(entry.value);
-                     auto [taken, fresh] = taken_.try_emplace(entry.key, hash);
-                     if (!fresh && taken->second == hash) return;  // the same write, made again
-                     taken->second = hash;
-                     bool here = false;
-                     if (std::optional<world::Change> change =
-                             keys_.decode(entry.key, entry.value, &here)) {
-                       if (here) return;  // this node's own write, come back
-                       stage.apply_remote(*change);
-                       ++applied_;
+                     if (entry.operation != Operation::put) return;
+                     if (!reloading_) {
+                       take(entry);
+                     } else if (held_.size() < kMaxHeld) {
+                       held_.push_back(std::move(entry));
                      } else {
                        ++unreadable_;
                      }
@@ -63,6 +57,50 @@ void BodyNode::stepped() {
                *event);
   }
   if (caught_up_ && !ended_ && std::chrono::steady_clock::now() - heard_ > kQuiet) rewatch();
+}
+
+void BodyNode::take(Entry& entry) {
+  if (entry.key == kSceneKey) {
+    published_ = std::move(entry.value);
+    return;
+  }
+  if (entry.key == kStageKey) return take_record(entry.value);
+  if (entry.key.starts_with("claim.") || entry.key.starts_with("node.")) return;
+  const std::size_t hash = std::hash<std::string>{}(entry.value);
+  auto [taken, fresh] = taken_.try_emplace(entry.key, hash);
+  if (!fresh && taken->second == hash) return;  // the same write, made again
+  taken->second = hash;
+  bool here = false;
+  if (std::optional<world::Change> change = keys_->decode(entry.key, entry.value, &here)) {
+    if (here) return;  // this node's own write, come back
+    live_.stage().apply_remote(*change);
+    ++applied_;
+  } else {
+    ++unreadable_;
+  }
+}
+
+void BodyNode::take_record(const std::string& value) {
+  const std::optional<StageRecord> record = StageRecord::parse(value);
+  if (!record || record->scene == scene_ || !reload_) return;
+  std::optional<PublishedScene> files = PublishedScene::parse(published_);
+  if (files && files->scene != record->scene) files.reset();
+  const bool follows = reload_(*record, files);
+  scene_ = record->scene;  // a scene that cannot load here is not tried again
+  if (follows) reloading_ = record->scene;
+}
+
+void BodyNode::reloaded(const lang::Renaming& names) {
+  (void)names;
+  keys_.emplace(live_.scene());
+  keys_->set_node(node_);
+  reloading_.reset();
+  // What was written for the new scene meanwhile, until another reload is due.
+  while (!held_.empty() && !reloading_) {
+    Entry entry = std::move(held_.front());
+    held_.pop_front();
+    take(entry);
+  }
 }
 
 void BodyNode::rewatch() {

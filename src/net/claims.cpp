@@ -47,6 +47,7 @@ Claims::Claims(world::LiveStage& live, KeyValue& bucket, std::string node, std::
       lease_queue_(1024) {
   const lang::Scene& scene = live.scene();
   wanted_.resize(scene.actors.size(), false);
+  actor_ids_ = actor_ids(scene);
   for (const lang::Actor& actor : scene.actors) {
     claim_keys_.push_back(std::string(kClaimPrefix) + encode_name(scene.names.text(actor.name)));
   }
@@ -115,9 +116,9 @@ bool Claims::drain() {
     const std::string_view key = entry.key;
     const std::optional<std::string> name = decode_name(key.substr(kClaimPrefix.size()));
     if (!name) return;
-    const lang::Id actor = live_.scene().actor_named(*name);
-    if (actor == lang::kNoId) return;
-    Claim& claim = claims_[actor];
+    const auto actor = actor_ids_.find(*name);
+    if (actor == actor_ids_.end()) return;
+    Claim& claim = claims_[actor->second];
     claim.revision = entry.revision;
     claim.written = true;
     claim.node = entry.operation == Operation::put ? text_field(entry.value, "node") : "";

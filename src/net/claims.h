@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "net/key_value.h"
+#include "net/stage_keys.h"
 #include "net/watch_queue.h"
 #include "net/watcher.h"
 #include "world/live_stage.h"
@@ -100,6 +101,7 @@ class Claims final : public world::LiveStage::Adapter {
   std::string node_;
   std::vector<bool> wanted_;
   Timing timing_;
+  ActorIds actor_ids_;                   // the claims thread's lookup of claim keys
   std::vector<std::string> claim_keys_;  // [actor]
   std::string node_key_;
 

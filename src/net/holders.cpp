@@ -27,8 +27,9 @@ bool take_holder(KeyValue& bucket, const std::string& key, const std::string& va
 }
 
 Holders::Holders(world::LiveStage& live, KeyValue& bucket, std::string node)
-    : live_(live), bucket_(bucket), keys_(live.scene()) {
-  keys_.set_node(std::move(node));
+    : live_(live), bucket_(bucket), node_(std::move(node)) {
+  keys_.emplace(live.scene());
+  keys_->set_node(node_);
   live.stage().arbitrate_with(this);
   live.plug(this);
 }
@@ -40,15 +41,26 @@ Holders::~Holders() {
 
 void Holders::requested(world::Stage& stage, std::span<const world::TakeRequest> requests) {
   for (const world::TakeRequest& request : requests) {
-    (void)worker_->submit([this, request, time = stage.time()] { settle(request, time); });
+    const lang::Scene& scene = live_.scene();
+    // Worked out here: the worker must not read a scene that a reload may replace.
+    (void)worker_->submit([this, request, key = keys_->holder_key(request.prop),
+                           value = keys_->holder_value(request.actor, stage.time()),
+                           holder = scene.names.text(scene.actors[request.actor].name)] {
+      settle(request, key, value, holder);
+    });
   }
 }
 
-void Holders::settle(const world::TakeRequest& request, double time) {
-  const lang::Scene& scene = live_.scene();
+void Holders::reloaded(const lang::Renaming& names) {
+  (void)names;  // the cast is the same: the takes being settled name the same actors
+  keys_.emplace(live_.scene());
+  keys_->set_node(node_);
+}
+
+void Holders::settle(const world::TakeRequest& request, const std::string& key,
+                     const std::string& value, const std::string& holder) {
   const auto [actor, prop] = request;
-  const bool granted = take_holder(bucket_, keys_.holder_key(prop), keys_.holder_value(actor, time),
-                                   scene.names.text(scene.actors[actor].name));
+  const bool granted = take_holder(bucket_, key, value, holder);
   if (posting_) {
     live_.post([this, prop, actor, granted] { live_.stage().answer_take(prop, actor, granted); });
   }

@@ -10,6 +10,7 @@
 
 #include <atomic>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "net/key_value.h"
@@ -38,14 +39,18 @@ class Holders final : public world::Arbiter, public world::LiveStage::Adapter {
   // --- world::LiveStage::Adapter (the stage's thread)
   void stepped() override {}
   void stopping() override { posting_ = false; }
+  void reloaded(const lang::Renaming& names) override;
 
  private:
-  // The worker's: a compare-and-set for `request`, made at stage time `time`, and its answer.
-  void settle(const world::TakeRequest& request, double time);
+  // The worker's: a compare-and-set for `request` — writing `value`, naming `holder`, to `key`
+  // — and its answer.
+  void settle(const world::TakeRequest& request, const std::string& key, const std::string& value,
+              const std::string& holder);
 
   world::LiveStage& live_;
   KeyValue& bucket_;
-  StageKeys keys_;
+  std::string node_;
+  std::optional<StageKeys> keys_;                                // the live stage's scene's
   std::atomic<bool> posting_{true};                              // false once the stage stops
   std::unique_ptr<Worker> worker_ = std::make_unique<Worker>();  // last: it goes first
 };

@@ -33,20 +33,27 @@ std::string refusal_of(std::string_view text) {
 MindNode::MindNode(world::LiveStage& live, Connection& connection, KeyValue& bucket,
                    std::string stage, const Claims& claims)
     : live_(live),
-      stage_(live.stage()),
       claims_(claims),
       name_(std::move(stage)),
-      keys_(live.scene()),
-      outbox_(connection, bucket),
-      groups_(live.scene().groups.size()),
-      scripts_(live.scene().scripts.size()) {
+      actor_ids_(actor_ids(live.scene())),
+      outbox_(connection, bucket) {
   const lang::Scene& scene = live.scene();
-  const std::size_t actors = scene.actors.size();
-  for (lang::Id a = 0; a < actors; ++a) {
+  for (lang::Id a = 0; a < scene.actors.size(); ++a) {
     event_subjects_.push_back(events_subject(name_, scene.names.text(scene.actors[a].name)));
     cue_subjects_.push_back(cue_subject(name_, scene.names.text(scene.actors[a].name)));
   }
   event_subjects_.push_back(events_subject(name_, ""));
+  dirty_.reserve(256);
+  index_scene();
+}
+
+void MindNode::index_scene() {
+  const lang::Scene& scene = live_.scene();
+  keys_.emplace(live_.scene());
+  keys_->set_node(claims_.node());
+  groups_ = scene.groups.size();
+  scripts_ = scene.scripts.size();
+  const std::size_t actors = scene.actors.size();
   selection_dirty_.assign(actors * groups_, 0);
   script_dirty_.assign(actors * groups_, 0);
   steering_dirty_.assign(actors, 0);
@@ -54,8 +61,18 @@ MindNode::MindNode(world::LiveStage& live, Connection& connection, KeyValue& buc
   finished_time_.assign(actors * scripts_, 0);
   holder_dirty_.assign(actors, 0);
   holder_time_.assign(actors, 0);
-  dirty_.reserve(256);
-  keys_.set_node(claims.node());
+  dirty_.clear();
+  property_index_.clear();
+  properties_.clear();
+  property_dirty_.clear();
+}
+
+void MindNode::reloaded(const lang::Renaming& names) {
+  (void)names;
+  // Between ticks (LiveStage::replace, replace_before): what the old stage changed has been
+  // written by stepped() already.
+  index_scene();
+  rewrite();
 }
 
 Result<std::unique_ptr<MindNode>> MindNode::start(world::LiveStage& live, Connection& connection,
@@ -92,12 +109,13 @@ void MindNode::cued(Message message) {
   const std::string_view subject = message.subject();
   const std::optional<std::string> name = decode_name(subject.substr(subject.rfind('.') + 1));
   if (!name || message.data().size() > kMaxDirectiveBytes) return;
-  const lang::Id actor = live_.scene().actor_named(*name);
-  if (actor == lang::kNoId) return;
-  live_.post([this, actor, value = std::string(message.data())] {
-    if (!stage_.runs_mind(actor)) return;  // another node's to run
-    if (std::optional<world::RemoteCue> cue = keys_.decode_cue(actor, value)) {
-      stage_.cue_from_remote(*cue);
+  const auto found = actor_ids_.find(*name);
+  if (found == actor_ids_.end()) return;
+  live_.post([this, actor = found->second, value = std::string(message.data())] {
+    world::Stage& stage = live_.stage();
+    if (!stage.runs_mind(actor)) return;  // another node's to run
+    if (std::optional<world::RemoteCue> cue = keys_->decode_cue(actor, value)) {
+      stage.cue_from_remote(*cue);
     }
   });
 }
@@ -110,7 +128,8 @@ void MindNode::received(Message message, bool player) {
   if (player) {
     const std::string_view subject = request->subject();
     const std::optional<std::string> name = decode_name(subject.substr(subject.rfind('.') + 1));
-    actor = name ? live_.scene().actor_named(*name) : lang::kNoId;
+    const auto found = name ? actor_ids_.find(*name) : actor_ids_.end();
+    actor = found != actor_ids_.end() ? found->second : lang::kNoId;
   }
   const std::string why = player && actor == lang::kNoId
                               ? "no such actor: the subject is improv.<stage>.direct.<actor>"
@@ -141,13 +160,14 @@ std::optional<std::string> MindNode::direct(const std::string& text, lang::Id pl
                                             bool& unclaimed) {
   SourceSet sources;  // this directive's only
   Diagnostics diagnostics;
+  world::Stage& stage = live_.stage();
   std::optional<world::Directive> directive =
-      live_.directives().compile(text, stage_.time(), sources, diagnostics);
+      live_.directives().compile(text, stage.time(), sources, diagnostics);
   if (!directive || diagnostics.has_errors()) {
     std::string rendered = diagnostics.render(sources, {.max_per_file = 3, .more_hint = {}});
     return error_reply(rendered.empty() ? "not a directive" : rendered);
   }
-  if (!stage_.runs_mind(directive->actor)) {
+  if (!stage.runs_mind(directive->actor)) {
     live_.directives().withdraw();
     if (claims_.elsewhere(directive->actor)) return std::nullopt;  // that node answers
     unclaimed = true;
@@ -159,7 +179,7 @@ std::optional<std::string> MindNode::direct(const std::string& text, lang::Id pl
       return error_reply(why);
     }
   }
-  stage_.direct(std::move(*directive));
+  stage.direct(std::move(*directive));
   return kOk;
 }
 
@@ -195,7 +215,8 @@ void MindNode::publish_scene_properties() {
     }
   };
   for (lang::Id a = 0; a < scene.actors.size(); ++a) {
-    if (stage_.runs_mind(a)) mark_all(lang::ObjectKind::actor, a, scene.actors[a].properties);
+    if (live_.stage().runs_mind(a))
+      mark_all(lang::ObjectKind::actor, a, scene.actors[a].properties);
   }
   for (lang::Id i = 0; i < scene.actions.size(); ++i) {
     mark_all(lang::ObjectKind::action, i, scene.actions[i].properties);
@@ -208,7 +229,7 @@ void MindNode::publish_scene_properties() {
 void MindNode::rewrite() {
   const lang::Scene& scene = live_.scene();
   for (lang::Id a = 0; a < scene.actors.size(); ++a) {
-    if (!stage_.runs_mind(a)) continue;
+    if (!live_.stage().runs_mind(a)) continue;
     for (lang::Id g : scene.actors[a].groups) {
       const auto index = static_cast<std::uint32_t>(a * groups_ + g);
       if (scene.groups[g].kind == lang::GroupKind::actions) {
@@ -225,7 +246,7 @@ void MindNode::rewrite() {
 
 void MindNode::on_step(const world::Stage& stage) {
   for (const world::RemoteCue& cue : stage.remote_cues()) {
-    batch_.push_back(Outbox::Publish{cue_subjects_[cue.actor], keys_.cue_value(cue)});
+    batch_.push_back(Outbox::Publish{cue_subjects_[cue.actor], keys_->cue_value(cue)});
   }
   for (const world::Change& change : stage.committed()) {
     std::visit(Overloaded{
@@ -269,7 +290,8 @@ void MindNode::on_step(const world::Stage& stage) {
 }
 
 void MindNode::stepped() {
-  const world::Blackboard& board = stage_.blackboard();
+  const world::Stage& stage = live_.stage();
+  const world::Blackboard& board = stage.blackboard();
   for (const Dirty& d : dirty_) {
     // The actor of a selection, script, steering or finished script (not of a property).
     auto actor_of = [&](std::size_t per_actor) {
@@ -279,45 +301,45 @@ void MindNode::stepped() {
       case Kind::selection: {
         const lang::Id actor = actor_of(groups_), group = static_cast<lang::Id>(d.index % groups_);
         selection_dirty_[d.index] = 0;
-        batch_.push_back(Outbox::Put{keys_.selection_key(actor, group),
-                                     keys_.selection_value(board.selection(actor, group),
-                                                           stage_.instance_of(actor, group))});
+        batch_.push_back(Outbox::Put{keys_->selection_key(actor, group),
+                                     keys_->selection_value(board.selection(actor, group),
+                                                            stage.instance_of(actor, group))});
         break;
       }
       case Kind::script: {
         const lang::Id actor = actor_of(groups_), group = static_cast<lang::Id>(d.index % groups_);
         script_dirty_[d.index] = 0;
-        batch_.push_back(Outbox::Put{keys_.script_key(actor, group),
-                                     keys_.script_value(board.running_script(actor, group))});
+        batch_.push_back(Outbox::Put{keys_->script_key(actor, group),
+                                     keys_->script_value(board.running_script(actor, group))});
         break;
       }
       case Kind::steering: {
         const lang::Id actor = actor_of(1);
         steering_dirty_[d.index] = 0;
         batch_.push_back(
-            Outbox::Put{keys_.steering_key(actor), keys_.steering_value(board.steering(actor))});
+            Outbox::Put{keys_->steering_key(actor), keys_->steering_value(board.steering(actor))});
         break;
       }
       case Kind::finished: {
         const lang::Id actor = actor_of(scripts_),
                        script = static_cast<lang::Id>(d.index % scripts_);
         finished_dirty_[d.index] = 0;
-        batch_.push_back(Outbox::Put{keys_.finished_key(actor, script),
-                                     keys_.finished_value(finished_time_[d.index])});
+        batch_.push_back(Outbox::Put{keys_->finished_key(actor, script),
+                                     keys_->finished_value(finished_time_[d.index])});
         break;
       }
       case Kind::holder: {
         holder_dirty_[d.index] = 0;
         batch_.push_back(
-            Outbox::Put{keys_.holder_key(d.index),
-                        keys_.holder_value(board.holder(d.index), holder_time_[d.index])});
+            Outbox::Put{keys_->holder_key(d.index),
+                        keys_->holder_value(board.holder(d.index), holder_time_[d.index])});
         break;
       }
       case Kind::property: {
         property_dirty_[d.index] = 0;
         const mind::PropertyKey& key = properties_[d.index];
         batch_.push_back(
-            Outbox::Put{keys_.property_key(key), keys_.property_value(board.property(key))});
+            Outbox::Put{keys_->property_key(key), keys_->property_value(board.property(key))});
         break;
       }
     }

@@ -51,6 +51,8 @@ class MindNode final : public world::LiveStage::Adapter, public world::Observer 
   // --- world::LiveStage::Adapter (the stage's thread)
   void stepped() override;
   void stopping() override;
+  // Writes every key of the minds here as the new scene has them (rewrite()).
+  void reloaded(const lang::Renaming& names) override;
 
   Outbox& outbox() { return outbox_; }
 
@@ -85,16 +87,19 @@ class MindNode final : public world::LiveStage::Adapter, public world::Observer 
   void mark(Kind kind, std::uint32_t index, std::vector<std::uint8_t>& flags);
   void mark_property(const mind::PropertyKey& key);
 
+  // The tables of the live stage's scene (again after a reload).
+  void index_scene();
+
   world::LiveStage& live_;
-  world::Stage& stage_;
   const Claims& claims_;
   std::string name_;
-  StageKeys keys_;
+  ActorIds actor_ids_;             // for nats.c's threads
+  std::optional<StageKeys> keys_;  // the live stage's scene's
   Outbox outbox_;
   Subscription directives_, player_directives_;  // improv.<stage>.direct and .direct.*
   Subscription cues_;                            // improv.<stage>.cue.*
   std::vector<std::string> cue_subjects_;        // [actor]
-  std::size_t groups_, scripts_;
+  std::size_t groups_ = 0, scripts_ = 0;
   std::vector<std::string> event_subjects_;  // [actor], and the last: events about no actor
   // What the steps since the last tick changed, each piece once.
   std::vector<Dirty> dirty_;

@@ -178,6 +178,14 @@ std::optional<std::string> decode_name(std::string_view encoded) {
   return out;
 }
 
+ActorIds actor_ids(const lang::Scene& scene) {
+  ActorIds ids;
+  for (lang::Id a = 0; a < scene.actors.size(); ++a) {
+    ids.emplace(scene.names.text(scene.actors[a].name), a);
+  }
+  return ids;
+}
+
 StageKeys::StageKeys(lang::Scene& scene) : scene_(scene) {
   index(scene, scene.actors, actors_, actor_ids_);
   index(scene, scene.groups, groups_, group_ids_);

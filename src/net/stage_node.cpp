@@ -46,7 +46,14 @@ Result<std::unique_ptr<StageNode>> StageNode::open(NodeOptions options) {
                              "and --seed to run minds on it",
                              o.stage, found->rate, found->seed)};
   }
-  if (found->scene != o.proposed.scene) {
+  if (found->scene != o.proposed.scene && found->reloaded > 0) {
+    // Reloaded since it began: the files it runs now are in the bucket.
+    if (Result<Entry> entry = node->bucket_->get(kSceneKey)) {
+      std::optional<PublishedScene> published = PublishedScene::parse(entry->value);
+      if (published && published->scene == found->scene) node->published_ = std::move(published);
+    }
+  }
+  if (found->scene != o.proposed.scene && !node->published_) {
     return Error{ErrorKind::invalid, 0,
                  fmt::format("the stage {} runs another scene (its files hash to {}, these to {})",
                              o.stage, found->scene, o.proposed.scene)};
@@ -68,7 +75,7 @@ StageNode::~StageNode() {
 Status StageNode::attach(world::LiveStage& live, const std::vector<bool>& wanted) {
   live.set_epoch(record_.epoch, joined_);
   const std::string node = Claims::new_node_name();
-  Result<std::unique_ptr<BodyNode>> follower = BodyNode::start(live, *bucket_, node);
+  Result<std::unique_ptr<BodyNode>> follower = BodyNode::start(live, *bucket_, node, record_.scene);
   if (!follower) return follower.error();
   follower_ = std::move(*follower);
   // What the stage is now, before any mind here starts from it.
@@ -96,6 +103,15 @@ Status StageNode::attach(world::LiveStage& live, const std::vector<bool>& wanted
   minds_ = std::move(*minds);
   if (!joined_) minds_->publish_scene_properties();
   live_ = &live;
+  return {};
+}
+
+Status StageNode::publish(const PublishedScene& scene, std::uint64_t step) {
+  if (Result<std::uint64_t> put = bucket_->put(kSceneKey, scene.to_json()); !put) {
+    return put.error();
+  }
+  Result<StageRecord> record = reload_stage(*bucket_, scene.scene, step);
+  if (!record) return record.error();
   return {};
 }
 

@@ -22,6 +22,7 @@
 #include "net/holders.h"
 #include "net/key_value.h"
 #include "net/mind_node.h"
+#include "net/published_scene.h"
 #include "net/stage_record.h"
 #include "world/live_stage.h"
 
@@ -52,6 +53,10 @@ class StageNode {
 
   // The stage's record: its epoch, rate, seed and scene. `joined`: it had begun before.
   const StageRecord& record() const { return record_; }
+  // When the stage runs a scene reloaded since it began, whose digest the files given to open()
+  // do not have: that scene's files, as the `scene` key holds them, for the program to load
+  // instead (lang::load_scene_from).
+  const std::optional<PublishedScene>& published() const { return published_; }
   const std::string& name() const { return options_.stage; }  // the stage's
   bool joined() const { return joined_; }
 
@@ -60,6 +65,14 @@ class StageNode {
   // claims the minds of the actors `wanted` ([actor]) that no living node runs, then runs them
   // and follows the others. `live` must outlive this.
   Status attach(world::LiveStage& live, const std::vector<bool>& wanted);
+
+  // Live reload on the network (docs/NETWORK.md, the `scene` key), once attached, on the
+  // stage's thread. publish() makes `scene` (checked here, its actors those the stage has,
+  // in the same order) the stage's scene from step `step` on, for every node: its files go to
+  // the `scene` key, then its digest and `step` to the `stage` key. Every node — this one too
+  // — then reloads it by `reload` (BodyNode::Reload) when its watch brings that record.
+  Status publish(const PublishedScene& scene, std::uint64_t step);
+  void on_reload(BodyNode::Reload reload) { follower_->on_reload(std::move(reload)); }
 
   // Writes to the bucket dropped because the server did not keep up; refused or failed for
   // good (a permission, say), and the last such error.
@@ -75,6 +88,7 @@ class StageNode {
   std::optional<Connection> connection_;
   std::optional<KeyValue> bucket_;
   StageRecord record_;
+  std::optional<PublishedScene> published_;
   bool joined_ = false;
   // In the order they are destroyed last to first: the minds' writer sends its last writes
   // before the claims are given up.

@@ -17,6 +17,7 @@ std::string StageRecord::to_json() const {
       {"seed", std::to_string(seed)},
       {"scene", scene},
   };
+  if (reloaded > 0) out["reloaded"] = reloaded;
   return out.dump();
 }
 
@@ -42,6 +43,10 @@ std::optional<StageRecord> StageRecord::parse(std::string_view text) {
     return std::nullopt;
   }
   record.scene = scene->get<std::string>();
+  if (auto reloaded = doc.find("reloaded"); reloaded != doc.end()) {
+    if (!reloaded->is_number_unsigned()) return std::nullopt;
+    record.reloaded = reloaded->get<std::uint64_t>();
+  }
   return record;
 }
 
@@ -58,7 +63,7 @@ std::string scene_digest(const SourceSet& sources) {
 
 namespace {
 
-Result<StageRecord> read_record(KeyValue& bucket) {
+Result<StageRecord> read_record(KeyValue& bucket, std::uint64_t* revision = nullptr) {
   Result<Entry> entry = bucket.get(kStageKey);
   if (!entry) return entry.error();
   std::optional<StageRecord> record = StageRecord::parse(entry->value);
@@ -67,6 +72,7 @@ Result<StageRecord> read_record(KeyValue& bucket) {
                  fmt::format("the bucket {}'s key `stage` is not a stage record: {}",
                              bucket.bucket(), entry->value.substr(0, 200))};
   }
+  if (revision) *revision = entry->revision;
   return *record;
 }
 
@@ -77,6 +83,19 @@ Result<StageRecord> claim_stage(KeyValue& bucket, const StageRecord& proposed) {
   if (created) return proposed;
   if (created.error().kind != ErrorKind::conflict) return created.error();
   return read_record(bucket);
+}
+
+Result<StageRecord> reload_stage(KeyValue& bucket, const std::string& scene, std::uint64_t step) {
+  for (int tries = 0;; ++tries) {
+    std::uint64_t revision = 0;
+    Result<StageRecord> record = read_record(bucket, &revision);
+    if (!record) return record.error();
+    record->scene = scene;
+    record->reloaded = step;
+    Result<std::uint64_t> written = bucket.update(kStageKey, record->to_json(), revision);
+    if (written) return *record;
+    if (written.error().kind != ErrorKind::conflict || tries == 4) return written.error();
+  }
 }
 
 Result<StageRecord> await_stage(KeyValue& bucket, std::chrono::milliseconds timeout) {

@@ -29,6 +29,11 @@ void LiveStage::replace(Stage& stage, lang::Scene& scene, const lang::Renaming& 
   for (Adapter* adapter : adapters_) adapter->reloaded(names);
 }
 
+void LiveStage::replace_before(std::uint64_t step, std::function<void()> work) {
+  due_ = std::move(work);
+  due_step_ = step;
+}
+
 void LiveStage::set_epoch(StageClock::WallClock::time_point epoch, bool join) {
   epoch_ = epoch;
   join_ = join;
@@ -59,6 +64,12 @@ void LiveStage::tick() {
   std::uint64_t steps = clock_->steps_to_take(StageClock::Monotonic::now(), stage_->steps());
   if (last_step_ > 0) steps = std::min(steps, last_step_ - stage_->steps());
   for (std::uint64_t i = 0; i < steps; ++i) {
+    if (due_ && stage_->steps() + 1 >= due_step_) {
+      if (i > 0) {
+        for (Adapter* adapter : adapters_) adapter->stepped();  // the old stage's steps
+      }
+      std::exchange(due_, nullptr)();
+    }
     stage_->step();
     if (!stage_->directing()) compiler_->forget();
   }

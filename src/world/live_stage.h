@@ -57,6 +57,11 @@ class LiveStage {
   // `names` (Stage::take_over); the old one's directives compiled and not yet given are
   // forgotten, and every adapter is told (Adapter::reloaded). docs/ARCHITECTURE.md, "Live reload".
   void replace(Stage& stage, lang::Scene& scene, const lang::Renaming& names);
+  // On the stage's thread: `work` runs on it just before the stage takes step `step` — after
+  // the adapters were told of the steps before it in the same tick — or at the next tick when
+  // that step has been taken. How every node of a stage on NATS replaces its stage at the same
+  // step. One at a time: a later call replaces work still to run.
+  void replace_before(std::uint64_t step, std::function<void()> work);
   boost::asio::io_context& io() { return *io_; }
 
   // Before run(): stage time 0 is `epoch` (the stage's, shared by every node of a stage on the
@@ -92,6 +97,8 @@ class LiveStage {
   std::optional<StageClock::WallClock::time_point> epoch_;
   bool join_ = false;
   std::uint64_t last_step_ = 0;  // the step at which to stop; 0: none
+  std::function<void()> due_;    // replace_before's, before step due_step_
+  std::uint64_t due_step_ = 0;
   bool stopped_ = false;
 };
 

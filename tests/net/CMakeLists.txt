@@ -5,8 +5,8 @@ find_program(OPENSSL openssl REQUIRED)  # tls_test.cpp makes its certificates at
 add_executable(improv_net_tests connection_test.cpp key_value_test.cpp watch_queue_test.cpp
                watcher_test.cpp stage_keys_test.cpp replication_test.cpp claims_test.cpp
                permissions_test.cpp holders_test.cpp leaf_test.cpp forwarding_test.cpp
-               tls_test.cpp)
-target_link_libraries(improv_net_tests PRIVATE improv_replication improv_net nlohmann_json::nlohmann_json
+               tls_test.cpp published_scene_test.cpp reload_test.cpp)
+target_link_libraries(improv_net_tests PRIVATE improv_replication improv_io improv_net nlohmann_json::nlohmann_json
                       Boost::headers GTest::gtest_main)
 # The page's clients and `improv serve` as a process, shared with the viewer server's tests.
 target_include_directories(improv_net_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)

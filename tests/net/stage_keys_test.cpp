@@ -59,6 +59,13 @@ TEST(NetKeys, TheStageRecordReadsBackAsWritten) {
   EXPECT_EQ(back->rate, 30);
   EXPECT_EQ(back->seed, record.seed);
   EXPECT_EQ(back->scene, record.scene);
+  EXPECT_EQ(back->reloaded, 0u);
+  EXPECT_EQ(record.to_json().find("reloaded"), std::string::npos);  // a stage never reloaded
+  record.reloaded = 4321;
+  back = StageRecord::parse(record.to_json());
+  ASSERT_TRUE(back.has_value());
+  EXPECT_EQ(back->reloaded, 4321u);
+  EXPECT_FALSE(StageRecord::parse(R"({"epoch":1,"rate":60,"seed":"1","scene":"","reloaded":-1})"));
   EXPECT_FALSE(StageRecord::parse(R"({"epoch":1,"rate":0,"seed":"1","scene":""})"));
   EXPECT_FALSE(StageRecord::parse(R"({"epoch":1,"rate":60,"seed":1,"scene":""})"));
   EXPECT_FALSE(StageRecord::parse("not json"));
