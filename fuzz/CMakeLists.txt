@@ -23,8 +23,9 @@ target_include_directories(client_event_fuzzer PRIVATE ${PROJECT_SOURCE_DIR}/cli
 target_link_options(client_event_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
 
 # A body node's reading of the stage's bucket (docs/NETWORK.md), without NATS: stage_keys alone.
-add_executable(stage_keys_fuzzer stage_keys_fuzzer.cpp ${PROJECT_SOURCE_DIR}/src/net/stage_keys.cpp)
-target_link_libraries(stage_keys_fuzzer PRIVATE improv_world nlohmann_json::nlohmann_json)
+add_executable(stage_keys_fuzzer stage_keys_fuzzer.cpp ${PROJECT_SOURCE_DIR}/src/net/stage_keys.cpp
+               ${PROJECT_SOURCE_DIR}/src/net/published_scene.cpp)
+target_link_libraries(stage_keys_fuzzer PRIVATE improv_world improv_io nlohmann_json::nlohmann_json)
 target_compile_definitions(stage_keys_fuzzer PRIVATE IMPROV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_options(stage_keys_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
 

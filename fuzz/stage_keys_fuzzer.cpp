@@ -1,7 +1,8 @@
 // A body node's reading of the stage's bucket (src/net/stage_keys.cpp) under libFuzzer: any key
 // and value a bucket may hold — the input's first line the key, the rest its value — is a
 // change of docs/NETWORK.md or nothing, and a change, applied to a running stage of the paper's
-// joke whose minds run elsewhere, keeps every pose finite.
+// joke whose minds run elsewhere, keeps every pose finite. The value is also read as the `scene`
+// key (src/net/published_scene.h) and, when it is one, loaded as a node loads it.
 
 #include <cmath>
 #include <cstdint>
@@ -9,7 +10,9 @@
 #include <optional>
 #include <string>
 
+#include "io/motion_files.h"
 #include "lang/loader.h"
+#include "net/published_scene.h"
 #include "net/stage_keys.h"
 #include "world/stage.h"
 
@@ -47,6 +50,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // The same bytes as a cue from another node's mind (the cue subject's payload).
   if (!node.scene->actors.empty()) {
     if (auto cue = node.keys->decode_cue(0, value)) node.stage->cue_from_remote(*cue);
+  }
+  // The same bytes as the `scene` key: a scene another node published, loaded from its text
+  // alone (never from disk) as a node reloads it.
+  if (auto published = improv::net::PublishedScene::parse(value)) {
+    const improv::lang::FileOverlay files = published->overlay("/nonexistent-improv-fuzz");
+    improv::SourceSet sources;
+    improv::Diagnostics diagnostics;
+    improv::io::MotionFiles motion(sources, files);
+    (void)improv::lang::load_scene_from(published->paths("/nonexistent-improv-fuzz"), files,
+                                        sources, diagnostics, nullptr, &motion);
+    (void)improv::net::PublishedScene::parse(published->to_json());
   }
   node.stage->step();
   const improv::lang::Scene& scene = *node.scene;

@@ -52,6 +52,7 @@ void add_mind(StageUser& user, std::string_view stage, const std::vector<std::st
     user.publish.push_back(bucket + ">");
   } else {
     user.publish.push_back(bucket + "stage");
+    user.publish.push_back(bucket + "scene");   // the files of a live reload
     user.publish.push_back(bucket + "node.*");  // its lease (docs/NETWORK.md, "Nodes")
     for (const std::string& actor : actors) {
       user.publish.push_back(bucket + "actor." + encode_name(actor) + ".>");

@@ -8,7 +8,6 @@
 
 #include "base/utf8.h"
 #include "lang/prelude.h"
-#include "net/stage_record.h"
 
 namespace improv::net {
 namespace {
@@ -31,6 +30,17 @@ bool safe_path(const std::string& path) {
 fs::path canonical(const std::string& path) { return fs::path(lang::canonical_path(path)); }
 
 }  // namespace
+
+std::string scene_digest(const SourceSet& sources) {
+  std::uint64_t hash = 0xcbf29ce484222325ull;
+  for (std::uint32_t i = 0; i < sources.size(); ++i) {
+    for (char c : sources.file(i).text()) {
+      hash ^= static_cast<unsigned char>(c);
+      hash *= 0x100000001b3ull;
+    }
+  }
+  return fmt::format("{:016x}", hash);
+}
 
 std::string PublishedScene::to_json() const {
   nlohmann::json out = {{"scene", scene}, {"load", load}, {"files", nlohmann::json::array()}};

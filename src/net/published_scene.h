@@ -21,6 +21,10 @@ namespace improv::net {
 
 inline constexpr std::string_view kSceneKey = "scene";
 
+// 16 lowercase hex digits: FNV-1a (64 bits) over the bytes of every file in `sources`, in order
+// (StageRecord::scene, PublishedScene::scene).
+std::string scene_digest(const SourceSet& sources);
+
 struct PublishedScene {
   // The most a value may take: NATS's default largest message (1 MiB) less room for headers.
   static constexpr std::size_t kMaxBytes = 1000 * 1024;

@@ -50,17 +50,6 @@ std::optional<StageRecord> StageRecord::parse(std::string_view text) {
   return record;
 }
 
-std::string scene_digest(const SourceSet& sources) {
-  std::uint64_t hash = 0xcbf29ce484222325ull;
-  for (std::uint32_t i = 0; i < sources.size(); ++i) {
-    for (char c : sources.file(i).text()) {
-      hash ^= static_cast<unsigned char>(c);
-      hash *= 0x100000001b3ull;
-    }
-  }
-  return fmt::format("{:016x}", hash);
-}
-
 namespace {
 
 Result<StageRecord> read_record(KeyValue& bucket, std::uint64_t* revision = nullptr) {

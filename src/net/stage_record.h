@@ -9,7 +9,6 @@
 #include <string>
 #include <string_view>
 
-#include "base/source.h"
 #include "net/key_value.h"
 #include "net/status.h"
 
@@ -30,9 +29,6 @@ struct StageRecord {
   // Nothing when `text` is not a record of docs/NETWORK.md.
   static std::optional<StageRecord> parse(std::string_view text);
 };
-
-// 16 lowercase hex digits: FNV-1a (64 bits) over the bytes of every file in `sources`, in order.
-std::string scene_digest(const SourceSet& sources);
 
 // Creates the `stage` key with `proposed` if it has none: `proposed` then. Otherwise the record
 // another node wrote (which may differ from `proposed`; the caller decides whether to follow).

@@ -86,8 +86,8 @@ TEST(NetPermissions, AMindWritesItsActorsKeysAndSharedPropertiesOnly) {
   EXPECT_EQ(mind.actors, std::vector<std::string>{"Otto"});
   for (const char* subject :
        {"$KV.improv_joke.actor.Otto.>", "$KV.improv_joke.claim.Otto", "$KV.improv_joke.stage",
-        "$KV.improv_joke.actor.*.property.>", "$KV.improv_joke.holder.>", "improv.joke.events.>",
-        "$JS.API.STREAM.CREATE.KV_improv_joke", "$KV.improv_joke.node.*"}) {
+        "$KV.improv_joke.scene", "$KV.improv_joke.actor.*.property.>", "$KV.improv_joke.holder.>",
+        "improv.joke.events.>", "$JS.API.STREAM.CREATE.KV_improv_joke", "$KV.improv_joke.node.*"}) {
     EXPECT_TRUE(has(mind.publish, subject)) << subject;
   }
   EXPECT_FALSE(has(mind.publish, "$KV.improv_joke.>"));
@@ -276,7 +276,7 @@ TEST(NetPermissions, AMindNodeOfOttoWritesOttosKeysNotAnotherActorsSelections) {
   Connection mind = stage.connect("mind-otto");
   KeyValue bucket = stage.open(mind);  // a mind node may create the bucket
   for (const char* key :
-       {"stage", "actor.Otto.selection.Gestures", "actor.Otto.steering", "claim.Otto",
+       {"stage", "scene", "actor.Otto.selection.Gestures", "actor.Otto.steering", "claim.Otto",
         "actor.Izzy.property.mood", "action.Nod.property.energy", "holder.hat"}) {
     auto put = bucket.put(key, "{}");
     EXPECT_TRUE(put) << key << ": " << describe(put.error());
