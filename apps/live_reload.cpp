@@ -38,27 +38,6 @@ std::optional<LoadedStage> load_published(const net::PublishedScene& published,
   return loaded;
 }
 
-std::string cast_change(const lang::Scene& was, const lang::Scene& now) {
-  const std::size_t common = std::min(was.actors.size(), now.actors.size());
-  std::string change;
-  for (std::size_t a = 0; a < common && change.empty(); ++a) {
-    if (was.names.text(was.actors[a].name) != now.names.text(now.actors[a].name)) {
-      change = fmt::format("the actor \"{}\" comes where \"{}\" was",
-                           now.names.text(now.actors[a].name), was.names.text(was.actors[a].name));
-    }
-  }
-  if (change.empty() && now.actors.size() > common) {
-    change = fmt::format("the actor \"{}\" was added", now.names.text(now.actors[common].name));
-  }
-  if (change.empty() && was.actors.size() > common) {
-    change = fmt::format("the actor \"{}\" was removed", was.names.text(was.actors[common].name));
-  }
-  if (change.empty()) return change;
-  return change +
-         ": a reload on a stage on NATS keeps the cast, the same actors in the same order "
-         "(to change the cast, stop every node of the stage and delete its bucket)";
-}
-
 LiveReload::LiveReload(world::LiveStage& live, std::vector<std::string> files, LoadedStage first,
                        world::StageOptions options, server::ViewerServer* server, int max_errors,
                        std::FILE* say, net::StageNode* node)
@@ -140,10 +119,6 @@ bool LiveReload::reload() {
     return true;
   }
   // On NATS: published, for every node to take over at the same step.
-  if (const std::string change = cast_change(*now_.scene, *next.scene); !change.empty()) {
-    refuse(fmt::format("error: {}\n", change));
-    return false;
-  }
   net::Result<net::PublishedScene> published = net::PublishedScene::of(*next.sources, files_);
   if (!published) {
     refuse(fmt::format("error: {}\n", published.error().text));
@@ -174,16 +149,19 @@ bool LiveReload::follow(const net::StageRecord& record,
   }
   std::string report;
   std::optional<LoadedStage> next = load_published(*published, files_.front(), max_errors_, report);
-  const std::string change = next ? cast_change(*now_.scene, *next->scene) : "";
-  if (!next || !change.empty()) {
+  if (!next) {
     refuse(
-        fmt::format("{}{}error: the scene the stage {} was reloaded with does not load here: "
+        fmt::format("{}error: the scene the stage {} was reloaded with does not load here: "
                     "this node goes on with the scene as it was\n",
-                    report, change.empty() ? "" : "error: " + change + "\n", node_->name()));
+                    report, node_->name()));
     return false;
   }
   std::fputs(report.c_str(), stderr);  // its warnings
-  next->stage = std::make_unique<world::Stage>(*next->scene, options_);
+  // Every mind runs elsewhere until the claims say otherwise: Stage::take_over keeps those that
+  // ran here, and the claims take on new actors' (net::Claims::reloaded).
+  world::StageOptions options = options_;
+  options.minds_here.assign(next->scene->actors.size(), false);
+  next->stage = std::make_unique<world::Stage>(*next->scene, options);
   due_ = std::move(next);
   live_.replace_before(record.reloaded, [this] {
     LoadedStage due = std::move(*due_);

@@ -39,10 +39,6 @@ std::optional<LoadedStage> load_published(const net::PublishedScene& published,
                                           const std::string& first, int max_errors,
                                           std::string& report);
 
-// "" when `now` has the actors of `was`, in the same order; else why a reload on a stage on
-// NATS refuses it (Claims, the holders and nats.c's threads know the actors by their ids).
-std::string cast_change(const lang::Scene& was, const lang::Scene& now);
-
 class LiveReload {
  public:
   // How far ahead of the stage a published scene takes over, in seconds: time for every node to

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <variant>
@@ -117,8 +118,7 @@ bool Claims::drain() {
     const std::optional<std::string> name = decode_name(key.substr(kClaimPrefix.size()));
     if (!name) return;
     const auto actor = actor_ids_.find(*name);
-    if (actor == actor_ids_.end()) return;
-    Claim& claim = claims_[actor->second];
+    Claim& claim = actor != actor_ids_.end() ? claims_[actor->second] : others_[*name];
     claim.revision = entry.revision;
     claim.written = true;
     claim.node = entry.operation == Operation::put ? text_field(entry.value, "node") : "";
@@ -207,7 +207,9 @@ void Claims::claim_all(bool starting) {
 void Claims::run() {
   std::unique_lock lock(mutex_);
   while (!wake_.wait_for(lock, timing_.poll, [&] { return stopping_; })) {
+    std::optional<Recast> cast = std::exchange(recast_, std::nullopt);
     lock.unlock();
+    if (cast) recast(std::move(*cast));
     drain();
     if (std::chrono::steady_clock::now() >= next_renew_) renew();
     claim_all(false);
@@ -222,7 +224,89 @@ void Claims::run() {
 }
 
 void Claims::post(std::function<void()> work) {
-  if (posting_) live_.post(std::move(work));
+  if (!posting_) return;
+  live_.post([this, work = std::move(work), generation = posted_generation_] {
+    if (generation == generation_) work();  // else posted for a cast reloaded since
+  });
+}
+
+void Claims::reloaded(const lang::Renaming& names) {
+  const lang::Scene& scene = live_.scene();
+  Recast cast;
+  cast.before.assign(scene.actors.size(), lang::kNoId);
+  for (lang::Id a = 0; a < elsewhere_.size(); ++a) {
+    if (const lang::Id now = names.actor(a); now != lang::kNoId) cast.before[now] = a;
+  }
+  std::vector<std::uint8_t> elsewhere(scene.actors.size(), 0);
+  for (lang::Id a = 0; a < elsewhere.size(); ++a) {
+    cast.names.push_back(scene.names.text(scene.actors[a].name));
+    if (cast.before[a] != lang::kNoId) elsewhere[a] = elsewhere_[cast.before[a]];
+  }
+  elsewhere_ = std::move(elsewhere);
+  cast.generation = ++generation_;
+  {
+    std::lock_guard lock(mutex_);
+    recast_ = std::move(cast);
+  }
+  wake_.notify_all();
+}
+
+void Claims::recast(Recast cast) {
+  const std::size_t actors = cast.before.size();
+  const bool every = std::find(wanted_.begin(), wanted_.end(), false) == wanted_.end();
+  std::vector<Claim> claims(actors);
+  std::vector<bool> held(actors, false), wanted(actors, every);
+  std::vector<std::uint8_t> told(actors, 0);
+  std::vector<std::string> keys;
+  ActorIds ids;
+  std::vector<bool> kept(claims_.size(), false);
+  for (lang::Id a = 0; a < actors; ++a) {
+    keys.push_back(std::string(kClaimPrefix) + encode_name(cast.names[a]));
+    ids.emplace(cast.names[a], a);
+    const lang::Id b = cast.before[a];
+    if (b == lang::kNoId) {  // new: as the watch last saw its claim, if it had one
+      if (auto seen = others_.find(cast.names[a]); seen != others_.end()) {
+        claims[a] = seen->second;
+        others_.erase(seen);
+      }
+      continue;
+    }
+    kept[b] = true;
+    claims[a] = claims_[b];
+    held[a] = held_[b];
+    wanted[a] = wanted_[b];
+    told[a] = told_[b];
+  }
+  for (lang::Id b = 0; b < claims_.size(); ++b) {
+    if (kept[b]) continue;
+    // Removed: a claim this node held is given up; the others are remembered by name.
+    if (held_[b]) {
+      (void)bucket_.erase(claim_keys_[b]);
+      claims_[b] = {};
+    }
+    for (const auto& [name, id] : actor_ids_) {
+      if (id == b) others_[name] = claims_[b];
+    }
+  }
+  claims_ = std::move(claims);
+  held_ = std::move(held);
+  wanted_ = std::move(wanted);
+  told_ = std::move(told);
+  claim_keys_ = std::move(keys);
+  actor_ids_ = std::move(ids);
+  posted_generation_ = cast.generation;
+  // What was posted for the old cast and not yet run is dropped: post it again.
+  for (lang::Id a = 0; a < actors; ++a) {
+    const std::uint8_t there = told_[a];
+    if (held_[a]) {
+      post([this, a] {
+        elsewhere_[a] = 0;
+        live_.stage().take_mind(a, true);  // no-op if it runs here already
+      });
+    } else {
+      post([this, a, there] { elsewhere_[a] = there; });
+    }
+  }
 }
 
 void Claims::stepped() {

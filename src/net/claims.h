@@ -13,6 +13,12 @@
 // Threads. A thread of its own watches `claim.>` and `node.>`, renews and claims (each call a
 // round trip to the server), and posts what it won or lost to the stage's thread, which takes
 // the mind on (Stage::take_mind) or gives it up (Stage::give_up_mind) between steps.
+//
+// A live reload (reloaded()) may change the cast: the stage's thread hands the claims thread the
+// new scene's actors, which it takes between two rounds — claiming new actors' minds when this
+// node asked for every mind, giving up removed actors' claims. What it posted for the old cast
+// and the stage's thread has not run yet is dropped (each post carries the cast's generation),
+// and posted again for the new one.
 
 #include <atomic>
 #include <chrono>
@@ -21,6 +27,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <unordered_map>
@@ -71,6 +78,7 @@ class Claims final : public world::LiveStage::Adapter {
 
   // --- world::LiveStage::Adapter (the stage's thread)
   void stepped() override;
+  void reloaded(const lang::Renaming& names) override;
   // From now on nothing is posted to the stage. The claims are kept until the destructor, which
   // erases them (after the minds' last writes have gone: destroy the MindNode first).
   void stopping() override;
@@ -93,8 +101,16 @@ class Claims final : public world::LiveStage::Adapter {
   void claim_all(bool starting);
   bool live_node(const std::string& node) const;
   std::string claim_value() const;
-  // Hands `work` to the stage's thread, unless the stage has stopped.
+  // Hands `work` to the stage's thread, unless the stage has stopped; dropped there when the
+  // cast has changed since (a reload).
   void post(std::function<void()> work);
+  // The new cast of a reload, for the claims thread: [new actor] its id before (kNoId: new).
+  struct Recast {
+    std::vector<lang::Id> before;
+    std::vector<std::string> names;
+    std::uint64_t generation = 0;
+  };
+  void recast(Recast recast);
 
   world::LiveStage& live_;
   KeyValue& bucket_;
@@ -110,6 +126,7 @@ class Claims final : public world::LiveStage::Adapter {
   std::unique_ptr<Watcher> claim_watch_, lease_watch_;
   bool claims_caught_up_ = false, leases_caught_up_ = false;
   std::vector<Claim> claims_;                             // [actor], as last seen
+  std::unordered_map<std::string, Claim> others_;         // of names the scene lacks, as last seen
   std::unordered_map<std::string, std::int64_t> leases_;  // node → until (Unix ns)
   std::vector<bool> held_;                                // [actor]
   std::vector<std::uint8_t> told_;  // [actor]: elsewhere_ as last posted to the stage's thread
@@ -119,6 +136,9 @@ class Claims final : public world::LiveStage::Adapter {
 
   std::vector<bool> held_at_start_, resume_at_start_;
   std::vector<std::uint8_t> elsewhere_;  // [actor], the stage's thread's
+  std::uint64_t generation_ = 0;         // the stage's thread's: reloads of the cast so far
+  std::uint64_t posted_generation_ = 0;  // the claims thread's: the cast it posts for
+  std::optional<Recast> recast_;         // for the claims thread, under mutex_
   bool resumed_ = false;                 // the stage's thread: resume_at_start_ has been taken
 
   std::atomic<bool> posting_{true};

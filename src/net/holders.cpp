@@ -43,27 +43,31 @@ void Holders::requested(world::Stage& stage, std::span<const world::TakeRequest>
   for (const world::TakeRequest& request : requests) {
     const lang::Scene& scene = live_.scene();
     // Worked out here: the worker must not read a scene that a reload may replace.
-    (void)worker_->submit([this, request, key = keys_->holder_key(request.prop),
+    (void)worker_->submit([this, key = keys_->holder_key(request.prop),
                            value = keys_->holder_value(request.actor, stage.time()),
+                           prop = scene.names.text(scene.actors[request.prop].name),
                            holder = scene.names.text(scene.actors[request.actor].name)] {
-      settle(request, key, value, holder);
+      settle(key, value, prop, holder);
     });
   }
 }
 
 void Holders::reloaded(const lang::Renaming& names) {
-  (void)names;  // the cast is the same: the takes being settled name the same actors
+  (void)names;  // the takes being settled name their actors by name
   keys_.emplace(live_.scene());
   keys_->set_node(node_);
 }
 
-void Holders::settle(const world::TakeRequest& request, const std::string& key,
-                     const std::string& value, const std::string& holder) {
-  const auto [actor, prop] = request;
+void Holders::settle(const std::string& key, const std::string& value, const std::string& prop,
+                     const std::string& holder) {
   const bool granted = take_holder(bucket_, key, value, holder);
-  if (posting_) {
-    live_.post([this, prop, actor, granted] { live_.stage().answer_take(prop, actor, granted); });
-  }
+  if (!posting_) return;
+  // By name: the stage may run a reloaded scene by the time this is taken.
+  live_.post([this, prop, holder, granted] {
+    const lang::Scene& scene = live_.scene();
+    const lang::Id p = scene.actor_named(prop), actor = scene.actor_named(holder);
+    if (p != lang::kNoId && actor != lang::kNoId) live_.stage().answer_take(p, actor, granted);
+  });
 }
 
 }  // namespace improv::net

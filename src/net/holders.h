@@ -42,9 +42,9 @@ class Holders final : public world::Arbiter, public world::LiveStage::Adapter {
   void reloaded(const lang::Renaming& names) override;
 
  private:
-  // The worker's: a compare-and-set for `request` — writing `value`, naming `holder`, to `key`
-  // — and its answer.
-  void settle(const world::TakeRequest& request, const std::string& key, const std::string& value,
+  // The worker's: a compare-and-set of `key` (prop `prop`'s) to `value`, naming `holder`, and its
+  // answer. Names, not ids: the worker must not read a scene that a live reload may replace.
+  void settle(const std::string& key, const std::string& value, const std::string& prop,
               const std::string& holder);
 
   world::LiveStage& live_;

@@ -17,6 +17,8 @@ std::string error_reply(std::string_view why) {
 }
 
 const std::string kOk = R"({"ok":true})";
+constexpr std::string_view kNoSuchActor =
+    "no such actor: the subject is improv.<stage>.direct.<actor>";
 
 // Why the bytes of a directive are not one, before it is compiled; "" when they may be.
 std::string refusal_of(std::string_view text) {
@@ -32,17 +34,7 @@ std::string refusal_of(std::string_view text) {
 
 MindNode::MindNode(world::LiveStage& live, Connection& connection, KeyValue& bucket,
                    std::string stage, const Claims& claims)
-    : live_(live),
-      claims_(claims),
-      name_(std::move(stage)),
-      actor_ids_(actor_ids(live.scene())),
-      outbox_(connection, bucket) {
-  const lang::Scene& scene = live.scene();
-  for (lang::Id a = 0; a < scene.actors.size(); ++a) {
-    event_subjects_.push_back(events_subject(name_, scene.names.text(scene.actors[a].name)));
-    cue_subjects_.push_back(cue_subject(name_, scene.names.text(scene.actors[a].name)));
-  }
-  event_subjects_.push_back(events_subject(name_, ""));
+    : live_(live), claims_(claims), name_(std::move(stage)), outbox_(connection, bucket) {
   dirty_.reserve(256);
   index_scene();
 }
@@ -67,8 +59,20 @@ void MindNode::index_scene() {
   property_dirty_.clear();
 }
 
+void MindNode::index_subjects(const lang::Scene& scene) {
+  subjects_of_ = &scene;
+  event_subjects_.clear();
+  cue_subjects_.clear();
+  for (lang::Id a = 0; a < scene.actors.size(); ++a) {
+    event_subjects_.push_back(events_subject(name_, scene.names.text(scene.actors[a].name)));
+    cue_subjects_.push_back(cue_subject(name_, scene.names.text(scene.actors[a].name)));
+  }
+  event_subjects_.push_back(events_subject(name_, ""));
+}
+
 void MindNode::reloaded(const lang::Renaming& names) {
   (void)names;
+  subjects_of_ = nullptr;
   // Between ticks (LiveStage::replace, replace_before): what the old stage changed has been
   // written by stepped() already.
   index_scene();
@@ -109,11 +113,11 @@ void MindNode::cued(Message message) {
   const std::string_view subject = message.subject();
   const std::optional<std::string> name = decode_name(subject.substr(subject.rfind('.') + 1));
   if (!name || message.data().size() > kMaxDirectiveBytes) return;
-  const auto found = actor_ids_.find(*name);
-  if (found == actor_ids_.end()) return;
-  live_.post([this, actor = found->second, value = std::string(message.data())] {
+  // The actor is found on the stage's thread: a live reload may replace the scene meanwhile.
+  live_.post([this, name = *name, value = std::string(message.data())] {
     world::Stage& stage = live_.stage();
-    if (!stage.runs_mind(actor)) return;  // another node's to run
+    const lang::Id actor = live_.scene().actor_named(name);
+    if (actor == lang::kNoId || !stage.runs_mind(actor)) return;  // none, or another node's
     if (std::optional<world::RemoteCue> cue = keys_->decode_cue(actor, value)) {
       stage.cue_from_remote(*cue);
     }
@@ -124,21 +128,23 @@ void MindNode::received(Message message, bool player) {
   if (message.reply().empty()) return;  // nobody to answer: docs/NETWORK.md ignores it
   auto request = std::make_shared<const Message>(std::move(message));
   std::string_view text = request->data();
-  lang::Id actor = lang::kNoId;  // on a player's subject: its actor
+  std::optional<std::string> name;  // on a player's subject: its actor's
   if (player) {
     const std::string_view subject = request->subject();
-    const std::optional<std::string> name = decode_name(subject.substr(subject.rfind('.') + 1));
-    const auto found = name ? actor_ids_.find(*name) : actor_ids_.end();
-    actor = found != actor_ids_.end() ? found->second : lang::kNoId;
+    name = decode_name(subject.substr(subject.rfind('.') + 1));
   }
-  const std::string why = player && actor == lang::kNoId
-                              ? "no such actor: the subject is improv.<stage>.direct.<actor>"
-                              : refusal_of(text);
+  const std::string why = player && !name ? std::string(kNoSuchActor) : refusal_of(text);
   if (!why.empty()) {
     outbox_.send(Outbox::Reply{request, error_reply(why)});
     return;
   }
-  live_.post([this, request, actor, line = std::string(text)] {
+  // The player's actor is found on the stage's thread: a live reload may replace the scene.
+  live_.post([this, request, player, name = name.value_or(""), line = std::string(text)] {
+    const lang::Id actor = player ? live_.scene().actor_named(name) : lang::kNoId;
+    if (player && actor == lang::kNoId) {
+      outbox_.send(Outbox::Reply{request, error_reply(kNoSuchActor)});
+      return;
+    }
     bool unclaimed = false;
     std::optional<std::string> reply = direct(line, actor, unclaimed);
     if (!reply) return;
@@ -184,6 +190,8 @@ std::optional<std::string> MindNode::direct(const std::string& text, lang::Id pl
 }
 
 void MindNode::on_event(const world::Stage& stage, const mind::Event& event) {
+  // A reloaded stage tells its first events (Stage::take_over) before this hears of the reload.
+  if (&stage.scene() != subjects_of_) index_subjects(stage.scene());
   const bool none = event.actor == lang::kNoId;
   if (!none && !stage.runs_mind(event.actor)) return;  // another node's mind: it tells
   batch_.push_back(Outbox::Publish{event_subjects_[none ? event_subjects_.size() - 1 : event.actor],
@@ -245,6 +253,7 @@ void MindNode::rewrite() {
 }
 
 void MindNode::on_step(const world::Stage& stage) {
+  if (&stage.scene() != subjects_of_) index_subjects(stage.scene());
   for (const world::RemoteCue& cue : stage.remote_cues()) {
     batch_.push_back(Outbox::Publish{cue_subjects_[cue.actor], keys_->cue_value(cue)});
   }

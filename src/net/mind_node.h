@@ -89,16 +89,18 @@ class MindNode final : public world::LiveStage::Adapter, public world::Observer 
 
   // The tables of the live stage's scene (again after a reload).
   void index_scene();
+  // The subjects of `scene`'s actors (event_subjects_, cue_subjects_).
+  void index_subjects(const lang::Scene& scene);
 
   world::LiveStage& live_;
   const Claims& claims_;
   std::string name_;
-  ActorIds actor_ids_;             // for nats.c's threads
   std::optional<StageKeys> keys_;  // the live stage's scene's
   Outbox outbox_;
   Subscription directives_, player_directives_;  // improv.<stage>.direct and .direct.*
   Subscription cues_;                            // improv.<stage>.cue.*
   std::vector<std::string> cue_subjects_;        // [actor]
+  const lang::Scene* subjects_of_ = nullptr;     // the scene whose actors they are
   std::size_t groups_ = 0, scripts_ = 0;
   std::vector<std::string> event_subjects_;  // [actor], and the last: events about no actor
   // What the steps since the last tick changed, each piece once.
