@@ -286,6 +286,12 @@ int serve(const ServeCommand& options) {
   if (networked) {
     wanted = wanted_minds(*scene, options.minds, options.bodies);
     if (!wanted) return 1;
+    if (options.edit && std::find(wanted->begin(), wanted->end(), true) == wanted->end()) {
+      fmt::print(stderr,
+                 "error: --edit needs a node that runs minds: a node of bodies only runs "
+                 "the scene that the mind nodes publish\n");
+      return 1;
+    }
     improv::net::NodeOptions node_options;
     node_options.connect.url = options.nats;
     // A stage's name as a subject token: "my scene.improv" is the stage my_scene.
@@ -572,7 +578,9 @@ int main(int argc, char** argv) {
       serve_command->add_flag("--no-page", serve_options.no_page,
                               "Serve no page: run the stage headless (with --trace, --seconds)");
   auto* serve_no_reload = serve_command->add_flag(
-      "--no-reload", serve_options.no_reload, "Do not reload the scene when its files are saved");
+      "--no-reload", serve_options.no_reload,
+      "Do not reload the scene when its files are saved (with --nats: do not publish them; the "
+      "scenes other nodes publish are still followed)");
   serve_command
       ->add_flag("--edit", serve_options.edit,
                  "Give the director's page an editor of the scene's files, which saves them "
