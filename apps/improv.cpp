@@ -250,7 +250,8 @@ int serve(const ServeCommand& options) {
   improv::SourceSet& sources = *loaded.sources;
   improv::Diagnostics diagnostics;
   improv::io::MotionFiles motion(sources);
-  auto first = improv::lang::load_scene(options.files, sources, diagnostics, nullptr, &motion);
+  auto first = improv::lang::load_scene(options.files, sources, diagnostics, nullptr, &motion,
+                                        &loaded.files);
   if (first) improv::lang::warn_signals_faster_than_steps(*first, options.rate, diagnostics);
   std::fputs(diagnostics.render(sources, improv::apps::render_limits(options.max_errors)).c_str(),
              stderr);

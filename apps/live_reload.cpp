@@ -26,7 +26,7 @@ std::optional<LoadedStage> load_published(const net::PublishedScene& published,
   Diagnostics diagnostics;
   io::MotionFiles motion(*loaded.sources, files);
   auto scene = lang::load_scene_from(published.paths(root), files, *loaded.sources, diagnostics,
-                                     nullptr, &motion);
+                                     nullptr, &motion, &loaded.files);
   report = diagnostics.render(*loaded.sources, render_limits(max_errors));
   if (!scene || diagnostics.has_errors()) return std::nullopt;
   if (const std::string digest = net::scene_digest(*loaded.sources); digest != published.scene) {
@@ -92,7 +92,7 @@ bool LiveReload::reload() {
   next.sources = std::make_unique<SourceSet>();
   Diagnostics diagnostics;
   io::MotionFiles motion(*next.sources);  // what the scene's actions import
-  auto scene = lang::load_scene(files_, *next.sources, diagnostics, nullptr, &motion);
+  auto scene = lang::load_scene(files_, *next.sources, diagnostics, nullptr, &motion, &next.files);
   if (scene) lang::warn_signals_faster_than_steps(*scene, live_.stage().rate(), diagnostics);
   // A file the broken scene brought in (an include being written) is watched too.
   std::vector<std::string> paths = watched(*next.sources);
@@ -172,7 +172,8 @@ bool LiveReload::follow(const net::StageRecord& record,
 }
 
 void LiveReload::take_over(LoadedStage next) {
-  const lang::Renaming names(*now_.scene, *next.scene);
+  lang::Renaming names(*now_.scene, *next.scene);
+  names.note_changes(now_.files, next.files);
   next.stage->take_over(*now_.stage, names);
   if (server_) server_->reload_sources(next.sources.get());
   live_.replace(*next.stage, *next.scene, names);
@@ -180,6 +181,9 @@ void LiveReload::take_over(LoadedStage next) {
   for (const auto& d : names.added()) changes += fmt::format(", added {} \"{}\"", d.kind, d.name);
   for (const auto& d : names.removed()) {
     changes += fmt::format(", removed {} \"{}\"", d.kind, d.name);
+  }
+  for (const auto& d : names.changed()) {
+    changes += fmt::format(", changed {} \"{}\"", d.kind, d.name);
   }
   fmt::print(say_, "reloaded {} at {:.2f} s{}\n", files_.front(), next.stage->time(), changes);
   std::fflush(say_);

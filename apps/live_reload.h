@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "base/source.h"
+#include "lang/loader.h"
 #include "lang/scene.h"
 #include "net/published_scene.h"
 #include "net/stage_node.h"
@@ -28,6 +29,7 @@ namespace improv::apps {
 // A scene as loaded, with its files and its stage: what a reload replaces.
 struct LoadedStage {
   std::unique_ptr<SourceSet> sources;
+  lang::LoadedFiles files;  // as parsed: what the next reload compares (Renaming::note_changes)
   std::unique_ptr<lang::Scene> scene;
   std::unique_ptr<world::Stage> stage;
 };

@@ -128,9 +128,10 @@ CheckedScene check_scene(const std::vector<std::string>& paths, SourceSet& sourc
 
 std::optional<Scene> load_scene(const std::vector<std::string>& paths, SourceSet& sources,
                                 Diagnostics& diagnostics, const Natives* natives,
-                                MotionSource* motion) {
+                                MotionSource* motion, LoadedFiles* files) {
   LoadedFiles loaded = parse_files(paths, sources, diagnostics);
   Scene scene = resolve(loaded.files, diagnostics, natives, motion);
+  if (files) *files = std::move(loaded);
   if (diagnostics.has_errors()) return std::nullopt;
   return scene;
 }
@@ -138,9 +139,10 @@ std::optional<Scene> load_scene(const std::vector<std::string>& paths, SourceSet
 std::optional<Scene> load_scene_from(const std::vector<std::string>& paths,
                                      const FileOverlay& files, SourceSet& sources,
                                      Diagnostics& diagnostics, const Natives* natives,
-                                     MotionSource* motion) {
+                                     MotionSource* motion, LoadedFiles* parsed) {
   LoadedFiles loaded = parse_files(paths, sources, diagnostics, &files, OnDisk::refused);
   Scene scene = resolve(loaded.files, diagnostics, natives, motion);
+  if (parsed) *parsed = std::move(loaded);
   if (diagnostics.has_errors()) return std::nullopt;
   return scene;
 }

@@ -59,16 +59,17 @@ CheckedScene check_scene(const std::vector<std::string>& paths, SourceSet& sourc
 
 // parse_files + resolve: the scene, or nothing when an error was reported.
 // `natives` (optional): the commands, conditions and signals a C++ program added; `motion`
-// (optional): the reader of the files actions import motion from (io::MotionFiles).
+// (optional): the reader of the files actions import motion from (io::MotionFiles); `files`
+// (optional) is given the parsed files (what a live reload compares: Renaming::note_changes).
 std::optional<Scene> load_scene(const std::vector<std::string>& paths, SourceSet& sources,
                                 Diagnostics& diagnostics, const Natives* natives = nullptr,
-                                MotionSource* motion = nullptr);
+                                MotionSource* motion = nullptr, LoadedFiles* files = nullptr);
 // load_scene of a scene whose files are all in `files` (a scene published on a stage on NATS):
 // nothing is read from disk, and `motion` must read its files from `files` too.
 std::optional<Scene> load_scene_from(const std::vector<std::string>& paths,
                                      const FileOverlay& files, SourceSet& sources,
                                      Diagnostics& diagnostics, const Natives* natives = nullptr,
-                                     MotionSource* motion = nullptr);
+                                     MotionSource* motion = nullptr, LoadedFiles* parsed = nullptr);
 std::optional<Scene> load_scene_text(const std::vector<std::pair<std::string, std::string>>& texts,
                                      SourceSet& sources, Diagnostics& diagnostics,
                                      const Natives* natives = nullptr,

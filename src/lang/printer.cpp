@@ -792,53 +792,57 @@ class Printer {
   }
 
   void file(const ast::File& f) {
-    using Kind = ast::File::Kind;
     bool first = true;
     for (auto [kind, index] : f.order) {
       if (!first) out += '\n';
       first = false;
-      switch (kind) {
-        case Kind::include:
-          out += "include ";
-          name(f.includes[index].path);
-          out += '\n';
-          break;
-        case Kind::action:
-          action(f.actions[index]);
-          break;
-        case Kind::script:
-          script(f.scripts[index]);
-          break;
-        case Kind::group:
-          group(f.groups[index]);
-          break;
-        case Kind::rule:
-          rule(f.rules[index]);
-          break;
-        case Kind::subset:
-          subset(f.subsets[index]);
-          break;
-        case Kind::actor:
-          actor(f.actors[index]);
-          break;
-        case Kind::place:
-          out += "define PLACE ";
-          name(f.places[index].name);
-          out += " at ";
-          vec3(f.places[index].at);
-          out += '\n';
-          break;
-        case Kind::buffer:
-          out += "define BUFFER ";
-          name(f.buffers[index].buffer);
-          out += " for ";
-          name(f.buffers[index].buffered);
-          out += '\n';
-          break;
-        case Kind::model:
-          model(f.models[index]);
-          break;
-      }
+      declaration(f, kind, index);
+    }
+  }
+
+  void declaration(const ast::File& f, ast::File::Kind kind, std::uint32_t index) {
+    using Kind = ast::File::Kind;
+    switch (kind) {
+      case Kind::include:
+        out += "include ";
+        name(f.includes[index].path);
+        out += '\n';
+        break;
+      case Kind::action:
+        action(f.actions[index]);
+        break;
+      case Kind::script:
+        script(f.scripts[index]);
+        break;
+      case Kind::group:
+        group(f.groups[index]);
+        break;
+      case Kind::rule:
+        rule(f.rules[index]);
+        break;
+      case Kind::subset:
+        subset(f.subsets[index]);
+        break;
+      case Kind::actor:
+        actor(f.actors[index]);
+        break;
+      case Kind::place:
+        out += "define PLACE ";
+        name(f.places[index].name);
+        out += " at ";
+        vec3(f.places[index].at);
+        out += '\n';
+        break;
+      case Kind::buffer:
+        out += "define BUFFER ";
+        name(f.buffers[index].buffer);
+        out += " for ";
+        name(f.buffers[index].buffered);
+        out += '\n';
+        break;
+      case Kind::model:
+        model(f.models[index]);
+        break;
     }
   }
 };
@@ -848,6 +852,12 @@ class Printer {
 std::string print(const ast::File& file) {
   Printer p;
   p.file(file);
+  return p.out;
+}
+
+std::string print(const ast::File& file, ast::File::Kind kind, std::uint32_t index) {
+  Printer p;
+  p.declaration(file, kind, index);
   return p.out;
 }
 

@@ -9,6 +9,8 @@
 namespace improv::lang {
 
 std::string print(const ast::File& file);
+// One declaration of `file`: the one of `kind` at `index` in its vector (an entry of its order).
+std::string print(const ast::File& file, ast::File::Kind kind, std::uint32_t index);
 std::string print(const ast::Command& command);
 std::string print(const ast::Condition& condition);
 std::string print(const ast::Expr& expr);

@@ -1,6 +1,10 @@
 #include "lang/renaming.h"
 
+#include <map>
 #include <unordered_map>
+
+#include "lang/loader.h"
+#include "lang/printer.h"
 
 namespace improv::lang {
 namespace {
@@ -103,6 +107,62 @@ ObjectRef Renaming::object(ObjectRef object) const {
 
 Symbol Renaming::symbol(Symbol name) const {
   return name.valid() ? to_.names.intern(from_.names.text(name)) : Symbol{};
+}
+
+namespace {
+
+// Each declaration of the kinds a renaming keeps, in `files`, as (kind, name) and its printed
+// text, in order.
+struct Printed {
+  const char* kind;
+  std::string name, text;
+};
+
+std::vector<Printed> printed(const LoadedFiles& files) {
+  std::vector<Printed> out;
+  using Kind = ast::File::Kind;
+  for (const ast::File& file : files.files) {
+    for (const auto& [kind, index] : file.order) {
+      const auto add = [&](const char* word, const auto& all) {
+        out.push_back({word, all[index].name.text, print(file, kind, index)});
+      };
+      switch (kind) {
+        case Kind::action:
+          add("action", file.actions);
+          break;
+        case Kind::script:
+          add("script", file.scripts);
+          break;
+        case Kind::group:
+          add("group", file.groups);
+          break;
+        case Kind::actor:
+          add("actor", file.actors);
+          break;
+        case Kind::place:
+          add("place", file.places);
+          break;
+        case Kind::model:
+          add("model", file.models);
+          break;
+        default:  // not kept by name: rules, subsets, buffers, includes
+          break;
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+void Renaming::note_changes(const LoadedFiles& was, const LoadedFiles& now) {
+  std::map<std::pair<std::string_view, std::string>, std::string> before;
+  for (Printed& p : printed(was)) before[{p.kind, p.name}] = std::move(p.text);
+  changed_.clear();
+  for (const Printed& p : printed(now)) {
+    auto then = before.find({p.kind, p.name});
+    if (then != before.end() && then->second != p.text) changed_.push_back({p.kind, p.name});
+  }
 }
 
 }  // namespace improv::lang

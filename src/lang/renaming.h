@@ -10,6 +10,10 @@
 #include "lang/scene.h"
 
 namespace improv::lang {
+struct LoadedFiles;
+}
+
+namespace improv::lang {
 
 class Renaming {
  public:
@@ -41,13 +45,18 @@ class Renaming {
   };
   const std::vector<Declaration>& added() const { return added_; }
   const std::vector<Declaration>& removed() const { return removed_; }
+  // Declarations of both, of those kinds, whose text changed (as the printer writes them: not
+  // their comments or layout), in `now`'s order; `was` and `now` are the files `from` and `to`
+  // were resolved from. Empty until note_changes() is called.
+  void note_changes(const LoadedFiles& was, const LoadedFiles& now);
+  const std::vector<Declaration>& changed() const { return changed_; }
 
  private:
   const Scene& from_;
   Scene& to_;
   // By kind (actor, action, script, group, place, model), [id in from]: the id in to.
   std::vector<Id> ids_[6];
-  std::vector<Declaration> added_, removed_;
+  std::vector<Declaration> added_, removed_, changed_;
 };
 
 }  // namespace improv::lang

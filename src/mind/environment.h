@@ -170,9 +170,10 @@ struct Event {
     Id prop = kNoId;
   };
 
-  // The scene was reloaded while the stage ran (about no actor): what it added and removed.
+  // The scene was reloaded while the stage ran (about no actor): what it added, removed and
+  // changed.
   struct SceneReload {
-    std::span<const lang::Renaming::Declaration> added, removed;
+    std::span<const lang::Renaming::Declaration> added, removed, changed;
   };
 
   Id actor = kNoId;

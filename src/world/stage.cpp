@@ -162,7 +162,7 @@ void Stage::take_over(Stage& old, const lang::Renaming& names) {
   for (const Asked& asked : old.speaking_) {
     speaking_.push_back({names.actor(asked.actor), asked.where});
   }
-  emit({kNoId, mind::Event::SceneReload{names.added(), names.removed()}});
+  emit({kNoId, mind::Event::SceneReload{names.added(), names.removed(), names.changed()}});
   if (!old.directives_.empty()) {
     emit({kNoId, mind::Event::Warning{fmt::format(
                      "the scene was reloaded: {} directive{} still to come were dropped",

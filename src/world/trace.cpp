@@ -190,6 +190,7 @@ std::string Trace::line(const Stage& stage, const mind::Event& e) {
                    };
                    declarations("added", reload.added);
                    declarations("removed", reload.removed);
+                   declarations("changed", reload.changed);
                  },
                  [&](const E::Warning& warning) {
                    begin(out, stage, e.actor, "warning");

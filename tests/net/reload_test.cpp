@@ -157,6 +157,9 @@ TEST(NetReload, EveryNodeRunsTheSavedFilesFromTheSameStepAndTheCastMayChange) {
   ASSERT_EQ(l.reloads.size(), 1u);  // it began with the second reload's scene
   EXPECT_EQ(l.times().front(), m.times().back());
   EXPECT_EQ(m.reloads[0]["added"], json::parse(R"([{"kind":"action","name":"Lower"}])"));
+  EXPECT_EQ(m.reloads[0]["changed"],
+            json::parse(R"([{"kind":"group","name":"Arms"},{"kind":"script","name":"Go"}])"));
+  EXPECT_EQ(b.reloads[0]["changed"], m.reloads[0]["changed"]);
   EXPECT_EQ(m.reloads[1]["added"], json::parse(R"([{"kind":"actor","name":"Izzy"}])"));
   EXPECT_EQ(m.reloads[2]["removed"], json::parse(R"([{"kind":"actor","name":"Izzy"}])"));
   EXPECT_EQ(b.reloads[2]["removed"], m.reloads[2]["removed"]);

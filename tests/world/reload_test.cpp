@@ -7,6 +7,7 @@
 
 #include "lang/loader.h"
 #include "lang/renaming.h"
+#include "lang/resolver.h"
 #include "test_stage.h"
 #include "world/stage.h"
 #include "world/trace.h"
@@ -224,6 +225,53 @@ TEST(Reload, ChangedAndRemovedScriptsStartWhereTheyCan) {
   // Past the script's new end: "Count" starts again, and counts.
   second->stage->step();
   EXPECT_EQ(count(), 2);
+}
+
+// The scene.reload event says which declarations changed, as the printer writes them: a number
+// in an action and a script's new clause count; a comment, the layout and an unchanged
+// declaration do not.
+TEST(Reload, TheReloadSaysWhichDeclarationsChanged) {
+  const std::string before = R"(define ACTION "Raise" { R_UP_ARM 30 0 0 { 0 0 0 } }
+define ACTION "Nod" { HEAD 10 0 0 { 0 0 0 } }
+define SCRIPT "Go" { { "Raise" } }
+define ACTOR "Otto" { }
+)";
+  const std::string after = R"(-- Otto raises his arm higher now
+define ACTION "Raise" { R_UP_ARM 45 0 0 { 0 0 0 } }
+define ACTION "Nod"   {   HEAD 10 0 0 { 0 0 0 } }
+define SCRIPT "Go" { { "Raise" } { "Nod" } }
+define ACTOR "Otto" { }
+define ACTOR "Izzy" { }
+)";
+  SourceSet old_sources, new_sources;
+  Diagnostics diagnostics;
+  lang::LoadedFiles was = lang::parse_texts({{"scene.improv", before}}, old_sources, diagnostics);
+  lang::LoadedFiles now = lang::parse_texts({{"scene.improv", after}}, new_sources, diagnostics);
+  lang::Scene from = lang::resolve(was.files, diagnostics);
+  lang::Scene to = lang::resolve(now.files, diagnostics);
+  ASSERT_FALSE(diagnostics.has_errors()) << diagnostics.render(new_sources);
+  lang::Renaming names(from, to);
+  EXPECT_TRUE(names.changed().empty());  // until asked
+  names.note_changes(was, now);
+  std::vector<std::string> changed;
+  for (const auto& d : names.changed()) changed.push_back(std::string(d.kind) + " " + d.name);
+  EXPECT_EQ(changed, (std::vector<std::string>{"action Raise", "script Go"}));
+  ASSERT_EQ(names.added().size(), 1u);  // Izzy is added, not changed
+  EXPECT_EQ(names.added()[0].name, "Izzy");
+
+  // The trace's event lists them.
+  Stage old_stage(from, StageOptions{60, 7, true});
+  old_stage.start();
+  Stage new_stage(to, StageOptions{60, 7, true});
+  test_stage::Lines lines;
+  old_stage.observe(&lines);
+  new_stage.take_over(old_stage, names);
+  const std::vector<std::string> reload = with(lines.lines, "scene.reload");
+  ASSERT_EQ(reload.size(), 1u);
+  EXPECT_NE(reload[0].find(R"("changed":[{"kind":"action","name":"Raise"},)"
+                           R"({"kind":"script","name":"Go"}])"),
+            std::string::npos)
+      << reload[0];
 }
 
 }  // namespace
