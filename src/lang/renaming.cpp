@@ -122,7 +122,9 @@ std::vector<Printed> printed(const LoadedFiles& files) {
   std::vector<Printed> out;
   using Kind = ast::File::Kind;
   for (const ast::File& file : files.files) {
-    for (const auto& [kind, index] : file.order) {
+    for (const auto& entry : file.order) {
+      const Kind kind = entry.first;  // not a structured binding: clang 14 cannot capture one
+      const std::uint32_t index = entry.second;
       const auto add = [&](const char* word, const auto& all) {
         out.push_back({word, all[index].name.text, print(file, kind, index)});
       };

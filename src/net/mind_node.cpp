@@ -49,6 +49,8 @@ void MindNode::index_scene() {
   selection_dirty_.assign(actors * groups_, 0);
   script_dirty_.assign(actors * groups_, 0);
   steering_dirty_.assign(actors, 0);
+  speech_dirty_.assign(actors, 0);
+  speech_.assign(actors, {});
   finished_dirty_.assign(actors * scripts_, 0);
   finished_time_.assign(actors * scripts_, 0);
   holder_dirty_.assign(actors, 0);
@@ -247,6 +249,7 @@ void MindNode::rewrite() {
       }
     }
     mark(Kind::steering, a, steering_dirty_);
+    if (speech_[a].mouth) mark(Kind::speech, a, speech_dirty_);
   }
   for (std::uint32_t i = 0; i < properties_.size(); ++i) mark(Kind::property, i, property_dirty_);
   publish_scene_properties();
@@ -286,6 +289,11 @@ void MindNode::on_step(const world::Stage& stage) {
                    [&](const world::SteeringChange& c) {
                      if (stage.runs_mind(c.actor)) mark(Kind::steering, c.actor, steering_dirty_);
                    },
+                   [&](const world::SpeechChange& c) {
+                     if (!stage.runs_mind(c.actor)) return;
+                     speech_[c.actor] = c;
+                     mark(Kind::speech, c.actor, speech_dirty_);
+                   },
                    // A take granted or a drop here; a holder change from elsewhere (by kNoId),
                    // or a network arbiter's answer, is written by whoever settled it.
                    [&](const world::HolderChange& c) {
@@ -320,6 +328,12 @@ void MindNode::stepped() {
         script_dirty_[d.index] = 0;
         batch_.push_back(Outbox::Put{keys_->script_key(actor, group),
                                      keys_->script_value(board.running_script(actor, group))});
+        break;
+      }
+      case Kind::speech: {
+        speech_dirty_[d.index] = 0;
+        batch_.push_back(Outbox::Put{keys_->speech_key(static_cast<lang::Id>(d.index)),
+                                     keys_->speech_value(speech_[d.index])});
         break;
       }
       case Kind::steering: {

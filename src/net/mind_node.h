@@ -79,7 +79,15 @@ class MindNode final : public world::LiveStage::Adapter, public world::Observer 
   // One sent on actor `player`'s subject (kNoId: the director's) must obey the player's rules.
   std::optional<std::string> direct(const std::string& text, lang::Id player, bool& unclaimed);
 
-  enum class Kind : std::uint8_t { selection, script, steering, finished, property, holder };
+  enum class Kind : std::uint8_t {
+    selection,
+    script,
+    steering,
+    finished,
+    property,
+    holder,
+    speech
+  };
   struct Dirty {
     Kind kind;
     std::uint32_t index;  // into the table of its kind
@@ -107,6 +115,8 @@ class MindNode final : public world::LiveStage::Adapter, public world::Observer 
   std::vector<Dirty> dirty_;
   std::vector<std::uint8_t> selection_dirty_, script_dirty_;  // [actor * groups + group]
   std::vector<std::uint8_t> steering_dirty_;                  // [actor]
+  std::vector<std::uint8_t> speech_dirty_;                    // [actor]
+  std::vector<world::SpeechChange> speech_;                   // [actor]: its latest utterance
   std::vector<std::uint8_t> finished_dirty_;                  // [actor * scripts + script]
   std::vector<double> finished_time_;                         // [actor * scripts + script]
   std::vector<std::uint8_t> holder_dirty_;                    // [prop]

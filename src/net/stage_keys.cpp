@@ -1,5 +1,8 @@
 #include "net/stage_keys.h"
 
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <numbers>
 
@@ -253,6 +256,41 @@ std::string StageKeys::script_key(lang::Id actor, lang::Id group) const {
 std::string StageKeys::steering_key(lang::Id actor) const {
   return "actor." + actors_[actor] + ".steering";
 }
+namespace {
+
+// The most mouth shapes an utterance's value may give: some 15 a second, for an hour.
+constexpr std::size_t kMaxMouthShapes = 65536;
+
+// The utterance of `actor` that an `actor.<A>.speech` value says, or nothing.
+std::optional<world::Change> speech_change(lang::Id actor, const json& doc) {
+  const auto t = number(doc, "t"), seconds = number(doc, "seconds");
+  auto mouth = doc.find("mouth");
+  if (!t || !seconds || *seconds < 0 || mouth == doc.end() || !mouth->is_array() ||
+      mouth->size() > kMaxMouthShapes) {
+    return std::nullopt;
+  }
+  auto shapes = std::make_shared<std::vector<anim::MouthShape>>();
+  shapes->reserve(mouth->size());
+  for (const json& shape : *mouth) {
+    if (!shape.is_array() || shape.size() != 2 || !shape[0].is_number() || !shape[1].is_number()) {
+      return std::nullopt;
+    }
+    const double at = shape[0].get<double>(), open = shape[1].get<double>();
+    // In time order, within the utterance, and open from 0 to 1 (anim::Body::speak's terms).
+    if (!std::isfinite(at) || at < 0 || at > *seconds || !(open >= 0 && open <= 1) ||
+        (!shapes->empty() && at < shapes->back().t)) {
+      return std::nullopt;
+    }
+    shapes->push_back({at, static_cast<float>(open)});
+  }
+  return world::SpeechChange{actor, *t, *seconds, std::move(shapes)};
+}
+
+}  // namespace
+
+std::string StageKeys::speech_key(lang::Id actor) const {
+  return "actor." + actors_[actor] + ".speech";
+}
 std::string StageKeys::finished_key(lang::Id actor, lang::Id script) const {
   return "actor." + actors_[actor] + ".finished." + scripts_[script];
 }
@@ -297,6 +335,17 @@ std::string StageKeys::steering_value(const anim::SteeringEvent& steering) const
 }
 
 std::string StageKeys::finished_value(double time) const { return json{{"t", time}}.dump(); }
+
+std::string StageKeys::speech_value(const world::SpeechChange& speech) const {
+  json mouth = json::array();
+  for (const anim::MouthShape& shape : *speech.mouth) {
+    // The float's shortest text (0.4, not 0.4000000059604645), which reads back as the same float.
+    char text[32];
+    const auto end = std::to_chars(text, text + sizeof text, shape.open).ptr;
+    mouth.push_back({shape.t, std::strtod(std::string(text, end).c_str(), nullptr)});
+  }
+  return json{{"t", speech.start}, {"seconds", speech.seconds}, {"mouth", std::move(mouth)}}.dump();
+}
 
 std::string StageKeys::property_value(const mind::Value& value) const {
   json v;
@@ -469,6 +518,7 @@ std::optional<world::Change> StageKeys::decode(std::string_view key, std::string
     if (!t || !speed || !turning) return std::nullopt;
     return world::SteeringChange{owner, {*t, *speed, *turning * std::numbers::pi / 180}};
   }
+  if (what == "speech" && parts.size() == 3) return speech_change(owner, doc);
   if (parts.size() != 4) return std::nullopt;
   const std::optional<std::string> last = decode_name(parts[3]);
   if (!last) return std::nullopt;

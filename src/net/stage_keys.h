@@ -64,6 +64,7 @@ class StageKeys {
   std::string selection_key(lang::Id actor, lang::Id group) const;
   std::string script_key(lang::Id actor, lang::Id group) const;
   std::string steering_key(lang::Id actor) const;
+  std::string speech_key(lang::Id actor) const;
   std::string finished_key(lang::Id actor, lang::Id script) const;
   std::string property_key(const mind::PropertyKey& key) const;
   std::string holder_key(lang::Id prop) const;  // holder.<P>
@@ -73,6 +74,9 @@ class StageKeys {
                               const std::optional<anim::InstanceRecord>& instance) const;
   std::string script_value(lang::Id script) const;
   std::string steering_value(const anim::SteeringEvent& steering) const;
+  // {"t":3.5,"seconds":1.2,"mouth":[[0,0.4],[0.08,0.9],…]}: an utterance's start, length and
+  // mouth shapes (seconds into it, how open).
+  std::string speech_value(const world::SpeechChange& speech) const;
   std::string finished_value(double time) const;
   std::string property_value(const mind::Value& value) const;
   // {"holder":"Otto","t":2.5,"node":N}, or {"holder":null,…} when nobody holds the prop.

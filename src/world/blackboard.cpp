@@ -173,6 +173,8 @@ void Blackboard::apply(const Change& change) {
           // For other nodes; the stage keeps who has finished what.
           [](const FinishedChange&) {},
           [&](const SteeringChange& c) { steering_[c.actor] = c.steering; },
+          // For the bodies (Stage::step_bodies) and other nodes; no state of the blackboard.
+          [](const SpeechChange&) {},
           [&](const HolderChange& c) {
             holders_[c.prop] = c.holder;
             // Scripts and rules read it as the prop's property "holder".

@@ -5,6 +5,7 @@
 // change set is exactly what replication sends to other nodes. A mind reads its own pending
 // writes, as any sequential program does (pending()); never another mind's before the commit.
 
+#include <memory>
 #include <optional>
 #include <unordered_map>
 #include <variant>
@@ -64,8 +65,15 @@ struct HolderChange {
   double time = 0;  // stage seconds of the step that made it
   Id by = kNoId;
 };
+// The actor began to say something: from stage time `start`, for `seconds`, its MOUTH takes
+// `mouth`'s shapes (lip sync; world::Speaker). Its body plays it, here and on other nodes.
+struct SpeechChange {
+  Id actor = kNoId;
+  double start = 0, seconds = 0;
+  std::shared_ptr<const std::vector<anim::MouthShape>> mouth;
+};
 using Change = std::variant<PropertyChange, ScriptChange, SelectionChange, FinishedChange,
-                            SteeringChange, HolderChange>;
+                            SteeringChange, HolderChange, SpeechChange>;
 
 class Blackboard {
  public:

@@ -292,6 +292,8 @@ void Stage::apply_remote_changes() {
             },
             // Who holds a prop, as another node (or the arbiter there) settled it.
             [](const HolderChange&) {},
+            // Another node's actor speaking: its body here moves its mouth (step_bodies).
+            [](const SpeechChange&) {},
             [&](const SteeringChange& c) {
               steering_[c.actor] = c.steering;
               emit({c.actor, mind::Event::Steer{c.steering.speed,
@@ -317,6 +319,10 @@ void Stage::step_bodies() {
       body->apply(selection->selection);
       if (selection->instance) body->take_on(selection->selection.action, *selection->instance);
       begun_[selection->actor * groups + selection->group] = body->instances();
+    } else if (const auto* speech = std::get_if<SpeechChange>(&change)) {
+      if (bodies_[speech->actor]) {
+        bodies_[speech->actor]->speak(speech->start, speech->seconds, *speech->mouth);
+      }
     }
   }
   const Id actors = static_cast<Id>(scene_.actors.size());
@@ -582,7 +588,10 @@ void Stage::hear_speech() {
       emit({actor, mind::Event::Warning{say_at(where) + speech.warning}});
     }
     if (mind_here_[actor]) minds_[actor].spoken(*this, speech.seconds);
-    if (bodies_[actor]) bodies_[actor]->speak(time_, speech.seconds, speech.mouth);
+    // The body speaks at this step's commit (step_bodies), as a body of another node does.
+    blackboard_.write(SpeechChange{
+        actor, time_, speech.seconds,
+        std::make_shared<const std::vector<anim::MouthShape>>(std::move(speech.mouth))});
   }
   speaking_.clear();
 }

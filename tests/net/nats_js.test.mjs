@@ -116,7 +116,17 @@ function check(key, text) {
     if (!isNumber(value.rate) || value.rate <= 0) return 'stage: rate';
     if (typeof value.seed !== 'string' || !/^\d+$/.test(value.seed)) return 'stage: seed is not a decimal string';
     if (typeof value.scene !== 'string' || !/^[0-9a-f]{16}$/.test(value.scene)) return 'stage: scene hash';
+    if ('reloaded' in value && !Number.isInteger(value.reloaded)) return 'stage: reloaded';
     return null;
+  }
+  if (key === 'scene') {
+    if (typeof value.scene !== 'string' || !Array.isArray(value.load) || !Array.isArray(value.files))
+      return 'scene: scene, load, files';
+    const paths = value.files.map((f) => f.path);
+    if (!value.files.every((f) => typeof f.path === 'string' && typeof f.text === 'string' &&
+                                  !f.path.startsWith('/') && !f.path.split('/').includes('..')))
+      return 'scene: a file';
+    return value.load.every((p) => paths.includes(p)) ? null : 'scene: load';
   }
   const tokens = key.split('.');
   const names = tokens.map(decodeToken);
@@ -150,6 +160,17 @@ function check(key, text) {
     return null;
   }
   if (tokens[0] === 'actor' && shape === 'finished.*') return isNumber(value.t) ? null : 'finished';
+  if (tokens[0] === 'actor' && shape === 'speech') {
+    if (!isNumber(value.t) || !isNumber(value.seconds) || !Array.isArray(value.mouth)) return 'speech';
+    let last = 0;
+    for (const shape of value.mouth) {
+      if (!Array.isArray(shape) || shape.length !== 2 || !isNumber(shape[0]) || !isNumber(shape[1]) ||
+          shape[0] < last || shape[0] > value.seconds || shape[1] < 0 || shape[1] > 1)
+        return `speech: a mouth shape NETWORK.md does not describe: ${JSON.stringify(shape)}`;
+      last = shape[0];
+    }
+    return null;
+  }
   if (['actor', 'action', 'script', 'place'].includes(tokens[0]) && tokens[2] === 'property' &&
       (tokens.length === 4 || (tokens.length === 6 && objectKinds.includes(tokens[4])))) {
     if (!('value' in value)) return 'property: no value';

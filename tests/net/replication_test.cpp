@@ -93,9 +93,12 @@ TEST(NetReplication, ALateBodyNodeShowsTheMindNodesSelectionsAndPoses) {
   }
 
   // Poses at the same steps, from 0.5 s after the join on. A DOF that one trace lists and the
-  // other does not (never driven there) is at rest, 0. MOUTH is left out: speech (lip sync) is
-  // made where the mind runs and is not replicated yet (issue 14), so a body node's mouth stays
-  // shut.
+  // other does not (never driven there) is at rest, 0. MOUTH too: the mind node publishes each
+  // utterance's mouth shapes (actor.<A>.speech), so a body node's mouths move with the words.
+  std::size_t spoken = 0;  // utterances begun after the join, each as late as a selection
+  for (const json& e : mind_events) {
+    if (e["event"] == "say" && e["t"].get<double>() > joined + kLatency) ++spoken;
+  }
   std::map<std::pair<long, std::string>, const json*> mind_poses;
   for (const json& e : mind_events) {
     if (e["event"] == "pose") {
@@ -103,7 +106,7 @@ TEST(NetReplication, ALateBodyNodeShowsTheMindNodesSelectionsAndPoses) {
     }
   }
   constexpr double kTolerance = 2e-4;  // degrees or metres: the trace's rounding, twice
-  std::size_t compared = 0, differing = 0;
+  std::size_t compared = 0, differing = 0, mouth_open = 0;
   for (const json& e : body_events) {
     if (e["event"] != "pose" || e["t"].get<double>() < joined + kLatency) continue;
     auto found = mind_poses.find({std::lround(e["t"].get<double>() * 60), e["actor"]});
@@ -113,18 +116,20 @@ TEST(NetReplication, ALateBodyNodeShowsTheMindNodesSelectionsAndPoses) {
     const json& b = (*found->second)["dofs"];
     double worst = 0;
     for (const auto& [dof, value] : a.items()) {
-      if (dof == "MOUTH") continue;
       worst = std::max(worst, std::abs(value.get<double>() - b.value(dof, 0.0)));
     }
     for (const auto& [dof, value] : b.items()) {
-      if (dof == "MOUTH") continue;
       worst = std::max(worst, std::abs(value.get<double>() - a.value(dof, 0.0)));
     }
     if (worst > kTolerance) ++differing;
+    if (e["actor"] == "Izzy" && a.value("MOUTH", 0.0) > 0.05) ++mouth_open;
   }
   EXPECT_GT(compared, 500u);
+  // Izzy's joke began before the body node joined (the bucket's speech key gave it the
+  // utterance): his mouth moves there too, with the words.
+  EXPECT_GT(mouth_open, 30u);
   // The steps a late transition touches: a step or two for each selection, no more.
-  EXPECT_LE(differing, 2 * made.size() + 3) << "of " << compared << " poses compared";
+  EXPECT_LE(differing, 2 * (made.size() + spoken) + 3) << "of " << compared << " poses compared";
 }
 
 // Directing a stage with nothing but a NATS client: a directive is answered {"ok":true} and

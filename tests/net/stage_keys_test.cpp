@@ -124,6 +124,22 @@ TEST_F(NetKeysOfAScene, EveryChangeReadsBackAsTheChangeWritten) {
   EXPECT_NEAR(steer.steering.turn_rate, 0.5, 1e-12);
   EXPECT_EQ(steer.steering.speed, 1.2);
 
+  // An utterance: its start, length and mouth shapes, as they were.
+  world::SpeechChange speech{
+      otto, 4.25, 1.5,
+      std::make_shared<const std::vector<anim::MouthShape>>(
+          std::vector<anim::MouthShape>{{0, 0.25f}, {0.125, 0.875f}, {1.5, 0}})};
+  EXPECT_EQ(keys->speech_key(otto), "actor.Otto.speech");
+  change = keys->decode(keys->speech_key(otto), keys->speech_value(speech));
+  ASSERT_TRUE(change.has_value());
+  const auto& said = std::get<world::SpeechChange>(*change);
+  EXPECT_EQ(said.actor, otto);
+  EXPECT_EQ(said.start, 4.25);
+  EXPECT_EQ(said.seconds, 1.5);
+  ASSERT_EQ(said.mouth->size(), 3u);
+  EXPECT_EQ((*said.mouth)[1].t, 0.125);
+  EXPECT_EQ((*said.mouth)[1].open, 0.875f);
+
   // A property with an argument, holding an object; then one holding a text no one had written.
   mind::PropertyKey sympathy{{lang::ObjectKind::actor, otto},
                              scene->names.intern("sympathy toward"),
@@ -172,6 +188,15 @@ TEST_F(NetKeysOfAScene, KeysOfOtherScenesOrMalformedValuesAreNotChanges) {
   EXPECT_FALSE(keys->decode("actor.Otto.selection.Waving", R"({"t":1,"action":"Stand"})"));
   EXPECT_FALSE(keys->decode("actor.Otto.selection.Waving", "not json"));
   EXPECT_FALSE(keys->decode("actor.Otto.script.BEHAVIOR", R"({"script":"No Such Script"})"));
+  // Mouth shapes out of time order, past the utterance's end, wider than open, or malformed.
+  for (const char* mouth : {R"([[0.5,0.2],[0.25,0.2]])", R"([[2,0.2]])", R"([[0,1.5]])",
+                            R"([[0,-0.1]])", R"([[0]])", R"([["0",0.2]])", R"({"0":0.2})"}) {
+    EXPECT_FALSE(keys->decode("actor.Otto.speech",
+                              std::string(R"({"t":1,"seconds":1,"mouth":)") + mouth + "}"))
+        << mouth;
+  }
+  EXPECT_FALSE(keys->decode("actor.Otto.speech", R"({"t":1,"seconds":-1,"mouth":[]})"));
+  EXPECT_FALSE(keys->decode("actor.Nobody.speech", R"({"t":1,"seconds":1,"mouth":[]})"));
 }
 
 }  // namespace
