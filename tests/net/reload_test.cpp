@@ -20,6 +20,7 @@
 
 #include "improv_process.h"
 #include "nats_server.h"
+#include "save_as_editors_do.h"
 #include "traces.h"
 
 namespace improv::net {
@@ -61,12 +62,7 @@ define SCRIPT "Go"
 define ACTOR "Otto" { }
 )";
 
-// Writes `text` to `path` as editors save: a new file renamed over the old one.
-void save(const fs::path& path, const std::string& text) {
-  const fs::path temporary = path.string() + ".new";
-  std::ofstream(temporary) << text;
-  fs::rename(temporary, path);
-}
+using improv::testing::save_as_editors_do;
 
 std::string read(const fs::path& path) {
   std::ifstream in(path);
@@ -122,8 +118,8 @@ TEST(NetReload, EveryNodeRunsTheSavedFilesFromTheSameStepAndTheCastMayChange) {
   fs::create_directories(folder / "bodies");
   const fs::path mine = folder / "minds" / "scene.improv",
                  theirs = folder / "bodies" / "scene.improv";
-  save(mine, kScene);
-  save(theirs, kScene);
+  save_as_editors_do(mine, kScene);
+  save_as_editors_do(theirs, kScene);
   const std::string minds_trace = (folder / "minds.jsonl").string(),
                     bodies_trace = (folder / "bodies.jsonl").string(),
                     late_trace = (folder / "late.jsonl").string();
@@ -138,13 +134,13 @@ TEST(NetReload, EveryNodeRunsTheSavedFilesFromTheSameStepAndTheCastMayChange) {
   std::this_thread::sleep_for(1s);
   auto bodies = node(theirs, bodies_trace, true);
   std::this_thread::sleep_for(2s);
-  save(mine, kSaved);
+  save_as_editors_do(mine, kSaved);
   std::this_thread::sleep_for(1500ms);
-  save(mine, std::string(kSaved) + "define ACTOR \"Izzy\" { }\n");
+  save_as_editors_do(mine, std::string(kSaved) + "define ACTOR \"Izzy\" { }\n");
   std::this_thread::sleep_for(1500ms);
   auto late = node(theirs, late_trace, true);  // with the old copy
   std::this_thread::sleep_for(1500ms);
-  save(mine, kSaved);
+  save_as_editors_do(mine, kSaved);
   ASSERT_EQ(minds->wait(15s), 0);
   ASSERT_EQ(bodies->wait(15s), 0);
   ASSERT_EQ(late->wait(15s), 0);

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "clients.h"
+#include "save_as_editors_do.h"
 #include "serve_process.h"
 
 namespace improv::server {
@@ -18,12 +19,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Writes `text` to `path` as editors save: a new file renamed over the old one.
-void save(const fs::path& path, const std::string& text) {
-  const fs::path temporary = path.string() + ".new";
-  std::ofstream(temporary) << text;
-  fs::rename(temporary, path);
-}
+using improv::testing::save_as_editors_do;
 
 constexpr const char* kScene = R"(define GROUP "Arms" of actions { "Rest" "Raise" }
 define ACTION "Rest" { }
@@ -47,7 +43,7 @@ TEST(LiveReload, ASavedSceneChangesTheRunningStageAndABrokenOneShowsItsErrors) {
   const fs::path folder = fs::temp_directory_path() / ("improv-reload-" + std::to_string(getpid()));
   fs::create_directories(folder);
   const fs::path scene = folder / "scene.improv", trace = folder / "trace.jsonl";
-  save(scene, kScene);
+  save_as_editors_do(scene, kScene);
   ServeProcess server(scene.string(), {}, {"--trace", trace.string(), "--dofs"});
   ASSERT_NE(server.port(), 0) << "improv serve printed no URL";
   PageClient page(server.port(), server.token());
@@ -55,14 +51,15 @@ TEST(LiveReload, ASavedSceneChangesTheRunningStageAndABrokenOneShowsItsErrors) {
   EXPECT_GT(frames_for(page, 0.5), 5);  // Otto raises his arm (at time 0)
 
   // A number in an action changes, and an actor comes: the page gets the new scene's hello.
-  save(scene, with(kScene, "R_UP_ARM 30", "R_UP_ARM -40") + "define ACTOR \"Izzy\" { }\n");
+  save_as_editors_do(scene,
+                     with(kScene, "R_UP_ARM 30", "R_UP_ARM -40") + "define ACTOR \"Izzy\" { }\n");
   const std::string reload = page.until({"\"event\":\"scene.reload\""});
   EXPECT_NE(reload.find(R"("added":[{"kind":"actor","name":"Izzy"}])"), std::string::npos)
       << reload;
   EXPECT_FALSE(page.until({"\"type\":\"hello\"", "\"Izzy\""}).empty());
 
   // Broken: every page shows where, and the stage goes on.
-  save(scene, with(kScene, "define ACTOR \"Otto\"", "define ACTR \"Otto\""));
+  save_as_editors_do(scene, with(kScene, "define ACTOR \"Otto\"", "define ACTR \"Otto\""));
   const std::string errors = page.until({"\"type\":\"scene.errors\""});
   const auto shown = nlohmann::json::parse(errors);
   EXPECT_NE(shown["text"].get<std::string>().find("scene.improv:11:"), std::string::npos) << errors;
@@ -71,7 +68,7 @@ TEST(LiveReload, ASavedSceneChangesTheRunningStageAndABrokenOneShowsItsErrors) {
   EXPECT_FALSE(later.until({"\"type\":\"scene.errors\"", "scene.improv:11:"}).empty());
 
   // Fixed: the errors go.
-  save(scene, kScene);
+  save_as_editors_do(scene, kScene);
   EXPECT_FALSE(page.until({"\"type\":\"scene.errors\"", "\"text\":\"\""}).empty());
   EXPECT_TRUE(server.stops_within(2.0));
 
