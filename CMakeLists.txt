@@ -22,6 +22,7 @@ endif()
 find_package(fmt REQUIRED)
 find_package(Boost 1.74 REQUIRED)  # Beast and Asio, for the viewer server
 find_package(nlohmann_json REQUIRED)
+find_package(TBB REQUIRED)  # oneTBB, the threads of a parallel stage
 if(NOT IMPROV_FUZZ)
   find_package(Threads REQUIRED)
 endif()

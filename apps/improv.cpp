@@ -41,6 +41,9 @@ namespace {
 // Bounds of the numbers the command line takes: a run ends, and a step is not absurdly short.
 constexpr double kMaxSeconds = 1e6;
 constexpr double kMaxRate = 10000;
+// More threads than this would only wait for each other (a stage cuts each phase into a few
+// pieces a thread).
+constexpr int kMaxThreads = 256;
 
 // A check that an option is a finite number from `low` to `high` (above `low` when `above`),
 // so that "nan", "inf" or "1e300" is an error naming the option, not a run without end.
@@ -123,6 +126,7 @@ struct RunOptions {
   std::string directives;
   std::string audio;  // a WAV file for the run's sound track; "" for none
   int max_errors = improv::apps::kDefaultMaxErrors;
+  int threads = 0;  // the stage's threads; 0: the machine's cores
 };
 
 int run(const RunOptions& options) {
@@ -160,7 +164,9 @@ int run(const RunOptions& options) {
       soundtrack.add(now, said.samples);
     });
   }
-  improv::world::Stage stage(*scene, {options.rate, options.seed, true});
+  improv::world::StageOptions stage_options{options.rate, options.seed, true};
+  stage_options.threads = options.threads;
+  improv::world::Stage stage(*scene, stage_options);
   stage.speak_with(speech.get());
   improv::world::Trace trace(file.out, options.dofs);
   stage.observe(&trace);
@@ -190,6 +196,7 @@ struct ServeCommand {
   std::vector<std::string> hosts, origins;
   std::uint64_t seed = 0;
   double rate = 60;
+  int threads = 0;  // the stage's threads; 0: the machine's cores
   int max_errors = improv::apps::kDefaultMaxErrors;
   bool no_page = false;    // no HTTP server: a headless stage (with --trace, --seconds)
   bool no_reload = false;  // --no-reload: the scene's files are not watched
@@ -332,6 +339,7 @@ int serve(const ServeCommand& options) {
   }
   // The program owns the stage; the page's server, the trace and the replication plug into it.
   improv::world::StageOptions stage_options{options.rate, options.seed, true};
+  stage_options.threads = options.threads;
   if (node) {
     stage_options.rate = node->record().rate;
     stage_options.seed = node->record().seed;
@@ -463,6 +471,14 @@ int main(int argc, char** argv) {
                      "Seed of every random choice, 0 to 18446744073709551615 (default 0)")
         ->check(whole_number<std::uint64_t>());
   };
+  auto add_threads = [](CLI::App* command, int& threads) {
+    command
+        ->add_option("--threads", threads,
+                     fmt::format("Threads that step the minds and bodies, 0 to {}; the trace is the "
+                                 "same for any number (default 0: one a core of the machine)",
+                                 kMaxThreads))
+        ->check(whole_number<int>(kMaxThreads));
+  };
   auto add_max_errors = [](CLI::App* command, int& max_errors) {
     command
         ->add_option("--max-errors", max_errors,
@@ -492,6 +508,7 @@ int main(int argc, char** argv) {
   add_seconds(run_command, run_options.seconds);
   add_rate(run_command, run_options.rate);
   add_seed(run_command, run_options.seed);
+  add_threads(run_command, run_options.threads);
   run_command->add_option("--trace", run_options.trace,
                           "Where the trace goes: a file, or - (default)");
   run_command->add_flag("--dofs", run_options.dofs, "Also trace every actor's pose every step");
@@ -538,6 +555,7 @@ int main(int argc, char** argv) {
   serve_command->add_option("--allow-origin", serve_options.origins,
                             "An origin (http://name:port) whose pages may connect (repeatable)");
   add_seed(serve_command, serve_options.seed);
+  add_threads(serve_command, serve_options.threads);
   add_rate(serve_command, serve_options.rate);
   auto* serve_no_page =
       serve_command->add_flag("--no-page", serve_options.no_page,

@@ -1,6 +1,6 @@
-// The whole stage: 10,000 actors, each with three script groups and a humanoid body playing the
-// example gesture library, stepped at 60 Hz on one core; what such a stage costs in memory; and
-// what a live reload of it costs.
+// The whole stage: 10,000 and 100,000 actors, each with three script groups and a humanoid body
+// playing the example gesture library (crowd_scene.h), stepped at 60 Hz on one thread and on
+// two; what such a stage costs in memory; and what a live reload of it costs.
 
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
@@ -10,31 +10,14 @@
 #include <fstream>
 #include <sstream>
 
+#include "crowd_scene.h"
 #include "lang/loader.h"
 #include "lang/renaming.h"
 #include "world/stage.h"
 
 namespace {
 
-std::string crowd_scene(int actors) {
-  std::ifstream in(std::string(IMPROV_SOURCE_DIR) + "/examples/gestures.improv");
-  std::ostringstream text;
-  text << in.rdbuf();
-  text << R"(
-define DECISION_RULE "fits me" { factor { my "confidence" is greater than its "confidence" to within .3 } }
-define GROUP "Plans" of scripts { "Wander" }
-define GROUP "Moods" of scripts { "Drift" }
-define GROUP "Hands" of scripts { "Fidget" }
-define SCRIPT "Wander" { { choose from { entire set of "Stances" } based on "fits me" } { wait between 2 and 6 seconds } { repeat } }
-define SCRIPT "Drift" { { set my "confidence" to my "confidence" * .9 + .05 } { wait 1 second } { repeat } }
-define SCRIPT "Fidget" { { choose from { entire set of "Gestures" } } { continue for between 1 and 4 seconds } { repeat } }
-)";
-  for (int i = 0; i < actors; ++i) {
-    text << fmt::format("define ACTOR \"A{}\" {{ at {} 0 {} \"confidence\" is .{} }}\n", i, i % 100,
-                        i / 100, i % 10);
-  }
-  return text.str();
-}
+std::string crowd_scene(int actors) { return improv::bench::crowd_scene(actors, IMPROV_SOURCE_DIR); }
 
 void BM_StageStep(benchmark::State& state) {
   int actors = static_cast<int>(state.range(0));
@@ -46,15 +29,25 @@ void BM_StageStep(benchmark::State& state) {
     state.SkipWithError(diagnostics.render(sources).substr(0, 300).c_str());
     return;
   }
-  improv::world::Stage stage(*scene, {60, 1, true});
+  improv::world::StageOptions options{60, 1, true};
+  options.threads = static_cast<int>(state.range(1));
+  improv::world::Stage stage(*scene, options);
   stage.start();
   for (int i = 0; i < 120; ++i) stage.step();  // past the start, into the steady state
   for (auto _ : state) stage.step();
   state.counters["actors"] = actors;
+  state.counters["threads"] = stage.threads();
   state.counters["realtime_x"] = benchmark::Counter(static_cast<double>(state.iterations()) / 60.0,
                                                     benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_StageStep)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
+// BM_StageStep/ACTORS/THREADS: the same stage on one thread and on two, in the same run.
+BENCHMARK(BM_StageStep)
+    ->Args({1000, 1})
+    ->Args({10000, 1})
+    ->Args({10000, 2})
+    ->Args({100000, 1})
+    ->Args({100000, 2})
+    ->Unit(benchmark::kMillisecond);
 
 // A live reload of the same crowd (docs/ARCHITECTURE.md, "Live reload"): what a new stage's
 // taking over the running one costs, beside loading the scene again and building its stage

@@ -55,11 +55,14 @@ add_library(improv_world
   world/directives.cpp
   world/extensions.cpp
   world/stage.cpp
+  world/step_log.cpp
+  world/thread_pool.cpp
   world/json.cpp
   world/live_stage.cpp
   world/trace.cpp
 )
-target_link_libraries(improv_world PUBLIC improv_mind improv_anim Boost::headers)
+# oneTBB: the threads a stage steps on (world/thread_pool.cpp is its only user).
+target_link_libraries(improv_world PUBLIC improv_mind improv_anim Boost::headers PRIVATE TBB::tbb)
 target_include_directories(improv_world PUBLIC ${PROJECT_SOURCE_DIR}/include)
 
 # Importers: files from animation tools (BVH motion) to the motion layer's runtime data.

@@ -27,6 +27,7 @@ add_executable(improv_tests
   world/remote_test.cpp
   world/stage_test.cpp
   world/take_test.cpp
+  world/threads_test.cpp
   world/trace_test.cpp
   world/speaker_test.cpp
   signal/interpolant_gather_test.cpp
@@ -36,7 +37,9 @@ add_executable(improv_tests
   motion/curve_test.cpp
 )
 target_link_libraries(improv_tests PRIVATE improv_world improv_lsp improv_io nlohmann_json::nlohmann_json
-                      GTest::gtest_main)
+                      TBB::tbb GTest::gtest_main)
+# The threaded stage's tests run BM_StageStep's crowd (bench/crowd_scene.h).
+target_include_directories(improv_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench)
 target_compile_definitions(improv_tests PRIVATE
   IMPROV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   IMPROV_BINARY="$<TARGET_FILE:improv>"
@@ -63,6 +66,7 @@ add_test(NAME Style.ClangFormat COMMAND ${CLANG_FORMAT} --dry-run -Werror ${IMPR
 # The stage's allocation test replaces the global allocator, so it is an executable of its own.
 add_executable(improv_stage_alloc_tests world/alloc_test.cpp)
 target_link_libraries(improv_stage_alloc_tests PRIVATE improv_world GTest::gtest_main)
+target_include_directories(improv_stage_alloc_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench)
 target_compile_definitions(improv_stage_alloc_tests PRIVATE IMPROV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(improv_stage_alloc_tests DISCOVERY_TIMEOUT 60)
 

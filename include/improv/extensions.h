@@ -63,7 +63,10 @@ class Extensions {
  public:
   using Command = std::function<void(Actor&)>;
   using Condition = std::function<double(const Actor&)>;  // truth in [0, 1]
-  // Called on the body's hot path: it must not allocate.
+  // Called on the body's hot path: it must not allocate. On a stage of several threads
+  // (StageOptions::threads) it is called from them at once, so it must be safe to call so: a
+  // pure function of its arguments, as an interpolant is. (Commands and conditions are called
+  // on the stage's own thread only.)
   using Signal = std::function<double(std::span<const double>)>;
 
   void add_command(std::string name, Command command);

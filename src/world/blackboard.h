@@ -99,6 +99,10 @@ class Blackboard {
   // Whether `actor` has written a property this step (then its reads look at pending() first).
   bool wrote(Id actor) const { return wrote_[actor] != 0; }
   const std::uint8_t* wrote_flags() const { return wrote_.data(); }  // [actor], for minds
+  // `actor` has written a property this step that is held elsewhere until it is written here
+  // before the commit (a StepLog of one of the stage's threads): from now on its reads look at
+  // its pending writes first. Each thread marks only the actors it steps.
+  void will_write(Id actor) { wrote_[actor] = 1; }
   // The latest value `actor` wrote for `key` this step, or nullptr.
   const Value* pending(const PropertyKey& key, Id actor) const;
 

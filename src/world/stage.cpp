@@ -11,6 +11,7 @@
 #include "anim/locomotion.h"
 #include "base/overloaded.h"
 #include "base/random.h"
+#include "world/step_log.h"
 
 namespace improv::world {
 namespace {
@@ -44,7 +45,127 @@ double read_property(void* context, const lang::PropertyRef& ref) {
   return c->stage->property({owner, ref.name, {}}, kNoId).as_number();  // bodies: committed
 }
 
+// Whether a command among `count` from `first` cues, or runs a program's native (whose code
+// may do anything to any actor), or holds a take whose `otherwise` does.
+bool cues_or_natives(const lang::Scene& scene, std::uint32_t first, std::uint32_t count,
+                     int depth = 0) {
+  for (std::uint32_t i = first; i < first + count && i < scene.commands.size(); ++i) {
+    const auto& what = scene.commands[i].what;
+    if (std::holds_alternative<lang::Command::Cue>(what) ||
+        std::holds_alternative<lang::Command::Native>(what)) {
+      return true;
+    }
+    if (const auto* take = std::get_if<lang::Command::Take>(&what);
+        take && (depth > 8 || cues_or_natives(scene, take->otherwise_first, take->otherwise_count,
+                                              depth + 1))) {
+      return true;
+    }
+  }
+  return false;
+}
+
+// The actors whose minds must step on the stage's thread, in their place, whatever the pool
+// (docs/ARCHITECTURE.md, "Threads"), in cast order: those that can cue — a mind runs only the
+// scripts of its own groups, so those whose groups have a script that cues — and every actor
+// when the scene has a native command or condition anywhere (a program's natives need not be
+// safe to call from several threads at once, and reach the stage through improv::Actor).
+std::vector<Id> minds_alone(const lang::Scene& scene) {
+  std::vector<Id> alone;
+  bool natives = false;
+  for (const lang::Condition& condition : scene.conditions) {
+    natives = natives || std::holds_alternative<lang::Condition::Native>(condition.what);
+  }
+  for (const lang::Command& command : scene.commands) {
+    natives = natives || std::holds_alternative<lang::Command::Native>(command.what);
+  }
+  std::vector<std::uint8_t> cues(scene.scripts.size(), 0);  // [script]
+  for (Id s = 0; s < scene.scripts.size(); ++s) {
+    for (const lang::Clause& clause : scene.scripts[s].clauses) {
+      if (cues_or_natives(scene, clause.first, clause.count)) cues[s] = 1;
+    }
+  }
+  for (Id a = 0; a < scene.actors.size(); ++a) {
+    bool cuer = natives;
+    for (Id g : scene.actors[a].groups) {
+      if (scene.groups[g].kind != lang::GroupKind::scripts) continue;
+      for (Id s : scene.groups[g].members) cuer = cuer || cues[s];
+    }
+    if (cuer) alone.push_back(a);
+  }
+  return alone;
+}
+
 }  // namespace
+
+// A mind stepped by one of the pool's threads sees the stage through this: reads as the stage
+// reads them (committed state, and the actor's own writes, in the log and from before the
+// phase), effects into the thread's log. It never cues (alone_ holds the actors that can).
+class Stage::Lane final : public mind::Environment {
+ public:
+  Lane(Stage& stage, StepLog& log) : Environment(stage.scene_), stage_(stage), log_(log) {
+    table_ = stage.table_;
+    wrote_ = stage.wrote_;
+  }
+  double time() const override { return stage_.time(); }
+  Id player() const override { return stage_.player(); }
+  std::span<const Id> cast() const override { return stage_.cast(); }
+  Value property(const PropertyKey& key, Id reader) const override {
+    return stage_.property(&log_, key, reader);
+  }
+  std::optional<lang::Vec3> location(lang::ObjectRef object) const override {
+    return stage_.location(object);
+  }
+  bool done(Id actor, lang::ObjectRef what) const override { return stage_.done(actor, what); }
+  Id running_script(Id actor, Id group) const override {
+    return stage_.running_script(actor, group);
+  }
+  void set_property(const PropertyKey& key, const Value& value, Id by) override {
+    stage_.write(&log_, PropertyChange{key, value, by});
+  }
+  void select_action(Id actor, Id action, std::optional<lang::ObjectRef> target) override {
+    stage_.select_action(&log_, actor, action, target);
+  }
+  void release_action(Id actor, Id action) override {
+    stage_.release_action(&log_, actor, action);
+  }
+  void publish_script(Id actor, Id group, Id script) override {
+    stage_.publish_script(&log_, actor, group, script);
+  }
+  void finish_script(Id actor, Id script) override {
+    stage_.finish_script(&log_, actor, script);
+  }
+  void cue(Id actor, lang::ObjectRef what, lang::ObjectRef it, Id by) override {
+    log_.cue({actor, what, it, by});
+  }
+  void steer(Id actor, lang::Steer how) override { stage_.steer(&log_, actor, how); }
+  // As the stage's holder(), but blind to drops by others of this phase on other threads: only
+  // a prop's holder can drop it, and a mind asks only whether it holds it itself, so the
+  // answer is the same.
+  Id holder(Id prop) const override {
+    const Id holder = stage_.blackboard_.holder(prop);
+    return stage_.dropped_[prop] || log_.dropped(prop) ? kNoId : holder;
+  }
+  void take(Id actor, Id prop) override { stage_.take(&log_, actor, prop); }
+  void drop(Id actor, Id prop) override { stage_.drop(&log_, actor, prop); }
+  bool speak(Id actor, Symbol text, SourcePos where) override {
+    return stage_.speak(&log_, actor, text, where);
+  }
+  void emit(const mind::Event& event) override { log_.event(event); }
+  void divided_by_zero(Id actor, SourcePos where) override {
+    log_.divided_by_zero(actor, where);
+  }
+  // Never from here: a scene with natives steps its minds on the stage's thread.
+  void native_command(Id index, Id actor, lang::ObjectRef it) override {
+    stage_.native_command(index, actor, it);
+  }
+  double native_condition(Id index, Id actor, lang::ObjectRef it) override {
+    return stage_.native_condition(index, actor, it);
+  }
+
+ private:
+  Stage& stage_;
+  StepLog& log_;
+};
 
 std::uint64_t actor_seed(std::uint64_t stage_seed, std::string_view actor_name) {
   return mix_seed(mix_seed(stage_seed) ^ hash_name(actor_name));
@@ -57,13 +178,14 @@ Stage::Stage(const lang::Scene& scene, StageOptions options)
       extensions_(options.extensions),
       blackboard_(scene),
       bodies_(scene.actors.size()),
-      done_(scene.actors.size() * scene.actions.size(), false),
-      script_done_(scene.actors.size() * scene.scripts.size(), false),
+      done_(scene.actors.size() * scene.actions.size(), 0),
+      script_done_(scene.actors.size() * scene.scripts.size(), 0),
       steering_(scene.actors.size()),
       done_seen_(scene.actors.size(), 0),
       mind_here_(scene.actors.size(), 1),
       begun_(scene.actors.size() * scene.groups.size(), 0),
-      dropped_(scene.actors.size(), 0) {
+      dropped_(scene.actors.size(), 0),
+      grain_(std::max<Id>(options.grain, 1)) {
   for (Id a = 0; a < options.minds_here.size() && a < scene.actors.size(); ++a) {
     mind_here_[a] = options.minds_here[a] ? 1 : 0;
   }
@@ -78,6 +200,11 @@ Stage::Stage(const lang::Scene& scene, StageOptions options)
     can_end_.push_back(action.lasts >= 0 || action.moves_to.has_value() ||
                        action.turns_toward.has_value());
   }
+  if (options.threads != 1) {
+    pool_ = std::make_unique<ThreadPool>(options.threads);
+    if (pool_->threads() == 1) pool_.reset();
+  }
+  alone_ = minds_alone(scene);
   minds_.reserve(scene.actors.size());
   std::map<std::pair<Id, std::vector<Id>>, const anim::Body*> likes;  // by model and groups
   for (Id a = 0; a < scene.actors.size(); ++a) {
@@ -143,10 +270,74 @@ void Stage::step() {
   }
   cues_in_.clear();
   apply_directives();
-  for (Id a = 0; a < minds_.size(); ++a) {
-    if (mind_here_[a]) minds_[a].step(*this);
-  }
+  step_minds();
   step_bodies();
+}
+
+std::pair<std::size_t, Id> Stage::pieces(Id from, Id to) {
+  const Id actors = to - from;
+  if (!pool_ || actors < 2 * grain_) return {0, 0};
+  // A few pieces a thread, so that a thread that finishes early takes another's.
+  const Id wanted = static_cast<Id>(pool_->threads()) * 8;
+  const Id size = std::max(grain_, (actors + wanted - 1) / wanted);
+  const std::size_t count = (actors + size - 1) / size;
+  if (logs_.size() < count) logs_.resize(count);
+  return {count, size};
+}
+
+void Stage::step_minds() {
+  const Id actors = static_cast<Id>(minds_.size());
+  if (!pool_) {
+    step_minds_together(0, actors);
+    return;
+  }
+  // An actor that can cue runs other minds at once, so it steps here, in its place: the minds
+  // before it have stepped, those after it have not, as on one thread.
+  Id from = 0;
+  for (Id alone : alone_) {
+    step_minds_together(from, alone);
+    if (mind_here_[alone]) minds_[alone].step(*this);
+    from = alone + 1;
+  }
+  step_minds_together(from, actors);
+}
+
+void Stage::step_minds_together(Id from, Id to) {
+  const auto [count, size] = pieces(from, to);
+  if (count == 0) {
+    for (Id a = from; a < to; ++a) {
+      if (mind_here_[a]) minds_[a].step(*this);
+    }
+    return;
+  }
+  pool_->for_each(count, [&, size = size](std::size_t piece) {
+    Lane lane(*this, logs_[piece]);
+    const Id first = from + static_cast<Id>(piece) * size;
+    const Id last = std::min(to, first + size);
+    for (Id a = first; a < last; ++a) {
+      if (mind_here_[a]) minds_[a].step(lane);
+    }
+  });
+  for (std::size_t piece = 0; piece < count; ++piece) replay(logs_[piece]);
+}
+
+void Stage::replay(StepLog& log) {
+  log.replay(Overloaded{
+      [&](const StepLog::Emitted& e) { emit(e.event); },
+      [&](const StepLog::Written& w) { blackboard_.write(w.change); },
+      [&](const StepLog::Took& t) { requests_.push_back(t.request); },
+      [&](const StepLog::Dropped& d) {
+        if (!dropped_[d.prop]) drops_.push_back(d.prop);
+        dropped_[d.prop] = 1;
+      },
+      [&](const StepLog::Asked& a) {
+        speaking_.push_back({a.request.actor, a.where});
+        speaker_->ask(std::move(a.request));
+      },
+      [&](const StepLog::DividedByZero& d) { divided_by_zero(d.actor, d.where); },
+      [&](const StepLog::Cued& c) { cue(c.actor, c.what, c.it, c.by); },
+  });
+  log.clear();
 }
 
 void Stage::take_over(Stage& old, const lang::Renaming& names) {
@@ -320,16 +511,31 @@ void Stage::step_bodies() {
     }
   }
   const Id actors = static_cast<Id>(scene_.actors.size());
-  for (Id a = 0; a < actors; ++a) {
+  if (const auto [count, size] = pieces(0, actors); count == 0) {
+    step_bodies_in(nullptr, 0, actors);
+  } else {
+    // Bodies are independent: each thread steps its piece, and what they tell (a division by
+    // zero, an action done) is told here, in cast order.
+    pool_->for_each(count, [&, size = size](std::size_t piece) {
+      const Id first = static_cast<Id>(piece) * size;
+      step_bodies_in(&logs_[piece], first, std::min(actors, first + size));
+    });
+    for (std::size_t piece = 0; piece < count; ++piece) replay(logs_[piece]);
+  }
+  for (Observer* observer : observers_) observer->on_step(*this);
+}
+
+void Stage::step_bodies_in(StepLog* log, Id from, Id to) {
+  for (Id a = from; a < to; ++a) {
     for (int level = 0; level < 3; ++level) {  // the next bodies' memory, three levels deep
       const Id next = a + 1 + level;
-      if (next < actors && bodies_[next]) bodies_[next]->prefetch(level);
+      if (next < to && bodies_[next]) bodies_[next]->prefetch(level);
     }
     anim::Body* body = bodies_[a].get();
     if (!body) continue;
     PropertyContext context{this, a};
     body->step(time_, {&context, &read_property});
-    if (const SourcePos* where = body->divided_by_zero()) divided_by_zero(a, *where);
+    if (const SourcePos* where = body->divided_by_zero()) divided_by_zero(log, a, *where);
     locations_[a] = body->location();
     if (body->done_count() == done_seen_[a]) continue;
     done_seen_[a] = body->done_count();
@@ -339,12 +545,11 @@ void Stage::step_bodies() {
       if (action == kNoId || !can_end_[action]) continue;
       std::size_t index = a * scene_.actions.size() + action;
       if (!done_[index] && body->done(action)) {
-        done_[index] = true;
-        emit({a, mind::Event::ActionDone{g, action}});
+        done_[index] = 1;
+        emit(log, {a, mind::Event::ActionDone{g, action}});
       }
     }
   }
-  for (Observer* observer : observers_) observer->on_step(*this);
 }
 
 std::optional<anim::InstanceRecord> Stage::instance_of(Id actor, Id group) const {
@@ -356,7 +561,13 @@ std::optional<anim::InstanceRecord> Stage::instance_of(Id actor, Id group) const
   return instance;
 }
 
-void Stage::divided_by_zero(Id actor, SourcePos where) {
+void Stage::divided_by_zero(Id actor, SourcePos where) { divided_by_zero(nullptr, actor, where); }
+
+void Stage::divided_by_zero(StepLog* log, Id actor, SourcePos where) {
+  if (log) {
+    log->divided_by_zero(actor, where);
+    return;
+  }
   if (!divided_by_zero_.emplace(where.file, where.line, where.column).second) return;
   emit({actor, mind::Event::Warning{fmt::format(
                    "a division by zero at line {}, column {} gives 0 (said once for each place)",
@@ -381,21 +592,54 @@ bool Stage::done(Id actor, lang::ObjectRef what) const {
 }
 
 Value Stage::property(const PropertyKey& key, Id reader) const {
+  return property(nullptr, key, reader);
+}
+
+Value Stage::property(const StepLog* log, const PropertyKey& key, Id reader) const {
   if (reader != kNoId && blackboard_.wrote(reader)) {
+    // The latest first: this phase's (in the log), then before it (directives, cues).
+    if (log) {
+      if (const Value* mine = log->pending(key, reader)) return *mine;
+    }
     if (const Value* mine = blackboard_.pending(key, reader)) return *mine;
   }
   return blackboard_.property(key);
 }
 
+void Stage::write(StepLog* log, const Change& change) {
+  if (!log) {
+    blackboard_.write(change);
+    return;
+  }
+  if (const auto* property = std::get_if<PropertyChange>(&change);
+      property && property->by != kNoId) {
+    blackboard_.will_write(property->by);
+  }
+  log->change(change);
+}
+
+void Stage::emit(StepLog* log, const mind::Event& event) {
+  if (log) {
+    log->event(event);
+  } else {
+    emit(event);
+  }
+}
+
 void Stage::set_property(const PropertyKey& key, const Value& value, Id by) {
-  blackboard_.write(PropertyChange{key, value, by});
+  write(nullptr, PropertyChange{key, value, by});
 }
 
 void Stage::select_action(Id actor, Id action, std::optional<lang::ObjectRef> target) {
+  select_action(nullptr, actor, action, target);
+}
+
+void Stage::select_action(StepLog* log, Id actor, Id action,
+                          std::optional<lang::ObjectRef> target) {
   SelectionChange change{actor, scene_.actions[action].group, {}, {}};
   change.selection.action = action;
   change.selection.time = time_;
-  done_[actor * scene_.actions.size() + action] = false;  // this instance has just begun
+  done_[actor * scene_.actions.size() + action] = 0;  // this instance has just begun
   if (target) {
     if (auto where = location(*target)) {
       change.selection.has_target = true;
@@ -405,29 +649,37 @@ void Stage::select_action(Id actor, Id action, std::optional<lang::ObjectRef> ta
       const anim::SteeringEvent& s = steering_[actor];
       if ((a.moves_to || a.turns_toward) && (s.speed != 0 || s.turn_rate != 0)) {
         steering_[actor] = {time_, 0, 0};
-        report_steering(actor);
+        report_steering(log, actor);
       }
     }
   }
-  blackboard_.write(change);
+  write(log, change);
 }
 
-void Stage::release_action(Id actor, Id action) {
+void Stage::release_action(Id actor, Id action) { release_action(nullptr, actor, action); }
+
+void Stage::release_action(StepLog* log, Id actor, Id action) {
   SelectionChange change{actor, scene_.actions[action].group, {}, {}};
   change.selection.action = action;
   change.selection.time = time_;
   change.selection.release = true;
-  blackboard_.write(change);
+  write(log, change);
 }
 
 void Stage::publish_script(Id actor, Id group, Id script) {
-  if (script != kNoId) script_done_[actor * scene_.scripts.size() + script] = false;
-  blackboard_.write(ScriptChange{actor, group, script});
+  publish_script(nullptr, actor, group, script);
 }
 
-void Stage::finish_script(Id actor, Id script) {
-  script_done_[actor * scene_.scripts.size() + script] = true;
-  blackboard_.write(FinishedChange{actor, script});
+void Stage::publish_script(StepLog* log, Id actor, Id group, Id script) {
+  if (script != kNoId) script_done_[actor * scene_.scripts.size() + script] = 0;
+  write(log, ScriptChange{actor, group, script});
+}
+
+void Stage::finish_script(Id actor, Id script) { finish_script(nullptr, actor, script); }
+
+void Stage::finish_script(StepLog* log, Id actor, Id script) {
+  script_done_[actor * scene_.scripts.size() + script] = 1;
+  write(log, FinishedChange{actor, script});
 }
 
 void Stage::cue(Id actor, lang::ObjectRef what, lang::ObjectRef it, Id by) {
@@ -449,7 +701,9 @@ void Stage::cue(Id actor, lang::ObjectRef what, lang::ObjectRef it, Id by) {
   --cue_depth_;
 }
 
-void Stage::steer(Id actor, lang::Steer how) {
+void Stage::steer(Id actor, lang::Steer how) { steer(nullptr, actor, how); }
+
+void Stage::steer(StepLog* log, Id actor, lang::Steer how) {
   anim::SteeringEvent& s = steering_[actor];
   switch (how) {
     case lang::Steer::forward:
@@ -472,33 +726,49 @@ void Stage::steer(Id actor, lang::Steer how) {
       break;
   }
   s.time = time_;
-  blackboard_.write(SteeringChange{actor, s});
-  report_steering(actor);
+  write(log, SteeringChange{actor, s});
+  report_steering(log, actor);
 }
 
-void Stage::report_steering(Id actor) {
+void Stage::report_steering(StepLog* log, Id actor) {
   const anim::SteeringEvent& s = steering_[actor];
   // Scripts that ask see the steering as properties of the actor (docs/LANGUAGE.md §8.8).
   const double degrees = s.turn_rate * 180 / std::numbers::pi;
   const lang::ObjectRef me{lang::ObjectKind::actor, actor};
-  if (steering_speed_.valid()) set_property({me, steering_speed_, {}}, Value::of(s.speed), actor);
-  if (steering_turn_.valid()) set_property({me, steering_turn_, {}}, Value::of(degrees), actor);
-  emit({actor, mind::Event::Steer{s.speed, degrees}});
+  if (steering_speed_.valid()) {
+    write(log, PropertyChange{{me, steering_speed_, {}}, Value::of(s.speed), actor});
+  }
+  if (steering_turn_.valid()) {
+    write(log, PropertyChange{{me, steering_turn_, {}}, Value::of(degrees), actor});
+  }
+  emit(log, {actor, mind::Event::Steer{s.speed, degrees}});
 }
 
 Id Stage::holder(Id prop) const { return dropped_[prop] ? kNoId : blackboard_.holder(prop); }
 
-void Stage::take(Id actor, Id prop) {
+void Stage::take(Id actor, Id prop) { take(nullptr, actor, prop); }
+
+void Stage::take(StepLog* log, Id actor, Id prop) {
   for (const TakeRequest& r : requests_) {
     if (r.actor == actor && r.prop == prop) return;  // asked already this step: one answer
   }
-  requests_.push_back({actor, prop});
+  if (!log) {
+    requests_.push_back({actor, prop});
+  } else if (!log->asked_to_take(actor, prop)) {
+    log->take({actor, prop});
+  }
 }
 
-void Stage::drop(Id actor, Id prop) {
-  if (!dropped_[prop]) drops_.push_back(prop);
-  dropped_[prop] = 1;
-  blackboard_.write(HolderChange{prop, kNoId, time_, actor});
+void Stage::drop(Id actor, Id prop) { drop(nullptr, actor, prop); }
+
+void Stage::drop(StepLog* log, Id actor, Id prop) {
+  if (log) {
+    log->drop(prop);
+  } else {
+    if (!dropped_[prop]) drops_.push_back(prop);
+    dropped_[prop] = 1;
+  }
+  write(log, HolderChange{prop, kNoId, time_, actor});
 }
 
 void Stage::settle_takes() {
@@ -541,14 +811,20 @@ std::string say_at(SourcePos where) {
 }  // namespace
 
 bool Stage::speak(Id actor, Symbol text, SourcePos where) {
+  return speak(nullptr, actor, text, where);
+}
+
+bool Stage::speak(StepLog* log, Id actor, Symbol text, SourcePos where) {
   if (!speaker_) return false;
   SpeechRequest request;
   request.actor = actor;
   request.text = scene_.names.text(text);
   const lang::ObjectRef me{lang::ObjectKind::actor, actor};
-  auto warn = [&](std::string text) { emit({actor, mind::Event::Warning{say_at(where) + text}}); };
+  auto warn = [&](std::string text) {
+    emit(log, {actor, mind::Event::Warning{say_at(where) + text}});
+  };
   if (voice_.valid()) {
-    const Value voice = property({me, voice_, {}}, actor);
+    const Value voice = property(log, {me, voice_, {}}, actor);
     if (voice.kind == Value::Kind::text) {
       request.voice = scene_.names.text(voice.text());
     } else if (voice.kind != Value::Kind::nothing) {
@@ -558,7 +834,7 @@ bool Stage::speak(Id actor, Symbol text, SourcePos where) {
   // A number property within its range, or the voice's own with a warning.
   auto number = [&](Symbol name, std::string_view what, int low, int high, int& into) {
     if (!name.valid()) return;
-    const Value value = property({me, name, {}}, actor);
+    const Value value = property(log, {me, name, {}}, actor);
     if (value.kind == Value::Kind::nothing) return;
     if (value.kind == Value::Kind::number && value.number >= low && value.number <= high) {
       into = static_cast<int>(std::lround(value.number));
@@ -569,8 +845,12 @@ bool Stage::speak(Id actor, Symbol text, SourcePos where) {
   };
   number(voice_pitch_, "pitch", 0, 100, request.pitch);
   number(voice_rate_, "rate", 80, 450, request.words_per_minute);
-  speaker_->ask(std::move(request));
-  speaking_.push_back({actor, where});
+  if (log) {
+    log->ask(std::move(request), where);
+  } else {
+    speaker_->ask(std::move(request));
+    speaking_.push_back({actor, where});
+  }
   return true;
 }
 

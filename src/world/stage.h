@@ -6,6 +6,7 @@
 #include <optional>
 #include <set>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include "anim/body.h"
@@ -13,6 +14,8 @@
 #include "world/arbiter.h"
 #include "world/blackboard.h"
 #include "world/speaker.h"
+#include "world/step_log.h"
+#include "world/thread_pool.h"
 
 namespace improv {
 class Extensions;
@@ -27,6 +30,13 @@ struct StageOptions {
   // [actor]: whether the actor's mind runs on this stage; empty: every actor's. An actor whose
   // mind runs elsewhere (another node's) changes only by apply_remote(); its body runs here.
   std::vector<bool> minds_here = {};
+  // The threads that step the minds and the bodies (docs/ARCHITECTURE.md, "Threads"): 1, the
+  // calling thread only; 0, as many as the machine has cores. The trace is the same, byte for
+  // byte, whatever the number.
+  int threads = 1;
+  // Actors a thread takes at a time, at least: a phase's run of fewer actors than twice this
+  // steps on the calling thread (handing it out would cost more than it saves). 0 is taken as 1.
+  std::uint32_t grain = 64;
 };
 
 // A command a user (or an outside program) gives an actor: `2.5 Otto "Wave_left"`.
@@ -127,6 +137,8 @@ class Stage final : public mind::Environment {
   void speak_with(Speaker* speaker) { speaker_ = speaker; }
   std::uint64_t steps() const { return steps_; }
   double rate() const { return rate_; }
+  // The threads that step this stage's minds and bodies (StageOptions::threads), at least 1.
+  int threads() const { return pool_ ? pool_->threads() : 1; }
 
   // The body of an actor, or nullptr (a prop without a model, or bodies off).
   const anim::Body* body(Id actor) const { return bodies_[actor].get(); }
@@ -160,10 +172,41 @@ class Stage final : public mind::Environment {
   double native_condition(Id index, Id actor, lang::ObjectRef it) override;
 
  private:
+  // The mind::Environment of the minds that a thread steps: it reads what the stage reads and
+  // puts every effect in the thread's StepLog, which the stage replays in actor order.
+  class Lane;
+
+  // The effects a mind has, wherever it steps: into `log` (on one of the pool's threads), or
+  // straight to the blackboard and the observers (nullptr: on the stage's thread). The
+  // mind::Environment overrides above are these with nullptr.
+  Value property(const StepLog* log, const PropertyKey& key, Id reader) const;
+  void write(StepLog* log, const Change& change);
+  void emit(StepLog* log, const mind::Event& event);
+  void select_action(StepLog* log, Id actor, Id action, std::optional<lang::ObjectRef> target);
+  void release_action(StepLog* log, Id actor, Id action);
+  void publish_script(StepLog* log, Id actor, Id group, Id script);
+  void finish_script(StepLog* log, Id actor, Id script);
+  void steer(StepLog* log, Id actor, lang::Steer how);
+  void take(StepLog* log, Id actor, Id prop);
+  void drop(StepLog* log, Id actor, Id prop);
+  bool speak(StepLog* log, Id actor, Symbol text, SourcePos where);
+  void divided_by_zero(StepLog* log, Id actor, SourcePos where);
+
+  // Step 2 of the cycle: every mind here, in cast order; on the pool, each run of actors that
+  // cannot cue on the threads, each that can on this one, in its place (docs/ARCHITECTURE.md,
+  // "Threads").
+  void step_minds();
+  void step_minds_together(Id from, Id to);
+  void step_bodies_in(StepLog* log, Id from, Id to);
+  // How to cut [from, to) into pieces for the pool: their count (0: step it on this thread)
+  // and size.
+  std::pair<std::size_t, Id> pieces(Id from, Id to);
+  // What a thread did, on this thread, as though done here: then `log` is cleared.
+  void replay(StepLog& log);
   void apply_directives();
   void apply_remote_changes();
   // The actor's steering as it now is: its properties for scripts, and the trace's event.
-  void report_steering(Id actor);
+  void report_steering(StepLog* log, Id actor);
   void step_bodies();
   // At a step's start: the utterances asked in the step before, in the order asked.
   void hear_speech();
@@ -179,8 +222,9 @@ class Stage final : public mind::Environment {
   std::vector<mind::Mind> minds_;                    // [actor]
   std::vector<std::unique_ptr<anim::Body>> bodies_;  // [actor]
   std::vector<lang::Vec3> locations_;                // [actor], published by the bodies
-  std::vector<bool> done_;         // [actor][action]: its latest instance ended (by its body)
-  std::vector<bool> script_done_;  // [actor][script]: its latest run finished
+  // Bytes, not bits: the threads write the entries of different actors at once.
+  std::vector<std::uint8_t> done_;         // [actor][action]: its latest instance ended (by its body)
+  std::vector<std::uint8_t> script_done_;  // [actor][script]: its latest run finished
   std::vector<bool> can_end_;      // [action]: it lasts, walks or turns
   std::vector<anim::SteeringEvent> steering_;  // [actor], as written this step
   std::vector<std::uint32_t> done_seen_;       // [actor]: its body's done_count, as seen
@@ -213,6 +257,12 @@ class Stage final : public mind::Environment {
   int cue_depth_ = 0;
   std::uint64_t cue_warned_step_ = ~std::uint64_t{0} - 1;  // the last step that dropped a cue
   std::set<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>> divided_by_zero_;  // warned
+  std::unique_ptr<ThreadPool> pool_;  // nullptr: one thread
+  Id grain_ = 64;
+  // The actors whose minds step on the stage's thread, in their place, whatever the pool: those
+  // whose scripts cue (a cue runs another mind at once). Sorted.
+  std::vector<Id> alone_;
+  std::vector<StepLog> logs_;  // one for each piece of a phase on the pool
 };
 
 // The seed of an actor's generator and noise: the stage seed and the actor's name, mixed.

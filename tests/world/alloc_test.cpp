@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <new>
 
+#include "crowd_scene.h"
 #include "lang/loader.h"
 #include "world/stage.h"
 
@@ -75,6 +76,30 @@ TEST(Stage, ASteadyStateStepWithASpeakerAllocatesNothing) {
   for (int i = 0; i < 60 * 30; ++i) stage.step();
   EXPECT_EQ(speaker.asked, 2);  // no say in these steps
   EXPECT_EQ(allocations.load() - before, 0) << "allocations in 30 s of steps";
+}
+
+// On threads too: the minds and bodies of a crowd stepped on a pool (docs/ARCHITECTURE.md,
+// "Threads"), each thread's log of what its piece did grown to its size in the warm-up, the
+// pool's tasks recycled. The crowd of BM_StageStep (bench/crowd_scene.h), 1,000 actors in
+// pieces of 16 or more; on one thread first, as a reference.
+TEST(Stage, ASteadyStateStepOnThreadsAllocatesNothing) {
+  SourceSet sources;
+  Diagnostics diagnostics;
+  auto scene = lang::load_scene_text(
+      {{"crowd.improv", bench::crowd_scene(1000, IMPROV_SOURCE_DIR)}}, sources, diagnostics);
+  ASSERT_TRUE(scene) << diagnostics.render(sources);
+  for (int threads : {1, 2, 8}) {
+    SCOPED_TRACE(std::to_string(threads) + " threads");
+    StageOptions options{60, 4, true};
+    options.threads = threads;
+    options.grain = 16;
+    Stage stage(*scene, options);
+    stage.start();
+    for (int i = 0; i < 60 * 30; ++i) stage.step();
+    long before = allocations.load();
+    for (int i = 0; i < 60 * 30; ++i) stage.step();
+    EXPECT_EQ(allocations.load() - before, 0) << "allocations in 30 s of steps";
+  }
 }
 
 }  // namespace

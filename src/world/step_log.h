@@ -1,0 +1,145 @@
+#pragma once
+// What a run of actors did in one phase of a step on one of the stage's threads, held in the
+// order done so that the stage can replay it, on its own thread and in actor order, as though
+// those actors had stepped one after another (docs/ARCHITECTURE.md, "Threads"): the events for
+// observers, the changes for the blackboard, the takes, drops and says, the divisions by zero.
+//
+// Events are copied whole: their spans and texts are valid only while they are emitted, so the
+// log keeps its own copies and hands replay events whose spans point into them. Every buffer
+// keeps its capacity when cleared, so a log in steady use allocates nothing.
+
+#include <cstdint>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "mind/environment.h"
+#include "world/arbiter.h"
+#include "world/blackboard.h"
+#include "world/speaker.h"
+
+namespace improv::world {
+
+class StepLog {
+ public:
+  // The entries, as replay() hands them back.
+  struct Emitted {
+    const mind::Event& event;  // its spans and texts valid until clear()
+  };
+  struct Written {
+    const Change& change;
+  };
+  struct Took {
+    TakeRequest request;
+  };
+  struct Dropped {
+    Id prop = kNoId;
+  };
+  struct Asked {
+    SpeechRequest& request;  // the stage's to move
+    SourcePos where;  // the say's
+  };
+  struct DividedByZero {
+    Id actor = kNoId;
+    SourcePos where;
+  };
+  // A cue: never from an actor whose step runs on a thread (those that can cue step on the
+  // stage's own), kept so that even a mistake there gives the same trace on every run.
+  struct Cued {
+    Id actor = kNoId;
+    lang::ObjectRef what, it;
+    Id by = kNoId;
+  };
+
+  void event(const mind::Event& event);
+  void change(const Change& change);
+  void take(TakeRequest request) { add(Kind::take, takes_, request); }
+  void drop(Id prop) { add(Kind::drop, drops_, prop); }
+  void ask(SpeechRequest request, SourcePos where);
+  void divided_by_zero(Id actor, SourcePos where) {
+    add(Kind::divided_by_zero, divisions_, DividedByZero{actor, where});
+  }
+  void cue(const Cued& cue) { add(Kind::cue, cues_, cue); }
+
+  // The latest value `actor` wrote for `key` in this log, or nullptr.
+  const Value* pending(const PropertyKey& key, Id actor) const;
+  // Whether `actor` asked to take `prop` in this log.
+  bool asked_to_take(Id actor, Id prop) const;
+  // Whether someone dropped `prop` in this log.
+  bool dropped(Id prop) const;
+  bool empty() const { return order_.empty(); }
+
+  // Calls f with every entry, in the order recorded: an Emitted, a Written, a Took, ...
+  template <typename F>
+  void replay(F&& f);
+  // Forgets every entry; keeps every buffer's capacity.
+  void clear();
+
+ private:
+  enum class Kind : std::uint8_t { event, change, take, drop, ask, divided_by_zero, cue };
+  struct Logged {
+    mind::Event event;
+    // Where the copies of its spans and texts begin: in refs_, numbers_ and text_.
+    std::uint32_t refs = 0, numbers = 0, text = 0;
+  };
+  template <typename T>
+  void add(Kind kind, std::vector<T>& to, T item) {
+    order_.push_back(kind);
+    to.push_back(std::move(item));
+  }
+  // The event with its spans and texts pointed at this log's copies.
+  const mind::Event& restored(Logged& logged);
+  std::uint32_t copy_text(std::string_view text);
+
+  std::vector<Kind> order_;  // every entry's kind, in order; each kind's items in its vector
+  std::vector<Logged> events_;
+  std::vector<Change> changes_;
+  std::vector<TakeRequest> takes_;
+  std::vector<Id> drops_;
+  struct Say {
+    SpeechRequest request;
+    SourcePos where;
+  };
+  std::vector<Say> says_;
+  std::size_t say_count_ = 0;  // says_ in use (the rest keep their strings' capacity)
+  std::vector<DividedByZero> divisions_;
+  std::vector<Cued> cues_;
+  std::vector<lang::ObjectRef> refs_;
+  std::vector<double> numbers_;
+  std::string text_;
+};
+
+template <typename F>
+void StepLog::replay(F&& f) {
+  std::size_t next[7] = {0, 0, 0, 0, 0, 0, 0};
+  for (Kind kind : order_) {
+    std::size_t& i = next[static_cast<std::size_t>(kind)];
+    switch (kind) {
+      case Kind::event:
+        f(Emitted{restored(events_[i++])});
+        break;
+      case Kind::change:
+        f(Written{changes_[i++]});
+        break;
+      case Kind::take:
+        f(Took{takes_[i++]});
+        break;
+      case Kind::drop:
+        f(Dropped{drops_[i++]});
+        break;
+      case Kind::ask: {
+        Say& say = says_[i++];
+        f(Asked{say.request, say.where});
+        break;
+      }
+      case Kind::divided_by_zero:
+        f(divisions_[i++]);
+        break;
+      case Kind::cue:
+        f(cues_[i++]);
+        break;
+    }
+  }
+}
+
+}  // namespace improv::world
