@@ -185,7 +185,7 @@ Stage::Stage(const lang::Scene& scene, StageOptions options)
       mind_here_(scene.actors.size(), 1),
       begun_(scene.actors.size() * scene.groups.size(), 0),
       dropped_(scene.actors.size(), 0),
-      grain_(std::max<Id>(options.grain, 1)) {
+      grain_(std::clamp<Id>(options.grain, 1, Id{1} << 20)) {
   for (Id a = 0; a < options.minds_here.size() && a < scene.actors.size(); ++a) {
     mind_here_[a] = options.minds_here[a] ? 1 : 0;
   }
@@ -204,6 +204,7 @@ Stage::Stage(const lang::Scene& scene, StageOptions options)
     pool_ = std::make_unique<ThreadPool>(options.threads);
     if (pool_->threads() == 1) pool_.reset();
   }
+  if (pool_) logs_.resize(static_cast<std::size_t>(pool_->threads()));
   alone_ = minds_alone(scene);
   minds_.reserve(scene.actors.size());
   std::map<std::pair<Id, std::vector<Id>>, const anim::Body*> likes;  // by model and groups
@@ -281,8 +282,15 @@ std::pair<std::size_t, Id> Stage::pieces(Id from, Id to) {
   const Id wanted = static_cast<Id>(pool_->threads()) * 8;
   const Id size = std::max(grain_, (actors + wanted - 1) / wanted);
   const std::size_t count = (actors + size - 1) / size;
-  if (logs_.size() < count) logs_.resize(count);
+  if (pieces_.size() < count) pieces_.resize(count);
   return {count, size};
+}
+
+StepLog& Stage::begin_piece(std::size_t piece, int thread) {
+  StepLog& log = logs_[static_cast<std::size_t>(thread)];
+  pieces_[piece].thread = thread;
+  pieces_[piece].from = log.mark();
+  return log;
 }
 
 void Stage::step_minds() {
@@ -310,19 +318,21 @@ void Stage::step_minds_together(Id from, Id to) {
     }
     return;
   }
-  pool_->for_each(count, [&, size = size](std::size_t piece) {
-    Lane lane(*this, logs_[piece]);
+  pool_->for_each(count, [&, size = size](std::size_t piece, int thread) {
+    StepLog& log = begin_piece(piece, thread);
+    Lane lane(*this, log);
     const Id first = from + static_cast<Id>(piece) * size;
     const Id last = std::min(to, first + size);
     for (Id a = first; a < last; ++a) {
       if (mind_here_[a]) minds_[a].step(lane);
     }
+    pieces_[piece].to = log.mark().entries;
   });
-  for (std::size_t piece = 0; piece < count; ++piece) replay(logs_[piece]);
+  replay(count);
 }
 
-void Stage::replay(StepLog& log) {
-  log.replay(Overloaded{
+void Stage::replay(std::size_t count) {
+  auto replay_entry = Overloaded{
       [&](const StepLog::Emitted& e) { emit(e.event); },
       [&](const StepLog::Written& w) { blackboard_.write(w.change); },
       [&](const StepLog::Took& t) { requests_.push_back(t.request); },
@@ -336,8 +346,13 @@ void Stage::replay(StepLog& log) {
       },
       [&](const StepLog::DividedByZero& d) { divided_by_zero(d.actor, d.where); },
       [&](const StepLog::Cued& c) { cue(c.actor, c.what, c.it, c.by); },
-  });
-  log.clear();
+  };
+  for (std::size_t piece = 0; piece < count; ++piece) {
+    const Piece& p = pieces_[piece];
+    logs_[static_cast<std::size_t>(p.thread)].replay(replay_entry, p.from, p.to);
+  }
+  StepLog::make_room(logs_);
+  for (StepLog& log : logs_) log.clear();
 }
 
 void Stage::take_over(Stage& old, const lang::Renaming& names) {
@@ -516,11 +531,13 @@ void Stage::step_bodies() {
   } else {
     // Bodies are independent: each thread steps its piece, and what they tell (a division by
     // zero, an action done) is told here, in cast order.
-    pool_->for_each(count, [&, size = size](std::size_t piece) {
+    pool_->for_each(count, [&, size = size](std::size_t piece, int thread) {
+      StepLog& log = begin_piece(piece, thread);
       const Id first = static_cast<Id>(piece) * size;
-      step_bodies_in(&logs_[piece], first, std::min(actors, first + size));
+      step_bodies_in(&log, first, std::min(actors, first + size));
+      pieces_[piece].to = log.mark().entries;
     });
-    for (std::size_t piece = 0; piece < count; ++piece) replay(logs_[piece]);
+    replay(count);
   }
   for (Observer* observer : observers_) observer->on_step(*this);
 }

@@ -201,8 +201,12 @@ class Stage final : public mind::Environment {
   // How to cut [from, to) into pieces for the pool: their count (0: step it on this thread)
   // and size.
   std::pair<std::size_t, Id> pieces(Id from, Id to);
-  // What a thread did, on this thread, as though done here: then `log` is cleared.
-  void replay(StepLog& log);
+  // Piece `piece` of a phase begins on thread `thread`: where its entries begin in the
+  // thread's log.
+  StepLog& begin_piece(std::size_t piece, int thread);
+  // What the threads did in the `count` pieces of a phase, here, in piece order, as though done
+  // here; then the logs are cleared.
+  void replay(std::size_t count);
   void apply_directives();
   void apply_remote_changes();
   // The actor's steering as it now is: its properties for scripts, and the trace's event.
@@ -262,7 +266,13 @@ class Stage final : public mind::Environment {
   // The actors whose minds step on the stage's thread, in their place, whatever the pool: those
   // whose scripts cue (a cue runs another mind at once). Sorted.
   std::vector<Id> alone_;
-  std::vector<StepLog> logs_;  // one for each piece of a phase on the pool
+  std::vector<StepLog> logs_;  // [thread of the pool]
+  struct Piece {
+    int thread = 0;         // the thread that stepped it
+    StepLog::Mark from;     // where its entries begin in the thread's log
+    std::uint32_t to = 0;   // and end (entries)
+  };
+  std::vector<Piece> pieces_;  // of the phase on the pool
 };
 
 // The seed of an actor's generator and noise: the stage seed and the actor's name, mixed.

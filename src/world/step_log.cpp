@@ -91,6 +91,54 @@ bool StepLog::dropped(Id prop) const {
   return false;
 }
 
+namespace {
+// Twice what is needed when it grows: a total a little above the last one does not grow it again.
+template <typename Buffer>
+void room(Buffer& buffer, std::size_t size) {
+  if (buffer.capacity() < size) buffer.reserve(2 * size);
+}
+}  // namespace
+
+void StepLog::make_room(std::span<StepLog> logs) {
+  std::size_t order = 0, events = 0, changes = 0, takes = 0, drops = 0, says = 0, divisions = 0,
+              cues = 0, refs = 0, numbers = 0, text = 0;
+  for (const StepLog& log : logs) {
+    order += log.order_.size();
+    events += log.events_.size();
+    changes += log.changes_.size();
+    takes += log.takes_.size();
+    drops += log.drops_.size();
+    says += log.say_count_;
+    divisions += log.divisions_.size();
+    cues += log.cues_.size();
+    refs += log.refs_.size();
+    numbers += log.numbers_.size();
+    text += log.text_.size();
+  }
+  for (StepLog& log : logs) {
+    room(log.order_, order);
+    room(log.events_, events);
+    room(log.changes_, changes);
+    room(log.takes_, takes);
+    room(log.drops_, drops);
+    room(log.says_, says);
+    room(log.divisions_, divisions);
+    room(log.cues_, cues);
+    room(log.refs_, refs);
+    room(log.numbers_, numbers);
+    room(log.text_, text);
+  }
+}
+
+StepLog::Mark StepLog::mark() const {
+  Mark m;
+  m.entries = static_cast<std::uint32_t>(order_.size());
+  const std::size_t sizes[7] = {events_.size(), changes_.size(), takes_.size(),   drops_.size(),
+                                say_count_,     divisions_.size(), cues_.size()};
+  for (int k = 0; k < 7; ++k) m.items[k] = static_cast<std::uint32_t>(sizes[k]);
+  return m;
+}
+
 void StepLog::clear() {
   order_.clear();
   events_.clear();

@@ -1,14 +1,19 @@
 #pragma once
-// What a run of actors did in one phase of a step on one of the stage's threads, held in the
-// order done so that the stage can replay it, on its own thread and in actor order, as though
-// those actors had stepped one after another (docs/ARCHITECTURE.md, "Threads"): the events for
-// observers, the changes for the blackboard, the takes, drops and says, the divisions by zero.
+// What one of the stage's threads did in one phase of a step, held in the order done so that the
+// stage can replay it, on its own thread and in cast order, as though those actors had stepped
+// one after another (docs/ARCHITECTURE.md, "Threads"): the events for observers, the changes for
+// the blackboard, the takes, drops and says, the divisions by zero. A thread steps several
+// pieces of the cast into its log, one after another; each piece's entries begin at a mark().
 //
 // Events are copied whole: their spans and texts are valid only while they are emitted, so the
 // log keeps its own copies and hands replay events whose spans point into them. Every buffer
-// keeps its capacity when cleared, so a log in steady use allocates nothing.
+// keeps its capacity when cleared, so a log in steady use allocates nothing. (One log a thread
+// rather than one a piece: a thread's share of a phase varies less from step to step than a
+// piece's, so its buffers reach their size sooner.)
 
+#include <algorithm>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <variant>
 #include <vector>
@@ -69,11 +74,22 @@ class StepLog {
   bool dropped(Id prop) const;
   bool empty() const { return order_.empty(); }
 
-  // Calls f with every entry, in the order recorded: an Emitted, a Written, a Took, ...
+  // Where the entries recorded from now on begin.
+  struct Mark {
+    std::uint32_t entries = 0;
+    std::uint32_t items[7] = {0, 0, 0, 0, 0, 0, 0};  // in each kind's buffer
+  };
+  Mark mark() const;
+  // Calls f with every entry from `from` on, up to `to` entries in all (the log's end by
+  // default), in the order recorded: an Emitted, a Written, a Took, ...
   template <typename F>
-  void replay(F&& f);
+  void replay(F&& f, const Mark& from = {}, std::uint32_t to = ~std::uint32_t{0});
   // Forgets every entry; keeps every buffer's capacity.
   void clear();
+  // Room in each of `logs` for what they hold together, before they are cleared: however the
+  // next phase's pieces fall to the threads, one log can take them all without growing, as long
+  // as the phase does no more than the biggest so far.
+  static void make_room(std::span<StepLog> logs);
 
  private:
   enum class Kind : std::uint8_t { event, change, take, drop, ask, divided_by_zero, cue };
@@ -110,10 +126,12 @@ class StepLog {
 };
 
 template <typename F>
-void StepLog::replay(F&& f) {
-  std::size_t next[7] = {0, 0, 0, 0, 0, 0, 0};
-  for (Kind kind : order_) {
-    std::size_t& i = next[static_cast<std::size_t>(kind)];
+void StepLog::replay(F&& f, const Mark& from, std::uint32_t to) {
+  Mark next = from;
+  const std::size_t end = std::min<std::size_t>(to, order_.size());
+  for (std::size_t entry = from.entries; entry < end; ++entry) {
+    const Kind kind = order_[entry];
+    std::uint32_t& i = next.items[static_cast<std::size_t>(kind)];
     switch (kind) {
       case Kind::event:
         f(Emitted{restored(events_[i++])});

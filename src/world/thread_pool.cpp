@@ -22,13 +22,14 @@ ThreadPool::ThreadPool(int threads)
 
 ThreadPool::~ThreadPool() = default;
 
-void ThreadPool::run(std::size_t count, void* job, void (*call)(void*, std::size_t)) {
+void ThreadPool::run(std::size_t count, void* job, void (*call)(void*, std::size_t, int)) {
   arena_->arena.execute([&] {
     // One task a piece: the stage cuts a phase into a few pieces a thread, of even work.
     tbb::parallel_for(
         tbb::blocked_range<std::size_t>(0, count, 1),
         [&](const tbb::blocked_range<std::size_t>& range) {
-          for (std::size_t i = range.begin(); i != range.end(); ++i) call(job, i);
+          const int thread = tbb::this_task_arena::current_thread_index();
+          for (std::size_t i = range.begin(); i != range.end(); ++i) call(job, i, thread);
         },
         tbb::simple_partitioner());
   });

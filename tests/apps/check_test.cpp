@@ -12,6 +12,8 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 
+#include "crowd_scene.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -155,6 +157,28 @@ TEST(Run, WritesTheTraceAndExitsZero) {
   EXPECT_EQ(r.exit_code, 0) << r.out;
   EXPECT_TRUE(r.out.starts_with("{\"t\":0,\"actor\":\"Izzy\",\"event\":\"script.start\""))
       << r.out.substr(0, 200);
+}
+
+// `--threads N` steps the minds and bodies on N threads, with the trace of one (BM_StageStep's
+// crowd of 300 actors: enough for the stage to hand out pieces).
+TEST(Run, TheTraceIsTheSameOnAnyNumberOfThreads) {
+  fs::path scene =
+      write("crowd-300.improv", improv::bench::crowd_scene(300, IMPROV_SOURCE_DIR));
+  Result one = run("run " + scene.string() + " --seconds 4 --seed 7 --threads 1");
+  ASSERT_EQ(one.exit_code, 0) << one.out.substr(0, 300);
+  EXPECT_GT(std::count(one.out.begin(), one.out.end(), '\n'), 1000);
+  for (const char* threads : {"2", "8", "0"}) {
+    Result many = run("run " + scene.string() + " --seconds 4 --seed 7 --threads " + threads);
+    EXPECT_EQ(many.exit_code, 0);
+    EXPECT_TRUE(many.out == one.out) << threads << " threads";
+  }
+  for (const char* bad : {"-1", "1.5", "257", "many"}) {
+    for (const char* command : {"run", "serve"}) {
+      Result r = run(std::string(command) + " " + scene.string() + " --threads " + bad);
+      EXPECT_NE(r.exit_code, 0) << command << " --threads " << bad;
+      EXPECT_NE(r.out.find("--threads: must be"), std::string::npos) << r.out;
+    }
+  }
 }
 
 TEST(Run, ABrokenSceneExitsOneWithTheDiagnostics) {
