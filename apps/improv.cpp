@@ -473,10 +473,11 @@ int main(int argc, char** argv) {
   };
   auto add_threads = [](CLI::App* command, int& threads) {
     command
-        ->add_option("--threads", threads,
-                     fmt::format("Threads that step the minds and bodies, 0 to {}; the trace is the "
-                                 "same for any number (default 0: one a core of the machine)",
-                                 kMaxThreads))
+        ->add_option(
+            "--threads", threads,
+            fmt::format("Threads that step the minds and bodies, 0 to {}; the trace is the "
+                        "same for any number (default 0: one a core of the machine)",
+                        kMaxThreads))
         ->check(whole_number<int>(kMaxThreads));
   };
   auto add_max_errors = [](CLI::App* command, int& max_errors) {

@@ -17,7 +17,9 @@
 
 namespace {
 
-std::string crowd_scene(int actors) { return improv::bench::crowd_scene(actors, IMPROV_SOURCE_DIR); }
+std::string crowd_scene(int actors) {
+  return improv::bench::crowd_scene(actors, IMPROV_SOURCE_DIR);
+}
 
 void BM_StageStep(benchmark::State& state) {
   int actors = static_cast<int>(state.range(0));

@@ -56,8 +56,8 @@ bool cues_or_natives(const lang::Scene& scene, std::uint32_t first, std::uint32_
       return true;
     }
     if (const auto* take = std::get_if<lang::Command::Take>(&what);
-        take && (depth > 8 || cues_or_natives(scene, take->otherwise_first, take->otherwise_count,
-                                              depth + 1))) {
+        take && (depth > 8 ||
+                 cues_or_natives(scene, take->otherwise_first, take->otherwise_count, depth + 1))) {
       return true;
     }
   }
@@ -125,15 +125,11 @@ class Stage::Lane final : public mind::Environment {
   void select_action(Id actor, Id action, std::optional<lang::ObjectRef> target) override {
     stage_.select_action(&log_, actor, action, target);
   }
-  void release_action(Id actor, Id action) override {
-    stage_.release_action(&log_, actor, action);
-  }
+  void release_action(Id actor, Id action) override { stage_.release_action(&log_, actor, action); }
   void publish_script(Id actor, Id group, Id script) override {
     stage_.publish_script(&log_, actor, group, script);
   }
-  void finish_script(Id actor, Id script) override {
-    stage_.finish_script(&log_, actor, script);
-  }
+  void finish_script(Id actor, Id script) override { stage_.finish_script(&log_, actor, script); }
   void cue(Id actor, lang::ObjectRef what, lang::ObjectRef it, Id by) override {
     log_.cue({actor, what, it, by});
   }
@@ -151,9 +147,7 @@ class Stage::Lane final : public mind::Environment {
     return stage_.speak(&log_, actor, text, where);
   }
   void emit(const mind::Event& event) override { log_.event(event); }
-  void divided_by_zero(Id actor, SourcePos where) override {
-    log_.divided_by_zero(actor, where);
-  }
+  void divided_by_zero(Id actor, SourcePos where) override { log_.divided_by_zero(actor, where); }
   // Never from here: a scene with natives steps its minds on the stage's thread.
   void native_command(Id index, Id actor, lang::ObjectRef it) override {
     stage_.native_command(index, actor, it);

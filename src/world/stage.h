@@ -227,9 +227,9 @@ class Stage final : public mind::Environment {
   std::vector<std::unique_ptr<anim::Body>> bodies_;  // [actor]
   std::vector<lang::Vec3> locations_;                // [actor], published by the bodies
   // Bytes, not bits: the threads write the entries of different actors at once.
-  std::vector<std::uint8_t> done_;         // [actor][action]: its latest instance ended (by its body)
-  std::vector<std::uint8_t> script_done_;  // [actor][script]: its latest run finished
-  std::vector<bool> can_end_;      // [action]: it lasts, walks or turns
+  std::vector<std::uint8_t> done_;  // [actor][action]: its latest instance ended (by its body)
+  std::vector<std::uint8_t> script_done_;      // [actor][script]: its latest run finished
+  std::vector<bool> can_end_;                  // [action]: it lasts, walks or turns
   std::vector<anim::SteeringEvent> steering_;  // [actor], as written this step
   std::vector<std::uint32_t> done_seen_;       // [actor]: its body's done_count, as seen
   Symbol steering_speed_, steering_turn_;      // the properties steer sets, if the scene names them
@@ -268,9 +268,9 @@ class Stage final : public mind::Environment {
   std::vector<Id> alone_;
   std::vector<StepLog> logs_;  // [thread of the pool]
   struct Piece {
-    int thread = 0;         // the thread that stepped it
-    StepLog::Mark from;     // where its entries begin in the thread's log
-    std::uint32_t to = 0;   // and end (entries)
+    int thread = 0;        // the thread that stepped it
+    StepLog::Mark from;    // where its entries begin in the thread's log
+    std::uint32_t to = 0;  // and end (entries)
   };
   std::vector<Piece> pieces_;  // of the phase on the pool
 };

@@ -133,7 +133,7 @@ void StepLog::make_room(std::span<StepLog> logs) {
 StepLog::Mark StepLog::mark() const {
   Mark m;
   m.entries = static_cast<std::uint32_t>(order_.size());
-  const std::size_t sizes[7] = {events_.size(), changes_.size(), takes_.size(),   drops_.size(),
+  const std::size_t sizes[7] = {events_.size(), changes_.size(),   takes_.size(), drops_.size(),
                                 say_count_,     divisions_.size(), cues_.size()};
   for (int k = 0; k < 7; ++k) m.items[k] = static_cast<std::uint32_t>(sizes[k]);
   return m;

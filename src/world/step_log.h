@@ -42,7 +42,7 @@ class StepLog {
   };
   struct Asked {
     SpeechRequest& request;  // the stage's to move
-    SourcePos where;  // the say's
+    SourcePos where;         // the say's
   };
   struct DividedByZero {
     Id actor = kNoId;

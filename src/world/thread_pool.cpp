@@ -1,22 +1,34 @@
 #include "world/thread_pool.h"
 
 #include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/global_control.h>
 #include <oneapi/tbb/info.h>
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/partitioner.h>
 #include <oneapi/tbb/task_arena.h>
 
+#include <optional>
+
 namespace improv::world {
 
 struct ThreadPool::Arena {
+  // More threads than cores were asked for: oneTBB's pool of workers, one fewer than the cores
+  // by default, may grow to them while this lives (else the arena would get no more than the
+  // cores, with a warning).
+  std::optional<tbb::global_control> limit;
   tbb::task_arena arena;
-  explicit Arena(int threads) : arena(threads) { arena.initialize(); }
+  explicit Arena(int threads) : arena(threads) {
+    if (threads > tbb::info::default_concurrency()) {
+      limit.emplace(tbb::global_control::max_allowed_parallelism,
+                    static_cast<std::size_t>(threads));
+    }
+    arena.initialize();
+  }
 };
 
 int ThreadPool::machine_threads() { return tbb::info::default_concurrency(); }
 
-ThreadPool::ThreadPool(int threads)
-    : threads_(threads > 0 ? threads : machine_threads()) {
+ThreadPool::ThreadPool(int threads) : threads_(threads > 0 ? threads : machine_threads()) {
   arena_ = std::make_unique<Arena>(threads_);
 }
 

@@ -162,8 +162,7 @@ TEST(Run, WritesTheTraceAndExitsZero) {
 // `--threads N` steps the minds and bodies on N threads, with the trace of one (BM_StageStep's
 // crowd of 300 actors: enough for the stage to hand out pieces).
 TEST(Run, TheTraceIsTheSameOnAnyNumberOfThreads) {
-  fs::path scene =
-      write("crowd-300.improv", improv::bench::crowd_scene(300, IMPROV_SOURCE_DIR));
+  fs::path scene = write("crowd-300.improv", improv::bench::crowd_scene(300, IMPROV_SOURCE_DIR));
   Result one = run("run " + scene.string() + " --seconds 4 --seed 7 --threads 1");
   ASSERT_EQ(one.exit_code, 0) << one.out.substr(0, 300);
   EXPECT_GT(std::count(one.out.begin(), one.out.end(), '\n'), 1000);

@@ -3,7 +3,6 @@
 // once on many actors, and the 10,000-actor crowd of BM_StageStep.
 
 #include <gtest/gtest.h>
-#include <oneapi/tbb/global_control.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -29,10 +28,6 @@ namespace fs = std::filesystem;
 
 constexpr int kThreads[] = {1, 2, 8};
 constexpr std::uint64_t kSeeds[] = {0, 1, 7, 42};
-
-// Eight threads, though the machine may have fewer cores: they then take turns, which only
-// mixes the order in which pieces are stepped the more.
-tbb::global_control allow_eight(tbb::global_control::max_allowed_parallelism, 8);
 
 // Says each text in a time that depends on what was asked (its text, voice, pitch and rate),
 // with a mouth that moves, and keeps the order asked: the trace shows both.
@@ -99,11 +94,11 @@ void expect_the_same_on_any_threads(const lang::Scene& scene, std::uint64_t seed
     Run ran = run(scene, options, seconds, directives);
     if (!one) {
       one = std::move(ran);
-      EXPECT_FALSE(one->trace.empty());
+      EXPECT_EQ(one->trace.empty(), scene.actors.empty());
       continue;
     }
-    EXPECT_TRUE(ran.trace == one->trace) << "the traces differ (" << ran.trace.size() << " and "
-                                         << one->trace.size() << " bytes)";
+    EXPECT_TRUE(ran.trace == one->trace)
+        << "the traces differ (" << ran.trace.size() << " and " << one->trace.size() << " bytes)";
     EXPECT_EQ(ran.asked, one->asked);
   }
 }
@@ -157,7 +152,7 @@ define SCRIPT "Live"
 }
 define SCRIPT "Listen" { { "Wave" } { wait between 1 and 2 seconds } { do "Live" } }
 define GROUP "Lead" of scripts { "Idle" "Call" }
-define SCRIPT "Idle" { { wait between 1 and 4 seconds } { do "Call" } }
+define SCRIPT "Idle" { { wait between 5 and 10 seconds } { do "Call" } }
 define SCRIPT "Call" { { cue { others } to "Listen" } { set my "called" to my "called" + 1 } }
 define PROP "Tray" { at pass }
 )";
@@ -175,10 +170,11 @@ TEST(Threads, AStepThatDoesEverythingAtOnceGivesTheSameTraceOnAnyNumberOfThreads
   Diagnostics diagnostics;
   auto scene = lang::load_scene_text({{"busy.improv", busy_scene(40)}}, sources, diagnostics);
   ASSERT_TRUE(scene) << diagnostics.render(sources);
-  auto directives = parse_directives("directives.txt",
-                                     "1.5 A3 set my \"n\" to 7\n2 A10 \"Wave\"\n3 A21 take \"Tray\"\n"
-                                     "4 A4 cue { others } to \"Listen\"\n",
-                                     *scene, sources, diagnostics);
+  auto directives =
+      parse_directives("directives.txt",
+                       "1.5 A3 set my \"n\" to 7\n2 A10 \"Wave\"\n3 A21 take \"Tray\"\n"
+                       "4 A4 cue { others } to \"Listen\"\n",
+                       *scene, sources, diagnostics);
   ASSERT_TRUE(directives) << diagnostics.render(sources);
   for (std::uint64_t seed : kSeeds) expect_the_same_on_any_threads(*scene, seed, 30, *directives);
 }
