@@ -49,6 +49,7 @@ BENCHMARK(BM_StageStep)
     ->Args({10000, 2})
     ->Args({100000, 1})
     ->Args({100000, 2})
+    ->UseRealTime()  // the pool's threads work too: the wall clock, not this thread's CPU time
     ->Unit(benchmark::kMillisecond);
 
 // A live reload of the same crowd (docs/ARCHITECTURE.md, "Live reload"): what a new stage's
