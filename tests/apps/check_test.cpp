@@ -171,6 +171,15 @@ TEST(Run, TheTraceIsTheSameOnAnyNumberOfThreads) {
     EXPECT_EQ(many.exit_code, 0);
     EXPECT_TRUE(many.out == one.out) << threads << " threads";
   }
+  // `improv serve` too: with nobody directing, its trace is run's.
+  const fs::path served = fs::temp_directory_path() / "improv-check-test" / "served-300.jsonl";
+  Result serve = run("serve " + scene.string() + " --no-page --seconds 4 --seed 7 --threads 2 " +
+                         "--trace " + served.string(),
+                     " >/dev/null");
+  EXPECT_EQ(serve.exit_code, 0) << serve.out;
+  std::ifstream in(served);
+  const std::string trace{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  EXPECT_TRUE(trace == one.out) << "serve --threads 2 wrote another trace";
   for (const char* bad : {"-1", "1.5", "257", "many"}) {
     for (const char* command : {"run", "serve"}) {
       Result r = run(std::string(command) + " " + scene.string() + " --threads " + bad);
