@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -83,7 +84,13 @@ class StepLog {
   // Calls f with every entry from `from` on, up to `to` entries in all (the log's end by
   // default), in the order recorded: an Emitted, a Written, a Took, ...
   template <typename F>
-  void replay(F&& f, const Mark& from = {}, std::uint32_t to = ~std::uint32_t{0});
+  void replay(F&& f, const Mark& from, std::uint32_t to);
+  // Every entry (no default arguments above: clang cannot take a nested struct's default
+  // member initializers there).
+  template <typename F>
+  void replay(F&& f) {
+    replay(std::forward<F>(f), Mark{}, ~std::uint32_t{0});
+  }
   // Forgets every entry; keeps every buffer's capacity.
   void clear();
   // Room in each of `logs` for what they hold together, before they are cleared: however the
