@@ -48,10 +48,9 @@ Claims::Claims(world::LiveStage& live, KeyValue& bucket, std::string node, std::
       lease_queue_(1024) {
   const lang::Scene& scene = live.scene();
   wanted_.resize(scene.actors.size(), false);
-  actor_ids_ = actor_ids(scene);
-  for (const lang::Actor& actor : scene.actors) {
-    claim_keys_.push_back(std::string(kClaimPrefix) + encode_name(scene.names.text(actor.name)));
-  }
+  std::vector<std::string> names;
+  for (const lang::Actor& actor : scene.actors) names.push_back(scene.names.text(actor.name));
+  name_cast(std::move(names));
   claims_.resize(scene.actors.size());
   held_.assign(scene.actors.size(), false);
   elsewhere_.assign(scene.actors.size(), 0);
@@ -251,18 +250,24 @@ void Claims::reloaded(const lang::Renaming& names) {
   wake_.notify_all();
 }
 
+void Claims::name_cast(std::vector<std::string> names) {
+  claim_keys_.clear();
+  actor_ids_.clear();
+  for (lang::Id a = 0; a < names.size(); ++a) {
+    claim_keys_.push_back(std::string(kClaimPrefix) + encode_name(names[a]));
+    actor_ids_.emplace(names[a], a);
+  }
+  names_ = std::move(names);
+}
+
 void Claims::recast(Recast cast) {
   const std::size_t actors = cast.before.size();
   const bool every = std::find(wanted_.begin(), wanted_.end(), false) == wanted_.end();
   std::vector<Claim> claims(actors);
   std::vector<bool> held(actors, false), wanted(actors, every);
   std::vector<std::uint8_t> told(actors, 0);
-  std::vector<std::string> keys;
-  ActorIds ids;
   std::vector<bool> kept(claims_.size(), false);
   for (lang::Id a = 0; a < actors; ++a) {
-    keys.push_back(std::string(kClaimPrefix) + encode_name(cast.names[a]));
-    ids.emplace(cast.names[a], a);
     const lang::Id b = cast.before[a];
     if (b == lang::kNoId) {  // new: as the watch last saw its claim, if it had one
       if (auto seen = others_.find(cast.names[a]); seen != others_.end()) {
@@ -284,16 +289,13 @@ void Claims::recast(Recast cast) {
       (void)bucket_.erase(claim_keys_[b]);
       claims_[b] = {};
     }
-    for (const auto& [name, id] : actor_ids_) {
-      if (id == b) others_[name] = claims_[b];
-    }
+    others_[names_[b]] = claims_[b];
   }
   claims_ = std::move(claims);
   held_ = std::move(held);
   wanted_ = std::move(wanted);
   told_ = std::move(told);
-  claim_keys_ = std::move(keys);
-  actor_ids_ = std::move(ids);
+  name_cast(std::move(cast.names));
   posted_generation_ = cast.generation;
   // What was posted for the old cast and not yet run is dropped: post it again.
   for (lang::Id a = 0; a < actors; ++a) {

@@ -34,7 +34,6 @@
 #include <vector>
 
 #include "net/key_value.h"
-#include "net/stage_keys.h"
 #include "net/watch_queue.h"
 #include "net/watcher.h"
 #include "world/live_stage.h"
@@ -117,8 +116,10 @@ class Claims final : public world::LiveStage::Adapter {
   std::string node_;
   std::vector<bool> wanted_;
   Timing timing_;
-  ActorIds actor_ids_;                   // the claims thread's lookup of claim keys
-  std::vector<std::string> claim_keys_;  // [actor]
+  // The claims thread's cast: [actor] its name and its claim key; by name, its id.
+  void name_cast(std::vector<std::string> names);
+  std::vector<std::string> names_, claim_keys_;
+  std::unordered_map<std::string, lang::Id> actor_ids_;
   std::string node_key_;
 
   // The claims thread's.

@@ -90,7 +90,6 @@ Result<PublishedScene> PublishedScene::of(const SourceSet& sources,
   };
   PublishedScene out;
   out.scene = scene_digest(sources);
-  std::size_t bytes = 0;
   for (std::uint32_t i = 0; i < sources.size(); ++i) {
     const SourceFile& file = sources.file(i);
     if (file.path() == lang::kPreludePath) continue;
@@ -101,15 +100,19 @@ Result<PublishedScene> PublishedScene::of(const SourceSet& sources,
                                "NATS reloads only the files in that folder",
                                file.path(), root.string())};
     }
-    bytes += file.text().size() + path->size();
     out.files.push_back({std::move(*path), std::string(file.text())});
   }
   for (const std::string& path : load) out.load.push_back(relative(path).value_or(path));
-  if (bytes > kMaxBytes || out.files.size() > kMaxFiles || out.to_json().size() > kMaxBytes) {
+  if (out.files.size() > kMaxFiles) {
     return Error{ErrorKind::invalid, 0,
-                 fmt::format("the scene's {} files take {} KiB, more than the {} KiB a stage on "
+                 fmt::format("the scene has {} files, more than the {} a stage on NATS carries",
+                             out.files.size(), kMaxFiles)};
+  }
+  if (const std::size_t bytes = out.to_json().size(); bytes > kMaxBytes) {
+    return Error{ErrorKind::invalid, 0,
+                 fmt::format("the scene's files take {} KiB, more than the {} KiB a stage on "
                              "NATS carries",
-                             out.files.size(), (bytes + 1023) / 1024, kMaxBytes / 1024)};
+                             (bytes + 1023) / 1024, kMaxBytes / 1024)};
   }
   return out;
 }

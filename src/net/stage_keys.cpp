@@ -2,7 +2,6 @@
 
 #include <charconv>
 #include <cmath>
-#include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <numbers>
 
@@ -181,14 +180,6 @@ std::optional<std::string> decode_name(std::string_view encoded) {
   return out;
 }
 
-ActorIds actor_ids(const lang::Scene& scene) {
-  ActorIds ids;
-  for (lang::Id a = 0; a < scene.actors.size(); ++a) {
-    ids.emplace(scene.names.text(scene.actors[a].name), a);
-  }
-  return ids;
-}
-
 StageKeys::StageKeys(lang::Scene& scene) : scene_(scene) {
   index(scene, scene.actors, actors_, actor_ids_);
   index(scene, scene.groups, groups_, group_ids_);
@@ -342,7 +333,9 @@ std::string StageKeys::speech_value(const world::SpeechChange& speech) const {
     // The float's shortest text (0.4, not 0.4000000059604645), which reads back as the same float.
     char text[32];
     const auto end = std::to_chars(text, text + sizeof text, shape.open).ptr;
-    mouth.push_back({shape.t, std::strtod(std::string(text, end).c_str(), nullptr)});
+    double open = 0;
+    std::from_chars(text, end, open);
+    mouth.push_back({shape.t, open});
   }
   return json{{"t", speech.start}, {"seconds", speech.seconds}, {"mouth", std::move(mouth)}}.dump();
 }

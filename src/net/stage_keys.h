@@ -43,12 +43,6 @@ std::string encode_name(std::string_view name);
 // outside the kept set, lowercase hex).
 std::optional<std::string> decode_name(std::string_view encoded);
 
-// [plain name]: the id of each of the scene's actors. For the threads that look actors up by
-// name (nats.c's, the claims', the holders'), which must not read the live stage's scene: a live
-// reload replaces it, keeping the cast (docs/NETWORK.md, the `scene` key).
-using ActorIds = std::unordered_map<std::string, lang::Id>;
-ActorIds actor_ids(const lang::Scene& scene);
-
 class StageKeys {
  public:
   // `scene` must outlive this; names interned later (a text a remote mind set) are added to it
