@@ -12,8 +12,9 @@ add_library(improv_base
 target_include_directories(improv_base PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(improv_base PUBLIC fmt::fmt)
 
-# Keyframed motion as runtime data (clips, curves), below the language and the body.
-add_library(improv_motion motion/clip.cpp)
+# Bodies and keyframed motion as runtime data (models, clips, curves), below the language and
+# the body.
+add_library(improv_motion motion/clip.cpp motion/model.cpp)
 target_link_libraries(improv_motion PUBLIC improv_base)
 
 add_library(improv_lang
@@ -65,8 +66,9 @@ add_library(improv_world
 target_link_libraries(improv_world PUBLIC improv_mind improv_anim Boost::headers PRIVATE TBB::tbb)
 target_include_directories(improv_world PUBLIC ${PROJECT_SOURCE_DIR}/include)
 
-# Importers: files from animation tools (BVH motion) to the motion layer's runtime data.
-add_library(improv_io io/bvh_reader.cpp io/motion_files.cpp)
+# Importers: files from animation tools (BVH motion, glTF models and animations, the latter
+# parsed by tinygltf) to the motion layer's runtime data.
+add_library(improv_io io/bvh_reader.cpp io/gltf_reader.cpp io/motion_files.cpp)
 target_link_libraries(improv_io PUBLIC improv_lang improv_motion improv_base)
 
 # The language server (improv lsp), with no I/O of its own: above the language only.

@@ -256,6 +256,7 @@ struct MotionImport {
   bool in_place = false;              // `in place`: the root's travel is held
   std::vector<OnlyPart> only;         // only ...: the parts it moves; empty: all
   std::vector<JointMapping> joints;   // joint "X" is PART
+  std::optional<Name> clip;           // clip "NAME": which of the file's animations (a glTF's)
 };
 
 struct ActionDecl {
@@ -376,6 +377,7 @@ struct DeformDecl {
 struct ModelDecl {
   SourcePos pos;
   Name name;
+  std::optional<Name> from;  // from "FILE": the parts are the skeleton of a glTF file
   std::vector<PartDecl> parts;
   std::vector<DeformDecl> deforms;
 };

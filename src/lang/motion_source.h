@@ -1,8 +1,9 @@
 #pragma once
-// Where the resolver gets the keyframed motion that `define ACTION "X" from "FILE"` names. The
-// language knows no file format: a program hands the resolver a MotionSource (io::MotionFiles
-// reads BVH files), and the resolver compiles what it returns into the action, as it compiles
-// part lines. A scene that imports motion resolved without one is an error at the `from`.
+// Where the resolver gets the files that `define ACTION "X" from "FILE"` and `define MODEL "X"
+// from "FILE"` name. The language knows no file format: a program hands the resolver a
+// MotionSource (io::MotionFiles reads BVH and glTF files), and the resolver compiles what it
+// returns into the action or the model, as it compiles part lines. A scene that imports
+// resolved without one is an error at the `from`.
 
 #include <functional>
 #include <memory>
@@ -10,18 +11,18 @@
 
 #include "base/diagnostics.h"
 #include "base/source.h"
-#include "motion/clip.h"
+#include "motion/imported.h"
 
 namespace improv::lang {
 
 class MotionSource {
  public:
   virtual ~MotionSource() = default;
-  // The clip of the file `path` names, as written in the file of `at` (a relative path is
+  // What the file `path` names holds, as written in the file of `at` (a relative path is
   // relative to that file's folder), or nullptr after reporting why not (at `at`, or in the
-  // motion file at its line). The same file named twice is read once.
-  virtual std::shared_ptr<const motion::Clip> clip(std::string_view path, SourcePos at,
-                                                   Diagnostics& diagnostics) = 0;
+  // file at its line). The same file named twice is read once, and returned as the same object.
+  virtual std::shared_ptr<const motion::Imported> read(std::string_view path, SourcePos at,
+                                                       Diagnostics& diagnostics) = 0;
 };
 
 // What reads the motion files for one load of a scene, made afresh over its sources: a program

@@ -456,6 +456,11 @@ class Parser {
       motion.in_place = true;
       return true;
     }
+    if (at_word("clip") && peek(1).kind == T::string) {
+      advance();
+      motion.clip = parse_name("the name of the file's animation");
+      return true;
+    }
     if (at_word("joint") && peek(1).kind == T::string) {
       advance();
       ast::JointMapping mapping;
@@ -720,9 +725,18 @@ class Parser {
     ast::ModelDecl decl;
     decl.pos = pos;
     decl.name = parse_name("the model's name");
+    if (accept(K::from)) {
+      if (!at(T::string)) fail_expected("the model file's name in quotes, such as \"robot.glb\"");
+      const Token& path = advance();
+      decl.from = ast::Name{string_value(path), path.pos, true};
+      if (!at(T::lbrace)) return decl;  // the file's skeleton, as it is
+    }
     expect(T::lbrace, "'{' to open the model");
     while (!accept(T::rbrace)) {
       if (at(T::end)) fail_expected("'}' to close the model");
+      if (decl.from && at(K::part)) {
+        fail(peek(), "a model from a file has the file's parts: only 'deform' lines may follow it");
+      }
       if (at(K::part)) {
         ast::PartDecl part;
         part.pos = advance().pos;

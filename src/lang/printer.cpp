@@ -560,14 +560,19 @@ class Printer {
       out += " from ";
       out += quoted(m.path);
       const bool bare = !m.first && !m.speed && !m.loops && !m.in_place && m.only.empty() &&
-                        m.joints.empty() && a.properties.empty() && a.tags.empty() && !a.tempo &&
-                        !a.transition && !a.lasts && !a.moves_to && !a.turns_toward &&
+                        m.joints.empty() && !m.clip && a.properties.empty() && a.tags.empty() &&
+                        !a.tempo && !a.transition && !a.lasts && !a.moves_to && !a.turns_toward &&
                         a.lines.empty();
       if (bare) {
         out += '\n';
         return;
       }
       out += "\n{\n";
+      if (m.clip) {
+        out += "  clip ";
+        name(*m.clip);
+        out += '\n';
+      }
       if (m.first && m.last) {
         out +=
             fmt::format("  from {} to {} seconds\n", number_text(*m.first), number_text(*m.last));
@@ -750,6 +755,14 @@ class Printer {
   void model(const ast::ModelDecl& m) {
     out += "define MODEL ";
     name(m.name);
+    if (m.from) {
+      out += " from ";
+      out += quoted(m.from->text);
+      if (m.deforms.empty()) {
+        out += '\n';
+        return;
+      }
+    }
     out += "\n{\n";
     for (const auto& p : m.parts) {
       out += "  part ";

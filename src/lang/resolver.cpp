@@ -260,11 +260,17 @@ class Resolver {
     Id id = find(models_, decl.name);
     Model& model = scene_.models[id];
     if (model.pos.line != decl.pos.line || model.pos.file != decl.pos.file) return;  // a duplicate
+    if (decl.from) {
+      import_model(model, decl);
+      return;
+    }
+    motion::Model& body = model.body;
     std::unordered_map<Symbol, Id> parts;
     for (const auto& part_decl : decl.parts) {
-      Part part;
-      part.name = intern(part_decl.name);
-      if (parts.count(part.name)) {
+      motion::Part part;
+      part.name = part_decl.name.text;
+      const Symbol name = intern(part_decl.name);
+      if (parts.count(name)) {
         d_.error(part_decl.name.pos,
                  fmt::format("part {} is defined twice in model {}", quoted(part_decl.name.text),
                              quoted(decl.name.text)));
@@ -274,7 +280,7 @@ class Resolver {
         auto parent = parts.find(intern(*part_decl.parent));
         if (parent == parts.end()) {
           std::vector<std::string_view> known;
-          for (const Part& p : model.parts) known.push_back(text(p.name));
+          for (const motion::Part& p : body.parts) known.push_back(p.name);
           std::string suggestion = closest_name(part_decl.parent->text, known);
           d_.error(
               part_decl.parent->pos,
@@ -286,7 +292,7 @@ class Resolver {
         } else {
           part.parent = parent->second;
         }
-      } else if (!model.parts.empty()) {
+      } else if (!body.parts.empty()) {
         d_.error(part_decl.pos,
                  fmt::format("part {} needs 'on' and its parent part: only the first "
                              "part of a model is its root",
@@ -309,15 +315,16 @@ class Resolver {
                    fmt::format("unknown shape {}: use box, sphere, cylinder or face",
                                quoted(part_decl.shape->text)));
         }
-        part.shape = scene_.names.intern(lower(part_decl.shape->text));
+        part.shape = lower(part_decl.shape->text);
       }
-      if (part_decl.color) part.color = intern(*part_decl.color);
-      parts.emplace(part.name, static_cast<Id>(model.parts.size()));
-      model.parts.push_back(part);
+      if (part_decl.color) part.color = part_decl.color->text;
+      parts.emplace(name, static_cast<Id>(body.parts.size()));
+      body.parts.push_back(std::move(part));
     }
     for (const auto& deform_decl : decl.deforms) {
-      Deform deform;
-      deform.name = intern(deform_decl.name);
+      motion::Deform deform;
+      deform.name = deform_decl.name.text;
+      intern(deform_decl.name);
       if (deform_decl.part) {
         auto part = parts.find(intern(*deform_decl.part));
         if (part == parts.end()) {
@@ -328,7 +335,42 @@ class Resolver {
           deform.part = part->second;
         }
       }
-      model.deforms.push_back(deform);
+      body.deforms.push_back(std::move(deform));
+    }
+  }
+
+  // `define MODEL "X" from "FILE"`: the file's skeleton as the model's parts, named as the file
+  // names its joints, with its mesh for the page; deformations written with it are the model's.
+  void import_model(Model& model, const ast::ModelDecl& decl) {
+    if (!motion_) {
+      d_.error(decl.from->pos, "this program does not import models");
+      return;
+    }
+    std::shared_ptr<const motion::Imported> file =
+        motion_->read(decl.from->text, decl.from->pos, d_);
+    if (!file) return;
+    if (!file->model) {
+      d_.error(decl.from->pos,
+               fmt::format("{} holds motion but no model: a model is read from a glTF file "
+                           "(.glb or .gltf)",
+                           decl.from->text));
+      return;
+    }
+    model.body = *file->model;
+    for (const motion::Part& part : model.body.parts) scene_.names.intern(part.name);
+    for (const auto& deform_decl : decl.deforms) {
+      motion::Deform deform;
+      deform.name = deform_decl.name.text;
+      intern(deform_decl.name);
+      if (deform_decl.part) {
+        deform.part = model.body.find_part(deform_decl.part->text);
+        if (deform.part == motion::kNoPart) {
+          d_.error(deform_decl.part->pos,
+                   fmt::format("model {} has no part {}", quoted(decl.name.text),
+                               quoted(deform_decl.part->text)));
+        }
+      }
+      model.body.deforms.push_back(std::move(deform));
     }
   }
 
@@ -491,7 +533,9 @@ class Resolver {
       d_.error(decl.pos, "this program does not import motion files");
       return;
     }
-    std::shared_ptr<const motion::Clip> clip = motion_->clip(decl.path, decl.pos, d_);
+    std::shared_ptr<const motion::Imported> file = motion_->read(decl.path, decl.pos, d_);
+    if (!file) return;
+    std::shared_ptr<const motion::Clip> clip = pick_clip(*file, decl);
     if (!clip) return;
     ImportedMotion m;
     m.clip = clip;
@@ -524,6 +568,9 @@ class Resolver {
       joint_of[mapping.part.text] = j;
     }
     for (const auto& [part, j] : joint_of) part_of[j] = part;
+    // A file with a model of its own (glTF): each joint also moves its model's part of the same
+    // name, so the file's animations play on the model it makes as they play in the file.
+    const bool own_parts = file->model != nullptr;
     // only ...: the parts named, or those of the sets named.
     auto selected = [&](std::string_view part) {
       if (decl.only.empty()) return true;
@@ -555,11 +602,16 @@ class Resolver {
     }
     std::vector<std::string_view> unmapped;
     for (std::uint32_t j = 0; j < joint_count; ++j) {
-      if (part_of[j].empty()) {
-        unmapped.push_back(clip->joints[j].name);
-      } else {
+      const std::string& own = clip->joints[j].name;
+      if (!part_of[j].empty()) {
         m.joints.push_back({j, scene_.names.intern(part_of[j]), selected(part_of[j])});
       }
+      if (own_parts && own != part_of[j]) {
+        // `only the arms` picks the joints whose usual names are arms' (mixamorig:LeftArm).
+        std::string_view usual = default_part(own);
+        m.joints.push_back({j, scene_.names.intern(own), selected(usual.empty() ? own : usual)});
+      }
+      if (part_of[j].empty() && !own_parts) unmapped.push_back(own);
     }
     if (!unmapped.empty()) {
       d_.warning(decl.pos,
@@ -588,6 +640,30 @@ class Resolver {
     m.in_place = decl.in_place;
     if (!m.loops && m.speed > 0) action.lasts = (m.last - m.first) / m.speed;  // then it is done
     action.motion = std::move(m);
+  }
+
+  // The clip an imported action plays: `clip "NAME"`, else the file's first.
+  std::shared_ptr<const motion::Clip> pick_clip(const motion::Imported& file,
+                                                const ast::MotionImport& decl) {
+    std::vector<std::string_view> names;
+    for (const auto& clip : file.clips) {
+      if (decl.clip && clip->name == decl.clip->text) return clip;
+      names.push_back(clip->name);
+    }
+    if (file.clips.empty()) {
+      d_.error(decl.pos, fmt::format("{} holds no animation: its model can be imported with "
+                                     "`define MODEL \"NAME\" from {}`",
+                                     decl.path, quoted(decl.path)));
+      return nullptr;
+    }
+    if (!decl.clip) return file.clips.front();
+    std::string suggestion = closest_name(decl.clip->text, names);
+    d_.error(decl.clip->pos,
+             fmt::format("{} has no animation {}{}", decl.path, quoted(decl.clip->text),
+                         suggestion.empty()
+                             ? fmt::format("; its animations are {}", fmt::join(names, ", "))
+                             : fmt::format("; did you mean {}?", quoted(suggestion))));
+    return nullptr;
   }
 
   void add_channel(Action& action, const ast::ActionLine& line, Symbol part, DofKind dof,
@@ -1552,9 +1628,9 @@ class Resolver {
       for (const auto& [part, pos] : action.motion->named_parts) {
         std::vector<std::string_view> known;
         bool found = false;
-        for (const Part& p : model.parts) {
-          found = found || p.name == part;
-          known.push_back(text(p.name));
+        for (const motion::Part& p : model.body.parts) {
+          found = found || p.name == text(part);
+          known.push_back(p.name);
         }
         if (found) continue;
         std::string suggestion = closest_name(text(part), known);
@@ -1573,14 +1649,14 @@ class Resolver {
       bool found = false;
       std::vector<std::string_view> known;
       if (deform) {
-        for (const Deform& d : model.deforms) {
-          found = found || d.name == channel.part;
-          known.push_back(text(d.name));
+        for (const motion::Deform& d : model.body.deforms) {
+          found = found || d.name == text(channel.part);
+          known.push_back(d.name);
         }
       } else {
-        for (const Part& p : model.parts) {
-          found = found || p.name == channel.part;
-          known.push_back(text(p.name));
+        for (const motion::Part& p : model.body.parts) {
+          found = found || p.name == text(channel.part);
+          known.push_back(p.name);
         }
       }
       if (found) continue;

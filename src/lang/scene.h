@@ -17,16 +17,15 @@
 #include "lang/natives.h"
 #include "lang/opcodes.h"
 #include "motion/clip.h"
+#include "motion/model.h"
 
 namespace improv::lang {
 
 using Id = std::uint32_t;
 inline constexpr Id kNoId = 0xffffffffu;
 
-struct Vec3 {
-  double x = 0, y = 0, z = 0;
-  friend bool operator==(const Vec3&, const Vec3&) = default;
-};
+// Positions and sizes in metres, y up (the motion layer's).
+using Vec3 = motion::Vec3;
 
 enum class ObjectKind : std::uint8_t {
   none,
@@ -470,28 +469,15 @@ struct SubsetDef {
   Id condition = kNoId;
 };
 
-struct Part {
-  Symbol name;
-  Id parent = kNoId;         // index into Model::parts; kNoId for the root
-  Vec3 at;                   // joint position in the parent's frame, metres
-  Vec3 size{0.1, 0.1, 0.1};  // extents of its shape, metres
-  Vec3 center;               // the shape's centre relative to the joint, metres
-  bool flip_pitch = false;   // a positive pitch turns this part the other way (arms: forward)
-  Symbol shape;
-  Symbol color;
-};
-
-struct Deform {
-  Symbol name;
-  Id part = kNoId;
-};
-
+// A model (`define MODEL`, the prelude's humanoid, or one read from a file): its name and its
+// body, the runtime data (motion/model.h) that the resolver and the importers both make.
 struct Model {
   Symbol name;
   SourcePos pos;
   bool builtin = false;  // from the prelude, such as "humanoid"
-  std::vector<Part> parts;
-  std::vector<Deform> deforms;
+  // Every part's and deformation's name is interned in the scene's Names (the actions' lines
+  // name them by Symbol).
+  motion::Model body;
 };
 
 struct Actor {

@@ -21,6 +21,7 @@ inline constexpr std::uint32_t kNoJoint = 0xffffffffu;
 
 struct Vec3 {
   double x = 0, y = 0, z = 0;
+  friend bool operator==(const Vec3&, const Vec3&) = default;
 };
 
 // A unit quaternion w + xi + yj + zk; the identity by default.
@@ -43,6 +44,7 @@ struct Joint {
 };
 
 struct Clip {
+  std::string name;           // the animation's name in its file (glTF's); "" when it has none
   std::vector<Joint> joints;  // parents before their children; joint 0 is the root
   std::uint32_t frame_count = 0;
   double frame_time = 1.0 / 30;  // seconds between frames, > 0

@@ -79,25 +79,27 @@ void Transform::write_matrix(float* out) const {
 Skeleton::Skeleton(const lang::Scene& scene, const lang::Model& model) {
   static constexpr const char* kSuffixes[kDofsPerPart] = {".pitch", ".roll", ".yaw",
                                                           ".x",     ".y",    ".z"};
-  const std::size_t n = model.parts.size();
+  const std::vector<motion::Part>& model_parts = model.body.parts;
+  const std::size_t n = model_parts.size();
   parents_.resize(n);
   pitch_signs_.resize(n);
   child_counts_.assign(n, 0);
   offsets_.resize(n);
   part_names_.resize(n);
   for (std::size_t p = 0; p < n; ++p) {
-    const lang::Part& part = model.parts[p];
-    // The resolver only lets a part hang on an earlier one; forward kinematics relies on it.
-    assert(part.parent == lang::kNoId || part.parent < p);
-    parents_[p] = part.parent == lang::kNoId ? kNoIndex : part.parent;
+    const motion::Part& part = model_parts[p];
+    // The resolver and the importers only let a part hang on an earlier one; forward
+    // kinematics relies on it.
+    assert(part.parent == motion::kNoPart || part.parent < p);
+    parents_[p] = part.parent == motion::kNoPart ? kNoIndex : part.parent;
     pitch_signs_[p] = part.flip_pitch ? -1.0f : 1.0f;
     if (parents_[p] != kNoIndex) ++child_counts_[parents_[p]];
     offsets_[p] = {static_cast<float>(part.at.x), static_cast<float>(part.at.y),
                    static_cast<float>(part.at.z)};
     rest_positions_.push_back(parents_[p] == kNoIndex ? offsets_[p]
                                                       : rest_positions_[parents_[p]] + offsets_[p]);
-    part_names_[p] = part.name;
-    for (const char* suffix : kSuffixes) dof_names_.push_back(scene.names.text(part.name) + suffix);
+    part_names_[p] = scene.names.find(part.name);  // interned by the resolver
+    for (const char* suffix : kSuffixes) dof_names_.push_back(part.name + suffix);
   }
   subtree_ends_.assign(n, static_cast<std::uint32_t>(n));
   auto descends = [&](std::size_t q, std::size_t p) {
@@ -113,9 +115,9 @@ Skeleton::Skeleton(const lang::Scene& scene, const lang::Model& model) {
     for (std::size_t q = end; q < n && contiguous; ++q) contiguous = !descends(q, p);
     if (contiguous) subtree_ends_[p] = static_cast<std::uint32_t>(end);
   }
-  for (const lang::Deform& deform : model.deforms) {
-    deform_names_.push_back(deform.name);
-    dof_names_.push_back(scene.names.text(deform.name));
+  for (const motion::Deform& deform : model.body.deforms) {
+    deform_names_.push_back(scene.names.find(deform.name));
+    dof_names_.push_back(deform.name);
   }
 }
 

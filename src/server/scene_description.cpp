@@ -3,8 +3,8 @@
 namespace improv::server {
 namespace {
 
-std::string color_of(const lang::Scene& scene, Symbol color) {
-  return color.valid() ? scene.names.text(color) : "#b0b0b0";
+std::string color_of(const motion::Part& part) {
+  return part.color.empty() ? "#b0b0b0" : part.color;
 }
 
 }  // namespace
@@ -17,13 +17,13 @@ nlohmann::json describe_scene(const world::Stage& stage) {
     const lang::Actor& actor = scene.actors[a];
     json parts = json::array();
     if (actor.model != lang::kNoId) {
-      for (const lang::Part& p : scene.models[actor.model].parts) {
-        parts.push_back({{"name", scene.names.text(p.name)},
-                         {"parent", p.parent == lang::kNoId ? -1 : static_cast<int>(p.parent)},
+      for (const motion::Part& p : scene.models[actor.model].body.parts) {
+        parts.push_back({{"name", p.name},
+                         {"parent", p.parent == motion::kNoPart ? -1 : static_cast<int>(p.parent)},
                          {"size", {p.size.x, p.size.y, p.size.z}},
                          {"center", {p.center.x, p.center.y, p.center.z}},
-                         {"shape", p.shape.valid() ? scene.names.text(p.shape) : "box"},
-                         {"color", color_of(scene, p.color)}});
+                         {"shape", p.shape.empty() ? "box" : p.shape},
+                         {"color", color_of(p)}});
       }
     }
     json groups = json::array();

@@ -27,9 +27,9 @@ void expect_sound(const lang::Scene& scene, const Body& body, const lang::Model&
     ASSERT_LE(body.weight(a), 1.0f);
   }
   auto m = body.part_matrices();
-  for (std::size_t p = 1; p < model.parts.size(); ++p) {
-    std::size_t q = model.parts[p].parent;
-    const lang::Vec3& at = model.parts[p].at;
+  for (std::size_t p = 1; p < model.body.parts.size(); ++p) {
+    std::size_t q = model.body.parts[p].parent;
+    const lang::Vec3& at = model.body.parts[p].at;
     double bone = std::hypot(m[16 * p + 12] - m[16 * q + 12], m[16 * p + 13] - m[16 * q + 13],
                              m[16 * p + 14] - m[16 * q + 14]);
     ASSERT_NEAR(bone, std::hypot(at.x, at.y, at.z), 1e-4) << "part " << p;

@@ -88,9 +88,9 @@ TEST(Resolver, TheHumanoidHasThePapersParts) {
   const Scene& scene = ok(*l);
   const Model& humanoid = scene.models.at(scene.actors.at(0).model);
   EXPECT_EQ(scene.names.text(humanoid.name), "humanoid");
-  EXPECT_EQ(humanoid.parts.size(), 16u);
-  EXPECT_EQ(scene.names.text(humanoid.parts[0].name), "PELVIS");
-  EXPECT_EQ(humanoid.parts[0].parent, kNoId);
+  EXPECT_EQ(humanoid.body.parts.size(), 16u);
+  EXPECT_EQ(humanoid.body.parts[0].name, "PELVIS");
+  EXPECT_EQ(humanoid.body.parts[0].parent, motion::kNoPart);
 }
 
 TEST(Resolver, ARuleThatIsNeverDefinedIsAnError) {

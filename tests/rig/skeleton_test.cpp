@@ -43,15 +43,16 @@ TEST(Skeleton, FindsEveryPartsDofsByTheOneLayout) {
   for (std::size_t p = 0; p < skeleton.part_count(); ++p) {
     for (std::uint32_t axis = 0; axis < kDofsPerPart; ++axis) {
       const std::uint32_t dof = part_dof(p, axis);
-      EXPECT_EQ(skeleton.find_dof(model.parts[p].name, static_cast<lang::DofKind>(axis)), dof);
+      EXPECT_EQ(skeleton.find_dof(scene->names.find(model.body.parts[p].name),
+                                  static_cast<lang::DofKind>(axis)),
+                dof);
       EXPECT_EQ(part_of_dof(dof), p);
       EXPECT_EQ(axis_of_dof(dof), axis);
       EXPECT_TRUE(skeleton.is_part_dof(dof));
       EXPECT_EQ(skeleton.is_position_dof(dof), axis >= kFirstPositionAxis);
     }
-    EXPECT_EQ(skeleton.dof_name(rotation_dof(p)),
-              scene->names.text(model.parts[p].name) + ".pitch");
-    EXPECT_EQ(skeleton.dof_name(position_dof(p)), scene->names.text(model.parts[p].name) + ".x");
+    EXPECT_EQ(skeleton.dof_name(rotation_dof(p)), model.body.parts[p].name + ".pitch");
+    EXPECT_EQ(skeleton.dof_name(position_dof(p)), model.body.parts[p].name + ".x");
   }
   EXPECT_EQ(first_deform_dof(skeleton.part_count()), 96u);
   EXPECT_FALSE(skeleton.is_part_dof(96));
