@@ -107,22 +107,42 @@ ActionLibrary::ActionLibrary(const lang::Scene& scene, lang::Id actor, const Act
         }
         lines.push_back(c);
       }
-      // An imported action's curves come first, each followed by the lines on its DOF, which
+      // An imported action's curves come first, in DOF order (a part's three angles of its
+      // rotation, then the root's positions), each followed by the lines on its DOF, which
       // add to it; then the lines on DOFs the file does not move.
       std::vector<CompiledChannel> ordered;
+      auto add_imported = [&](CompiledChannel c) {
+        ordered.push_back(c);
+        for (CompiledChannel& line : lines) {
+          if (line.dof != c.dof) continue;
+          line.adds = true;
+          ordered.push_back(line);
+        }
+      };
       if (action.motion) {
-        for (rig::DofCurve& dof_curve : rig::retarget(*skeleton, *action.motion)) {
-          CompiledChannel c;
-          c.dof = dof_curve.dof;
-          c.span = 1;
-          c.source = CompiledChannel::Source::curve;
-          c.curve = static_cast<std::uint32_t>(curves.size());
-          curves.push_back(std::move(dof_curve.curve));
-          ordered.push_back(c);
-          for (CompiledChannel& line : lines) {
-            if (line.dof != c.dof) continue;
-            line.adds = true;
-            ordered.push_back(line);
+        rig::RetargetedMotion imported = rig::retarget(*skeleton, *action.motion);
+        std::size_t next_position = 0;
+        for (rig::PartRotation& part : imported.rotations) {
+          for (std::uint8_t axis = 0; axis < rig::kFirstPositionAxis; ++axis) {
+            CompiledChannel c;
+            c.dof = rig::rotation_dof(part.part) + axis;
+            c.span = 1;
+            c.source = CompiledChannel::Source::rotation;
+            c.axis = axis;
+            c.curve = static_cast<std::uint32_t>(rotations.size());
+            add_imported(c);
+          }
+          rotations.push_back(std::move(part.curve));
+          for (; next_position < imported.positions.size() &&
+                 rig::part_of_dof(imported.positions[next_position].dof) == part.part;
+               ++next_position) {
+            CompiledChannel c;
+            c.dof = imported.positions[next_position].dof;
+            c.span = 1;
+            c.source = CompiledChannel::Source::curve;
+            c.curve = static_cast<std::uint32_t>(curves.size());
+            curves.push_back(std::move(imported.positions[next_position].curve));
+            add_imported(c);
           }
         }
       }

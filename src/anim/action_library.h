@@ -17,6 +17,7 @@
 #include "lang/scene.h"
 #include "motion/curve.h"
 #include "rig/ik.h"
+#include "rig/rotation_curve.h"
 #include "rig/skeleton.h"
 
 namespace improv::anim {
@@ -25,17 +26,21 @@ namespace improv::anim {
 inline constexpr std::uint32_t kNone = 0xffffffffu;
 
 // One channel, resolved: value = low + span · interpolant, or for Source::curve the value of an
-// imported curve at the action's clock (low 0, span 1).
+// imported curve at the action's clock, for Source::rotation one angle of an imported part's
+// slerped rotation (low 0, span 1).
 struct CompiledChannel {
-  enum class Source : std::uint8_t { constant, noise, program, curve };
+  enum class Source : std::uint8_t { constant, noise, program, curve, rotation };
   std::uint32_t dof = kNone;  // index into the skeleton's DOFs
   float low = 0, span = 0;
   Source source = Source::constant;
   // The channel adds to the one before it (same DOF) rather than standing alone: a procedural
   // line layered over an imported curve (noise on the head of a motion-captured walk).
   bool adds = false;
-  std::uint8_t octave = 0;                 // N<octave>, for Source::noise
-  std::uint32_t curve = 0;                 // index into ActionLibrary::curves, for Source::curve
+  std::uint8_t octave = 0;  // N<octave>, for Source::noise
+  std::uint8_t axis = 0;    // 0 pitch, 1 roll, 2 yaw, for Source::rotation
+  // Index into ActionLibrary::curves for Source::curve, into ActionLibrary::rotations for
+  // Source::rotation.
+  std::uint32_t curve = 0;
   float constant = 0;                      // the interpolant's value, for Source::constant
   const lang::Program* program = nullptr;  // for Source::program; points into the Scene
 };
@@ -105,6 +110,7 @@ struct ActionLibrary {
   std::vector<std::uint32_t> touched;         // DOFs, group by group
   std::vector<CompiledChannel> channels;      // action by action
   std::vector<motion::Curve> curves;          // imported actions' curves (rig/retarget.h)
+  std::vector<rig::RotationCurve> rotations;  // imported actions' part rotations (the same)
   std::vector<IkEntry> ik;                    // by part
   std::vector<ChainCover> chain_covers;       // by group, then by entry
   std::size_t noise_points = 0;               // at most this many noise values a step reads

@@ -3,10 +3,11 @@
 // (signal::interpolant_gather, each action's octaves at its clock with its instance's seed).
 // Then each showing action's channels — low + span · interpolant — are sampled by
 // sample_action as the composite pass (composite_pass.h) sums them (an imported action's curves
-// read at its clock, with the lines layered over them added): inline and handed over one
-// by one, so the values never go through a buffer between the two. Interpolants read the
-// actor's properties through `properties`. No allocation, no lookup by name.
+// and slerped part rotations read at its clock, with the lines layered over them added): inline and
+// handed over one by one, so the values never go through a buffer between the two. Interpolants
+// read the actor's properties through `properties`. No allocation, no lookup by name.
 
+#include <array>
 #include <bit>
 #include <cstdint>
 
@@ -38,12 +39,22 @@ inline void sample_action(const ActionLibrary& library, BodyState& state, std::u
   const CompiledChannel* const end =
       library.channels.data() + def.channel_first + def.channel_count;
   float carried = 0;  // the channels before this one that it adds to (CompiledChannel::adds)
+  // An imported part's three angles come from one slerp: sampled at its pitch channel, read by
+  // all three.
+  std::uint32_t turned = kNone;
+  std::array<float, 3> turned_angles{};
   for (const CompiledChannel* channel = end - def.channel_count; channel != end; ++channel) {
     float v = channel->constant;
     if (channel->source == CompiledChannel::Source::noise) {
       v = noise[channel->octave];
     } else if (channel->source == CompiledChannel::Source::curve) {
       v = library.curves[channel->curve].sample(action.local_time);
+    } else if (channel->source == CompiledChannel::Source::rotation) {
+      if (channel->curve != turned) {
+        turned = channel->curve;
+        turned_angles = library.rotations[turned].sample(action.local_time);
+      }
+      v = turned_angles[channel->axis];
     } else if (channel->source == CompiledChannel::Source::program) {
       const lang::Program& program = *channel->program;
       for (std::size_t k = 0; k < program.properties.size(); ++k) {

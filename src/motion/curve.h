@@ -10,29 +10,44 @@
 
 namespace improv::motion {
 
+// Where a time falls among a track's frames: between frame `first` and frame `second`, a
+// fraction `t` (0 ≤ t < 1) of the way. At a key time t is exactly 0 and `second` is `first`'s
+// neighbour, so a track reads its key there unchanged.
+struct FramePosition {
+  std::size_t first = 0, second = 0;
+  float t = 0;
+};
+
+// The frame position of `seconds` of an action's clock in a track of `frames` frames (> 0),
+// `frames_per_second` of them a second. Negative or non-finite times are the first frame. A
+// looping track treats its last frame as its first again, so a clip that ends where it began
+// loops without a hitch; its period is (frames - 1) / frames_per_second. One that does not
+// loop holds its last frame.
+inline FramePosition frame_position(std::size_t frames, double frames_per_second, bool loops,
+                                    double seconds) {
+  if (frames <= 1 || !(seconds > 0)) return {};
+  double f = seconds * frames_per_second;
+  if (!std::isfinite(f)) return {};
+  const double last = static_cast<double>(frames - 1);
+  if (f >= last) {
+    if (!loops) return {frames - 1, frames - 1, 0};
+    f = std::fmod(f, last);
+  }
+  const std::size_t i = static_cast<std::size_t>(f);
+  return {i, i + 1 < frames ? i + 1 : i, static_cast<float>(f - static_cast<double>(i))};
+}
+
 struct Curve {
   std::vector<float> values;      // one a frame, in the DOF's unit (degrees, metres)
   double frames_per_second = 30;  // frames of `values` a second of the action's clock, > 0
   bool loops = true;              // past the last frame: start over (else hold the last)
 
-  // The value at `seconds` of the action's clock (negative: the first frame). A looping curve
-  // treats its last frame as its first again, so a clip that ends where it began loops without
-  // a hitch; its period is (frames - 1) / frames_per_second.
+  // The value at `seconds` of the action's clock (frame_position).
   float sample(double seconds) const {
-    const std::size_t n = values.size();
-    if (n == 0) return 0;
-    if (n == 1 || !(seconds > 0)) return values[0];
-    double f = seconds * frames_per_second;
-    if (!std::isfinite(f)) return values[0];
-    const double last = static_cast<double>(n - 1);
-    if (f >= last) {
-      if (!loops) return values[n - 1];
-      f = std::fmod(f, last);
-    }
-    const std::size_t i = static_cast<std::size_t>(f);
-    const float t = static_cast<float>(f - static_cast<double>(i));
-    const float a = values[i], b = values[i + 1 < n ? i + 1 : i];
-    return a + (b - a) * t;
+    if (values.empty()) return 0;
+    const FramePosition at = frame_position(values.size(), frames_per_second, loops, seconds);
+    const float a = values[at.first], b = values[at.second];
+    return a + (b - a) * at.t;
   }
 };
 

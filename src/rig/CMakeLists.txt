@@ -3,5 +3,6 @@ add_library(improv_rig
   ik.cpp
   deformation.cpp
   retarget.cpp
+  rotation_curve.cpp
 )
 target_link_libraries(improv_rig PUBLIC improv_lang)

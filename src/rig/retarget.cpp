@@ -1,6 +1,7 @@
 #include "rig/retarget.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace improv::rig {
@@ -31,8 +32,8 @@ float unwrap(float angle, float previous) {
 
 }  // namespace
 
-std::vector<DofCurve> retarget(const Skeleton& skeleton, const lang::ImportedMotion& motion) {
-  std::vector<DofCurve> curves;
+RetargetedMotion retarget(const Skeleton& skeleton, const lang::ImportedMotion& motion) {
+  RetargetedMotion curves;
   if (!motion.clip || motion.clip->frame_count == 0 || motion.clip->joints.empty()) return curves;
   const motion::Clip& clip = *motion.clip;
   const std::size_t parts = skeleton.part_count(), joints = clip.joints.size();
@@ -122,23 +123,35 @@ std::vector<DofCurve> retarget(const Skeleton& skeleton, const lang::ImportedMot
   }
   const double scale = file_height > 0 && model_height > 0 ? model_height / file_height : 0.01;
 
-  // One curve a played rotation, three for the root's position (its x and z unless in place).
-  std::vector<std::size_t> curve_of(skeleton.dof_count(), ~std::size_t{0});
+  // One rotation curve a played part, and up to three curves for the root's position (its x
+  // and z unless in place).
+  const double frames_per_second = motion.speed / ft;
+  std::vector<std::size_t> rotation_of(parts, ~std::size_t{0});
+  std::array<std::size_t, 3> position_of;
+  position_of.fill(~std::size_t{0});
   for (std::size_t p = 0; p < parts; ++p) {
     if (!plays[p]) continue;
-    for (std::uint32_t axis = 0; axis < kDofsPerPart; ++axis) {
-      const bool position = axis >= kFirstPositionAxis;
-      if (position && (skeleton.parent(p) != kNoIndex || (motion.in_place && axis != 4))) continue;
-      curve_of[part_dof(p, axis)] = curves.size();
+    rotation_of[p] = curves.rotations.size();
+    PartRotation r;
+    r.part = static_cast<std::uint32_t>(p);
+    r.curve.keys.reserve(frames);
+    r.curve.frames_per_second = frames_per_second;
+    r.curve.loops = motion.loops;
+    r.curve.pitch_sign = skeleton.pitch_sign(p);
+    curves.rotations.push_back(std::move(r));
+    if (skeleton.parent(p) != kNoIndex) continue;
+    for (std::uint32_t axis = 0; axis < 3; ++axis) {
+      if (motion.in_place && axis != 1) continue;
+      position_of[axis] = curves.positions.size();
       DofCurve c;
-      c.dof = part_dof(p, axis);
+      c.dof = position_dof(p) + axis;
       c.curve.values.reserve(frames);
-      c.curve.frames_per_second = motion.speed / ft;
+      c.curve.frames_per_second = frames_per_second;
       c.curve.loops = motion.loops;
-      curves.push_back(std::move(c));
+      curves.positions.push_back(std::move(c));
     }
   }
-  if (curves.empty()) return curves;
+  if (curves.rotations.empty()) return curves;
 
   std::vector<motion::Quat> world(joints);
   std::vector<Mat3> model_world(parts);
@@ -159,19 +172,20 @@ std::vector<DofCurve> retarget(const Skeleton& skeleton, const lang::ImportedMot
           parent == kNoIndex ? model_world[p] : model_world[parent].transposed() * model_world[p];
       std::array<float, 3> angles = angles_from_rotation(local);
       angles[0] *= skeleton.pitch_sign(p);
-      for (std::uint32_t axis = 0; axis < kFirstPositionAxis; ++axis) {
-        motion::Curve& curve = curves[curve_of[part_dof(p, axis)]].curve;
-        const float a =
-            curve.values.empty() ? angles[axis] : unwrap(angles[axis], curve.values.back());
-        curve.values.push_back(a);
+      RotationCurve& curve = curves.rotations[rotation_of[p]].curve;
+      if (!curve.keys.empty()) {
+        for (std::uint32_t axis = 0; axis < 3; ++axis) {
+          angles[axis] = unwrap(angles[axis], curve.keys.back().angles[axis]);
+        }
       }
+      curve.add_key(local, angles);
       if (parent == kNoIndex) {
         const motion::Vec3 at = clip.root_positions[f], from = clip.root_positions[f0];
         const double travel[3] = {at.x - from.x, at.y - from.y, at.z - from.z};
         for (std::uint32_t axis = 0; axis < 3; ++axis) {
-          const std::size_t c = curve_of[position_dof(p) + axis];
+          const std::size_t c = position_of[axis];
           if (c != ~std::size_t{0})
-            curves[c].curve.values.push_back(static_cast<float>(travel[axis] * scale));
+            curves.positions[c].curve.values.push_back(static_cast<float>(travel[axis] * scale));
         }
       }
     }

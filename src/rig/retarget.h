@@ -13,7 +13,8 @@
 // is a 90° elbow bend of the actor, whatever the axis the file bent it about. Joints that move
 // no part still turn the joints below them (a Mixamo LeftShoulder turns LeftArm). The angles
 // are the model's Pitch·Roll·Yaw (skeleton.h), with its `flip pitch` sign, unwrapped from frame
-// to frame so that a turn through 180° does not jump. Both files and models have y up and face
+// to frame so that a turn through 180° does not jump; between frames the body slerps the part's
+// rotation (rotation_curve.h). Both files and models have y up and face
 // +z (BVH's convention).
 //
 // The root: its turn as above; its travel, from the first frame played, scaled from the file's
@@ -25,6 +26,7 @@
 
 #include "lang/scene.h"
 #include "motion/curve.h"
+#include "rig/rotation_curve.h"
 #include "rig/skeleton.h"
 
 namespace improv::rig {
@@ -34,8 +36,19 @@ struct DofCurve {
   motion::Curve curve;
 };
 
-// The curves, in DOF order, of the parts `motion` plays (JointPart::plays) that `skeleton`
-// has. Allocates; nothing when the clip has no frames.
-std::vector<DofCurve> retarget(const Skeleton& skeleton, const lang::ImportedMotion& motion);
+// A played part's rotation, keyed frame by frame.
+struct PartRotation {
+  std::uint32_t part = 0;  // into the skeleton's parts
+  RotationCurve curve;
+};
+
+struct RetargetedMotion {
+  std::vector<PartRotation> rotations;  // in part order
+  std::vector<DofCurve> positions;      // the root part's position DOFs, in DOF order
+};
+
+// The curves of the parts `motion` plays (JointPart::plays) that `skeleton` has. Allocates;
+// nothing when the clip has no frames.
+RetargetedMotion retarget(const Skeleton& skeleton, const lang::ImportedMotion& motion);
 
 }  // namespace improv::rig

@@ -4,6 +4,7 @@ add_executable(improv_anim_tests
   ../rig/skeleton_test.cpp
   ../rig/ik_test.cpp
   ../rig/deformation_test.cpp
+  ../rig/rotation_curve_test.cpp
   action_library_test.cpp
   ease_test.cpp
   compositor_test.cpp

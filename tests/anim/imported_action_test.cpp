@@ -6,8 +6,12 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 
 #include "io/motion_files.h"
 #include "test_scene.h"
@@ -166,6 +170,82 @@ define ACTOR "Otto" { }
   EXPECT_FALSE(body.done(scene->action("Bend")));
   body.step(1.5, {});
   EXPECT_TRUE(body.done(scene->action("Bend")));
+}
+
+// The part's rotation in the world (the top left 3x3 of its column-major matrix), row-major.
+std::array<double, 9> world_rotation(const Body& body, std::size_t part) {
+  std::span<const float> m = body.part_matrices();
+  std::array<double, 9> r;
+  for (int row = 0; row < 3; ++row) {
+    for (int column = 0; column < 3; ++column)
+      r[3 * row + column] = m[16 * part + 4 * column + row];
+  }
+  return r;
+}
+
+// The angle in degrees of the turn that takes rotation a to rotation b (of a⁻¹ · b).
+double degrees_between(const std::array<double, 9>& a, const std::array<double, 9>& b) {
+  double trace = 0;  // of aᵀ · b
+  for (int i = 0; i < 9; ++i) trace += a[i] * b[i];
+  return std::acos(std::clamp((trace - 1) / 2, -1.0, 1.0)) * 180 / std::numbers::pi;
+}
+
+TEST(ImportedAction, BetweenKeysAPartsRotationIsTheSlerpOfTheKeysRotations) {
+  // The forearm held at one turn, then at another that differs from it by a large turn about
+  // an oblique axis, half a second a frame (the values are the file's Z X Y order).
+  auto forearm = [](double z, double x, double y) {
+    return fmt::format("0 95 0 0 0 0  0 0 0  0 0 0  {} {} {}  0 0 0  0 0 0  0 0 0\n", z, x, y);
+  };
+  Folder folder("slerp");
+  folder.write("turn.bvh", t_pose_hierarchy() + "Frames: 4\nFrame Time: 0.5\n" +
+                               forearm(20, 10, -30) + forearm(20, 10, -30) + forearm(80, 70, -120) +
+                               forearm(80, 70, -120));
+  auto scene = load(folder, R"(
+define ACTION "Turn" from "turn.bvh" { once transition .01 seconds }
+define ACTOR "Otto" { }
+)");
+  ASSERT_TRUE(scene->scene) << scene->diagnostics.render(scene->sources);
+  const char* const angles[] = {"L_LO_ARM.pitch", "L_LO_ARM.roll", "L_LO_ARM.yaw"};
+  Body body = scene->body();
+  body.apply(select(scene->action("Turn"), 0));
+  // At the key times, the keys themselves.
+  body.step(0.5, {});
+  std::array<float, 3> first;
+  for (int i = 0; i < 3; ++i) first[i] = dof(body, angles[i]);
+  const std::array<double, 9> from = world_rotation(body, kLeftLowerArm);
+  body.step(1.0, {});
+  std::array<float, 3> second;
+  for (int i = 0; i < 3; ++i) second[i] = dof(body, angles[i]);
+  const std::array<double, 9> to = world_rotation(body, kLeftLowerArm);
+  Body again = scene->body();  // the same keys, reached on another body at other steps
+  again.apply(select(scene->action("Turn"), 0));
+  again.step(0.2, {});
+  again.step(0.5, {});
+  for (int i = 0; i < 3; ++i) EXPECT_FLOAT_EQ(dof(again, angles[i]), first[i]) << angles[i];
+  again.step(1.0, {});
+  for (int i = 0; i < 3; ++i) EXPECT_FLOAT_EQ(dof(again, angles[i]), second[i]) << angles[i];
+  const double turn = degrees_between(from, to);
+  EXPECT_GT(turn, 60);  // 81°
+
+  // Half-way, the slerp: on the great circle from one key to the other, half the turn from
+  // each (the parent does not move, so the world rotations turn as the part's own).
+  Body half = scene->body();
+  half.apply(select(scene->action("Turn"), 0));
+  half.step(0.75, {});
+  const std::array<double, 9> middle = world_rotation(half, kLeftLowerArm);
+  EXPECT_NEAR(degrees_between(from, middle), turn / 2, 0.01);
+  EXPECT_NEAR(degrees_between(middle, to), turn / 2, 0.01);
+  // The per-angle lerp, (first + second) / 2, would be off that circle by many degrees.
+  float off = 0;
+  for (int i = 0; i < 3; ++i) {
+    off = std::max(off, std::fabs(dof(half, angles[i]) - (first[i] + second[i]) / 2));
+  }
+  EXPECT_GT(off, 5) << "the slerp is only " << off << " degrees from the per-angle lerp";
+  // And the DOFs still pass from key to key continuously: a quarter of the way is between.
+  Body quarter = scene->body();
+  quarter.apply(select(scene->action("Turn"), 0));
+  quarter.step(0.625, {});
+  EXPECT_NEAR(degrees_between(from, world_rotation(quarter, kLeftLowerArm)), turn / 4, 0.01);
 }
 
 TEST(ImportedAction, ATimeRangeAndASpeedChooseWhatPlaysAndHowFast) {
