@@ -29,6 +29,7 @@ add_executable(improv_tests
   world/take_test.cpp
   world/threads_test.cpp
   world/trace_test.cpp
+  world/imported_travel_test.cpp
   world/speaker_test.cpp
   signal/interpolant_gather_test.cpp
   signal/interpolant_test.cpp

@@ -121,6 +121,11 @@ ActionLibrary::ActionLibrary(const lang::Scene& scene, lang::Id actor, const Act
       };
       if (action.motion) {
         rig::RetargetedMotion imported = rig::retarget(*skeleton, *action.motion);
+        // A walk that `moves to` a place goes where it says, not where the file went.
+        if (!imported.travel.empty() && !as.moves) {
+          as.travel = static_cast<std::uint32_t>(travels.size());
+          travels.push_back(std::move(imported.travel));
+        }
         std::size_t next_position = 0;
         for (rig::PartRotation& part : imported.rotations) {
           for (std::uint8_t axis = 0; axis < rig::kFirstPositionAxis; ++axis) {

@@ -16,6 +16,7 @@
 
 #include "lang/scene.h"
 #include "motion/curve.h"
+#include "motion/root_travel.h"
 #include "rig/ik.h"
 #include "rig/rotation_curve.h"
 #include "rig/skeleton.h"
@@ -56,7 +57,8 @@ struct LibraryAction {
   double lasts = -1;                                   // seconds; negative: until replaced
   double speed = 1.2;                                  // m/s, for `moves to`
   bool moves = false, turns = false;
-  std::uint16_t octaves = 0;  // bit k: some channel reads N<k>
+  std::uint32_t travel = kNone;  // into ActionLibrary::travels: its file's root travel
+  std::uint16_t octaves = 0;     // bit k: some channel reads N<k>
   bool ends() const { return lasts >= 0 || moves || turns; }
 };
 
@@ -111,6 +113,7 @@ struct ActionLibrary {
   std::vector<CompiledChannel> channels;      // action by action
   std::vector<motion::Curve> curves;          // imported actions' curves (rig/retarget.h)
   std::vector<rig::RotationCurve> rotations;  // imported actions' part rotations (the same)
+  std::vector<motion::RootTravel> travels;    // imported actions' root travel (the same)
   std::vector<IkEntry> ik;                    // by part
   std::vector<ChainCover> chain_covers;       // by group, then by entry
   std::size_t noise_points = 0;               // at most this many noise values a step reads

@@ -77,6 +77,17 @@ void Body::carry_over(const Body& old, const lang::Renaming& names, double t) {
   body.motion = before.motion;
   body.motion.traveller = slot_here(before.motion.traveller);
   body.motion.turner = slot_here(before.motion.turner);
+  body.motion.carrier = slot_here(before.motion.carrier);
+  if (before.motion.carrier != kNone) {  // its travel is the new library's, if it has one
+    const std::uint32_t travel =
+        body.motion.carrier == kNone ? kNone : library.actions[body.motion.carrier].travel;
+    if (travel == kNone) {
+      body.motion.carrier = before.motion.carrier;  // stopped where the old travel has it at t
+      body.motion.stop_carrying(t);
+    } else {
+      body.motion.carried.travel = &library.travels[travel];
+    }
+  }
   if (before.motion.traveller != kNone && body.motion.traveller == kNone)
     body.motion.stop_travelling(t);
   if (before.motion.turner != kNone && body.motion.turner == kNone) body.motion.stop_turning(t);

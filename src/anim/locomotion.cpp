@@ -55,6 +55,16 @@ lang::Vec3 Steered::position(double t) const {
   return {from.x + dx, from.y, from.z + dz};
 }
 
+lang::Vec3 Carried::position(double t) const {
+  const double elapsed = std::max(0.0, t - start);
+  const double eased = ramp > 0 ? ramp * ease_integral(elapsed / ramp) : elapsed;
+  const auto clock = [&](double when) { return rhythmic ? beats.phase(when) : when - clock_start; };
+  const motion::Vec3 a = travel->at(clock(start)), b = travel->at(clock(start + eased));
+  const double dx = b.x - a.x, dz = b.z - a.z;  // in the actor's frame: x its left, z ahead
+  return {from.x + cos_heading * dx + sin_heading * dz, from.y,
+          from.z - sin_heading * dx + cos_heading * dz};
+}
+
 Travel travel_to(double t, lang::Vec3 from, lang::Vec3 to, double speed, double ramp) {
   Travel travel;
   travel.start = t;

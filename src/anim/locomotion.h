@@ -11,7 +11,9 @@
 
 #include <numbers>
 
+#include "anim/tempo.h"
 #include "lang/scene.h"
+#include "motion/root_travel.h"
 
 namespace improv::anim {
 
@@ -55,6 +57,26 @@ struct Travel {
 };
 
 Travel travel_to(double t, lang::Vec3 from, lang::Vec3 to, double speed, double ramp);
+
+// An imported action's root travel (motion::RootTravel) carrying the actor across the stage
+// (docs/LANGUAGE.md §4.6): from where it stood when the action was selected, turned by the
+// heading it had then, the travel the file's root makes from that moment on, read at the
+// action's clock as its pose is (its seconds, or its group's beats for an action with a tempo),
+// laps of a loop adding up. Eased in over `ramp` seconds (the action's fade-in) as a walk's
+// speed is: the travel is read at an eased clock, which after the ramp runs ramp/2 seconds
+// behind the pose's (for a steady walk, a constant lag; the feet slide only while it fades in).
+struct Carried {
+  const motion::RootTravel* travel = nullptr;  // into the action library; never null once begun
+  double start = 0;                            // stage seconds: when it began to carry
+  double clock_start = 0;  // stage seconds at which the action's clock read 0 (without a tempo)
+  bool rhythmic = false;   // the action has a tempo: its clock is `beats`
+  TempoClock beats;        // its group's master clock when it was selected
+  double ramp = 0;
+  lang::Vec3 from;
+  double sin_heading = 0, cos_heading = 1;
+
+  lang::Vec3 position(double t) const;
+};
 
 // The user's steering (`steer`, docs/LANGUAGE.md): walking speeds and the turning rate.
 inline constexpr double kSteerForwardSpeed = 1.2;               // m/s

@@ -65,6 +65,10 @@ void Machine::lead(std::uint32_t g, std::uint32_t a, double t, bool has_target, 
   if (motion.traveller != kNone && library.actions[motion.traveller].group == g) {
     motion.stop_travelling(t);
   }
+  if (motion.carrier != kNone && library.actions[motion.carrier].group == g &&
+      motion.carrier != a) {
+    motion.stop_carrying(t);
+  }
   if (motion.turner != kNone && library.actions[motion.turner].group == g && motion.turner != a) {
     motion.stop_turning(t);
   }
@@ -96,6 +100,12 @@ void Machine::lead(std::uint32_t g, std::uint32_t a, double t, bool has_target, 
   group.leader = a;
   action.done = false;
   group.end_time = def.lasts >= 0 ? t + def.lasts : kNever;
+  // An imported action's root travel carries the actor from now (selected again while it
+  // carries, it goes on).
+  if (def.travel != kNone && motion.carrier != a) {
+    motion.carry(a, t, library.travels[def.travel], action.instance_start,
+                 def.tempo > 0 ? &group.clock : nullptr, seconds);
+  }
   if ((def.moves || def.turns) && has_target && motion.steered.moving()) motion.settle(t);
   if (def.moves) {
     if (has_target) {

@@ -123,11 +123,11 @@ RetargetedMotion retarget(const Skeleton& skeleton, const lang::ImportedMotion& 
   }
   const double scale = file_height > 0 && model_height > 0 ? model_height / file_height : 0.01;
 
-  // One rotation curve a played part, and up to three curves for the root's position (its x
-  // and z unless in place).
+  // One rotation curve a played part; for the root, its bob (y) and, unless in place, its
+  // travel (x, z).
   const double frames_per_second = motion.speed / ft;
   std::vector<std::size_t> rotation_of(parts, ~std::size_t{0});
-  std::array<std::size_t, 3> position_of;
+  std::array<std::size_t, 3> position_of;  // of the root's x, y, z; only y is a DOF's
   position_of.fill(~std::size_t{0});
   for (std::size_t p = 0; p < parts; ++p) {
     if (!plays[p]) continue;
@@ -140,15 +140,18 @@ RetargetedMotion retarget(const Skeleton& skeleton, const lang::ImportedMotion& 
     r.curve.pitch_sign = skeleton.pitch_sign(p);
     curves.rotations.push_back(std::move(r));
     if (skeleton.parent(p) != kNoIndex) continue;
-    for (std::uint32_t axis = 0; axis < 3; ++axis) {
-      if (motion.in_place && axis != 1) continue;
-      position_of[axis] = curves.positions.size();
-      DofCurve c;
-      c.dof = position_dof(p) + axis;
-      c.curve.values.reserve(frames);
-      c.curve.frames_per_second = frames_per_second;
-      c.curve.loops = motion.loops;
-      curves.positions.push_back(std::move(c));
+    position_of[1] = curves.positions.size();
+    DofCurve bob;
+    bob.dof = position_dof(p) + 1;
+    bob.curve.values.reserve(frames);
+    bob.curve.frames_per_second = frames_per_second;
+    bob.curve.loops = motion.loops;
+    curves.positions.push_back(std::move(bob));
+    if (motion.in_place) continue;
+    for (motion::Curve* c : {&curves.travel.x, &curves.travel.z}) {
+      c->values.reserve(frames);
+      c->frames_per_second = frames_per_second;
+      c->loops = motion.loops;
     }
   }
   if (curves.rotations.empty()) return curves;
@@ -181,11 +184,11 @@ RetargetedMotion retarget(const Skeleton& skeleton, const lang::ImportedMotion& 
       curve.add_key(local, angles);
       if (parent == kNoIndex) {
         const motion::Vec3 at = clip.root_positions[f], from = clip.root_positions[f0];
-        const double travel[3] = {at.x - from.x, at.y - from.y, at.z - from.z};
-        for (std::uint32_t axis = 0; axis < 3; ++axis) {
-          const std::size_t c = position_of[axis];
-          if (c != ~std::size_t{0})
-            curves.positions[c].curve.values.push_back(static_cast<float>(travel[axis] * scale));
+        curves.positions[position_of[1]].curve.values.push_back(
+            static_cast<float>((at.y - from.y) * scale));
+        if (!motion.in_place) {
+          curves.travel.x.values.push_back(static_cast<float>((at.x - from.x) * scale));
+          curves.travel.z.values.push_back(static_cast<float>((at.z - from.z) * scale));
         }
       }
     }

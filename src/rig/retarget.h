@@ -17,15 +17,17 @@
 // rotation (rotation_curve.h). Both files and models have y up and face
 // +z (BVH's convention).
 //
-// The root: its turn as above; its travel, from the first frame played, scaled from the file's
-// units to metres by the two rest poses' hip heights above their lowest joint, becomes the
-// root part's position DOFs (x, z held at 0 `in place`).
+// The root: its turn as above; its position, from the first frame played, scaled from the
+// file's units to metres by the two rest poses' hip heights above their lowest joint: the
+// vertical bob becomes the root part's y DOF, the travel across the floor (x, z) the action's
+// RootTravel, which moves the actor itself (anim/root_motion.h); none `in place`.
 
 #include <cstdint>
 #include <vector>
 
 #include "lang/scene.h"
 #include "motion/curve.h"
+#include "motion/root_travel.h"
 #include "rig/rotation_curve.h"
 #include "rig/skeleton.h"
 
@@ -44,7 +46,8 @@ struct PartRotation {
 
 struct RetargetedMotion {
   std::vector<PartRotation> rotations;  // in part order
-  std::vector<DofCurve> positions;      // the root part's position DOFs, in DOF order
+  std::vector<DofCurve> positions;      // the root part's position DOFs (its y), in DOF order
+  motion::RootTravel travel;            // the root's travel; empty `in place`
 };
 
 // The curves of the parts `motion` plays (JointPart::plays) that `skeleton` has. Allocates;

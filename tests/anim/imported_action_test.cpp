@@ -21,6 +21,7 @@ namespace {
 
 using testing::dof;
 using testing::select;
+using testing::select_to;
 
 // A T-pose humanoid in centimetres, y up, facing +z, its left arm out along +x. `prefix` goes
 // before every joint name ("mixamorig:"). Its hips stand 90 cm above its ankles, as the
@@ -374,17 +375,111 @@ define ACTOR "Otto" { }
   Body body = scene->body();
   body.apply(select(scene->action("Walk"), 0));
   body.step(0.5, {});
-  EXPECT_NEAR(dof(body, "PELVIS.z"), 0.5, 1e-4);  // 50 cm, as metres
+  // 50 cm, as metres, less the 5 mm the 0.01 s fade-in lags
+  EXPECT_NEAR(body.location().z, 0.5, 0.006);
   body.step(1, {});
-  EXPECT_NEAR(dof(body, "PELVIS.z"), 1, 1e-4);
+  EXPECT_NEAR(body.location().z, 1, 0.006);
+  EXPECT_NEAR(dof(body, "PELVIS.z"), 0, 1e-6);  // the actor moves, not its pelvis
   EXPECT_NEAR(dof(body, "PELVIS.y"), -0.02, 1e-4);
-  EXPECT_NEAR(at(body, 0).z, 1, 1e-3);  // the whole body is a metre ahead
+  EXPECT_NEAR(at(body, 0).z, 1, 0.006);  // the whole body is a metre ahead
+  body.step(3, {});                      // once: done at 1 s, and it stays where it got to
+  EXPECT_NEAR(body.location().z, 1, 0.006);
 
   Body held = scene->body();
   held.apply(select(scene->action("Walk in place"), 0));
   held.step(1, {});
   EXPECT_NEAR(dof(held, "PELVIS.z"), 0, 1e-6);
+  EXPECT_NEAR(held.location().z, 0, 1e-9);          // home
   EXPECT_NEAR(dof(held, "PELVIS.y"), -0.02, 1e-4);  // the bob stays
+}
+
+// A walk cycle in the file: a second a lap, the root a metre ahead at its end (1 m/s), and a
+// bob; the last frame is the first again, a metre on.
+std::string walk_cycle_file() {
+  std::string text = t_pose_hierarchy() + "Frames: 31\nFrame Time: 0.0333333333\n";
+  for (int f = 0; f <= 30; ++f) {
+    text += frame(0, 95 - 2 * std::sin(f * std::numbers::pi / 15), f * 100.0 / 30, 0);
+  }
+  return text;
+}
+
+TEST(ImportedAction, TheRootsTravelIsTheActorsLocomotionAlongItsHeadingLapAfterLap) {
+  Folder folder("locomotion");
+  folder.write("walk.bvh", walk_cycle_file());
+  auto scene = load(folder, R"(
+define GROUP "Stances" of actions { "Stand" "Walk" "Walk in place" }
+define ACTION "Stand" { }
+define ACTION "Walk" from "walk.bvh" { transition .01 seconds }
+define ACTION "Walk in place" from "walk.bvh" { in place transition .01 seconds }
+define ACTOR "Otto" { at 1 0 2 }
+)");
+  ASSERT_TRUE(scene->scene) << scene->diagnostics.render(scene->sources);
+  Body body = scene->body();
+  body.apply(select(scene->action("Walk"), 0));
+  body.step(2.5, {});
+  EXPECT_NEAR(body.location().z, 2 + 2.5, 0.01);  // laps add up
+  body.step(3, {});
+  EXPECT_NEAR(body.location().x, 1, 1e-6);
+  EXPECT_NEAR(body.location().z, 2 + 3, 0.01);  // 3 m along its heading in 3 s
+  // Deselected, it stops where it is.
+  body.apply(select(scene->action("Stand"), 3));
+  body.step(5, {});
+  EXPECT_NEAR(body.location().z, 5, 0.01);
+
+  // A body stepped twice a second is where one stepped sixty times a second is.
+  Body coarse = scene->body();
+  coarse.apply(select(scene->action("Walk"), 0));
+  Body fine = scene->body();
+  fine.apply(select(scene->action("Walk"), 0));
+  for (int i = 1; i <= 8; ++i) coarse.step(i * 0.5, {});
+  for (int i = 1; i <= 240; ++i) fine.step(i / 60.0, {});
+  EXPECT_DOUBLE_EQ(coarse.location().z, fine.location().z);
+
+  // Turned a quarter turn to its left (facing +x), it walks along +x.
+  Body turned = scene->body();
+  turned.apply(SteeringEvent{0, 0, std::numbers::pi / 2});
+  turned.apply(SteeringEvent{1, 0, 0});
+  turned.apply(select(scene->action("Walk"), 1));
+  turned.step(4, {});
+  EXPECT_NEAR(turned.heading(), std::numbers::pi / 2, 1e-9);
+  EXPECT_NEAR(turned.location().x, 1 + 3, 0.01);
+  EXPECT_NEAR(turned.location().z, 2, 1e-6);
+
+  // In place, it stays home and bobs.
+  Body held = scene->body();
+  held.apply(select(scene->action("Walk in place"), 0));
+  held.step(3.25, {});
+  EXPECT_NEAR(held.location().x, 1, 1e-9);
+  EXPECT_NEAR(held.location().z, 2, 1e-9);
+  EXPECT_LT(dof(held, "PELVIS.y"), -0.01);
+}
+
+TEST(ImportedAction, SteeringAndMovesToTakeTheRootFromTheFilesTravel) {
+  Folder folder("takeover");
+  folder.write("walk.bvh", walk_cycle_file());
+  auto scene = load(folder, R"(
+define PLACE "door" at 4 0 0
+define GROUP "Stances" of actions { "Stand" "Walk" "Walk to the door" }
+define ACTION "Stand" { }
+define ACTION "Walk" from "walk.bvh" { transition .01 seconds }
+define ACTION "Walk to the door" from "walk.bvh" { moves to door speed 2 transition .01 seconds }
+define ACTOR "Otto" { }
+)");
+  ASSERT_TRUE(scene->scene) << scene->diagnostics.render(scene->sources);
+  // Steering from 1 s on walks it from where the file's travel has brought it.
+  Body body = scene->body();
+  body.apply(select(scene->action("Walk"), 0));
+  body.apply(SteeringEvent{1, 1.2, 0});
+  body.step(2, {});
+  EXPECT_NEAR(body.location().z, 1 + 1.2, 0.01);
+  // `moves to` goes where it says, at its own speed, and the file's travel is dropped.
+  Body walker = scene->body();
+  walker.apply(select_to(scene->action("Walk to the door"), 0, {4, 0, 0}));
+  walker.step(1, {});
+  EXPECT_GT(walker.location().x, 1);
+  EXPECT_NEAR(walker.location().z, 0, 1e-6);
+  walker.step(4, {});
+  EXPECT_NEAR(walker.location().x, 4, 0.06);
 }
 
 TEST(ImportedAction, OnlyTheArmsLeavesTheLegsToOtherActions) {

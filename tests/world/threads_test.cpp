@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <string>
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include "crowd_scene.h"
+#include "io/motion_files.h"
 #include "lang/loader.h"
 #include "world/directives.h"
 #include "world/stage.h"
@@ -116,6 +118,78 @@ TEST(Threads, EveryExampleGivesTheSameTraceOnAnyNumberOfThreads) {
     for (std::uint64_t seed : kSeeds) expect_the_same_on_any_threads(*scene, seed, 20);
   }
   EXPECT_GE(examples, 8);
+}
+
+// An imported walk's root travel carries its actors (docs/LANGUAGE.md §4.6), and scripts read
+// where it has brought them: the same on any number of threads.
+TEST(Threads, AnImportedWalksTravelGivesTheSameTraceOnAnyNumberOfThreads) {
+  const fs::path folder = fs::temp_directory_path() / "improv-threads-travel";
+  fs::create_directories(folder);
+  std::string walk = R"(HIERARCHY
+ROOT Hips
+{
+  OFFSET 0 95 0
+  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation
+  JOINT LeftUpLeg
+  {
+    OFFSET 10 -5 0
+    CHANNELS 3 Zrotation Xrotation Yrotation
+    JOINT LeftLeg
+    {
+      OFFSET 0 -42 0
+      CHANNELS 3 Zrotation Xrotation Yrotation
+      JOINT LeftFoot
+      {
+        OFFSET 0 -43 0
+        CHANNELS 3 Zrotation Xrotation Yrotation
+        End Site
+        {
+          OFFSET 0 -5 12
+        }
+      }
+    }
+  }
+}
+MOTION
+Frames: 31
+Frame Time: 0.0333333333
+)";
+  for (int f = 0; f <= 30; ++f) {
+    walk += "0 " + std::to_string(95 + (f % 15) / 5.0) + " " + std::to_string(f * 100.0 / 30) +
+            " 0 0 0 " + std::to_string(f < 15 ? f : 30 - f) + " 0 0  0 0 0  0 0 0\n";
+  }
+  std::ofstream(folder / "walk.bvh") << walk;
+  std::string text = R"(
+define PLACE "door" at 0 0 3
+define GROUP "Stances" of actions { "Stand" "Walk" }
+define ACTION "Stand" { }
+define ACTION "Walk" from "walk.bvh" { transition .3 seconds }
+define SCRIPT "Pace"
+{
+  { "Walk" }
+  { wait between 1 and 3 seconds }
+  { "Stand" }
+  { wait until { my location equals door to within 4 } }
+  { set my "near" to 1 }
+  { "Turn" toward door }
+  { wait 1 second }
+  { repeat }
+}
+define ACTION "Turn" { turns toward it }
+)";
+  for (int i = 0; i < 40; ++i) {
+    text += "define ACTOR \"A" + std::to_string(i) + "\" { at " + std::to_string(i % 5) + " 0 " +
+            std::to_string(-i / 5) + " starts with { \"Pace\" } }\n";
+  }
+  std::ofstream(folder / "scene.improv") << text;
+  SourceSet sources;
+  Diagnostics diagnostics;
+  io::MotionFiles motion(sources);
+  auto scene = lang::load_scene({(folder / "scene.improv").string()}, sources, diagnostics, nullptr,
+                                &motion);
+  fs::remove_all(folder);
+  ASSERT_TRUE(scene) << diagnostics.render(sources);
+  for (std::uint64_t seed : kSeeds) expect_the_same_on_any_threads(*scene, seed, 12);
 }
 
 // Everything a mind can do in a step, on many actors at once: properties written and read back
