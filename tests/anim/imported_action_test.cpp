@@ -6,8 +6,12 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 
 #include "io/motion_files.h"
 #include "test_scene.h"
@@ -17,6 +21,7 @@ namespace {
 
 using testing::dof;
 using testing::select;
+using testing::select_to;
 
 // A T-pose humanoid in centimetres, y up, facing +z, its left arm out along +x. `prefix` goes
 // before every joint name ("mixamorig:"). Its hips stand 90 cm above its ankles, as the
@@ -168,6 +173,82 @@ define ACTOR "Otto" { }
   EXPECT_TRUE(body.done(scene->action("Bend")));
 }
 
+// The part's rotation in the world (the top left 3x3 of its column-major matrix), row-major.
+std::array<double, 9> world_rotation(const Body& body, std::size_t part) {
+  std::span<const float> m = body.part_matrices();
+  std::array<double, 9> r;
+  for (int row = 0; row < 3; ++row) {
+    for (int column = 0; column < 3; ++column)
+      r[3 * row + column] = m[16 * part + 4 * column + row];
+  }
+  return r;
+}
+
+// The angle in degrees of the turn that takes rotation a to rotation b (of a⁻¹ · b).
+double degrees_between(const std::array<double, 9>& a, const std::array<double, 9>& b) {
+  double trace = 0;  // of aᵀ · b
+  for (int i = 0; i < 9; ++i) trace += a[i] * b[i];
+  return std::acos(std::clamp((trace - 1) / 2, -1.0, 1.0)) * 180 / std::numbers::pi;
+}
+
+TEST(ImportedAction, BetweenKeysAPartsRotationIsTheSlerpOfTheKeysRotations) {
+  // The forearm held at one turn, then at another that differs from it by a large turn about
+  // an oblique axis, half a second a frame (the values are the file's Z X Y order).
+  auto forearm = [](double z, double x, double y) {
+    return fmt::format("0 95 0 0 0 0  0 0 0  0 0 0  {} {} {}  0 0 0  0 0 0  0 0 0\n", z, x, y);
+  };
+  Folder folder("slerp");
+  folder.write("turn.bvh", t_pose_hierarchy() + "Frames: 4\nFrame Time: 0.5\n" +
+                               forearm(20, 10, -30) + forearm(20, 10, -30) + forearm(80, 70, -120) +
+                               forearm(80, 70, -120));
+  auto scene = load(folder, R"(
+define ACTION "Turn" from "turn.bvh" { once transition .01 seconds }
+define ACTOR "Otto" { }
+)");
+  ASSERT_TRUE(scene->scene) << scene->diagnostics.render(scene->sources);
+  const char* const angles[] = {"L_LO_ARM.pitch", "L_LO_ARM.roll", "L_LO_ARM.yaw"};
+  Body body = scene->body();
+  body.apply(select(scene->action("Turn"), 0));
+  // At the key times, the keys themselves.
+  body.step(0.5, {});
+  std::array<float, 3> first;
+  for (int i = 0; i < 3; ++i) first[i] = dof(body, angles[i]);
+  const std::array<double, 9> from = world_rotation(body, kLeftLowerArm);
+  body.step(1.0, {});
+  std::array<float, 3> second;
+  for (int i = 0; i < 3; ++i) second[i] = dof(body, angles[i]);
+  const std::array<double, 9> to = world_rotation(body, kLeftLowerArm);
+  Body again = scene->body();  // the same keys, reached on another body at other steps
+  again.apply(select(scene->action("Turn"), 0));
+  again.step(0.2, {});
+  again.step(0.5, {});
+  for (int i = 0; i < 3; ++i) EXPECT_FLOAT_EQ(dof(again, angles[i]), first[i]) << angles[i];
+  again.step(1.0, {});
+  for (int i = 0; i < 3; ++i) EXPECT_FLOAT_EQ(dof(again, angles[i]), second[i]) << angles[i];
+  const double turn = degrees_between(from, to);
+  EXPECT_GT(turn, 60);  // 81°
+
+  // Half-way, the slerp: on the great circle from one key to the other, half the turn from
+  // each (the parent does not move, so the world rotations turn as the part's own).
+  Body half = scene->body();
+  half.apply(select(scene->action("Turn"), 0));
+  half.step(0.75, {});
+  const std::array<double, 9> middle = world_rotation(half, kLeftLowerArm);
+  EXPECT_NEAR(degrees_between(from, middle), turn / 2, 0.01);
+  EXPECT_NEAR(degrees_between(middle, to), turn / 2, 0.01);
+  // The per-angle lerp, (first + second) / 2, would be off that circle by many degrees.
+  float off = 0;
+  for (int i = 0; i < 3; ++i) {
+    off = std::max(off, std::fabs(dof(half, angles[i]) - (first[i] + second[i]) / 2));
+  }
+  EXPECT_GT(off, 5) << "the slerp is only " << off << " degrees from the per-angle lerp";
+  // And the DOFs still pass from key to key continuously: a quarter of the way is between.
+  Body quarter = scene->body();
+  quarter.apply(select(scene->action("Turn"), 0));
+  quarter.step(0.625, {});
+  EXPECT_NEAR(degrees_between(from, world_rotation(quarter, kLeftLowerArm)), turn / 4, 0.01);
+}
+
 TEST(ImportedAction, ATimeRangeAndASpeedChooseWhatPlaysAndHowFast) {
   Folder folder("range");
   folder.write("bend.bvh", bend_file());
@@ -294,17 +375,111 @@ define ACTOR "Otto" { }
   Body body = scene->body();
   body.apply(select(scene->action("Walk"), 0));
   body.step(0.5, {});
-  EXPECT_NEAR(dof(body, "PELVIS.z"), 0.5, 1e-4);  // 50 cm, as metres
+  // 50 cm, as metres, less the 5 mm the 0.01 s fade-in lags
+  EXPECT_NEAR(body.location().z, 0.5, 0.006);
   body.step(1, {});
-  EXPECT_NEAR(dof(body, "PELVIS.z"), 1, 1e-4);
+  EXPECT_NEAR(body.location().z, 1, 0.006);
+  EXPECT_NEAR(dof(body, "PELVIS.z"), 0, 1e-6);  // the actor moves, not its pelvis
   EXPECT_NEAR(dof(body, "PELVIS.y"), -0.02, 1e-4);
-  EXPECT_NEAR(at(body, 0).z, 1, 1e-3);  // the whole body is a metre ahead
+  EXPECT_NEAR(at(body, 0).z, 1, 0.006);  // the whole body is a metre ahead
+  body.step(3, {});                      // once: done at 1 s, and it stays where it got to
+  EXPECT_NEAR(body.location().z, 1, 0.006);
 
   Body held = scene->body();
   held.apply(select(scene->action("Walk in place"), 0));
   held.step(1, {});
   EXPECT_NEAR(dof(held, "PELVIS.z"), 0, 1e-6);
+  EXPECT_NEAR(held.location().z, 0, 1e-9);          // home
   EXPECT_NEAR(dof(held, "PELVIS.y"), -0.02, 1e-4);  // the bob stays
+}
+
+// A walk cycle in the file: a second a lap, the root a metre ahead at its end (1 m/s), and a
+// bob; the last frame is the first again, a metre on.
+std::string walk_cycle_file() {
+  std::string text = t_pose_hierarchy() + "Frames: 31\nFrame Time: 0.0333333333\n";
+  for (int f = 0; f <= 30; ++f) {
+    text += frame(0, 95 - 2 * std::sin(f * std::numbers::pi / 15), f * 100.0 / 30, 0);
+  }
+  return text;
+}
+
+TEST(ImportedAction, TheRootsTravelIsTheActorsLocomotionAlongItsHeadingLapAfterLap) {
+  Folder folder("locomotion");
+  folder.write("walk.bvh", walk_cycle_file());
+  auto scene = load(folder, R"(
+define GROUP "Stances" of actions { "Stand" "Walk" "Walk in place" }
+define ACTION "Stand" { }
+define ACTION "Walk" from "walk.bvh" { transition .01 seconds }
+define ACTION "Walk in place" from "walk.bvh" { in place transition .01 seconds }
+define ACTOR "Otto" { at 1 0 2 }
+)");
+  ASSERT_TRUE(scene->scene) << scene->diagnostics.render(scene->sources);
+  Body body = scene->body();
+  body.apply(select(scene->action("Walk"), 0));
+  body.step(2.5, {});
+  EXPECT_NEAR(body.location().z, 2 + 2.5, 0.01);  // laps add up
+  body.step(3, {});
+  EXPECT_NEAR(body.location().x, 1, 1e-6);
+  EXPECT_NEAR(body.location().z, 2 + 3, 0.01);  // 3 m along its heading in 3 s
+  // Deselected, it stops where it is.
+  body.apply(select(scene->action("Stand"), 3));
+  body.step(5, {});
+  EXPECT_NEAR(body.location().z, 5, 0.01);
+
+  // A body stepped twice a second is where one stepped sixty times a second is.
+  Body coarse = scene->body();
+  coarse.apply(select(scene->action("Walk"), 0));
+  Body fine = scene->body();
+  fine.apply(select(scene->action("Walk"), 0));
+  for (int i = 1; i <= 8; ++i) coarse.step(i * 0.5, {});
+  for (int i = 1; i <= 240; ++i) fine.step(i / 60.0, {});
+  EXPECT_DOUBLE_EQ(coarse.location().z, fine.location().z);
+
+  // Turned a quarter turn to its left (facing +x), it walks along +x.
+  Body turned = scene->body();
+  turned.apply(SteeringEvent{0, 0, std::numbers::pi / 2});
+  turned.apply(SteeringEvent{1, 0, 0});
+  turned.apply(select(scene->action("Walk"), 1));
+  turned.step(4, {});
+  EXPECT_NEAR(turned.heading(), std::numbers::pi / 2, 1e-9);
+  EXPECT_NEAR(turned.location().x, 1 + 3, 0.01);
+  EXPECT_NEAR(turned.location().z, 2, 1e-6);
+
+  // In place, it stays home and bobs.
+  Body held = scene->body();
+  held.apply(select(scene->action("Walk in place"), 0));
+  held.step(3.25, {});
+  EXPECT_NEAR(held.location().x, 1, 1e-9);
+  EXPECT_NEAR(held.location().z, 2, 1e-9);
+  EXPECT_LT(dof(held, "PELVIS.y"), -0.01);
+}
+
+TEST(ImportedAction, SteeringAndMovesToTakeTheRootFromTheFilesTravel) {
+  Folder folder("takeover");
+  folder.write("walk.bvh", walk_cycle_file());
+  auto scene = load(folder, R"(
+define PLACE "door" at 4 0 0
+define GROUP "Stances" of actions { "Stand" "Walk" "Walk to the door" }
+define ACTION "Stand" { }
+define ACTION "Walk" from "walk.bvh" { transition .01 seconds }
+define ACTION "Walk to the door" from "walk.bvh" { moves to door speed 2 transition .01 seconds }
+define ACTOR "Otto" { }
+)");
+  ASSERT_TRUE(scene->scene) << scene->diagnostics.render(scene->sources);
+  // Steering from 1 s on walks it from where the file's travel has brought it.
+  Body body = scene->body();
+  body.apply(select(scene->action("Walk"), 0));
+  body.apply(SteeringEvent{1, 1.2, 0});
+  body.step(2, {});
+  EXPECT_NEAR(body.location().z, 1 + 1.2, 0.01);
+  // `moves to` goes where it says, at its own speed, and the file's travel is dropped.
+  Body walker = scene->body();
+  walker.apply(select_to(scene->action("Walk to the door"), 0, {4, 0, 0}));
+  walker.step(1, {});
+  EXPECT_GT(walker.location().x, 1);
+  EXPECT_NEAR(walker.location().z, 0, 1e-6);
+  walker.step(4, {});
+  EXPECT_NEAR(walker.location().x, 4, 0.06);
 }
 
 TEST(ImportedAction, OnlyTheArmsLeavesTheLegsToOtherActions) {
