@@ -35,6 +35,7 @@ add_executable(improv_tests
   signal/interpolant_test.cpp
   signal/noise_test.cpp
   io/bvh_reader_test.cpp
+  io/gltf_reader_test.cpp
   motion/curve_test.cpp
 )
 target_link_libraries(improv_tests PRIVATE improv_world improv_lsp improv_io nlohmann_json::nlohmann_json

@@ -648,12 +648,21 @@ std::string first_line(std::string text) {
 
 motion::Imported read(std::string_view name, std::string_view bytes, const FileReader& read_uri,
                       const GltfLimits& limits) {
-  const bool binary = bytes.substr(0, 4) == "glTF";
+  std::string extension = std::filesystem::path(std::string(name)).extension().string();
+  for (char& c : extension) c = static_cast<char>(c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c);
+  const bool binary = extension == ".glb" || bytes.substr(0, 4) == "glTF";
   const std::string_view json = binary ? glb_json(bytes) : bytes;
   check_json_size(json, limits);
   {
     const nlohmann::json top = nlohmann::json::parse(json, nullptr, false);
     if (!top.is_object()) refuse("its JSON is not an object");
+    const auto version = top.find("asset") != top.end() && top["asset"].is_object()
+                             ? top["asset"].value("version", std::string())
+                             : std::string();
+    if (version.rfind("2.", 0) != 0) {
+      refuse(version.empty() ? "it says no asset version: it is not glTF 2.0"
+                             : fmt::format("it is glTF {}; only 2.0 is read", version));
+    }
     for (const auto& [key, value] : top.items()) {
       if (value.is_array() && value.size() > limits.max_elements) {
         refuse(fmt::format("it has {} {}; at most {} are read", value.size(), key,
