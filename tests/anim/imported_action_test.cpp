@@ -13,6 +13,7 @@
 #include <fstream>
 #include <numbers>
 
+#include "../io/gltf_builder.h"
 #include "io/motion_files.h"
 #include "test_scene.h"
 
@@ -574,6 +575,115 @@ define ACTOR "Otto" { }
                         "from BVH files (.bvh)"),
             std::string::npos)
       << report;
+}
+
+}  // namespace
+}  // namespace improv::anim
+
+namespace improv::anim {
+namespace {
+
+// A glTF arm (tests/io/gltf_builder.h): the forearm's node is turned at rest, and "Bend" turns
+// it 90° about its own y over a second.
+std::string gltf_arm() {
+  constexpr double h = 0.70710678118654752;
+  improv::testing::GltfBuilder b;
+  const int hips = b.node("Hips", {0, 1, 0});
+  const int spine = b.node("Spine", {0, 0.3, 0}, hips);
+  const int arm = b.node("LeftArm", {0.2, 0.2, 0}, spine, {0, 0, h, h});
+  const int fore = b.node("LeftForeArm", {0.3, 0, 0}, arm);
+  b.node("LeftHand", {0.25, 0, 0}, fore);
+  b.skin({hips, spine, arm, fore, fore + 1});
+  b.mesh(hips);
+  b.animation("Bend", {{fore, "rotation", {0, 1}, {0, 0, 0, 1, 0, float(h), 0, float(h)}}});
+  return b.glb();
+}
+
+TEST(ImportedModel, AGltfModelsPartsAreItsJointsAndItsOwnAnimationPlaysOnThemAsInTheFile) {
+  Folder folder("gltf-model");
+  folder.write("arm.glb", gltf_arm());
+  auto scene = load(folder, R"(
+define MODEL "arm" from "arm.glb"
+define ACTION "Bend" from "arm.glb" { clip "Bend" once transition .01 seconds }
+define ACTOR "Robot" { model "arm" }
+)");
+  ASSERT_TRUE(scene->scene) << scene->diagnostics.render(scene->sources);
+  const lang::Model& model = scene->scene->models[scene->scene->actors[0].model];
+  ASSERT_EQ(model.body.parts.size(), 5u);
+  EXPECT_EQ(model.body.parts[3].name, "LeftForeArm");
+  ASSERT_TRUE(model.body.mesh);
+  Body body = scene->body();
+  body.apply(select(scene->action("Bend"), 0));
+  body.step(1, {});
+  // The forearm turned 90° about the model's -x (its own y): its y axis now points along -z,
+  // and the hand, 0.25 m up from the elbow at rest, is 0.25 m behind it.
+  std::span<const float> m = body.part_matrices();
+  EXPECT_NEAR(m[16 * 3 + 4], 0, 1e-3);
+  EXPECT_NEAR(m[16 * 3 + 5], 0, 1e-3);
+  EXPECT_NEAR(m[16 * 3 + 6], -1, 1e-3);
+  const lang::Vec3 elbow = at(body, 3), hand = at(body, 4);
+  EXPECT_NEAR(hand.x - elbow.x, 0, 1e-3);
+  EXPECT_NEAR(hand.y - elbow.y, 0, 1e-3);
+  EXPECT_NEAR(hand.z - elbow.z, -0.25, 1e-3);
+  body.step(0.5, {});
+}
+
+TEST(ImportedModel, AGltfAnimationWithTheUsualNamesPlaysOnTheHumanoidToo) {
+  Folder folder("gltf-humanoid");
+  folder.write("arm.glb", gltf_arm());
+  auto scene = load(folder, R"(
+define ACTION "Bend" from "arm.glb" { transition .01 seconds }
+define ACTOR "Otto" { }
+)");
+  ASSERT_TRUE(scene->scene) << scene->diagnostics.render(scene->sources);
+  Body body = scene->body();
+  body.apply(select(scene->action("Bend"), 0));
+  body.step(0.5, {});  // half way through the loop
+  // The forearm's turn about the bone's side, half of 90°: the humanoid's elbow bends 45°.
+  const float pitch = dof(body, "L_LO_ARM.pitch"), roll = dof(body, "L_LO_ARM.roll"),
+              yaw = dof(body, "L_LO_ARM.yaw");
+  EXPECT_NEAR(std::hypot(pitch, roll, yaw), 45, 0.5) << pitch << " " << roll << " " << yaw;
+}
+
+TEST(ImportedModel, BadModelDeclarationsAreErrorsAtTheirLines) {
+  Folder folder("gltf-errors");
+  folder.write("arm.glb", gltf_arm());
+  folder.write("bend.bvh", bend_file());
+  {
+    std::string report;
+    folder.write("outside.gltf", R"({"asset": {"version": "2.0"}, "nodes": [{"name": "A"}],
+      "buffers": [{"byteLength": 4, "uri": "../secret.bin"}]})");
+    folder.write("absolute.gltf", R"({"asset": {"version": "2.0"}, "nodes": [{"name": "A"}],
+      "buffers": [{"byteLength": 4, "uri": "/etc/passwd"}]})");
+    auto scene = load(folder, R"(define MODEL "a" from "outside.gltf"
+define MODEL "b" from "absolute.gltf"
+define MODEL "c" from "bend.bvh"
+define MODEL "d" from "missing.glb"
+define ACTION "X" from "arm.glb" { clip "Bent" }
+define ACTOR "R" { model "a" }
+)",
+                      &report);
+    EXPECT_FALSE(scene->scene);
+    EXPECT_NE(report.find("scene.improv:1:23: error: cannot import outside.gltf: it names a file "
+                          "that cannot be read: ../secret.bin: a model's files must lie in its "
+                          "folder, named by a relative path"),
+              std::string::npos)
+        << report;
+    EXPECT_NE(report.find("scene.improv:2:23: error: cannot import absolute.gltf: it names a file "
+                          "that cannot be read: /etc/passwd: a model's files must lie"),
+              std::string::npos)
+        << report;
+    EXPECT_NE(report.find("scene.improv:3:23: error: bend.bvh holds motion but no model"),
+              std::string::npos)
+        << report;
+    EXPECT_NE(report.find("scene.improv:4:23: error: cannot import missing.glb: no such file"),
+              std::string::npos)
+        << report;
+    EXPECT_NE(report.find("scene.improv:5:41: error: arm.glb has no animation \"Bent\"; did you "
+                          "mean \"Bend\"?"),
+              std::string::npos)
+        << report;
+  }
 }
 
 }  // namespace
