@@ -3,6 +3,17 @@
 
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
+import * as SkeletonUtils from 'three/addons/utils/SkeletonUtils.js';
+
+// A model read from a glTF file (docs/PROTOCOL.md, `mesh`): the server serves the same file at
+// /models/…, and its buffers and images beside it; each request carries the page's token.
+const token = new URLSearchParams(location.search).get('token') ?? '';
+const manager = new THREE.LoadingManager();
+manager.setURLModifier((url) => (/^(data|blob):/.test(url) ? url
+  : `${url}${url.includes('?') ? '&' : '?'}token=${encodeURIComponent(token)}`));
+const gltfLoader = new GLTFLoader(manager);
+const gltfs = new Map();  // url -> Promise of the loaded glTF, shared by every actor of the model
 
 export function createViewer(container) {
   const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
@@ -36,7 +47,7 @@ export function createViewer(container) {
   grid.position.y = 0.001;
   scene.add(grid);
 
-  let actors = [];  // by actor index: { name, joints: [Matrix4], shapes, faces, names }
+  let actors = [];  // by actor index: { name, joints: [Matrix4], shapes, faces, names, bones }
   const pickable = [];  // the instanced meshes
   let picked = () => {};
 
@@ -118,8 +129,17 @@ export function createViewer(container) {
     // After a live reload, each actor that kept its name stays as it stood until the next pose.
     const before = new Map(actors.filter(Boolean).map((a) => [a.name, a]));
     actors = [];
+    for (const mesh of meshes.splice(0)) scene.remove(mesh);
     for (const actor of hello.actors) {
       const joints = [], shapes = [], faces = [];
+      if (actor.mesh) {
+        for (const part of actor.parts) joints.push(new THREE.Matrix4());
+        const entry = { name: actor.name, joints, shapes: [], faces, weights: new Float32Array(0),
+                        names: actor.parts.map((p) => p.name), bones: null };
+        actors[actor.index] = entry;
+        dress(entry, actor);
+        continue;
+      }
       for (const part of actor.parts) {
         const local = new THREE.Matrix4().compose(new THREE.Vector3(...part.center),
                                                   new THREE.Quaternion(),
@@ -165,6 +185,41 @@ export function createViewer(container) {
     }
   }
 
+  // An actor of a model with a mesh: a copy of the glTF's scene, each part's node posed by the
+  // part's frame. A node keeps its rest rotation and scale, which the part's frame leaves out
+  // (motion/model.h): its frame is the part's times `rest`, its rest frame with no translation.
+  const meshes = [];  // the copies in the scene
+  function dress(entry, actor) {
+    if (!gltfs.has(actor.mesh)) gltfs.set(actor.mesh, gltfLoader.loadAsync(actor.mesh));
+    gltfs.get(actor.mesh).then((gltf) => {
+      if (actors[actor.index] !== entry) return;  // a reload came first
+      const copy = SkeletonUtils.clone(gltf.scene);
+      const originals = [], copies = [];
+      gltf.scene.traverse((o) => originals.push(o));
+      copy.traverse((o) => copies.push(o));
+      const byNode = new Map();
+      originals.forEach((o, i) => {
+        const node = gltf.parser.associations.get(o)?.nodes;
+        if (node !== undefined) byNode.set(node, copies[i]);
+      });
+      copy.updateMatrixWorld(true);
+      entry.bones = actor.parts.map((part) => {
+        const node = byNode.get(part.node);
+        if (!node) return null;
+        node.matrixWorldAutoUpdate = false;
+        return { node, rest: node.matrixWorld.clone().setPosition(0, 0, 0) };
+      });
+      copy.traverse((o) => {
+        if (!o.isMesh) return;
+        o.castShadow = true;
+        o.frustumCulled = false;  // it moves with its bones, beyond its bounds at rest
+      });
+      scene.add(copy);
+      meshes.push(copy);
+      show(entry);
+    }, (error) => console.warn(`cannot load ${actor.mesh}: ${error.message ?? error}`));
+  }
+
   const m = new THREE.Matrix4(), scaled = new THREE.Matrix4();
   function place(inst, joint, local) {
     inst.batch.mesh.setMatrixAt(inst.index, m.multiplyMatrices(joint, local));
@@ -204,7 +259,11 @@ export function createViewer(container) {
   function show(actor) {
     // The humanoid's deformations in model order: SMILE, BLINK, MOUTH (open while speaking).
     const smile = actor.weights[0] ?? 0, blink = actor.weights[1] ?? 0, open = actor.weights[2] ?? 0;
-    for (let p = 0; p < actor.joints.length; p++) place(actor.shapes[p], actor.joints[p], actor.shapes[p].local);
+    if (actor.bones) {
+      actor.bones.forEach((bone, p) => bone?.node.matrixWorld.multiplyMatrices(actor.joints[p], bone.rest));
+      return;
+    }
+    for (let p = 0; p < actor.shapes.length; p++) place(actor.shapes[p], actor.joints[p], actor.shapes[p].local);
     for (const f of actor.faces) {
       const joint = actor.joints[f.part];
       scaled.makeScale(1 + 0.35 * smile - 0.3 * open, 1 + 2 * Math.abs(smile) + 5 * open, 1)

@@ -16,6 +16,7 @@
 #include "server/inspector.h"
 #include "server/messages.h"
 #include "server/pose_frame.h"
+#include "server/scene_description.h"
 #include "server/scene_editor.h"
 #include "server/web_files.h"
 #include "world/stage.h"
@@ -231,6 +232,11 @@ struct ViewerServer::Impl : world::Observer {
         return reply(request, http::status::ok, server_.messages->hello(client),
                      "application/json");
       }
+      if (const motion::Mesh::File* model = model_file(server_.live.scene(), path)) {
+        auto seat = access.seat(query_value(target, "token"));
+        if (!seat) return reply(request, http::status::forbidden, kNeedsToken);
+        return reply(request, http::status::ok, model->bytes, model_type(model->uri));
+      }
       auto file = server_.files.resolve(target);
       auto bytes = file ? WebFiles::read(*file) : std::nullopt;
       if (!bytes) return reply(request, http::status::not_found, "not found\n");
@@ -251,6 +257,18 @@ struct ViewerServer::Impl : world::Observer {
                           beast::error_code ignored;
                           self->stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
                         });
+    }
+
+    // The type of a model's file by its name's end (glTF's registered types).
+    static std::string_view model_type(std::string_view uri) {
+      auto ends = [&](std::string_view end) {
+        return uri.size() >= end.size() && uri.substr(uri.size() - end.size()) == end;
+      };
+      if (ends(".glb")) return "model/gltf-binary";
+      if (ends(".gltf")) return "model/gltf+json";
+      if (ends(".png")) return "image/png";
+      if (ends(".jpg") || ends(".jpeg")) return "image/jpeg";
+      return "application/octet-stream";
     }
 
     static constexpr const char* kNeedsToken =
