@@ -97,6 +97,16 @@ ActionLibrary::ActionLibrary(const lang::Scene& scene, lang::Id actor, const Act
       as.speed = action.speed;
       as.moves = action.moves_to.has_value();
       as.turns = action.turns_toward.has_value();
+      if (action.weighted_by) {
+        as.weight = &*action.weighted_by;
+        max_properties = std::max(max_properties, as.weight->properties.size());
+        for (const lang::Instruction& instruction : as.weight->code) {
+          if (instruction.op == lang::Op::noise) {
+            as.octaves |=
+                static_cast<std::uint16_t>(1u << std::min<std::uint32_t>(instruction.index, 9));
+          }
+        }
+      }
       as.channel_first = static_cast<std::uint32_t>(channels.size());
       std::vector<CompiledChannel> lines;
       for (const lang::Channel& channel : action.channels) {

@@ -58,7 +58,11 @@ struct LibraryAction {
   double speed = 1.2;                                  // m/s, for `moves to`
   bool moves = false, turns = false;
   std::uint32_t travel = kNone;  // into ActionLibrary::travels: its file's root travel
-  std::uint16_t octaves = 0;     // bit k: some channel reads N<k>
+  std::uint16_t octaves = 0;     // bit k: some channel (or the weight) reads N<k>
+  // `weighted by { EXPR }`: evaluated at the action's clock each step it shows, clamped to
+  // [0, 1], it scales the selection weight (composite_pass.h). Null: the selection weight alone.
+  // Points into the Scene.
+  const lang::Program* weight = nullptr;
   bool ends() const { return lasts >= 0 || moves || turns; }
 };
 

@@ -98,7 +98,8 @@ class Body {
   // Whether any action has touched DOF `index` since the start (untouched DOFs rest at 0).
   bool dof_driven(std::size_t index) const;
 
-  // The weight (opacity, 0..1) of `action` in its group now.
+  // The weight (opacity, 0..1) of `action` in its group now: its selection's, times its
+  // `weighted by` program when it has one and shows.
   float weight(lang::Id action) const;
 
   // A non-looping action (one with `lasts`, or a turn that has reached its heading, or a

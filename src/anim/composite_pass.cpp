@@ -33,7 +33,9 @@ void composite_pass(const ActionLibrary& library, BodyState& state, PropertyRead
     const std::uint32_t last = state.showing_first[g + 1];
     for (std::uint32_t i = state.showing_first[g]; i < last; ++i) {
       const std::uint32_t m = state.showing[i];
-      const float w = state.actions[m].weight;
+      // `weighted by`: the selection weight scaled by the action's own program; what
+      // Body::weight, the trace and plots report from here on.
+      const float w = state.actions[m].weight *= weight_factor(library, state, m, properties);
       sample_action(library, state, m, properties, [&](std::uint32_t dof, float sample) {
         sum[dof] += w * sample;
         weight_sum[dof] += w;

@@ -21,6 +21,39 @@ namespace improv::anim {
 // Gathers the noise of every action the clock pass found showing; clears BodyState::fault.
 void sample_pass(const ActionLibrary& library, BodyState& state);
 
+// The noise showing action `slot` reads (after sample_pass), by octave; the octaves it does not
+// read are left as they are.
+inline void unpack_noise(const ActionLibrary& library, const BodyState& state, std::uint32_t slot,
+                         float* noise) {
+  const float* gathered = state.gather_out.data() + state.actions[slot].noise_first;
+  for (std::uint16_t bits = library.actions[slot].octaves; bits != 0; bits &= bits - 1) {
+    noise[std::countr_zero(bits)] = *gathered++;
+  }
+}
+
+// Reads the properties `program` reads into BodyState::property_values, in its order.
+inline void read_properties(const lang::Program& program, PropertyReader properties,
+                            double* values) {
+  for (std::size_t k = 0; k < program.properties.size(); ++k) {
+    values[k] = properties.read ? properties.read(properties.context, program.properties[k]) : 0;
+  }
+}
+
+// How much of its selection weight showing action `slot` shows (after sample_pass): its
+// `weighted by` program at the action's clock, clamped to [0, 1] (NaN as 0); 1 when it has none.
+inline float weight_factor(const ActionLibrary& library, BodyState& state, std::uint32_t slot,
+                           PropertyReader properties) {
+  const LibraryAction& def = library.actions[slot];
+  if (!def.weight) return 1;
+  float noise[signal::kOctaveCount] = {};
+  unpack_noise(library, state, slot, noise);
+  read_properties(*def.weight, properties, state.property_values.data());
+  const signal::InterpolantInputs inputs{state.actions[slot].local_time, noise,
+                                         state.property_values.data()};
+  const double v = signal::evaluate_interpolant(*def.weight, inputs, &state.fault);
+  return v > 0 ? (v < 1 ? static_cast<float>(v) : 1.0f) : 0.0f;
+}
+
 // Samples the channels of showing action `slot` (after sample_pass) in the library's order,
 // calling use(dof, value) for each. An interpolant that divides by zero notes where in
 // BodyState::fault.
@@ -30,10 +63,7 @@ inline void sample_action(const ActionLibrary& library, BodyState& state, std::u
   const LibraryAction& def = library.actions[slot];
   const ActionState& action = state.actions[slot];
   float noise[signal::kOctaveCount] = {};  // the octaves it does not read stay 0
-  const float* gathered = state.gather_out.data() + action.noise_first;
-  for (std::uint16_t bits = def.octaves; bits != 0; bits &= bits - 1) {
-    noise[std::countr_zero(bits)] = *gathered++;
-  }
+  unpack_noise(library, state, slot, noise);
   double* const property_values = state.property_values.data();
   const signal::InterpolantInputs inputs{action.local_time, noise, property_values};
   const CompiledChannel* const end =
@@ -57,10 +87,7 @@ inline void sample_action(const ActionLibrary& library, BodyState& state, std::u
       v = turned_angles[channel->axis];
     } else if (channel->source == CompiledChannel::Source::program) {
       const lang::Program& program = *channel->program;
-      for (std::size_t k = 0; k < program.properties.size(); ++k) {
-        property_values[k] =
-            properties.read ? properties.read(properties.context, program.properties[k]) : 0;
-      }
+      read_properties(program, properties, property_values);
       v = static_cast<float>(signal::evaluate_interpolant(program, inputs, &state.fault));
     }
     const float value = carried + channel->low + channel->span * v;

@@ -272,6 +272,7 @@ struct ActionDecl {
   ExprPtr moves_to;                    // moves to T [speed S]: locomotion of the root
   std::optional<double> speed;         // metres per second
   ExprPtr turns_toward;                // turns toward T
+  ExprPtr weighted_by;                 // weighted by { EXPR }: scales its weight in its group
 };
 
 struct ScriptDecl {

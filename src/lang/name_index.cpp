@@ -130,6 +130,7 @@ class Indexer {
     duration(d.lasts);
     expr(d.moves_to);
     expr(d.turns_toward);
+    expr(d.weighted_by);
   }
 
   void script(const ast::ScriptDecl& d) {

@@ -416,6 +416,10 @@ class Parser {
       } else if (accept(K::turns)) {
         if (!accept(K::toward)) expect(K::towards);
         decl.turns_toward = parse_target();
+      } else if (at_word("weighted") && at_ahead(1, K::by)) {
+        advance();
+        advance();
+        decl.weighted_by = parse_weight();
       } else if (at(T::word) && peek().keyword == K::none) {
         decl.lines.push_back(parse_action_line());
       } else {
@@ -490,6 +494,18 @@ class Parser {
       return true;
     }
     return false;
+  }
+
+  // `{ EXPR }` after `weighted by`: one interpolant, in the braces' syntax of a part line's.
+  ast::ExprPtr parse_weight() {
+    expect(T::lbrace, "'{' and the weight (such as { clamp(my \"mood\", 0, 1) })");
+    DepthGuard guard(*this);
+    bool saved = in_list_;
+    in_list_ = true;
+    ast::ExprPtr weight = parse_expression();
+    in_list_ = saved;
+    expect(T::rbrace, "'}' after the weight (one expression)");
+    return weight;
   }
 
   ast::ActionLine parse_action_line() {

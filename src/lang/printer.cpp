@@ -562,7 +562,7 @@ class Printer {
       const bool bare = !m.first && !m.speed && !m.loops && !m.in_place && m.only.empty() &&
                         m.joints.empty() && !m.clip && a.properties.empty() && a.tags.empty() &&
                         !a.tempo && !a.transition && !a.lasts && !a.moves_to && !a.turns_toward &&
-                        a.lines.empty();
+                        !a.weighted_by && a.lines.empty();
       if (bare) {
         out += '\n';
         return;
@@ -621,6 +621,11 @@ class Printer {
       out += "  turns toward ";
       expr(*a.turns_toward);
       out += '\n';
+    }
+    if (a.weighted_by) {
+      out += "  weighted by { ";
+      expr(*a.weighted_by, true);
+      out += " }\n";
     }
     for (const auto& line : a.lines) {
       out += "  ";

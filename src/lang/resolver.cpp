@@ -523,6 +523,15 @@ class Resolver {
       action.speed = *decl.speed;
     }
     if (decl.turns_toward) action.turns_toward = compile_target(*decl.turns_toward);
+    if (decl.weighted_by) {
+      Program weight;
+      compile_expr(*decl.weighted_by, weight, Context::interpolant);
+      weight.max_stack = stack_depth(weight);
+      if (weight.max_stack > kMaxInterpolantStack) {
+        d_.error(decl.weighted_by->pos, "this weight is too deeply nested; split it up");
+      }
+      action.weighted_by = std::move(weight);
+    }
   }
 
   // `from "FILE"` and its options (docs/LANGUAGE.md §4.5): the clip, which joint moves which

@@ -367,6 +367,9 @@ struct Action {
   std::optional<Program> moves_to;  // locomotion target
   double speed = 1.2;               // metres per second
   std::optional<Program> turns_toward;
+  // `weighted by { EXPR }`: an interpolant (it may read t, noise and the actor's properties),
+  // clamped to [0, 1] each step, that scales the action's selection weight in its group.
+  std::optional<Program> weighted_by;
   Id buffer = kNoId;  // the action every transition into or out of this one passes
 };
 

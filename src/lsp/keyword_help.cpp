@@ -118,6 +118,9 @@ constexpr Help kHelp[] = {
     {"moves", "`moves to PLACE [speed S]`: the body travels to PLACE. (§4.4)"},
     {"turns", "`turns toward T`: the actor turns to face T. (§4.4)"},
     {"speed", "`speed S`: metres per second of `moves to` (default 1.2). (§4.4)"},
+    {"weighted",
+     "`weighted by { EXPR }`: each step the action's weight in its group is its selection "
+     "weight times EXPR (clamped to 0..1), which may read `my \"mood\"`. (§4.4)"},
     {"uses", "`uses { \"Group\" … }`: the groups an actor plays (default: all). (§15)"},
     {"starts", "`starts with { … }`: the scripts an actor runs from the start. (§15)"},
     {"controlled", "`controlled by user`: the user directs this actor (the player). (§15)"},

@@ -47,7 +47,8 @@ define ACTION "Stand" { CHEST -2:2 -2:2 -3:3 { N0 N1 N0 } BLINK 0:1 { max(0, N2 
 define ACTION "Walk" { tempo 1 R_UP_LEG -25:25 0 0 { .5 + .5 * sin(2 * pi * t) 0 0 } }
 define ACTION "Walk to" { tempo 1.2 L_UP_LEG -25:25 0 0 { .5 + .5 * sin(2 * pi * t) 0 0 } moves to it }
 define ACTION "None" { }
-define ACTION "Talk" { R_UP_ARM 25:55 0 -35:65 { N0 0 N0 } R_LO_ARM 55:95 0 0 { N1 0 0 } }
+define ACTION "Talk" { R_UP_ARM 25:55 0 -35:65 { N0 0 N0 } R_LO_ARM 55:95 0 0 { N1 0 0 }
+  weighted by { clamp(my "mood" + N3, 0, 1) } }
 define ACTION "Reach" { R_HAND.x -.14 { 0 } R_HAND.y .38:.48 { N0 } R_HAND.z .35 { 0 } }
 define ACTION "Sides" { R_UP_ARM 0 -8 0 { 0 0 0 } }
 define ACTION "Behind" { R_UP_ARM 30 -20 0 { 0 0 0 } SMILE -1:1 { my "mood" } }

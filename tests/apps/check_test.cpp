@@ -91,6 +91,13 @@ TEST(Check, TheBundledExamplesAreClean) {
   }
 }
 
+// The walk-styles example (its imported walks, their `weighted by`) checks without a warning.
+TEST(Check, TheWalkStylesExampleHasNoWarnings) {
+  Result r = run("check " + (fs::path(IMPROV_SOURCE_DIR) / "examples/walk-styles.improv").string());
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_EQ(r.out.find("warning"), std::string::npos) << r.out;
+}
+
 // A body is sampled once a step: N9 (about 512 swings a second) at 60 steps a second shows as
 // jitter, which check says at the channel's line, with the octave and the rate that would show
 // it; a noise with a tempo runs that much faster.

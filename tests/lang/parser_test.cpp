@@ -139,6 +139,31 @@ TEST(Parser, AnImportedActionNamesItsFileAndHowItPlaysIt) {
   EXPECT_EQ(print(again->file), printed);
 }
 
+// `weighted by { EXPR }` (docs/LANGUAGE.md §4.4): one interpolant in braces, on any action.
+TEST(Parser, AnActionIsWeightedByOneInterpolantAndPrintsBackToItself) {
+  auto p = parse(
+      "define ACTION \"Strut\" from \"strut.bvh\" { in place weighted by { clamp(my \"mood\", 0, "
+      "1) } }\n"
+      "define ACTION \"Sway\" { weighted by { 1 - my \"mood\" * N0 } CHEST 0:5 0 0 { N1 0 0 } }");
+  ASSERT_FALSE(p->diagnostics.has_errors()) << p->errors();
+  ASSERT_TRUE(p->file.actions.at(0).weighted_by);
+  EXPECT_EQ(p->file.actions.at(0).weighted_by->kind, ast::ExprKind::call);
+  EXPECT_TRUE(p->file.actions.at(0).motion->in_place);
+  EXPECT_TRUE(p->file.actions.at(1).weighted_by);
+  EXPECT_EQ(p->file.actions.at(1).lines.size(), 1u);
+  std::string printed = print(p->file);
+  EXPECT_NE(printed.find("  weighted by { clamp(my \"mood\", 0, 1) }\n"), std::string::npos)
+      << printed;
+  auto again = parse(printed);
+  EXPECT_FALSE(again->diagnostics.has_errors()) << again->errors() << printed;
+  EXPECT_EQ(print(again->file), printed);
+  // Two interpolants (a sign with space before it starts the next) are not one weight.
+  auto two = parse("define ACTION \"a\" { weighted by { 1 -my \"mood\" } }");
+  EXPECT_NE(two->errors().find("'}' after the weight"), std::string::npos) << two->errors();
+  auto bare = parse("define ACTION \"a\" { weighted by my \"mood\" }");
+  EXPECT_NE(bare->errors().find("'{' and the weight"), std::string::npos) << bare->errors();
+}
+
 TEST(Parser, AnImportOptionOutsideAnImportedActionIsAnError) {
   auto p = parse("define ACTION \"a\" { once }");
   EXPECT_TRUE(p->diagnostics.has_errors());

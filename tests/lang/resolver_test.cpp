@@ -628,5 +628,20 @@ TEST(Resolver, TakeCompilesItsOtherwiseAndTheHolderGetsASlot) {
       std::holds_alternative<Command::HoldFor>(scene.commands[take.otherwise_first + 1].what));
 }
 
+// `weighted by { EXPR }` compiles as an interpolant does: it may read the actor's properties,
+// and what cannot stand in an interpolant is an error at its place.
+TEST(Resolver, AnActionsWeightIsAnInterpolantThatMayReadProperties) {
+  auto l = load("define ACTION \"Strut\" { weighted by { clamp(my \"mood\", 0, 1) } }");
+  const Scene& scene = ok(*l);
+  const Action& strut = scene.actions.at(find(scene, scene.actions, "Strut"));
+  ASSERT_TRUE(strut.weighted_by);
+  ASSERT_EQ(strut.weighted_by->properties.size(), 1u);
+  EXPECT_EQ(scene.names.text(strut.weighted_by->properties[0].name), "mood");
+  auto bad = load("define ACTION \"a\" { weighted by { \"Otto\" } }");
+  EXPECT_FALSE(bad->scene);
+  EXPECT_EQ(bad->messages(), std::vector<std::string>{
+                                 "an interpolant is a number; a quoted name cannot stand in one"});
+}
+
 }  // namespace
 }  // namespace improv::lang

@@ -113,7 +113,8 @@ TEST(Threads, EveryExampleGivesTheSameTraceOnAnyNumberOfThreads) {
     ++examples;
     SourceSet sources;
     Diagnostics diagnostics;
-    auto scene = lang::load_scene({entry.path().string()}, sources, diagnostics);
+    io::MotionFiles motion(sources);  // as the improv program reads them (walk-styles' walks)
+    auto scene = lang::load_scene({entry.path().string()}, sources, diagnostics, nullptr, &motion);
     ASSERT_TRUE(scene) << diagnostics.render(sources);
     for (std::uint64_t seed : kSeeds) expect_the_same_on_any_threads(*scene, seed, 20);
   }
