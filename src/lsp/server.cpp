@@ -370,6 +370,8 @@ class Handler {
         if (action.tempo) out += fmt::format("\n\ntempo {}", *action.tempo);
         if (action.lasts && action.lasts->seconds)
           out += fmt::format("\n\nlasts {} seconds", lang::print(*action.lasts->seconds));
+        if (action.weighted_by)
+          out += fmt::format("\n\nweighted by {{ {} }}", lang::print(*action.weighted_by));
       }
       for (const ast::RuleDecl& rule : file.rules) {
         if (!same(rule.name)) continue;

@@ -73,6 +73,31 @@ TEST(LanguageServer, PublishesTheDiagnosticsOfAnOpenedDocument) {
             std::string::npos);
 }
 
+// Hover over `weighted` says what the option means; over the action's name, its weight.
+TEST(LanguageServer, HoverTellsWhatAWeightedActionIsWeightedBy) {
+  Server server = initialized();
+  const std::string uri = "file:///nowhere/t.improv";
+  std::string text =
+      "define ACTION \"Strut\" { CHEST 0:5 0 0 { N0 0 0 } weighted by { clamp(my \"mood\", 0, 1) "
+      "} }\n";
+  server.receive(
+      notification("textDocument/didOpen",
+                   {{"textDocument",
+                     {{"uri", uri}, {"languageId", "improv"}, {"version", 1}, {"text", text}}}})
+          .dump());
+  auto hover = [&](int character) {
+    json answer = one(server, request(2, "textDocument/hover",
+                                      {{"textDocument", {{"uri", uri}}},
+                                       {"position", {{"line", 0}, {"character", character}}}}));
+    return answer["result"].is_null() ? std::string() : answer["result"].dump();
+  };
+  const int weighted = static_cast<int>(text.find("weighted")) + 2;
+  EXPECT_NE(hover(weighted).find("selection weight times EXPR"), std::string::npos)
+      << hover(weighted);
+  EXPECT_NE(hover(16).find("weighted by { clamp(my \\\"mood\\\", 0, 1) }"), std::string::npos)
+      << hover(16);
+}
+
 TEST(LanguageServer, ReadsTheMotionFilesAScenesActionsImportWithTheReaderItIsGiven) {
   const std::filesystem::path folder = std::filesystem::temp_directory_path() / "improv-lsp-motion";
   std::filesystem::create_directories(folder);
