@@ -5,6 +5,7 @@
 
 #include <filesystem>
 
+#include "io/motion_files.h"
 #include "lang/loader.h"
 #include "lang/renaming.h"
 #include "lang/resolver.h"
@@ -39,7 +40,8 @@ std::unique_ptr<Loaded> load_text(const std::string& text) {
 }
 std::unique_ptr<Loaded> load_file(const fs::path& path) {
   auto l = std::make_unique<Loaded>();
-  l->scene = lang::load_scene({path.string()}, l->sources, l->diagnostics);
+  io::MotionFiles motion(l->sources);  // as the improv program reads them (walk-styles' walks)
+  l->scene = lang::load_scene({path.string()}, l->sources, l->diagnostics, nullptr, &motion);
   return finish(std::move(l));
 }
 
