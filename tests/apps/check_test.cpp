@@ -100,12 +100,13 @@ TEST(Check, TheWalkStylesExampleHasNoWarnings) {
 
 // A body is sampled once a step: N9 (about 512 swings a second) at 60 steps a second shows as
 // jitter, which check says at the channel's line, with the octave and the rate that would show
-// it; a noise with a tempo runs that much faster.
+// it; a noise with a tempo runs that much faster, and a weight's noise is checked the same.
 TEST(Check, NoiseFasterThanHalfTheStepRateIsAWarning) {
   fs::path scene = write("fast.improv",
                          "define ACTION \"Shiver\" { R_UP_ARM 0:10 0 0 { N9 0 0 } }\n"
                          "define ACTION \"Sway\" { CHEST 0:4 0 0 { N4 0 0 } }\n"
                          "define ACTION \"Drum\" { tempo 4 HEAD 0:4 0 0 { N3 0 0 } }\n"
+                         "define ACTION \"Flicker\" { CHEST 4 0 0 { 0 0 0 } weighted by { N8 } }\n"
                          "define ACTOR \"Otto\" { }\n");
   Result r = run("check " + scene.string());
   EXPECT_EQ(r.exit_code, 0) << r.out;  // a warning, not an error
@@ -116,6 +117,11 @@ TEST(Check, NoiseFasterThanHalfTheStepRateIsAWarning) {
       << r.out;
   EXPECT_EQ(r.out.find("fast.improv:2:"), std::string::npos) << r.out;  // N4: 16 a second shows
   EXPECT_NE(r.out.find("fast.improv:3:"), std::string::npos) << r.out;  // N3 at tempo 4: 32
+  // A weight's noise, at its action (N8: 256 a second).
+  EXPECT_NE(r.out.find("warning: in its weight, N8 swings about 256 times a second"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("fast.improv:4:"), std::string::npos) << r.out;
   Result faster = run("check --rate 1024 " + scene.string());
   EXPECT_EQ(faster.out.find("warning"), std::string::npos) << faster.out;
 }
