@@ -30,8 +30,8 @@ test: build fuzz
 # through the printer) and the stage (whatever loads runs for a second, directed by the same
 # bytes as directives), from the paper's examples and the bundled scenes; then the viewer
 # server's HTTP requests and its clients' messages, the C client's reader of events, and a body
-# node's reading of the stage's bucket, and the language server's input (framing, JSON-RPC, every
-# request), from the seeds in fuzz/corpus/.
+# node's reading of the stage's bucket, the language server's input (framing, JSON-RPC, every
+# request), and the readers of motion and model files (BVH, glTF), from the seeds in fuzz/corpus/.
 FUZZ_SEEDS_front_end_fuzzer = tests/lang/paper examples
 FUZZ_SEEDS_stage_fuzzer = tests/lang/paper examples
 FUZZ_SEEDS_http_fuzzer = fuzz/corpus/http
@@ -40,8 +40,9 @@ FUZZ_SEEDS_client_event_fuzzer = fuzz/corpus/client_event
 FUZZ_SEEDS_stage_keys_fuzzer = fuzz/corpus/stage_keys
 FUZZ_SEEDS_lsp_fuzzer = fuzz/corpus/lsp
 FUZZ_SEEDS_bvh_fuzzer = fuzz/corpus/bvh
+FUZZ_SEEDS_gltf_fuzzer = fuzz/corpus/gltf
 FUZZ_TARGETS = front_end_fuzzer stage_fuzzer http_fuzzer messages_fuzzer client_event_fuzzer \
-  stage_keys_fuzzer lsp_fuzzer bvh_fuzzer
+  stage_keys_fuzzer lsp_fuzzer bvh_fuzzer gltf_fuzzer
 
 fuzz: setup
 	@CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -G Ninja -DIMPROV_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo > $(FUZZ_BUILD).configure.log 2>&1 || { cat $(FUZZ_BUILD).configure.log; exit 1; }

@@ -1,6 +1,7 @@
 #pragma once
-// `improv import FILE`: what a motion file holds — its joints (and the humanoid part each moves
-// by default), frames and duration — and the `define ACTION` line to paste into a scene.
+// `improv import FILE`: what a motion or model file holds — its joints (and the humanoid part
+// each moves by default), frames and duration; for a glTF file its model and each animation —
+// and the `define` lines to paste into a scene.
 
 #include <string>
 

@@ -535,8 +535,9 @@ int main(int argc, char** argv) {
   std::string import_path;
   int import_max_errors = improv::apps::kDefaultMaxErrors;
   auto* import_command = app.add_subcommand(
-      "import", "Print what a motion file holds and the define ACTION line to paste");
-  import_command->add_option("file", import_path, "A motion file (.bvh)")->required();
+      "import", "Print what a motion or model file holds and the define lines to paste");
+  import_command->add_option("file", import_path, "A motion file (.bvh) or model (.glb, .gltf)")
+      ->required();
   add_max_errors(import_command, import_max_errors);
 
   RunOptions run_options;

@@ -38,3 +38,8 @@ target_link_options(lsp_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
 add_executable(bvh_fuzzer bvh_fuzzer.cpp)
 target_link_libraries(bvh_fuzzer PRIVATE improv_io)
 target_link_options(bvh_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+
+# The glTF reader (io/, over tinygltf): any bytes as a model file.
+add_executable(gltf_fuzzer gltf_fuzzer.cpp)
+target_link_libraries(gltf_fuzzer PRIVATE improv_io)
+target_link_options(gltf_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)

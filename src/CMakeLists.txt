@@ -1,6 +1,7 @@
 # One library per layer of ../shared/DESIGN.md. A layer links only the layers below it, so a
 # higher include in a lower layer fails to build.
 add_library(improv_base
+  base/base64.cpp
   base/diagnostics.cpp
   base/names.cpp
   base/random.cpp

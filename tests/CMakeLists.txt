@@ -1,6 +1,7 @@
 include(GoogleTest)
 
 add_executable(improv_tests
+  base/base64_test.cpp
   base/diagnostics_test.cpp
   base/read_file_test.cpp
   base/stage_clock_test.cpp

@@ -301,6 +301,13 @@ export function createViewer(container) {
     const { width, height } = renderer.domElement;
     return { x: (v.x + 1) / 2 * width, y: (1 - v.y) / 2 * height };
   }
+  // The world matrix of the glTF node a part of a mesh actor poses, once its file has loaded.
+  function nodeMatrix(actorName, partName) {
+    const actor = actors.find((a) => a?.name === actorName);
+    const p = actor?.names.indexOf(partName);
+    const bone = p === undefined || p < 0 ? null : actor.bones?.[p];
+    return bone ? [...bone.node.matrixWorld.elements] : null;
+  }
   function partMatrix(actorName, partName) {
     const actor = actors.find((a) => a?.name === actorName);
     const p = actor?.names.indexOf(partName);
@@ -386,5 +393,5 @@ export function createViewer(container) {
   return { setScene, setPose, say, speaking: () => [...bubbles.keys()], frames: () => frames, stats,
            camera: () => camera.position.toArray(),
            canvas: renderer.domElement, project,
-           partMatrix, onPick(callback) { picked = callback; } };
+           partMatrix, nodeMatrix, onPick(callback) { picked = callback; } };
 }

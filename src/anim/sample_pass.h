@@ -73,16 +73,37 @@ inline void sample_action(const ActionLibrary& library, BodyState& state, std::u
   // all three.
   std::uint32_t turned = kNone;
   std::array<float, 3> turned_angles{};
+  // Where the action's clock falls among the frames, found once for the tracks of one clip
+  // (which share their frame count, rate and looping) rather than once a track.
+  motion::FramePosition at;
+  std::size_t at_frames = 0;
+  double at_rate = 0;
+  bool at_loops = false;
+  auto locate = [&](std::size_t frames, double rate, bool loops) -> const motion::FramePosition& {
+    if (frames != at_frames || rate != at_rate || loops != at_loops) {
+      at = motion::frame_position(frames, rate, loops, action.local_time);
+      at_frames = frames, at_rate = rate, at_loops = loops;
+    }
+    return at;
+  };
   for (const CompiledChannel* channel = end - def.channel_count; channel != end; ++channel) {
     float v = channel->constant;
     if (channel->source == CompiledChannel::Source::noise) {
       v = noise[channel->octave];
     } else if (channel->source == CompiledChannel::Source::curve) {
-      v = library.curves[channel->curve].sample(action.local_time);
+      const motion::Curve& curve = library.curves[channel->curve];
+      v = curve.values.empty()
+              ? 0
+              : curve.sample_at(locate(curve.values.size(), curve.frames_per_second, curve.loops));
     } else if (channel->source == CompiledChannel::Source::rotation) {
       if (channel->curve != turned) {
         turned = channel->curve;
-        turned_angles = library.rotations[turned].sample(action.local_time);
+        const rig::RotationCurve& rotation = library.rotations[turned];
+        turned_angles =
+            rotation.keys.empty()
+                ? std::array<float, 3>{0, 0, 0}
+                : rotation.sample_at(
+                      locate(rotation.keys.size(), rotation.frames_per_second, rotation.loops));
       }
       v = turned_angles[channel->axis];
     } else if (channel->source == CompiledChannel::Source::program) {

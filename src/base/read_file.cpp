@@ -11,13 +11,15 @@
 namespace improv {
 namespace {
 
-std::string too_large() { return fmt::format("it is larger than {} MiB", kMaxFileBytes >> 20); }
+std::string too_large(std::size_t max_bytes) {
+  return fmt::format("it is larger than {} MiB", max_bytes >> 20);
+}
 
 // Why a file of this kind and size cannot be read, or "" when it can.
-std::string check(const struct stat& info) {
+std::string check(const struct stat& info, std::size_t max_bytes) {
   if (S_ISDIR(info.st_mode)) return "it is a folder";
   if (!S_ISREG(info.st_mode)) return "it is not a regular file";
-  if (static_cast<std::uintmax_t>(info.st_size) > kMaxFileBytes) return too_large();
+  if (static_cast<std::uintmax_t>(info.st_size) > max_bytes) return too_large(max_bytes);
   return "";
 }
 
@@ -28,14 +30,14 @@ std::string system_reason(int error) {
 }  // namespace
 
 std::optional<std::string> read_file(const std::string& path, SourcePos at,
-                                     Diagnostics& diagnostics) {
+                                     Diagnostics& diagnostics, std::size_t max_bytes) {
   auto fail = [&](const std::string& reason) {
     diagnostics.error(at, fmt::format("cannot read {}: {}", path, reason));
     return std::nullopt;
   };
   struct stat info {};
   if (::stat(path.c_str(), &info) != 0) return fail(system_reason(errno));
-  if (std::string reason = check(info); !reason.empty()) return fail(reason);
+  if (std::string reason = check(info, max_bytes); !reason.empty()) return fail(reason);
   int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) return fail(system_reason(errno));
   // The file may have changed since stat: check what was opened, and read at most one byte more
@@ -44,11 +46,11 @@ std::optional<std::string> read_file(const std::string& path, SourcePos at,
   std::string text;
   if (::fstat(fd, &info) != 0) {
     reason = system_reason(errno);
-  } else if (reason = check(info); reason.empty()) {
+  } else if (reason = check(info, max_bytes); reason.empty()) {
     text.resize(static_cast<std::size_t>(info.st_size) + 1);
     std::size_t size = 0;
-    while (size <= kMaxFileBytes) {
-      if (size == text.size()) text.resize(std::min(text.size() * 2, kMaxFileBytes + 1));
+    while (size <= max_bytes) {
+      if (size == text.size()) text.resize(std::min(text.size() * 2, max_bytes + 1));
       ssize_t n = ::read(fd, text.data() + size, text.size() - size);
       if (n < 0 && errno == EINTR) continue;
       if (n < 0) {
@@ -58,7 +60,7 @@ std::optional<std::string> read_file(const std::string& path, SourcePos at,
       if (n == 0) break;
       size += static_cast<std::size_t>(n);
     }
-    if (reason.empty() && size > kMaxFileBytes) reason = too_large();
+    if (reason.empty() && size > max_bytes) reason = too_large(max_bytes);
     text.resize(size);
   }
   ::close(fd);

@@ -345,7 +345,7 @@ std::optional<motion::Clip> read_bvh(std::uint32_t file, std::string_view text,
 
 std::optional<motion::Clip> read_bvh_file(const std::string& path, SourcePos at, SourceSet& sources,
                                           Diagnostics& diagnostics, const BvhLimits& limits) {
-  std::optional<std::string> text = read_file(path, at, diagnostics);
+  std::optional<std::string> text = read_file(path, at, diagnostics, kMaxMotionFileBytes);
   if (!text) return std::nullopt;
   const std::uint32_t file = sources.add(path, std::move(*text));
   return read_bvh(file, sources.file(file).text(), diagnostics, limits);

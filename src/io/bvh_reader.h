@@ -36,8 +36,8 @@ struct BvhLimits {
 std::optional<motion::Clip> read_bvh(std::uint32_t file, std::string_view text,
                                      Diagnostics& diagnostics, const BvhLimits& limits = {});
 
-// Reads the file at `path` (base/read_file.h: a regular file of at most 16 MiB, else an error
-// at `at`), adds it to `sources` and reads it as above.
+// Reads the file at `path` (base/read_file.h: a regular file of at most kMaxMotionFileBytes, 256
+// MiB, else an error at `at`), adds it to `sources` and reads it as above.
 std::optional<motion::Clip> read_bvh_file(const std::string& path, SourcePos at, SourceSet& sources,
                                           Diagnostics& diagnostics, const BvhLimits& limits = {});
 

@@ -46,7 +46,7 @@ std::optional<std::string> MotionFiles::bytes(const std::string& resolved, std::
     return std::nullopt;
   }
   Diagnostics reason;
-  std::optional<std::string> text = read_file(resolved, {}, reason);
+  std::optional<std::string> text = read_file(resolved, {}, reason, kMaxMotionFileBytes);
   if (!text) {
     why = reason.all().empty() ? "it cannot be read" : reason.all().front().message;
     if (auto at = why.find(": "); why.rfind("cannot read ", 0) == 0 && at != std::string::npos) {

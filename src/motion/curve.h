@@ -45,7 +45,11 @@ struct Curve {
   // The value at `seconds` of the action's clock (frame_position).
   float sample(double seconds) const {
     if (values.empty()) return 0;
-    const FramePosition at = frame_position(values.size(), frames_per_second, loops, seconds);
+    return sample_at(frame_position(values.size(), frames_per_second, loops, seconds));
+  }
+  // The value at a frame position of this curve (of its size, rate and looping): what the tracks
+  // of one clip, which share all three, read from one position.
+  float sample_at(const FramePosition& at) const {
     const float a = values[at.first], b = values[at.second];
     return a + (b - a) * at.t;
   }

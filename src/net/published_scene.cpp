@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "base/base64.h"
 #include "base/utf8.h"
 #include "lang/prelude.h"
 
@@ -44,7 +45,14 @@ std::string scene_digest(const SourceSet& sources) {
 
 std::string PublishedScene::to_json() const {
   nlohmann::json out = {{"scene", scene}, {"load", load}, {"files", nlohmann::json::array()}};
-  for (const File& file : files) out["files"].push_back({{"path", file.path}, {"text", file.text}});
+  for (const File& file : files) {
+    // A file that is not UTF-8 (a binary glTF model) cannot be a JSON string: it goes as base64.
+    if (utf8::find_invalid(file.text) == std::string_view::npos) {
+      out["files"].push_back({{"path", file.path}, {"text", file.text}});
+    } else {
+      out["files"].push_back({{"path", file.path}, {"base64", base64::encode(file.text)}});
+    }
+  }
   return out.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
@@ -61,12 +69,21 @@ std::optional<PublishedScene> PublishedScene::parse(std::string_view text) {
   out.scene = scene->get<std::string>();
   for (const nlohmann::json& file : *files) {
     if (!file.is_object()) return std::nullopt;
-    auto path = file.find("path"), body = file.find("text");
-    if (path == file.end() || !path->is_string() || body == file.end() || !body->is_string() ||
+    auto path = file.find("path"), body = file.find("text"), encoded = file.find("base64");
+    if (path == file.end() || !path->is_string() ||
+        (body == file.end()) == (encoded == file.end()) ||
         !safe_path(path->get_ref<const std::string&>())) {
       return std::nullopt;
     }
-    out.files.push_back({path->get<std::string>(), body->get<std::string>()});
+    if (body != file.end()) {
+      if (!body->is_string()) return std::nullopt;
+      out.files.push_back({path->get<std::string>(), body->get<std::string>()});
+    } else {
+      if (!encoded->is_string()) return std::nullopt;
+      std::optional<std::string> bytes = base64::decode(encoded->get_ref<const std::string&>());
+      if (!bytes) return std::nullopt;
+      out.files.push_back({path->get<std::string>(), std::move(*bytes)});
+    }
   }
   for (const nlohmann::json& path : *load) {
     if (!path.is_string()) return std::nullopt;

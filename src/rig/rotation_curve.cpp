@@ -151,8 +151,10 @@ void RotationCurve::add_key(const Mat3& rotation, std::array<float, 3> angles) {
 
 std::array<float, 3> RotationCurve::sample(double seconds) const {
   if (keys.empty()) return {0, 0, 0};
-  const motion::FramePosition at =
-      motion::frame_position(keys.size(), frames_per_second, loops, seconds);
+  return sample_at(motion::frame_position(keys.size(), frames_per_second, loops, seconds));
+}
+
+std::array<float, 3> RotationCurve::sample_at(const motion::FramePosition& at) const {
   const RotationKey& key = keys[at.first];
   if (at.t == 0 || key.half_angle == 0) return key.angles;
   const RotationKey& next = keys[at.second];

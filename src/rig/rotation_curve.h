@@ -62,6 +62,8 @@ struct RotationCurve {
   // nearest the frames' per-angle interpolation, so that the DOFs go on continuously from key
   // to key.
   std::array<float, 3> sample(double seconds) const;
+  // The same at a frame position of this curve (of its size, rate and looping; keys not empty).
+  std::array<float, 3> sample_at(const motion::FramePosition& at) const;
 };
 
 // The rotation matrix of unit quaternion `q`, and back.

@@ -542,6 +542,107 @@ define ACTOR "Otto" { }
   EXPECT_NEAR(dof(body, "HEAD.pitch"), 30, 0.01);
 }
 
+// One cycle a second at 120 frames a second: the elbow bends 45 + 30 sin(2πt) degrees and the
+// knee 45 + 30 cos(2πt), so a pose's phase is the angle of (elbow − 45, knee − 45) and a blend
+// of the file at two different phases shows a radius under 30.
+std::string cycle_file() {
+  std::string text = t_pose_hierarchy() + "Frames: 121\nFrame Time: 0.00833333333333\n";
+  for (int f = 0; f <= 120; ++f) {
+    const double a = 2 * std::numbers::pi * f / 120;
+    text += frame(0, 95, 0, -(45 + 30 * std::sin(a)), 45 + 30 * std::cos(a));
+  }
+  return text;
+}
+
+// The tempo test of procedural actions (tempo_test.cpp), on imported ones: a morph from a
+// walk at one cycle a second to a run at two slides the clock's speed while both play the file
+// at one phase.
+TEST(ImportedAction, TempoMorphsTheFilesClockAsAProceduralActionsKeepingPhasesAligned) {
+  Folder folder("tempo");
+  folder.write("cycle.bvh", cycle_file());
+  auto scene = load(folder, R"(
+define GROUP "Stances" of actions transition 1 second { "Stand" "Walk" "Run" }
+define ACTION "Stand" { }
+define ACTION "Walk" from "cycle.bvh" { in place  tempo 1 }
+define ACTION "Run" from "cycle.bvh" { in place  tempo 2 }
+define ACTOR "Otto" { }
+)");
+  ASSERT_TRUE(scene->scene) << scene->diagnostics.render(scene->sources);
+  Body body = scene->body();
+  const lang::Id walk = scene->action("Walk"), run = scene->action("Run");
+  body.apply(select(walk, 0));
+  auto pose = [&](double& phase, double& radius) {
+    const double e = dof(body, "L_LO_ARM.pitch") - 45, k = dof(body, "L_LO_LEG.pitch");
+    const double knee = std::fabs(k) - 45;  // the knee's sign is the model's, not the file's
+    phase = std::atan2(e, knee) / (2 * std::numbers::pi);
+    radius = std::hypot(e, knee);
+  };
+  double phase = 0, radius = 0;
+  body.step(1.25, {});  // settled, one cycle a second: a quarter past
+  pose(phase, radius);
+  EXPECT_NEAR(radius, 30, 0.05);
+  EXPECT_NEAR(phase, 0.25, 1e-3);
+  body.step(2, {});
+  pose(phase, radius);
+  body.apply(select(run, 2));
+  double previous = phase, first_speed = 0, last_speed = 0;
+  int blended = 0;
+  for (double t = 2 + 1 / 120.0; t < 3; t += 1 / 120.0) {
+    body.step(t, {});
+    pose(phase, radius);
+    if (body.weight(walk) > 0.05 && body.weight(run) > 0.05) ++blended;
+    EXPECT_NEAR(radius, 30, 0.1) << "t = " << t;  // both at one phase
+    double advance = phase - previous;
+    if (advance < 0) advance += 1;
+    const double speed = advance * 120;
+    if (first_speed == 0) first_speed = speed;
+    last_speed = speed;
+    previous = phase;
+  }
+  EXPECT_GT(blended, 80);  // most of the second, both showing
+  EXPECT_NEAR(first_speed, 1, 0.05);
+  EXPECT_NEAR(last_speed, 2, 0.05);
+}
+
+// The buffering test of procedural actions (buffer_test.cpp), with the buffered action imported.
+TEST(ImportedAction, TransitionsIntoAndOutOfAnImportedActionPassThroughItsBuffer) {
+  Folder folder("buffer");
+  folder.write("bent.bvh", t_pose_hierarchy() + "Frames: 2\nFrame Time: 0.5\n" +
+                               frame(0, 95, 0, -90) + frame(0, 95, 0, -90));
+  auto scene = load(folder, R"(
+define GROUP "Hands" of actions { "Idle" "Hands_at_sides" "Bent" "Clap" }
+define ACTION "Idle" { }
+define ACTION "Hands_at_sides" { R_UP_ARM 0 -8 0 { 0 0 0 } L_UP_ARM 0 8 0 { 0 0 0 } }
+define ACTION "Bent" from "bent.bvh" { in place }
+define ACTION "Clap" { R_UP_ARM -60 0 -20 { 0 0 0 } L_UP_ARM -60 0 20 { 0 0 0 } }
+define BUFFER "Hands_at_sides" for "Bent"
+define ACTOR "Otto" { }
+)");
+  ASSERT_TRUE(scene->scene) << scene->diagnostics.render(scene->sources);
+  Body body = scene->body();
+  const lang::Id sides = scene->action("Hands_at_sides"), bent = scene->action("Bent"),
+                 clap = scene->action("Clap");
+  body.apply(select(bent, 1));  // Idle → sides (1 … 1.5) → bent (1.5 … 2)
+  body.step(1.25, {});
+  EXPECT_GT(body.weight(sides), 0);
+  EXPECT_FLOAT_EQ(body.weight(bent), 0);
+  body.step(1.5, {});
+  EXPECT_FLOAT_EQ(body.weight(sides), 1);
+  EXPECT_NEAR(dof(body, "L_LO_ARM.pitch"), 0, 1e-4);
+  body.step(2.0, {});
+  EXPECT_FLOAT_EQ(body.weight(bent), 1);
+  EXPECT_NEAR(dof(body, "L_LO_ARM.pitch"), 90, 1e-3);
+  body.apply(select(clap, 3));  // bent → sides (3 … 3.5) → clap (3.5 … 4)
+  body.step(3.4, {});
+  EXPECT_FLOAT_EQ(body.weight(clap), 0);
+  body.step(3.5, {});
+  EXPECT_FLOAT_EQ(body.weight(sides), 1);
+  EXPECT_FLOAT_EQ(body.weight(bent), 0);
+  body.step(4.0, {});
+  EXPECT_FLOAT_EQ(body.weight(clap), 1);
+  EXPECT_NEAR(dof(body, "R_UP_ARM.pitch"), -60, 1e-4);
+}
+
 TEST(ImportedAction, BrokenFilesAreErrorsAtTheirLines) {
   Folder folder("broken");
   std::string truncated = bend_file();

@@ -537,4 +537,29 @@ TEST(Import, PrintsTheJointsFramesAndTheDefineLineToPaste) {
       << r.out;
 }
 
+TEST(Import, PrintsAGltfFilesModelItsAnimationsAndTheirDefineLines) {
+  const std::string file = std::string(IMPROV_SOURCE_DIR) + "/examples/models/robot.gltf";
+  Result r = run("import " + file);
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find(file + ": a model of 16 parts with a mesh, 1 animation\n"
+                              "  Hips → PELVIS\n"
+                              "    Spine → CHEST\n"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("  animation \"Wave\": 46 frames at 30 a second, 1.5 seconds\n"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("define MODEL \"robot\" from \"" + file + "\"\n" +
+                       "define ACTION \"Wave\" from \"" + file + "\" { clip \"Wave\" }\n"),
+            std::string::npos)
+      << r.out;
+  fs::path broken = write("broken.glb", "glTF");
+  r = run("import " + broken.string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(
+      r.out.find("cannot import " + broken.string() + ": it is too short for a binary glTF (.glb)"),
+      std::string::npos)
+      << r.out;
+}
+
 }  // namespace

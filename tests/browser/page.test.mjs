@@ -234,6 +234,37 @@ test('a widget a script shows appears, works, and goes when hidden; a slider set
   }
 });
 
+test("a model from a glTF file is drawn as the file's skinned mesh, posed by its parts", async () => {
+  const robot = await serve(join(source, 'examples', 'robot.improv'));
+  try {
+    const page = await browser.newPage();
+    const fetched = [];
+    page.on('response', (response) => {
+      if (new URL(response.url()).pathname.startsWith('/models/')) fetched.push([response.url(), response.status()]);
+    });
+    await page.goto(robot.address);
+    await page.waitForFunction(() => window.improvViewer?.nodeMatrix('Robo', 'RightHand') != null, null,
+                               { timeout: 20000 });
+    assert.equal(fetched.length, 1, `one model file fetched: ${JSON.stringify(fetched)}`);
+    assert.match(fetched[0][0], /\/models\/\d+\/robot\.gltf\?token=[0-9a-f]+$/);
+    assert.equal(fetched[0][1], 200);
+    // Each node stands where its part's joint is (the node keeps only its rest turn).
+    const pair = () => page.evaluate(() => [window.improvViewer.nodeMatrix('Robo', 'RightHand'),
+                                             window.improvViewer.partMatrix('Robo', 'RightHand')]);
+    const [node, part] = await pair();
+    for (const i of [12, 13, 14]) assert.ok(Math.abs(node[i] - part[i]) < 1e-4, `node at its part (${i})`);
+    // The robot waves (examples/robot.improv): its hand rises above its head within a few seconds.
+    await page.waitForFunction(() => window.improvViewer.nodeMatrix('Robo', 'RightHand')[13] >
+                                     window.improvViewer.nodeMatrix('Robo', 'Head')[13], null, { timeout: 15000 });
+    const stats = await page.evaluate(() => window.improvViewer.stats());
+    assert.ok(stats.triangles >= 16 * 12, `the robot's triangles are drawn (${stats.triangles})`);
+    await page.screenshot({ path: join(shots, 'robot.png') });
+    await page.close();
+  } finally {
+    await robot.stop();
+  }
+});
+
 test('sliders for numeric properties set them and follow the scripts', async () => {
   const page = await browser.newPage();
   await page.goto(url);

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "base/base64.h"
+
 namespace improv::testing {
 
 class GltfBuilder {
@@ -84,7 +86,7 @@ class GltfBuilder {
     nlohmann::json doc = doc_;
     if (!bin_.empty()) {
       doc["buffers"] = {{{"byteLength", bin_.size()},
-                         {"uri", "data:application/octet-stream;base64," + base64(bin_)}}};
+                         {"uri", "data:application/octet-stream;base64," + base64::encode(bin_)}}};
     }
     return doc.dump();
   }
@@ -109,22 +111,6 @@ class GltfBuilder {
   }
 
  private:
-  static std::string base64(const std::string& bytes) {
-    static constexpr char kDigits[] =
-        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    std::string out;
-    for (std::size_t i = 0; i < bytes.size(); i += 3) {
-      std::uint32_t v = static_cast<unsigned char>(bytes[i]) << 16;
-      if (i + 1 < bytes.size()) v |= static_cast<unsigned char>(bytes[i + 1]) << 8;
-      if (i + 2 < bytes.size()) v |= static_cast<unsigned char>(bytes[i + 2]);
-      out += kDigits[(v >> 18) & 63];
-      out += kDigits[(v >> 12) & 63];
-      out += i + 1 < bytes.size() ? kDigits[(v >> 6) & 63] : '=';
-      out += i + 2 < bytes.size() ? kDigits[v & 63] : '=';
-    }
-    return out;
-  }
-
   nlohmann::json doc_;
   std::string bin_;
 };

@@ -11,6 +11,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "../io/gltf_builder.h"
+#include "base/base64.h"
 #include "io/motion_files.h"
 #include "lang/loader.h"
 #include "net/stage_record.h"
@@ -76,6 +78,58 @@ TEST_F(NetPublishedScene, ASceneWithItsIncludesLoadsAgainFromItsTextAloneInAnoth
   EXPECT_NE(scene->actor_named("Otto"), lang::kNoId);
   EXPECT_EQ(scene->actor_named("Elli"), lang::kNoId);
   EXPECT_EQ(scene_digest(again), published->scene);
+}
+
+TEST_F(NetPublishedScene, ABinaryModelGoesAsBase64AndLoadsAgainWithItsMeshAndAnimation) {
+  testing::GltfBuilder arm;
+  const int hips = arm.node("Hips", {0, 1, 0});
+  const int head = arm.node("Head", {0, 0.6, 0}, hips);
+  arm.mesh(hips);
+  arm.animation("Nod", {{head, "rotation", {0, 1}, {0, 0, 0, 1, 0.5f, 0, 0, 0.8660254f}}});
+  const std::string glb = arm.glb();
+  write(folder / "scene.improv", R"(define MODEL "arm" from "arm.glb"
+define ACTION "Nod" from "arm.glb"
+define ACTOR "Robo" { model "arm" }
+)");
+  std::ofstream(folder / "arm.glb", std::ios::binary) << glb;
+  SourceSet sources;
+  Diagnostics diagnostics;
+  const std::string first = (folder / "scene.improv").string();
+  io::MotionFiles read(sources);
+  ASSERT_TRUE(lang::load_scene({first}, sources, diagnostics, nullptr, &read))
+      << diagnostics.render(sources);
+  Result<PublishedScene> published = PublishedScene::of(sources, {first});
+  ASSERT_TRUE(published) << published.error().text;
+  const nlohmann::json value = nlohmann::json::parse(published->to_json());
+  ASSERT_EQ(value["files"].size(), 2u);
+  EXPECT_EQ(value["files"][1]["path"], "arm.glb");
+  EXPECT_FALSE(value["files"][1].contains("text"));
+  EXPECT_EQ(base64::decode(value["files"][1]["base64"].get<std::string>()), glb);
+
+  std::optional<PublishedScene> back = PublishedScene::parse(published->to_json());
+  ASSERT_TRUE(back);
+  const fs::path other = folder / "other";  // where no copy of the model is
+  fs::create_directories(other);
+  SourceSet again;
+  Diagnostics errors;
+  const lang::FileOverlay files = back->overlay(other.string());
+  io::MotionFiles motion(again, files);
+  auto scene =
+      lang::load_scene_from(back->paths(other.string()), files, again, errors, nullptr, &motion);
+  ASSERT_TRUE(scene) << errors.render(again);
+  const lang::Model& model = scene->models[scene->actors[scene->actor_named("Robo")].model];
+  ASSERT_EQ(model.body.parts.size(), 2u);
+  ASSERT_TRUE(model.body.mesh);
+  EXPECT_EQ(model.body.mesh->files.front().bytes, glb);
+  EXPECT_EQ(scene_digest(again), published->scene);
+
+  // Base64 that is not, or a file with both text and base64, is refused.
+  nlohmann::json broken = value;
+  broken["files"][1]["base64"] = "not base64!";
+  EXPECT_FALSE(PublishedScene::parse(broken.dump()));
+  broken = value;
+  broken["files"][1]["text"] = "x";
+  EXPECT_FALSE(PublishedScene::parse(broken.dump()));
 }
 
 TEST_F(NetPublishedScene, AnIncludeOrAMotionFileItLacksIsAnErrorAndNoFileIsRead) {
