@@ -42,11 +42,11 @@ std::string take(int frames) {
   return text;
 }
 
-// The take on disk, written once: about 100 MB.
+// The take on disk, written once: 100 MB.
 const std::filesystem::path& take_file() {
   static const std::filesystem::path path = [] {
     std::filesystem::path p = std::filesystem::temp_directory_path() / "improv-bench-take.bvh";
-    std::ofstream(p) << take(150000);
+    std::ofstream(p) << take(160000);
     return p;
   }();
   return path;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <numbers>
 
 #include "base/read_file.h"
 
@@ -271,10 +272,104 @@ class Reader {
 
   void read_frames(motion::Clip& clip) {
     const std::size_t joints = clip.joints.size();
-    clip.rotations.assign(static_cast<std::size_t>(clip.frame_count) * joints, motion::Quat{});
-    clip.root_positions.assign(clip.frame_count, clip.joints[0].offset);
+    // Filled frame by frame, in order: reserved, not written twice.
+    clip.rotations.reserve(static_cast<std::size_t>(clip.frame_count) * joints);
+    clip.root_positions.reserve(clip.frame_count);
     std::vector<double> values(channel_count_);
     for (std::uint32_t frame = 0; frame < clip.frame_count; ++frame) {
+      if (!fast_frame(values)) slow_frame(clip, frame, values);
+      for (std::size_t j = 0; j < joints; ++j) {
+        const JointChannels& channels = channels_[j];
+        motion::Quat rotation;
+        motion::Vec3 position = clip.joints[j].offset;
+        bool positioned = false;
+        for (std::uint8_t c = 0; c < channels.count; ++c) {
+          const double v = values[channels.first + c];
+          const int k = static_cast<int>(channels.kinds[c]);
+          if (k >= 3) {
+            // BVH's order: the channels as listed, R = R1 · R2 · R3, so the last applies first.
+            rotation = then_about(rotation, k - 3, v);
+          } else {
+            (k == 0 ? position.x : k == 1 ? position.y : position.z) = v;
+            positioned = true;
+          }
+        }
+        clip.rotations.push_back(rotation);
+        if (j == 0) clip.root_positions.push_back(positioned ? position : clip.joints[0].offset);
+      }
+    }
+    if (std::optional<Token> extra = peek()) {
+      fail(extra->pos, fmt::format("more than the {} frames the file says it has ('{}')",
+                                   clip.frame_count, shown(extra->text)));
+    }
+  }
+
+  // q · axis_rotation(axis, degrees), with the product's zero terms left out (a quarter of the
+  // multiplications: a take of a million frames turns every joint three times a frame).
+  static motion::Quat then_about(const motion::Quat& q, int axis, double degrees) {
+    const double half = degrees * (std::numbers::pi / 360.0), s = std::sin(half),
+                 c = std::cos(half);
+    switch (axis) {
+      case 0:
+        return {q.w * c - q.x * s, q.w * s + q.x * c, q.y * c + q.z * s, q.z * c - q.y * s};
+      case 1:
+        return {q.w * c - q.y * s, q.x * c - q.z * s, q.w * s + q.y * c, q.z * c + q.x * s};
+      default:
+        return {q.w * c - q.z * s, q.x * c + q.y * s, q.y * c - q.x * s, q.w * s + q.z * c};
+    }
+  }
+
+  // One frame's line read straight from the text, the common case of a long take: its values,
+  // each a finite decimal within the limits, on one line of at most max_line_bytes, then the
+  // line's end. False, having moved nothing, for anything else, which slow_frame then reads
+  // token by token to say what is wrong and where.
+  bool fast_frame(std::vector<double>& values) {
+    if (peeked_ || channel_count_ == 0) return false;
+    std::size_t at = at_;
+    const char* const text = text_.data();
+    const std::size_t size = text_.size();
+    auto blank = [&](std::size_t i) {
+      return text[i] == ' ' || text[i] == '\t' || text[i] == '\r';
+    };
+    // Blank lines before the frame, as the token reader skips them.
+    std::size_t line_start = line_start_;
+    std::uint32_t lines = 0;
+    for (;;) {
+      while (at < size && blank(at)) ++at;
+      if (at - line_start > limits_.max_line_bytes) return false;
+      if (at < size && text[at] == '\n') {
+        ++at, ++lines, line_start = at;
+        continue;
+      }
+      break;
+    }
+    for (std::uint32_t i = 0; i < channel_count_; ++i) {
+      while (at < size && blank(at)) ++at;
+      if (at >= size || text[at] == '\n') return false;
+      const char* first = text + at;
+      if (*first == '+') ++first;
+      double value = 0;
+      auto [end, error] = std::from_chars(first, text + size, value, std::chars_format::general);
+      if (error != std::errc{} || (end != text + size && !blank(end - text) && *end != '\n') ||
+          !std::isfinite(value) || std::fabs(value) > limits_.max_magnitude) {
+        return false;
+      }
+      values[i] = value;
+      at = static_cast<std::size_t>(end - text);
+    }
+    while (at < size && blank(at)) ++at;
+    if (at < size && text[at] != '\n') return false;  // more values than the channels need
+    if (at - line_start > limits_.max_line_bytes) return false;
+    if (at < size) ++at, ++lines, line_start = at;
+    at_ = at;
+    line_ += lines;
+    line_start_ = line_start;
+    return true;
+  }
+
+  // One frame token by token, with an error at the place for whatever is wrong.
+  void slow_frame(const motion::Clip& clip, std::uint32_t frame, std::vector<double>& values) {
+    {
       std::uint32_t line = 0;
       for (std::uint32_t i = 0; i < channel_count_; ++i) {
         std::optional<Token> t = peek();
@@ -295,29 +390,6 @@ class Reader {
         fail(after->pos, fmt::format("frame {} has more than the {} values the channels need",
                                      frame + 1, channel_count_));
       }
-      for (std::size_t j = 0; j < joints; ++j) {
-        const JointChannels& channels = channels_[j];
-        motion::Quat rotation;
-        motion::Vec3 position = clip.joints[j].offset;
-        bool positioned = false;
-        for (std::uint8_t c = 0; c < channels.count; ++c) {
-          const double v = values[channels.first + c];
-          const int k = static_cast<int>(channels.kinds[c]);
-          if (k >= 3) {
-            // BVH's order: the channels as listed, R = R1 · R2 · R3, so the last applies first.
-            rotation = rotation * motion::axis_rotation(k - 3, v);
-          } else {
-            (k == 0 ? position.x : k == 1 ? position.y : position.z) = v;
-            positioned = true;
-          }
-        }
-        clip.rotations[frame * joints + j] = rotation;
-        if (j == 0 && positioned) clip.root_positions[frame] = position;
-      }
-    }
-    if (std::optional<Token> extra = peek()) {
-      fail(extra->pos, fmt::format("more than the {} frames the file says it has ('{}')",
-                                   clip.frame_count, shown(extra->text)));
     }
   }
 
