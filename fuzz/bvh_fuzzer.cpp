@@ -3,11 +3,11 @@
 // exactly one error; nothing may crash, hang or allocate without bound (small limits here, so
 // a count that slips past them would show as a time-out or a leak of memory).
 
-#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <string_view>
 
+#include "clip_checks.h"
 #include "io/bvh_reader.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -24,18 +24,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     (void)diagnostics.render(sources);
     return 0;
   }
-  if (diagnostics.has_errors() || clip->joints.empty() || clip->joints.size() > limits.max_joints ||
-      clip->frame_count < 1 ||
-      clip->rotations.size() != std::size_t{clip->frame_count} * clip->joints.size() ||
-      clip->root_positions.size() != clip->frame_count || !(clip->frame_time > 0)) {
-    std::abort();
-  }
-  for (const motion::Quat& q : clip->rotations) {
-    const double norm = q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z;
-    if (!std::isfinite(norm) || std::fabs(norm - 1) > 1e-6) std::abort();
-  }
-  for (std::size_t j = 0; j < clip->joints.size(); ++j) {
-    if (j > 0 && clip->joints[j].parent >= j) std::abort();  // parents come first
-  }
+  if (diagnostics.has_errors() || clip->joints.size() > limits.max_joints) std::abort();
+  fuzz::check_clip(*clip, limits.max_frames);
   return 0;
 }

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "clip_checks.h"
 #include "io/gltf_reader.h"
 
 namespace {
@@ -50,19 +51,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   if (model.mesh && model.mesh->nodes.size() != model.parts.size()) std::abort();
   for (const auto& clip : imported->clips) {
-    if (clip->joints.size() != model.parts.size() || clip->frame_count < 1 ||
-        clip->frame_count > limits.max_frames ||
-        clip->rotations.size() != std::size_t{clip->frame_count} * clip->joints.size() ||
-        clip->root_positions.size() != clip->frame_count || !(clip->frame_time > 0)) {
-      std::abort();
-    }
-    for (const motion::Quat& q : clip->rotations) {
-      const double norm = q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z;
-      if (!std::isfinite(norm) || std::fabs(norm - 1) > 1e-6) std::abort();
-    }
-    for (const motion::Vec3& at : clip->root_positions) {
-      if (!finite(at)) std::abort();
-    }
+    if (clip->joints.size() != model.parts.size()) std::abort();
+    fuzz::check_clip(*clip, limits.max_frames);
   }
   return 0;
 }

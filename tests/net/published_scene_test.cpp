@@ -35,6 +35,15 @@ class NetPublishedScene : public ::testing::Test {
   fs::path folder;
 };
 
+// Loads a published scene into `folder` from its value alone, as another node does.
+std::optional<lang::Scene> load_published(const PublishedScene& published, const fs::path& folder,
+                                          SourceSet& sources, Diagnostics& diagnostics) {
+  const lang::FileOverlay files = published.overlay(folder.string());
+  io::MotionFiles motion(sources, files);
+  return lang::load_scene_from(published.paths(folder.string()), files, sources, diagnostics,
+                               nullptr, &motion);
+}
+
 constexpr const char* kMain = R"(include "parts/arms.improv"
 define GROUP "Life" of scripts { "Go" }
 define SCRIPT "Go" { { "Raise" } }
@@ -70,10 +79,7 @@ TEST_F(NetPublishedScene, ASceneWithItsIncludesLoadsAgainFromItsTextAloneInAnoth
   write(other / "scene.improv", "define ACTOR \"Elli\" { }\n");
   SourceSet again;
   Diagnostics errors;
-  const lang::FileOverlay files = back->overlay(other.string());
-  io::MotionFiles motion(again, files);
-  auto scene =
-      lang::load_scene_from(back->paths(other.string()), files, again, errors, nullptr, &motion);
+  auto scene = load_published(*back, other, again, errors);
   ASSERT_TRUE(scene) << errors.render(again);
   EXPECT_NE(scene->actor_named("Otto"), lang::kNoId);
   EXPECT_EQ(scene->actor_named("Elli"), lang::kNoId);
@@ -112,10 +118,7 @@ define ACTOR "Robo" { model "arm" }
   fs::create_directories(other);
   SourceSet again;
   Diagnostics errors;
-  const lang::FileOverlay files = back->overlay(other.string());
-  io::MotionFiles motion(again, files);
-  auto scene =
-      lang::load_scene_from(back->paths(other.string()), files, again, errors, nullptr, &motion);
+  auto scene = load_published(*back, other, again, errors);
   ASSERT_TRUE(scene) << errors.render(again);
   const lang::Model& model = scene->models[scene->actors[scene->actor_named("Robo")].model];
   ASSERT_EQ(model.body.parts.size(), 2u);
@@ -146,10 +149,7 @@ TEST_F(NetPublishedScene, AnIncludeOrAMotionFileItLacksIsAnErrorAndNoFileIsRead)
   ASSERT_TRUE(back);
   SourceSet sources;
   Diagnostics diagnostics;
-  const lang::FileOverlay files = back->overlay(folder.string());
-  io::MotionFiles motion(sources, files);
-  auto scene = lang::load_scene_from(back->paths(folder.string()), files, sources, diagnostics,
-                                     nullptr, &motion);
+  auto scene = load_published(*back, folder, sources, diagnostics);
   EXPECT_FALSE(scene);
   const std::string report = diagnostics.render(sources);
   EXPECT_NE(report.find("secret.improv is not one of the scene's files"), std::string::npos)

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "io/motion_files.h"
+#include "leg_walk.h"
 #include "test_stage.h"
 
 namespace improv::world {
@@ -20,35 +21,7 @@ namespace fs = std::filesystem;
 
 // A BVH walk cycle of one leg, a second a lap, the hips a metre ahead at its end (1 m/s).
 std::string walk_file() {
-  std::string text = R"(HIERARCHY
-ROOT Hips
-{
-  OFFSET 0 95 0
-  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation
-  JOINT LeftUpLeg
-  {
-    OFFSET 10 -5 0
-    CHANNELS 3 Zrotation Xrotation Yrotation
-    JOINT LeftLeg
-    {
-      OFFSET 0 -42 0
-      CHANNELS 3 Zrotation Xrotation Yrotation
-      JOINT LeftFoot
-      {
-        OFFSET 0 -43 0
-        CHANNELS 3 Zrotation Xrotation Yrotation
-        End Site
-        {
-          OFFSET 0 -5 12
-        }
-      }
-    }
-  }
-}
-MOTION
-Frames: 31
-Frame Time: 0.0333333333
-)";
+  std::string text = test_stage::leg_walk_hierarchy();
   for (int f = 0; f <= 30; ++f) {
     text += "0 95 " + std::to_string(f * 100.0 / 30) + " 0 0 0 " +
             std::to_string(20 * std::sin(f * std::numbers::pi / 15)) + " 0 0  0 0 0  0 0 0\n";

@@ -18,6 +18,7 @@
 #include "crowd_scene.h"
 #include "io/motion_files.h"
 #include "lang/loader.h"
+#include "leg_walk.h"
 #include "world/directives.h"
 #include "world/stage.h"
 #include "world/step_log.h"
@@ -126,35 +127,7 @@ TEST(Threads, EveryExampleGivesTheSameTraceOnAnyNumberOfThreads) {
 TEST(Threads, AnImportedWalksTravelGivesTheSameTraceOnAnyNumberOfThreads) {
   const fs::path folder = fs::temp_directory_path() / "improv-threads-travel";
   fs::create_directories(folder);
-  std::string walk = R"(HIERARCHY
-ROOT Hips
-{
-  OFFSET 0 95 0
-  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation
-  JOINT LeftUpLeg
-  {
-    OFFSET 10 -5 0
-    CHANNELS 3 Zrotation Xrotation Yrotation
-    JOINT LeftLeg
-    {
-      OFFSET 0 -42 0
-      CHANNELS 3 Zrotation Xrotation Yrotation
-      JOINT LeftFoot
-      {
-        OFFSET 0 -43 0
-        CHANNELS 3 Zrotation Xrotation Yrotation
-        End Site
-        {
-          OFFSET 0 -5 12
-        }
-      }
-    }
-  }
-}
-MOTION
-Frames: 31
-Frame Time: 0.0333333333
-)";
+  std::string walk = test_stage::leg_walk_hierarchy();
   for (int f = 0; f <= 30; ++f) {
     walk += "0 " + std::to_string(95 + (f % 15) / 5.0) + " " + std::to_string(f * 100.0 / 30) +
             " 0 0 0 " + std::to_string(f < 15 ? f : 30 - f) + " 0 0  0 0 0  0 0 0\n";
