@@ -285,7 +285,6 @@ Trs rest_of(const tinygltf::Node& node, std::size_t index) {
   return trs;
 }
 
-// A world frame: rotation (without scale), and the full transform's point mapping.
 // A node's frame in the model: its rotation and its ancestors' (scale left out), the scale
 // they add up to (exact for the uniform scales files use), and its origin.
 struct Frame {
@@ -294,7 +293,10 @@ struct Frame {
   Vec3 origin;
 };
 
-Frame child_frame(const Frame& parent, const Trs& local) {
+// The largest distance from the model's origin, and the largest scale, a node may come to.
+constexpr double kFarthest = 1e7;
+
+Frame child_frame(const Frame& parent, const Trs& local, std::size_t index) {
   Frame f;
   const Vec3 scaled{local.t.x * parent.scale.x, local.t.y * parent.scale.y,
                     local.t.z * parent.scale.z};
@@ -302,6 +304,15 @@ Frame child_frame(const Frame& parent, const Trs& local) {
   f.origin = {parent.origin.x + moved.x, parent.origin.y + moved.y, parent.origin.z + moved.z};
   f.r = parent.r * local.r;
   f.scale = {parent.scale.x * local.s.x, parent.scale.y * local.s.y, parent.scale.z * local.s.z};
+  for (double v : {f.origin.x, f.origin.y, f.origin.z, f.scale.x, f.scale.y, f.scale.z}) {
+    // A chain of large scales or translations multiplies up past any stage.
+    if (!(std::fabs(v) <= kFarthest)) {
+      refuse(
+          fmt::format("node {} lies too far away (more than {} from the origin, or scaled "
+                      "more than that)",
+                      index, kFarthest));
+    }
+  }
   return f;
 }
 
@@ -400,8 +411,8 @@ Skeleton skeleton_of(const tinygltf::Model& m, const GltfLimits& limits, motion:
     if (!needed[i]) continue;
     s.needed.push_back(i);
     const Trs local = rest_of(m.nodes[i], i);
-    s.rest[i] = s.parent_node[i] == motion::kNoPart ? child_frame(Frame{}, local)
-                                                    : child_frame(s.rest[s.parent_node[i]], local);
+    s.rest[i] = child_frame(
+        s.parent_node[i] == motion::kNoPart ? Frame{} : s.rest[s.parent_node[i]], local, i);
   }
   // The parts: names from the nodes, joints placed by their rest positions.
   std::vector<std::string> taken;
@@ -574,8 +585,8 @@ motion::Clip clip_of(const tinygltf::Model& m, std::size_t index, const Skeleton
         sample(channels[turns[i]], t, 4, v);
         local.r = normalized({v[3], v[0], v[1], v[2]}, what + "'s rotation");
       }
-      world[i] = s.parent_node[i] == motion::kNoPart ? child_frame(Frame{}, local)
-                                                     : child_frame(world[s.parent_node[i]], local);
+      world[i] = child_frame(
+          s.parent_node[i] == motion::kNoPart ? Frame{} : world[s.parent_node[i]], local, i);
     }
     // Each part's turn from its rest (world), then relative to its parent part's turn.
     for (std::size_t p = 0; p < parts; ++p) {

@@ -184,6 +184,13 @@ TEST(GltfReader, BrokenAndHostileFilesAreOneClearErrorEach) {
               "cannot import arm.gltf: accessor 1 (animation 0's channel 0's times) reaches past "
               "the end of its buffer");
   }
+  {  // scales that multiply up past any stage
+    GltfBuilder b = arm();
+    for (int n = 0; n < 4; ++n) b.json()["nodes"][n]["scale"] = {1e6, 1e6, 1e6};
+    EXPECT_EQ(error("arm.gltf", b.gltf()),
+              "cannot import arm.gltf: node 1 lies too far away (more than 10000000 from the "
+              "origin, or scaled more than that)");
+  }
   {  // a joint the file does not have
     GltfBuilder b = arm();
     b.json()["skins"][0]["joints"].push_back(99);

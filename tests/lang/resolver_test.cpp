@@ -402,6 +402,9 @@ TEST(ClosestName, SuggestsUpToAThirdOfTheNameInEditsButAtLeastTwo) {
   // "Talk Gesture" has 12: 4 edits are close enough, 5 are not.
   EXPECT_EQ(closest_name("Talk Gesture", {"Walk Gastora"}), "Walk Gastora");
   EXPECT_EQ(closest_name("Talk Gesture", {"Wolk Gastora"}), "");
+  // Of two equally close names, the first.
+  EXPECT_EQ(closest_name("Gesture", {"Gestura", "Gesturo"}), "Gestura");
+  EXPECT_EQ(closest_name("Gesture", {"Gesturo", "Gestura"}), "Gesturo");
 }
 
 TEST(ClosestName, OfTwoEquallyCloseNamesSuggestsTheFirst) {
