@@ -34,10 +34,16 @@ install(FILES ${web}/node_modules/three/build/three.module.js
         DESTINATION ${CMAKE_INSTALL_DATADIR}/improv/web/node_modules/three/build)
 install(FILES ${web}/node_modules/three/examples/jsm/controls/OrbitControls.js
         DESTINATION ${CMAKE_INSTALL_DATADIR}/improv/web/node_modules/three/examples/jsm/controls)
+install(FILES ${web}/node_modules/three/examples/jsm/loaders/GLTFLoader.js
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/improv/web/node_modules/three/examples/jsm/loaders)
+install(FILES ${web}/node_modules/three/examples/jsm/utils/SkeletonUtils.js
+              ${web}/node_modules/three/examples/jsm/utils/BufferGeometryUtils.js
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/improv/web/node_modules/three/examples/jsm/utils)
 install(FILES ${web}/node_modules/three/LICENSE
         DESTINATION ${CMAKE_INSTALL_DATADIR}/improv/web/node_modules/three)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/improv/examples
-        FILES_MATCHING PATTERN "*.improv" PATTERN extending EXCLUDE)
+        FILES_MATCHING PATTERN "*.improv" PATTERN "*.bvh" PATTERN "*.gltf" PATTERN "*.glb"
+        PATTERN extending EXCLUDE)
 install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/improv.bash-completion
         DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions RENAME improv)
 find_program(HELP2MAN help2man REQUIRED)

@@ -8,8 +8,8 @@
 //
 // Built once, when an action library is built (rig/retarget fills it); sampling allocates
 // nothing and looks nothing up: one sine and cosine, a quaternion product, and the angles of
-// the result (three arctangents), or a lerp of the angles where that is the same to within a
-// hundredth of a degree.
+// the result (three arctangents), or a lerp of the angles where that is the same to within
+// kLerpTolerance.
 
 #include <array>
 #include <vector>
@@ -41,8 +41,10 @@ struct RotationKey {
 };
 
 // Degrees: how far the lerp may stray from the slerp for a key to lerp (RotationKey::lerps). At
-// a metre from the joint, 0.2 mm.
-inline constexpr float kLerpTolerance = 0.01f;
+// a metre from the joint, 0.9 mm: nothing anyone sees, and it lets the frames of ordinary motion
+// capture (a few degrees a frame) lerp, so an imported DOF costs what a procedural one does
+// (bench/README.md; at 0.01° half the benchmark's frame pairs slerped, 9 % of the step).
+inline constexpr float kLerpTolerance = 0.05f;
 
 struct RotationCurve {
   // One a frame. The angles are unwrapped from frame to frame (a turn through 180° does not

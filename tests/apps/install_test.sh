@@ -17,6 +17,9 @@ test -s "$prefix/share/man/man1/improv.1"
 grep -q 'serve' "$prefix/share/bash-completion/completions/improv"
 "$improv" check "$prefix/share/improv/examples/joke.improv" >/dev/null
 "$improv" run "$prefix/share/improv/examples/joke.improv" --seconds 1 | grep -q '"event":"script.start"'
+# The examples that import files from animation tools find them installed beside them.
+"$improv" check "$prefix/share/improv/examples/robot.improv" >/dev/null
+"$improv" check "$prefix/share/improv/examples/walk-styles.improv" >/dev/null
 
 # serve, from here, with no source tree to fall back on: its page and three.js are installed.
 "$improv" serve "$prefix/share/improv/examples/joke.improv" --port 0 --seconds 20 >serve.txt 2>&1 &
@@ -33,7 +36,10 @@ node -e '
   const [page, base] = process.argv.slice(1);
   const paths = [page, base + "/viewer.js", base + "/node_modules/three/build/three.module.js",
                  base + "/node_modules/three/build/three.core.js",
-                 base + "/node_modules/three/examples/jsm/controls/OrbitControls.js"];
+                 base + "/node_modules/three/examples/jsm/controls/OrbitControls.js",
+                 base + "/node_modules/three/examples/jsm/loaders/GLTFLoader.js",
+                 base + "/node_modules/three/examples/jsm/utils/SkeletonUtils.js",
+                 base + "/node_modules/three/examples/jsm/utils/BufferGeometryUtils.js"];
   Promise.all(paths.map((p) => fetch(p).then((r) => [p, r.status]))).then((all) => {
     const bad = all.filter(([, status]) => status !== 200);
     if (bad.length) { console.error(bad); process.exit(1); }
