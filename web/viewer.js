@@ -48,7 +48,7 @@ export function createViewer(container) {
   scene.add(grid);
 
   let actors = [];  // by actor index: { name, joints: [Matrix4], shapes, faces, names, bones }
-  const pickable = [];  // the instanced meshes
+  const pickable = [];  // the instanced meshes, and the meshes of models from files
   let picked = () => {};
 
   function label(text, at) {
@@ -213,6 +213,8 @@ export function createViewer(container) {
         if (!o.isMesh) return;
         o.castShadow = true;
         o.frustumCulled = false;  // it moves with its bones, beyond its bounds at rest
+        o.userData.actor = actor.name;  // a click on it picks the actor
+        pickable.push(o);
       });
       scene.add(copy);
       meshes.push(copy);
@@ -286,8 +288,11 @@ export function createViewer(container) {
     const at = new THREE.Vector2(((e.clientX - box.left) / box.width) * 2 - 1,
                                  -((e.clientY - box.top) / box.height) * 2 + 1);
     raycaster.setFromCamera(at, camera);
+    // A skinned mesh's bounds follow its pose only when asked (three.js keeps the first).
+    for (const o of pickable) if (o.isSkinnedMesh) o.computeBoundingSphere();
     const hit = raycaster.intersectObjects(pickable, false)[0];
     if (!hit) return;
+    if (hit.object.userData.actor) return picked(hit.object.userData.actor);  // a model's mesh
     const b = [...batches.values()].find((x) => x.mesh === hit.object);
     if (b && hit.instanceId !== undefined) picked(b.parts[hit.instanceId].actor);
   });

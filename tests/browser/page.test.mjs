@@ -259,6 +259,14 @@ test("a model from a glTF file is drawn as the file's skinned mesh, posed by its
     const stats = await page.evaluate(() => window.improvViewer.stats());
     assert.ok(stats.triangles >= 16 * 12, `the robot's triangles are drawn (${stats.triangles})`);
     await page.screenshot({ path: join(shots, 'robot.png') });
+    // A click on Otto, then on the robot's mesh, picks each for the inspector.
+    const canvas = page.locator('#stage canvas');
+    const inspector = page.locator('#inspector');
+    for (const [actor, part] of [['Otto', 'CHEST'], ['Robo', 'Spine']]) {
+      const at = await page.evaluate(([a, p]) => window.improvViewer.project(a, p), [actor, part]);
+      await canvas.click({ position: { x: at.x, y: at.y } });
+      await inspector.getByText(`Inspector: ${actor}`).waitFor({ timeout: 5000 });
+    }
     await page.close();
   } finally {
     await robot.stop();
