@@ -1,14 +1,17 @@
 // The whole stage: 10,000 and 100,000 actors, each with three script groups and a humanoid body
 // playing the example gesture library (crowd_scene.h), stepped at 60 Hz on one thread and on
-// two; what such a stage costs in memory; and what a live reload of it costs.
+// two; its step times' percentiles at 30 Hz; what such a stage costs in memory; and what a live
+// reload of it costs.
 
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 #include <malloc.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "crowd_scene.h"
 #include "lang/loader.h"
@@ -50,6 +53,48 @@ BENCHMARK(BM_StageStep)
     ->Args({100000, 1})
     ->Args({100000, 2})
     ->UseRealTime()  // the pool's threads work too: the wall clock, not this thread's CPU time
+    ->Unit(benchmark::kMillisecond);
+
+// Real time is the slowest steps, not the mean (issue 16): the same crowd at 30 Hz for 60 s of
+// stage time, each step timed on the wall clock, reported as percentiles beside the period.
+void BM_StageStepPercentiles(benchmark::State& state) {
+  const int actors = static_cast<int>(state.range(0));
+  improv::SourceSet sources;
+  improv::Diagnostics diagnostics;
+  auto scene =
+      improv::lang::load_scene_text({{"crowd.improv", crowd_scene(actors)}}, sources, diagnostics);
+  if (!scene) {
+    state.SkipWithError(diagnostics.render(sources).substr(0, 300).c_str());
+    return;
+  }
+  constexpr double kRate = 30;
+  improv::world::StageOptions options{kRate, 1, true};
+  options.threads = static_cast<int>(state.range(1));
+  improv::world::Stage stage(*scene, options);
+  stage.start();
+  std::vector<double> ms(static_cast<std::size_t>(60 * kRate));
+  for (auto _ : state) {
+    for (double& step : ms) {
+      const auto begin = std::chrono::steady_clock::now();
+      stage.step();
+      step = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - begin)
+                 .count();
+    }
+  }
+  std::sort(ms.begin(), ms.end());
+  auto at = [&](double q) { return ms[static_cast<std::size_t>(q * (ms.size() - 1))]; };
+  state.counters["p50_ms"] = at(0.5);
+  state.counters["p99_ms"] = at(0.99);
+  state.counters["max_ms"] = ms.back();
+  state.counters["period_ms"] = 1000 / kRate;
+  state.counters["threads"] = stage.threads();
+}
+// BM_StageStepPercentiles/ACTORS/THREADS: one iteration is 60 s of the stage (1,800 steps).
+BENCHMARK(BM_StageStepPercentiles)
+    ->Args({10000, 2})
+    ->Args({100000, 2})
+    ->Iterations(1)
+    ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
 // A live reload of the same crowd (docs/ARCHITECTURE.md, "Live reload"): what a new stage's
