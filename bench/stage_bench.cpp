@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -24,16 +25,21 @@ std::string crowd_scene(int actors) {
   return improv::bench::crowd_scene(actors, IMPROV_SOURCE_DIR);
 }
 
-void BM_StageStep(benchmark::State& state) {
-  int actors = static_cast<int>(state.range(0));
-  improv::SourceSet sources;
+// The crowd of `actors`, or nothing after skipping the benchmark with the reason.
+std::optional<improv::lang::Scene> load_crowd(benchmark::State& state, int actors,
+                                              improv::SourceSet& sources) {
   improv::Diagnostics diagnostics;
   auto scene =
       improv::lang::load_scene_text({{"crowd.improv", crowd_scene(actors)}}, sources, diagnostics);
-  if (!scene) {
-    state.SkipWithError(diagnostics.render(sources).substr(0, 300).c_str());
-    return;
-  }
+  if (!scene) state.SkipWithError(diagnostics.render(sources).substr(0, 300).c_str());
+  return scene;
+}
+
+void BM_StageStep(benchmark::State& state) {
+  int actors = static_cast<int>(state.range(0));
+  improv::SourceSet sources;
+  auto scene = load_crowd(state, actors, sources);
+  if (!scene) return;
   improv::world::StageOptions options{60, 1, true};
   options.threads = static_cast<int>(state.range(1));
   improv::world::Stage stage(*scene, options);
@@ -60,13 +66,8 @@ BENCHMARK(BM_StageStep)
 void BM_StageStepPercentiles(benchmark::State& state) {
   const int actors = static_cast<int>(state.range(0));
   improv::SourceSet sources;
-  improv::Diagnostics diagnostics;
-  auto scene =
-      improv::lang::load_scene_text({{"crowd.improv", crowd_scene(actors)}}, sources, diagnostics);
-  if (!scene) {
-    state.SkipWithError(diagnostics.render(sources).substr(0, 300).c_str());
-    return;
-  }
+  auto scene = load_crowd(state, actors, sources);
+  if (!scene) return;
   constexpr double kRate = 30;
   improv::world::StageOptions options{kRate, 1, true};
   options.threads = static_cast<int>(state.range(1));
